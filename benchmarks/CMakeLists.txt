@@ -1,0 +1,24 @@
+# Harness library (suite config, runner, metrics, exporters, figures).
+file(GLOB MOTOMU_HARNESS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/harness/src/*.cpp)
+add_library(motomu_harness ${MOTOMU_HARNESS_SOURCES})
+add_library(motomu::harness ALIAS motomu_harness)
+target_include_directories(motomu_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/harness/include)
+target_link_libraries(motomu_harness PUBLIC motomu::models motomu::ekf motomu::mhe
+                                     nlohmann_json::nlohmann_json fmt::fmt)
+target_compile_definitions(motomu_harness PRIVATE MOTOMU_DATA_DIR="${MOTOMU_DATA_DIR}")
+
+# The motomu CLI: one cmd_*.cpp per subcommand.
+file(GLOB MOTOMU_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_executable(motomu ${MOTOMU_CLI_SOURCES})
+target_link_libraries(motomu PRIVATE motomu::harness CLI11::CLI11)
+target_compile_definitions(motomu PRIVATE MOTOMU_DATA_DIR="${MOTOMU_DATA_DIR}")
+
+if(MOTOMU_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  file(GLOB MOTOMU_MICRO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/micro/*.cpp)
+  foreach(src ${MOTOMU_MICRO_SOURCES})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE motomu::harness benchmark::benchmark)
+  endforeach()
+endif()

@@ -1,0 +1,6 @@
+file(GLOB MOTOMU_MODELS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(motomu_models ${MOTOMU_MODELS_SOURCES})
+add_library(motomu::models ALIAS motomu_models)
+target_include_directories(motomu_models PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(motomu_models PUBLIC Eigen3::Eigen yaml-cpp fmt::fmt)
+target_compile_definitions(motomu_models PRIVATE MOTOMU_DATA_DIR="${MOTOMU_DATA_DIR}")

@@ -1,0 +1,38 @@
+#pragma once
+/// @file log.hpp
+/// Measurement logs: what `motomu simulate` writes and `motomu estimate` replays.
+/// CSV columns: t,T1,T2,ax,omega1,omega2 (what an estimator may see), then optional truth
+/// columns vx,omega1_true,omega2_true,mu_max,lambda_mux,kappa1,kappa2,Fx1,Fx2,Fz1,Fz2,mu1,mu2.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "motomu/models/estimator.hpp"
+
+namespace motomu {
+
+/// Ground truth of the plant at a sample time (never given to estimators).
+struct TruthSample {
+  double vx = 0, omega1 = 0, omega2 = 0;
+  double mu_max = 0;      ///< true friction potential (definition in simulation.hpp)
+  double lambda_mux = 1;  ///< road scaling factor in effect
+  double kappa1 = 0, kappa2 = 0, fx1 = 0, fx2 = 0, fz1 = 0, fz2 = 0;
+  double mu1 = 0, mu2 = 0;  ///< traction coefficients F_xi / F_zi
+};
+
+struct MeasurementLog {
+  std::vector<Sample> samples;
+  std::vector<TruthSample> truth;  ///< empty for recorded logs without truth columns
+  bool hasTruth() const { return !truth.empty() && truth.size() == samples.size(); }
+};
+
+/// Writes the CSV (header + one row per sample, %.17g). Truth columns when present.
+void writeLogCsv(const MeasurementLog& log, const std::string& path);
+/// Reads a log CSV. Required columns t,T1,T2,ax,omega1,omega2 (any order, extra columns
+/// ignored); truth columns read when all present. Empty fields and "nan" are NaN (missing).
+/// Throws InputError naming file, line and column on malformed input (missing column,
+/// non-numeric field, wrong field count, non-increasing t).
+MeasurementLog readLogCsv(const std::string& path);
+
+}  // namespace motomu

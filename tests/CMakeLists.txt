@@ -1,0 +1,18 @@
+# One test executable per component folder: tests/<component>/*.cpp (+ tests/common/*.cpp).
+include(GoogleTest)
+file(GLOB MOTOMU_TEST_COMMON CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp)
+foreach(component models ekf mhe harness)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/*.cpp)
+  if(sources)
+    add_executable(test_${component} ${sources} ${MOTOMU_TEST_COMMON})
+    target_include_directories(test_${component} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)
+    target_link_libraries(test_${component} PRIVATE motomu::harness GTest::gtest GTest::gtest_main)
+    target_compile_definitions(test_${component} PRIVATE
+      MOTOMU_DATA_DIR="${MOTOMU_DATA_DIR}"
+      MOTOMU_SHARED_TYRES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/tyres"
+      MOTOMU_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+      MOTOMU_CLI="$<TARGET_FILE:motomu>")
+    add_dependencies(test_${component} motomu)
+    gtest_discover_tests(test_${component} DISCOVERY_TIMEOUT 60)
+  endif()
+endforeach()
