@@ -6,7 +6,7 @@ foreach(component models ekf mhe harness)
   if(sources)
     add_executable(test_${component} ${sources} ${MOTOMU_TEST_COMMON})
     target_include_directories(test_${component} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)
-    target_link_libraries(test_${component} PRIVATE motomu::harness GTest::gtest GTest::gtest_main)
+    target_link_libraries(test_${component} PRIVATE motomu::${component} GTest::gtest GTest::gtest_main)
     target_compile_definitions(test_${component} PRIVATE
       MOTOMU_DATA_DIR="${MOTOMU_DATA_DIR}"
       MOTOMU_SHARED_TYRES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/tyres"

@@ -12,8 +12,12 @@ namespace motomu::harness {
 const EstimatorRegistry& estimatorRegistry() {
   static const EstimatorRegistry registry = [] {
     EstimatorRegistry r;
+#ifdef MOTOMU_HAVE_EKF
     ekf::registerEstimators(r);
+#endif
+#ifdef MOTOMU_HAVE_MHE
     mhe::registerEstimators(r);
+#endif
     return r;
   }();
   return registry;

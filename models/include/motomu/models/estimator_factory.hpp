@@ -38,7 +38,8 @@ struct EstimatorModel {
   static EstimatorModel defaults();
 };
 
-/// Absolute path of a shipped data file, e.g. dataPath("bikes/sport_tourer.yaml").
+/// Absolute path of a shipped file relative to the repository root, e.g.
+/// dataPath("data/bikes/sport_tourer.yaml").
 std::string dataPath(const std::string& relative);
 
 class EstimatorRegistry {

@@ -1,0 +1,96 @@
+/// @file estimator_factory.cpp
+#include "motomu/models/estimator_factory.hpp"
+
+#include <filesystem>
+#include <stdexcept>
+
+namespace motomu {
+
+std::string dataPath(const std::string& relative) {
+  return (std::filesystem::path(MOTOMU_DATA_DIR) / relative).lexically_normal().string();
+}
+
+namespace {
+SlipStiffnessLaw parseLaw(const std::string& s) {
+  if (s == "full") return SlipStiffnessLaw::kFull;
+  if (s == "linear") return SlipStiffnessLaw::kLinear;
+  return SlipStiffnessLaw::kProportional;
+}
+
+MfTyre loadTyre(const ConfigMap& map, const std::string& key, const std::string& path) {
+  try {
+    return MfTyre::fromFile(path);
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    map.fail(key, std::string("cannot load tyre file '") + path + "': " + e.what());
+  }
+}
+}  // namespace
+
+EstimatorModel EstimatorModel::defaults() {
+  return fromConfig(ConfigMap(YAML::Node(), "<defaults>"));
+}
+
+EstimatorModel EstimatorModel::fromConfig(const ConfigMap& map) {
+  EstimatorModel model;
+  const std::string bike_path = map.path("bike", dataPath("data/bikes/sport_tourer.yaml"));
+  model.bike = BikeParameters::fromYamlFile(bike_path);
+  const std::string front_path =
+      map.path("front_tyre", dataPath("data/tyres/front_120_70_ZR17.tir"));
+  const std::string rear_path = map.path("rear_tyre", dataPath("data/tyres/rear_180_55_ZR17.tir"));
+  const bool same_tyres = map.boolean("same_tyres", true);
+  SimplifiedMfOptions options;
+  const ConfigMap mf = map.map("simplified_mf");
+  options.stiffness_law =
+      parseLaw(mf.choice("stiffness_law", "full", {"full", "linear", "proportional"}));
+  options.sign_dependent_curvature = mf.boolean("sign_dependent_curvature", true);
+  options.reference_load = mf.number("reference_load", 0.0, 0.0, 1e5);
+  mf.finish();
+  model.v_min = map.number("v_min", 1.0, 0.01, 10.0);
+  map.finish();
+
+  const MfTyre rear = loadTyre(map, "rear_tyre", rear_path);
+  model.rear = SimplifiedMf::fromTyre(rear, options);
+  if (same_tyres) {
+    // The paper presumes equal front and rear characteristics: one mu_max for both tyres.
+    model.front = model.rear;
+  } else {
+    model.front = SimplifiedMf::fromTyre(loadTyre(map, "front_tyre", front_path), options);
+  }
+  return model;
+}
+
+void EstimatorRegistry::add(const std::string& type, Builder builder) {
+  if (builders_.count(type)) throw std::logic_error("estimator type registered twice: " + type);
+  builders_[type] = std::move(builder);
+}
+
+std::vector<std::string> EstimatorRegistry::types() const {
+  std::vector<std::string> out;
+  for (const auto& [k, v] : builders_) out.push_back(k);
+  return out;
+}
+
+std::unique_ptr<Estimator> EstimatorRegistry::build(const ConfigMap& config) const {
+  std::string known;
+  for (const auto& [k, v] : builders_) known += (known.empty() ? "" : ", ") + k;
+  const std::string type = config.string("type");
+  auto it = builders_.find(type);
+  if (it == builders_.end()) {
+    config.fail("type", "unknown estimator type '" + type + "' (known: " + known + ")");
+  }
+  config.string("name", type);
+  const EstimatorModel model = EstimatorModel::fromConfig(config.map("model"));
+  const ConfigMap options = config.map("options");
+  config.finish();
+  auto estimator = it->second(model, options);
+  options.finish();
+  return estimator;
+}
+
+std::unique_ptr<Estimator> EstimatorRegistry::buildFromFile(const std::string& path) const {
+  return build(ConfigMap(loadYamlFile(path), path));
+}
+
+}  // namespace motomu
