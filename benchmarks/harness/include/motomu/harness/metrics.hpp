@@ -1,0 +1,123 @@
+#pragma once
+/// @file metrics.hpp
+/// Metrics on estimate traces, exactly as defined in ARCHITECTURE.md ("Metric definitions") and
+/// docs/harness.md. Pure functions on plain vectors: no simulation, no estimator, no I/O.
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace motomu::harness {
+
+/// Settings of the metric rules.
+struct MetricOptions {
+  double band = 0.10;      ///< relative convergence band: |mu_hat - mu_max| <= band * mu_max
+  double rmse_skip_s = 1;  ///< RMSE and max |error| use samples with t >= t_0 + rmse_skip_s
+  void validate() const;   ///< throws std::invalid_argument
+};
+
+/// One evaluation window: from a friction step at t_s (or, for the initial window, from the
+/// first sample) to the next step or the end of the run.
+struct WindowMetrics {
+  int index = 0;           ///< 0 = initial window (before the first step), k = k-th step
+  double t_start = 0.0;    ///< t_s (initial window: time of the first sample)
+  double mu_before = 0.0;  ///< true mu_max at the last sample before t_s (initial: = mu_after)
+  double mu_after = 0.0;   ///< true mu_max at the first sample at or after t_s
+  bool converged = false;
+  std::optional<double> delay_s;        ///< enter-and-stay time minus t_s (set iff converged)
+  std::optional<double> first_entry_s;  ///< first time inside the band minus t_s
+  int samples = 0;                      ///< samples in the window
+};
+
+/// Metrics of one run (one estimator on one measurement log).
+struct RunMetrics {
+  std::vector<WindowMetrics> windows;   ///< initial window first (if it has samples), then steps
+  std::optional<double> rmse;           ///< of mu_hat - mu_max after the first second; null if
+                                        ///< an estimate there is not finite or no sample is left
+  std::optional<double> max_abs_error;  ///< same samples
+  int steps = 0;                        ///< friction steps evaluated (initial window excluded)
+  int converged_steps = 0;
+  /// converged_steps / steps (1 when there is no step: nothing to converge to).
+  double convergedFraction() const;
+};
+
+/// Metrics of one window [begin, end) of the sample arrays (all of the same length).
+/// Adaption delay: the earliest sample time t_j >= t_s such that every sample j..end-1 lies in
+/// the band, minus t_s; not converged when the last sample of the window is outside (or the
+/// window is empty). First entry: the first sample time in the band minus t_s.
+/// A sample is in the band iff |mu_hat - mu_true| <= band * mu_true (NaN is never in the band).
+WindowMetrics windowMetrics(const std::vector<double>& t, const std::vector<double>& mu_true,
+                            const std::vector<double>& mu_hat, std::size_t begin, std::size_t end,
+                            double t_s, double band);
+
+/// All metrics of a run. `step_times` are the instants t_s of the friction steps (ascending);
+/// a step at or after the last sample time is not observable and is skipped; a step before or
+/// at the first sample is not a step (it is the initial condition). The window of step k is
+/// the samples with t_s(k) <= t < t_s(k+1) (the last window runs to the end of the run).
+RunMetrics computeRunMetrics(const std::vector<double>& t, const std::vector<double>& mu_true,
+                             const std::vector<double>& mu_hat,
+                             const std::vector<double>& step_times, const MetricOptions& options);
+
+/// Median of the values (mean of the two middle values for an even count); nullopt if empty.
+std::optional<double> median(std::vector<double> values);
+/// Largest value; nullopt if empty.
+std::optional<double> maxOf(const std::vector<double>& values);
+
+/// Converged steps at one grid value of the excitation sweep (all seeds, all scenarios).
+struct SweepCount {
+  double excitation = 0.0;
+  long converged = 0;
+  long total = 0;
+};
+
+/// Excitation threshold: the lowest grid value e such that at e and at every higher grid value
+/// converged / total >= required (compared exactly in integers for required = k/100). A grid
+/// value with total == 0 never meets the requirement. nullopt if even the highest grid value
+/// fails. `points` need not be sorted; duplicate excitations are an error
+/// (std::invalid_argument).
+std::optional<double> excitationThreshold(std::vector<SweepCount> points, double required = 0.95);
+
+/// Log-spaced histogram of positive values (update wall times): bin k holds values in
+/// [base * r^k, base * r^(k+1)) with r = 1.01 and base = 1e-3; values <= base go to bin 0.
+/// Quantiles are reported as the geometric centre of the bin (within 0.5 % of the true value),
+/// clipped to [min, max] (both exact); max and count are exact. Mergeable, serialisable.
+class LogHistogram {
+ public:
+  void add(double value);
+  void merge(const LogHistogram& other);
+  std::int64_t count() const { return count_; }
+  double min() const { return min_; }
+  double max() const { return max_; }
+  double sum() const { return sum_; }
+  /// Nearest-rank quantile: the bin holding the ceil(q * n)-th smallest value. NaN if empty.
+  double quantile(double q) const;
+  const std::map<int, std::int64_t>& bins() const { return bins_; }
+  /// Restores a histogram from its parts (for deserialisation).
+  static LogHistogram fromParts(std::map<int, std::int64_t> bins, double min, double max,
+                                double sum);
+
+ private:
+  std::map<int, std::int64_t> bins_;
+  std::int64_t count_ = 0;
+  double min_ = 0.0, max_ = 0.0, sum_ = 0.0;
+};
+
+/// Exact histogram of small integers (solver iterations).
+class IntHistogram {
+ public:
+  void add(int value) { ++bins_[value]; }
+  void merge(const IntHistogram& other);
+  std::int64_t count() const;
+  /// Nearest-rank median: the ceil(n/2)-th smallest value; nullopt if empty.
+  std::optional<int> median() const;
+  std::optional<int> max() const;
+  std::map<int, std::int64_t>& bins() { return bins_; }
+  const std::map<int, std::int64_t>& bins() const { return bins_; }
+
+ private:
+  std::map<int, std::int64_t> bins_;
+};
+
+}  // namespace motomu::harness
