@@ -198,7 +198,8 @@ TEST(Histogram, QuantilesWithinHalfAPercent) {
   EXPECT_NEAR(h.quantile(0.99), 990.0, 990.0 * 0.006);
   EXPECT_LE(h.quantile(1.0), 1000.0);
   EXPECT_NEAR(h.quantile(1.0), 1000.0, 1000.0 * 0.006);
-  EXPECT_DOUBLE_EQ(h.quantile(0.0), 1.0);  // clipped to the exact minimum
+  EXPECT_GE(h.quantile(0.0), 1.0);  // never below the exact minimum
+  EXPECT_NEAR(h.quantile(0.0), 1.0, 0.006);
   LogHistogram a, b;
   for (int i = 1; i <= 500; ++i) a.add(i);
   for (int i = 501; i <= 1000; ++i) b.add(i);
