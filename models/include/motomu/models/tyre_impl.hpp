@@ -1,0 +1,88 @@
+#pragma once
+/// @file tyre_impl.hpp
+/// Template definitions of tyre.hpp (included at its end). Written for any scalar T with the
+/// usual arithmetic, comparisons with double, and atan/exp/sin found by ADL (double,
+/// ceres::Jet, Eigen::AutoDiffScalar). Branches only test signs of values, never change the
+/// differentiable expression.
+
+#include <cmath>
+
+namespace motomu {
+
+template <class T>
+LongitudinalForce<T> pureLongitudinalForce(const MfTyre& p, const T& fz, const T& kappa,
+                                           const T& gamma, const T& vx, double pressure) {
+  using std::atan;
+  using std::exp;
+  using std::sin;
+  // F'_z0 = LFZO FNOMIN (4.E1); dfz = (F_z - F'_z0) / F'_z0 (4.E2a);
+  // dpi = (p - p_i0) / p_i0 (4.E2b), 0 for MF 5.2.
+  const double fz0 = p.lfzo * p.fnomin;
+  const T dfz = (fz - fz0) / fz0;
+  const double dpi = pressureIncrement(p, pressure);
+  // lambda*_mux = LMUX / (1 + LMUV V_s / V_0) with LMUV = 0 (4.E7); lambda'_mux with A_mu = 1
+  // (4.E8), as MF-Tyre and MFeval.
+  const double lmux_star = p.lmux;
+  const double lmux_prime = lmux_star;
+
+  // C_x = PCX1 LCX (4.E11)
+  const double cx = p.pcx1 * p.lcx;
+  // mu_x = (PDX1 + PDX2 dfz)(1 + PPX3 dpi + PPX4 dpi^2)(1 - PDX3 gamma^2) lambda*_mux (4.E13)
+  const T mux = (p.pdx1 + p.pdx2 * dfz) * (1.0 + p.ppx3 * dpi + p.ppx4 * dpi * dpi) *
+                (1.0 - p.pdx3 * gamma * gamma) * lmux_star;
+  // D_x = mu_x F_z zeta_1, zeta_1 = 1 (4.E12)
+  const T dx = mux * fz;
+  // K_xk = F_z (PKX1 + PKX2 dfz) exp(PKX3 dfz)(1 + PPX1 dpi + PPX2 dpi^2) LKX (4.E15)
+  const T kxk = fz * (p.pkx1 + p.pkx2 * dfz) * exp(p.pkx3 * dfz) *
+                (1.0 + p.ppx1 * dpi + p.ppx2 * dpi * dpi) * p.lkx;
+  // B_x = K_xk / (C_x D_x + eps_x sgn D_x), sgn(0) = +1 (4.E16)
+  const double sgn_dx = dx >= 0.0 ? 1.0 : -1.0;
+  const T bx = kxk / (cx * dx + kMfEpsilonX * sgn_dx);
+  // S_Hx = (PHX1 + PHX2 dfz) LHX (4.E17); S_Vx = F_z (PVX1 + PVX2 dfz) LVX lambda'_mux zeta_1
+  // (4.E18)
+  const T shx = (p.phx1 + p.phx2 * dfz) * p.lhx;
+  const T svx = fz * (p.pvx1 + p.pvx2 * dfz) * p.lvx * lmux_prime;
+  // kappa_x = kappa + S_Hx (4.E10)
+  const T kappa_x = kappa + shx;
+  // E_x = (PEX1 + PEX2 dfz + PEX3 dfz^2)(1 - PEX4 sgn kappa_x) LEX, sgn(0) = +1, no clipping
+  // (4.E14)
+  const double sgn_k = kappa_x >= 0.0 ? 1.0 : -1.0;
+  const T ex = (p.pex1 + p.pex2 * dfz + p.pex3 * dfz * dfz) * (1.0 - p.pex4 * sgn_k) * p.lex;
+  // F_x0 = D_x sin(C_x atan(B_x kappa_x - E_x (B_x kappa_x - atan(B_x kappa_x)))) + S_Vx (4.E9)
+  const T bk = bx * kappa_x;
+  T fx = dx * sin(cx * atan(bk - ex * (bk - atan(bk)))) + svx;
+  // Rolling backwards (V_x < 0): the whole force changes sign (MF-Tyre 6.1, MFeval).
+  if (vx < 0.0) fx = -fx;
+  return {fx, mux, kxk};
+}
+
+template <class T>
+T SimplifiedMf::slipStiffness(const T& fz) const {
+  using std::exp;
+  const T dfz = (fz - fz0) / fz0;
+  switch (stiffness_law) {
+    case SlipStiffnessLaw::kFull:  // K_x = F_z (k1 + k2 dfz) exp(k3 dfz) LKX
+      return fz * (kx1 + kx2 * dfz) * exp(kx3 * dfz) * lkx;
+    case SlipStiffnessLaw::kLinear:  // K_x = F_z (k1 + k2 dfz) LKX
+      return fz * (kx1 + kx2 * dfz) * lkx;
+    case SlipStiffnessLaw::kProportional:  // K_x = F_z k1 LKX
+    default:
+      return fz * (kx1 * lkx);
+  }
+}
+
+template <class T>
+T SimplifiedMf::fx(const T& fz, const T& kappa, const T& mu_max) const {
+  using std::atan;
+  using std::sin;
+  const T d = mu_max * fz;  // peak force
+  const double sgn_d = d >= 0.0 ? 1.0 : -1.0;
+  // B = K_x / (C mu_max F_z + eps sgn(mu_max F_z)), eps as in (4.E16)
+  const T b = slipStiffness(fz) / (c * d + kMfEpsilonX * sgn_d);
+  const double e = kappa >= 0.0 ? e_drive : e_brake;
+  const T bk = b * kappa;
+  // F_x = mu_max F_z sin(C atan(B kappa - E (B kappa - atan(B kappa))))
+  return d * sin(c * atan(bk - e * (bk - atan(bk))));
+}
+
+}  // namespace motomu
