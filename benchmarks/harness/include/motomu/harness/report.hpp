@@ -1,0 +1,48 @@
+#pragma once
+/// @file report.hpp
+/// Exporters: summary.json, comparison tables (CSV, Markdown, LaTeX booktabs), reference traces
+/// and gnuplot figures. Tables are rendered from the summary alone, so a summary read back from
+/// disk renders the same tables.
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "motomu/harness/results.hpp"
+
+namespace motomu::harness {
+
+/// Writes `summary` (2-space indented JSON) to `path`.
+void writeSummaryJson(const std::string& path, const nlohmann::ordered_json& summary);
+/// Reads a summary.json back (InputError on a malformed file).
+nlohmann::ordered_json readSummaryJson(const std::string& path);
+
+/// One row per estimator: threshold, delays, converged fraction, RMSE, update time, failures.
+std::string comparisonCsv(const nlohmann::ordered_json& summary);
+/// Per step and estimator (long format): delay median/max, first entry, converged fraction.
+std::string stepsCsv(const nlohmann::ordered_json& summary);
+/// Per grid value and estimator: converged fraction and median delay.
+std::string sweepCsv(const nlohmann::ordered_json& summary);
+/// Markdown: the comparison table, the per-step delay table and the sweep table.
+std::string comparisonMarkdown(const nlohmann::ordered_json& summary);
+/// LaTeX (booktabs): the comparison table and the per-step delay table.
+std::string comparisonLatex(const nlohmann::ordered_json& summary);
+
+/// Writes the trace of a reference case as CSV:
+/// t,mu_max,mu_hat,mu_sigma,mu1,mu2,T1,T2,lambda_mux,excitation.
+void writeTraceCsv(const std::string& path, const std::vector<TraceRow>& trace);
+
+/// Writes figure data to DIR/figures/data and renders DIR/figures/*.png with the gnuplot
+/// scripts scripts/plot_*.gp. Returns the warnings (gnuplot missing or failing); figures are
+/// never a reason to fail the run.
+std::vector<std::string> writeFigures(const std::string& dir, const RunInfo& info,
+                                      const nlohmann::ordered_json& summary);
+
+/// Writes every output of a run into `dir`: summary.json, comparison.{csv,md,tex},
+/// comparison_steps.csv, comparison_sweep.csv, traces/<estimator>.csv, figures/*.png.
+/// Returns the figure warnings.
+std::vector<std::string> writeReport(const std::string& dir, const RunInfo& info,
+                                     const std::vector<CaseResult>& results,
+                                     const nlohmann::ordered_json& summary, bool figures = true);
+
+}  // namespace motomu::harness

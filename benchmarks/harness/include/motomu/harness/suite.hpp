@@ -1,0 +1,67 @@
+#pragma once
+/// @file suite.hpp
+/// A benchmark suite: which scenarios, which estimators, which excitations and seeds, and the
+/// metric settings. Read strictly from YAML (unknown keys and bad values are InputErrors naming
+/// file, line and key). Format in docs/harness.md; the default suite is
+/// benchmarks/suites/paper.yaml.
+
+#include <yaml-cpp/yaml.h>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "motomu/harness/metrics.hpp"
+
+namespace motomu::harness {
+
+/// One estimator of a suite: a shipped config by name, or an inline config mapping.
+struct EstimatorSpec {
+  std::string name;    ///< display name, unique within the suite
+  std::string type;    ///< estimator type (ekf-paper, ekf, mhe, ...)
+  YAML::Node config;   ///< the whole estimator config (type/name/model/options)
+  std::string file;    ///< the file the config is in (relative paths resolve against it)
+  std::string prefix;  ///< key path of the config inside `file` ("" for a whole file)
+};
+
+struct Suite {
+  std::string name;
+  std::string file;                    ///< the suite file (empty when built in code)
+  std::vector<std::string> scenarios;  ///< scenario files (absolute or relative to cwd)
+  std::vector<EstimatorSpec> estimators;
+  double reference_excitation = 0.8;
+  std::vector<double> sweep;  ///< ascending, unique grid of excitation intensities
+  int seeds = 20;             ///< Monte-Carlo seeds: seed_k = base_seed + k, k = 0..seeds-1
+  std::optional<long long> base_seed;  ///< default: each scenario's own seed
+  std::optional<double> duration_s;    ///< overrides each scenario's duration when set
+  MetricOptions metrics;               ///< band, rmse_skip_s
+  double required_fraction = 0.95;     ///< for the excitation threshold
+  double trace_rate_hz = 100.0;        ///< decimation of the exported reference traces
+
+  /// Reads and validates a suite file. Named estimators resolve through
+  /// estimatorConfigPath(NAME). Estimator configs are not built here (see validateEstimators).
+  static Suite fromFile(const std::string& path);
+  /// The default sweep grid 0.30, 0.35, ..., 0.95.
+  static std::vector<double> defaultSweep();
+
+  /// The smoke profile: 2 seeds, sweep {0.4, 0.6, 0.8}.
+  void applyQuick();
+  /// Overrides the number of seeds (>= 1).
+  void setSeeds(int n);
+
+  /// Excitation points to simulate: the sweep grid, plus the reference excitation appended
+  /// when it is not a grid value (|e - ref| > 1e-9).
+  std::vector<double> excitations() const;
+  /// Index of the reference excitation in excitations().
+  int referenceIndex() const;
+  /// Whether excitations()[i] is a sweep grid value (the appended reference is not).
+  bool onGrid(int excitation_index) const;
+
+  /// Builds every estimator once, so that bad options fail before any case runs.
+  void validateEstimators() const;
+};
+
+/// Generates from, from + step, ... <= to (+1e-9), each rounded to 1e-9.
+std::vector<double> gridRange(double from, double to, double step);
+
+}  // namespace motomu::harness

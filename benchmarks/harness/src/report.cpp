@@ -1,0 +1,305 @@
+/// @file report.cpp
+/// Tables and traces. Numbers in tables: delays and times with 2 decimals, fractions as
+/// percentages with 0 decimals in Markdown/LaTeX and full precision in CSV; null -> "n/c"
+/// (not converged / no value) in Markdown and LaTeX, empty in CSV.
+#include "motomu/harness/report.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "motomu/models/error.hpp"
+
+namespace motomu::harness {
+
+using json = nlohmann::ordered_json;
+namespace fs = std::filesystem;
+
+namespace {
+
+void writeText(const std::string& path, const std::string& text) {
+  std::ofstream out(path);
+  if (!out) throw InputError(path, 0, "", "cannot write file");
+  out << text;
+  if (!out) throw InputError(path, 0, "", "write failed");
+}
+
+/// CSV cell of a number or null (full precision).
+std::string csvNum(const json& v) {
+  if (v.is_null()) return "";
+  if (v.is_number_integer()) return std::to_string(v.get<long long>());
+  return fmt::format("{}", v.get<double>());  // shortest representation that round-trips
+}
+
+/// Formatted number or `none` for null.
+std::string fix(const json& v, int decimals, const std::string& none = "n/c") {
+  if (v.is_null()) return none;
+  return fmt::format("{:.{}f}", v.get<double>(), decimals);
+}
+
+std::string percent(const json& v, const std::string& none = "n/c") {
+  if (v.is_null()) return none;
+  return fmt::format("{:.0f} %", 100.0 * v.get<double>());
+}
+
+std::string csvText(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+std::string texEscape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '_':
+        out += "\\_";
+        break;
+      case '%':
+        out += "\\%";
+        break;
+      case '&':
+        out += "\\&";
+        break;
+      case '#':
+        out += "\\#";
+        break;
+      case '$':
+        out += "\\$";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+const json& estimators(const json& s) { return s.at("estimators"); }
+
+bool multiScenario(const json& s) { return s.at("settings").at("scenarios").size() > 1; }
+
+/// Label of a step: "t = 20 s, 1.00 -> 0.60" (lambda_mux before/after).
+std::string stepLabel(const json& st, bool with_scenario, const char* arrow) {
+  std::string label = fmt::format("{:g}", st.at("t").get<double>());
+  if (with_scenario) label = st.at("scenario").get<std::string>() + " " + label;
+  return label + fmt::format(" | {:.2f} {} {:.2f}", st.at("lambda_before").get<double>(), arrow,
+                             st.at("lambda_after").get<double>());
+}
+
+}  // namespace
+
+void writeSummaryJson(const std::string& path, const json& summary) {
+  writeText(path, summary.dump(2) + "\n");
+}
+
+json readSummaryJson(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, "", "cannot open summary");
+  try {
+    return json::parse(in);
+  } catch (const json::exception& e) {
+    throw InputError(path, 0, "", std::string("malformed summary: ") + e.what());
+  }
+}
+
+std::string comparisonCsv(const json& s) {
+  std::ostringstream out;
+  out << "estimator,type,reference_excitation,excitation_threshold,delay_median_s,delay_max_s,"
+         "first_entry_median_s,converged_fraction,rmse,max_abs_error,update_us_median,"
+         "update_us_p99,update_us_max,iterations_median,iterations_max,real_time_factor,"
+         "failed_cases\n";
+  for (const auto& [name, e] : estimators(s).items()) {
+    out << csvText(name) << "," << csvText(e.at("type").get<std::string>()) << ","
+        << csvNum(e.at("reference_excitation")) << "," << csvNum(e.at("excitation_threshold"))
+        << "," << csvNum(e.at("delay_s").at("median")) << "," << csvNum(e.at("delay_s").at("max"))
+        << "," << csvNum(e.at("first_entry_s").at("median")) << ","
+        << csvNum(e.at("converged_fraction")) << "," << csvNum(e.at("rmse")) << ","
+        << csvNum(e.at("max_abs_error")) << "," << csvNum(e.at("update_us").at("median")) << ","
+        << csvNum(e.at("update_us").at("p99")) << "," << csvNum(e.at("update_us").at("max")) << ","
+        << csvNum(e.at("iterations").at("median")) << "," << csvNum(e.at("iterations").at("max"))
+        << "," << csvNum(e.at("real_time_factor")) << "," << e.at("failed_cases").size() << "\n";
+  }
+  return out.str();
+}
+
+std::string stepsCsv(const json& s) {
+  std::ostringstream out;
+  out << "estimator,scenario,step,t,lambda_before,lambda_after,mu_before,mu_after,runs,"
+         "converged_fraction,delay_median_s,delay_max_s,first_entry_median_s,"
+         "first_entry_max_s\n";
+  for (const auto& [name, e] : estimators(s).items()) {
+    for (const char* key : {"initial", "steps"}) {
+      for (const auto& st : e.at(key)) {
+        out << csvText(name) << "," << csvText(st.at("scenario").get<std::string>()) << ","
+            << st.at("index").get<int>() << "," << csvNum(st.at("t")) << ","
+            << csvNum(st.at("lambda_before")) << "," << csvNum(st.at("lambda_after")) << ","
+            << csvNum(st.at("mu_before")) << "," << csvNum(st.at("mu_after")) << ","
+            << st.at("runs").get<int>() << "," << csvNum(st.at("converged_fraction")) << ","
+            << csvNum(st.at("delay_s").at("median")) << "," << csvNum(st.at("delay_s").at("max"))
+            << "," << csvNum(st.at("first_entry_s").at("median")) << ","
+            << csvNum(st.at("first_entry_s").at("max")) << "\n";
+      }
+    }
+  }
+  return out.str();
+}
+
+std::string sweepCsv(const json& s) {
+  std::ostringstream out;
+  out << "estimator,excitation,steps,converged,converged_fraction,delay_median_s,"
+         "first_entry_median_s,achieved_excitation_median\n";
+  for (const auto& [name, e] : estimators(s).items()) {
+    for (const auto& p : e.at("sweep")) {
+      out << csvText(name) << "," << csvNum(p.at("excitation")) << "," << p.at("steps").get<long>()
+          << "," << p.at("converged").get<long>() << "," << csvNum(p.at("converged_fraction"))
+          << "," << csvNum(p.at("delay_median_s")) << "," << csvNum(p.at("first_entry_median_s"))
+          << "," << csvNum(p.at("achieved_excitation_median")) << "\n";
+    }
+  }
+  return out.str();
+}
+
+std::string comparisonMarkdown(const json& s) {
+  std::ostringstream out;
+  const json& set = s.at("settings");
+  const int seeds = set.at("seeds").get<int>();
+  out << fmt::format(
+      "Suite `{}`: {} seeds, reference excitation {:.2f}, band ±{:.0f} %, {} of {} cases "
+      "failed.\n\n",
+      s.at("suite").get<std::string>(), seeds, set.at("reference_excitation").get<double>(),
+      100.0 * set.at("band").get<double>(), s.at("cases").at("failed").get<int>(),
+      s.at("cases").at("total").get<int>());
+  out << "| estimator | type | excitation threshold | delay median [s] | delay max [s] | "
+         "converged | RMSE | update median [µs] | update p99 [µs] | failed |\n";
+  out << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const auto& [name, e] : estimators(s).items()) {
+    out << "| " << name << " | " << e.at("type").get<std::string>() << " | "
+        << fix(e.at("excitation_threshold"), 2, "none") << " | "
+        << fix(e.at("delay_s").at("median"), 2) << " | " << fix(e.at("delay_s").at("max"), 2)
+        << " | " << percent(e.at("converged_fraction")) << " | " << fix(e.at("rmse"), 3, "-")
+        << " | " << fix(e.at("update_us").at("median"), 1, "-") << " | "
+        << fix(e.at("update_us").at("p99"), 1, "-") << " | " << e.at("failed_cases").size()
+        << " |\n";
+  }
+  // Per-step delay table (the paper's bar chart).
+  const bool multi = multiScenario(s);
+  out << "\nAdaption delay per friction step at the reference excitation: median (max) over "
+         "converged seeds [s], converged fraction.\n\n";
+  out << "| step | t [s] | λμx |";
+  for (const auto& [name, e] : estimators(s).items()) out << " " << name << " |";
+  out << "\n|---:|---|---|";
+  for (std::size_t i = 0; i < estimators(s).size(); ++i) out << "---:|";
+  out << "\n";
+  const json& first = estimators(s).begin().value();
+  for (std::size_t j = 0; j < first.at("steps").size(); ++j) {
+    const json& st = first.at("steps")[j];
+    std::string label = stepLabel(st, multi, "→");
+    out << "| " << st.at("index").get<int>() << " | " << label << " |";
+    for (const auto& [name, e] : estimators(s).items()) {
+      const json& x = e.at("steps")[j];
+      out << " " << fix(x.at("delay_s").at("median"), 2) << " ("
+          << fix(x.at("delay_s").at("max"), 2) << "), " << percent(x.at("converged_fraction"))
+          << " |";
+    }
+    out << "\n";
+  }
+  // Sweep table.
+  out << "\nExcitation sweep: converged fraction of all steps over all seeds (median delay "
+         "[s]).\n\n| excitation |";
+  for (const auto& [name, e] : estimators(s).items()) out << " " << name << " |";
+  out << "\n|---:|";
+  for (std::size_t i = 0; i < estimators(s).size(); ++i) out << "---:|";
+  out << "\n";
+  for (std::size_t x = 0; x < first.at("sweep").size(); ++x) {
+    out << "| " << fix(first.at("sweep")[x].at("excitation"), 2) << " |";
+    for (const auto& [name, e] : estimators(s).items()) {
+      const json& p = e.at("sweep")[x];
+      out << " " << percent(p.at("converged_fraction")) << " (" << fix(p.at("delay_median_s"), 2)
+          << ") |";
+    }
+    out << "\n";
+  }
+  return out.str();
+}
+
+std::string comparisonLatex(const json& s) {
+  std::ostringstream out;
+  out << "% Generated by motomu run (suite " << texEscape(s.at("suite").get<std::string>())
+      << "). Requires \\usepackage{booktabs}.\n";
+  out << "\\begin{tabular}{llrrrrrrr}\n\\toprule\n";
+  out << "Estimator & Type & Threshold & \\multicolumn{2}{c}{Delay [s]} & Converged & RMSE & "
+         "\\multicolumn{2}{c}{Update [$\\mu$s]} \\\\\n";
+  out << "\\cmidrule(lr){4-5}\\cmidrule(lr){8-9}\n";
+  out << " & & & median & max & & & median & p99 \\\\\n\\midrule\n";
+  for (const auto& [name, e] : estimators(s).items()) {
+    out << texEscape(name) << " & " << texEscape(e.at("type").get<std::string>()) << " & "
+        << fix(e.at("excitation_threshold"), 2, "--") << " & "
+        << fix(e.at("delay_s").at("median"), 2, "--") << " & "
+        << fix(e.at("delay_s").at("max"), 2, "--") << " & "
+        << texEscape(percent(e.at("converged_fraction"), "--")) << " & "
+        << fix(e.at("rmse"), 3, "--") << " & " << fix(e.at("update_us").at("median"), 1, "--")
+        << " & " << fix(e.at("update_us").at("p99"), 1, "--") << " \\\\\n";
+  }
+  out << "\\bottomrule\n\\end{tabular}\n\n";
+  // Per-step delays.
+  const std::size_t m = estimators(s).size();
+  const bool multi = multiScenario(s);
+  out << "\\begin{tabular}{" << (multi ? "l" : "") << "rrc" << std::string(m, 'r')
+      << "}\n\\toprule\n";
+  out << (multi ? "Scenario & " : "") << "Step & $t$ [s] & $\\lambda_{\\mu x}$";
+  for (const auto& [name, e] : estimators(s).items()) out << " & " << texEscape(name);
+  out << " \\\\\n\\midrule\n";
+  const json& first = estimators(s).begin().value();
+  for (std::size_t j = 0; j < first.at("steps").size(); ++j) {
+    const json& st = first.at("steps")[j];
+    if (multi) out << texEscape(st.at("scenario").get<std::string>()) << " & ";
+    out << st.at("index").get<int>() << " & " << fmt::format("{:g}", st.at("t").get<double>())
+        << " & "
+        << fmt::format("${:.2f} \\to {:.2f}$", st.at("lambda_before").get<double>(),
+                       st.at("lambda_after").get<double>());
+    for (const auto& [name, e] : estimators(s).items()) {
+      const json& x = e.at("steps")[j];
+      out << " & " << fix(x.at("delay_s").at("median"), 2, "--") << " ("
+          << fix(x.at("delay_s").at("max"), 2, "--") << ")";
+    }
+    out << " \\\\\n";
+  }
+  out << "\\bottomrule\n\\end{tabular}\n";
+  return out.str();
+}
+
+void writeTraceCsv(const std::string& path, const std::vector<TraceRow>& trace) {
+  std::ostringstream out;
+  out << "t,mu_max,mu_hat,mu_sigma,mu1,mu2,T1,T2,lambda_mux,excitation\n";
+  for (const auto& r : trace) {
+    out << fmt::format("{},{},{},{},{},{},{},{},{},{}\n", r.t, r.mu_true, r.mu_hat, r.mu_sigma,
+                       r.mu1, r.mu2, r.T1, r.T2, r.lambda_mux, r.excitation);
+  }
+  writeText(path, out.str());
+}
+
+std::vector<std::string> writeReport(const std::string& dir, const RunInfo& info,
+                                     const std::vector<CaseResult>& results, const json& summary,
+                                     bool figures) {
+  fs::create_directories(dir);
+  writeSummaryJson((fs::path(dir) / "summary.json").string(), summary);
+  writeText((fs::path(dir) / "comparison.csv").string(), comparisonCsv(summary));
+  writeText((fs::path(dir) / "comparison_steps.csv").string(), stepsCsv(summary));
+  writeText((fs::path(dir) / "comparison_sweep.csv").string(), sweepCsv(summary));
+  writeText((fs::path(dir) / "comparison.md").string(), comparisonMarkdown(summary));
+  writeText((fs::path(dir) / "comparison.tex").string(), comparisonLatex(summary));
+  fs::create_directories(fs::path(dir) / "traces");
+  const std::vector<CaseSpec> cases = enumerateCases(info);
+  for (const auto& r : results) {
+    if (r.id < 0 || r.id >= static_cast<int>(cases.size()) || !cases[r.id].trace) continue;
+    writeTraceCsv((fs::path(dir) / "traces" / (r.estimator + ".csv")).string(), r.trace);
+  }
+  if (!figures) return {};
+  return writeFigures(dir, info, summary);
+}
+
+}  // namespace motomu::harness

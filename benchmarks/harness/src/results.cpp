@@ -1,0 +1,283 @@
+/// @file results.cpp
+#include "motomu/harness/results.hpp"
+
+#include <cmath>
+#include <fstream>
+
+#include "motomu/models/error.hpp"
+
+namespace motomu::harness {
+
+using nlohmann::json;
+
+namespace {
+json optNum(const std::optional<double>& v) {
+  return v && std::isfinite(*v) ? json(*v) : json(nullptr);
+}
+std::optional<double> numOpt(const json& j) {
+  if (j.is_null()) return std::nullopt;
+  return j.get<double>();
+}
+}  // namespace
+
+int RunInfo::caseCount() const {
+  return static_cast<int>(scenarios.size() * excitations.size()) * seeds *
+         static_cast<int>(estimator_names.size());
+}
+
+json RunInfo::toJson() const {
+  json j;
+  j["suite_name"] = suite_name;
+  j["suite_file"] = suite_file;
+  j["estimator_names"] = estimator_names;
+  j["estimator_types"] = estimator_types;
+  json sc = json::array();
+  for (const auto& s : scenarios) {
+    sc.push_back({{"file", s.file},
+                  {"name", s.name},
+                  {"base_seed", s.base_seed},
+                  {"duration_s", s.duration_s},
+                  {"step_times", s.step_times},
+                  {"step_lambda", s.step_lambda},
+                  {"initial_lambda", s.initial_lambda}});
+  }
+  j["scenarios"] = sc;
+  j["excitations"] = excitations;
+  j["sweep_size"] = sweep_size;
+  j["reference_index"] = reference_index;
+  j["seeds"] = seeds;
+  j["band"] = band;
+  j["rmse_skip_s"] = rmse_skip_s;
+  j["required_fraction"] = required_fraction;
+  j["trace_rate_hz"] = trace_rate_hz;
+  json tc = json::array();
+  for (const auto& c : tyre_curves) {
+    tc.push_back({{"tyre", c.tyre},
+                  {"fz", c.fz},
+                  {"lambda_mux", c.lambda_mux},
+                  {"kappa", c.kappa},
+                  {"mu", c.mu}});
+  }
+  j["tyre_curves"] = tc;
+  return j;
+}
+
+RunInfo RunInfo::fromJson(const json& j) {
+  RunInfo r;
+  r.suite_name = j.at("suite_name").get<std::string>();
+  r.suite_file = j.at("suite_file").get<std::string>();
+  r.estimator_names = j.at("estimator_names").get<std::vector<std::string>>();
+  r.estimator_types = j.at("estimator_types").get<std::vector<std::string>>();
+  for (const auto& s : j.at("scenarios")) {
+    ScenarioInfo si;
+    si.file = s.at("file").get<std::string>();
+    si.name = s.at("name").get<std::string>();
+    si.base_seed = s.at("base_seed").get<long long>();
+    si.duration_s = s.at("duration_s").get<double>();
+    si.step_times = s.at("step_times").get<std::vector<double>>();
+    si.step_lambda = s.at("step_lambda").get<std::vector<double>>();
+    si.initial_lambda = s.at("initial_lambda").get<double>();
+    r.scenarios.push_back(si);
+  }
+  r.excitations = j.at("excitations").get<std::vector<double>>();
+  r.sweep_size = j.at("sweep_size").get<int>();
+  r.reference_index = j.at("reference_index").get<int>();
+  r.seeds = j.at("seeds").get<int>();
+  r.band = j.at("band").get<double>();
+  r.rmse_skip_s = j.at("rmse_skip_s").get<double>();
+  r.required_fraction = j.at("required_fraction").get<double>();
+  r.trace_rate_hz = j.at("trace_rate_hz").get<double>();
+  for (const auto& c : j.at("tyre_curves")) {
+    TyreCurve t;
+    t.tyre = c.at("tyre").get<std::string>();
+    t.fz = c.at("fz").get<double>();
+    t.lambda_mux = c.at("lambda_mux").get<double>();
+    t.kappa = c.at("kappa").get<std::vector<double>>();
+    t.mu = c.at("mu").get<std::vector<double>>();
+    r.tyre_curves.push_back(t);
+  }
+  return r;
+}
+
+std::vector<CaseSpec> enumerateCases(const RunInfo& info) {
+  std::vector<CaseSpec> out;
+  const int m = static_cast<int>(info.estimator_names.size());
+  int id = 0;
+  for (int s = 0; s < static_cast<int>(info.scenarios.size()); ++s) {
+    for (int e = 0; e < static_cast<int>(info.excitations.size()); ++e) {
+      for (int k = 0; k < info.seeds; ++k) {
+        for (int est = 0; est < m; ++est) {
+          CaseSpec c;
+          c.id = id++;
+          c.scenario = s;
+          c.excitation_index = e;
+          c.seed_index = k;
+          c.estimator = est;
+          c.excitation = info.excitations[e];
+          c.seed = info.scenarios[s].base_seed + k;
+          c.trace = s == 0 && k == 0 && e == info.reference_index;
+          c.group = c.id / m;
+          out.push_back(c);
+        }
+      }
+    }
+  }
+  return out;
+}
+
+bool inShard(const CaseSpec& c, int k, int n) { return c.group % n == k - 1; }
+
+json toJson(const CaseResult& r) {
+  json j;
+  j["id"] = r.id;
+  j["estimator"] = r.estimator;
+  j["ok"] = r.ok;
+  j["message"] = r.message;
+  json w = json::array();
+  for (const auto& x : r.metrics.windows) {
+    w.push_back({{"index", x.index},
+                 {"t_start", x.t_start},
+                 {"mu_before", x.mu_before},
+                 {"mu_after", x.mu_after},
+                 {"converged", x.converged},
+                 {"delay_s", optNum(x.delay_s)},
+                 {"first_entry_s", optNum(x.first_entry_s)},
+                 {"samples", x.samples}});
+  }
+  j["windows"] = w;
+  j["rmse"] = optNum(r.metrics.rmse);
+  j["max_abs_error"] = optNum(r.metrics.max_abs_error);
+  j["steps"] = r.metrics.steps;
+  j["converged_steps"] = r.metrics.converged_steps;
+  j["simulated_s"] = r.simulated_s;
+  j["compute_s"] = r.compute_s;
+  json bins = json::array();
+  for (const auto& [b, n] : r.update_us.bins()) bins.push_back({b, n});
+  j["update_us"] = {{"bins", bins},
+                    {"min", r.update_us.min()},
+                    {"max", r.update_us.max()},
+                    {"sum", r.update_us.sum()}};
+  json it = json::array();
+  for (const auto& [v, n] : r.iterations.bins()) it.push_back({v, n});
+  j["iterations"] = it;
+  j["statuses"] = r.statuses;
+  j["achieved_excitation"] = r.achieved_excitation;
+  if (!r.trace.empty()) {
+    json t = json::array();
+    for (const auto& x : r.trace) {
+      t.push_back({x.t, x.mu_true, x.mu_hat, x.mu_sigma, x.mu1, x.mu2, x.T1, x.T2, x.lambda_mux,
+                   x.excitation});
+    }
+    j["trace"] = t;
+  }
+  return j;
+}
+
+CaseResult caseResultFromJson(const json& j) {
+  CaseResult r;
+  r.id = j.at("id").get<int>();
+  r.estimator = j.at("estimator").get<std::string>();
+  r.ok = j.at("ok").get<bool>();
+  r.message = j.at("message").get<std::string>();
+  for (const auto& x : j.at("windows")) {
+    WindowMetrics w;
+    w.index = x.at("index").get<int>();
+    w.t_start = x.at("t_start").get<double>();
+    w.mu_before = x.at("mu_before").get<double>();
+    w.mu_after = x.at("mu_after").get<double>();
+    w.converged = x.at("converged").get<bool>();
+    w.delay_s = numOpt(x.at("delay_s"));
+    w.first_entry_s = numOpt(x.at("first_entry_s"));
+    w.samples = x.at("samples").get<int>();
+    r.metrics.windows.push_back(w);
+  }
+  r.metrics.rmse = numOpt(j.at("rmse"));
+  r.metrics.max_abs_error = numOpt(j.at("max_abs_error"));
+  r.metrics.steps = j.at("steps").get<int>();
+  r.metrics.converged_steps = j.at("converged_steps").get<int>();
+  r.simulated_s = j.at("simulated_s").get<double>();
+  r.compute_s = j.at("compute_s").get<double>();
+  std::map<int, std::int64_t> bins;
+  for (const auto& b : j.at("update_us").at("bins"))
+    bins[b[0].get<int>()] = b[1].get<std::int64_t>();
+  r.update_us = LogHistogram::fromParts(bins, j.at("update_us").at("min").get<double>(),
+                                        j.at("update_us").at("max").get<double>(),
+                                        j.at("update_us").at("sum").get<double>());
+  for (const auto& b : j.at("iterations"))
+    r.iterations.bins()[b[0].get<int>()] = b[1].get<std::int64_t>();
+  r.statuses = j.at("statuses").get<std::map<std::string, long>>();
+  r.achieved_excitation = j.at("achieved_excitation").get<std::vector<double>>();
+  if (j.contains("trace")) {
+    for (const auto& x : j.at("trace")) {
+      TraceRow t;
+      t.t = x[0].get<double>();
+      t.mu_true = x[1].get<double>();
+      t.mu_hat = x[2].is_null() ? NAN : x[2].get<double>();
+      t.mu_sigma = x[3].is_null() ? NAN : x[3].get<double>();
+      t.mu1 = x[4].get<double>();
+      t.mu2 = x[5].get<double>();
+      t.T1 = x[6].get<double>();
+      t.T2 = x[7].get<double>();
+      t.lambda_mux = x[8].get<double>();
+      t.excitation = x[9].get<double>();
+      r.trace.push_back(t);
+    }
+  }
+  return r;
+}
+
+std::string shardFileName(int k, int n) {
+  return "shard-" + std::to_string(k) + "-of-" + std::to_string(n) + ".jsonl";
+}
+
+void writeShardFile(const std::string& path, const RunInfo& info, int k, int n,
+                    const std::vector<int>& case_ids, const std::vector<CaseResult>& results,
+                    double wall_time_s) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out) throw InputError(path, 0, "", "cannot write shard file");
+    json head = {{"format", "motomu-shard-1"},
+                 {"run", info.toJson()},
+                 {"shard", {k, n}},
+                 {"cases", case_ids},
+                 {"wall_time_s", wall_time_s}};
+    out << head.dump() << "\n";
+    for (const auto& r : results) out << toJson(r).dump() << "\n";
+    if (!out) throw InputError(path, 0, "", "write failed");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    throw InputError(path, 0, "", "cannot rename " + tmp);
+  }
+}
+
+ShardFile readShardFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, "", "cannot open shard file");
+  ShardFile f;
+  std::string line;
+  int lineno = 0;
+  try {
+    if (!std::getline(in, line)) throw InputError(path, 1, "", "empty shard file");
+    ++lineno;
+    const json head = json::parse(line);
+    if (head.value("format", "") != "motomu-shard-1") {
+      throw InputError(path, 1, "format", "not a motomu shard file");
+    }
+    f.info = RunInfo::fromJson(head.at("run"));
+    f.k = head.at("shard")[0].get<int>();
+    f.n = head.at("shard")[1].get<int>();
+    f.case_ids = head.at("cases").get<std::vector<int>>();
+    f.wall_time_s = head.value("wall_time_s", 0.0);
+    while (std::getline(in, line)) {
+      ++lineno;
+      if (line.empty()) continue;
+      f.results.push_back(caseResultFromJson(json::parse(line)));
+    }
+  } catch (const json::exception& e) {
+    throw InputError(path, lineno, "", std::string("malformed shard file: ") + e.what());
+  }
+  return f;
+}
+
+}  // namespace motomu::harness

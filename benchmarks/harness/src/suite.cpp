@@ -1,0 +1,209 @@
+/// @file suite.cpp
+#include "motomu/harness/suite.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "motomu/harness/registry.hpp"
+#include "motomu/models/config.hpp"
+#include "motomu/models/error.hpp"
+
+namespace motomu::harness {
+
+namespace {
+constexpr double kGridTol = 1e-9;
+
+double roundGrid(double v) { return std::round(v * 1e9) / 1e9; }
+
+int lineOf(const YAML::Node& n) { return n.Mark().line >= 0 ? n.Mark().line + 1 : 0; }
+
+std::vector<double> readSweep(const ConfigMap& map) {
+  if (!map.has("sweep")) {
+    map.allow("sweep");
+    return Suite::defaultSweep();
+  }
+  const YAML::Node node = map.yaml()["sweep"];
+  std::vector<double> values;
+  if (node.IsSequence()) {
+    values = map.numberList("sweep");
+    if (values.empty()) map.fail("sweep", "expected at least one excitation value");
+  } else if (node.IsMap()) {
+    const ConfigMap s = map.map("sweep");
+    const double from = s.requiredNumber("from", 1e-3, 2.0);
+    const double to = s.requiredNumber("to", 1e-3, 2.0);
+    const double step = s.requiredNumber("step", 1e-3, 2.0);
+    s.finish();
+    if (to < from) s.fail("to", "must not be below 'from'");
+    values = gridRange(from, to, step);
+  } else {
+    map.fail("sweep", "expected a list of excitations or a mapping {from, to, step}");
+  }
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (!(values[i] > 0.0 && values[i] <= 2.0)) {
+      ConfigMap::failAt(node.IsSequence() ? node[i] : node, map.file(),
+                        "sweep[" + std::to_string(i) + "]",
+                        "excitation must be in (0, 2], got " + std::to_string(values[i]));
+    }
+    values[i] = roundGrid(values[i]);
+  }
+  std::sort(values.begin(), values.end());
+  for (std::size_t i = 1; i < values.size(); ++i) {
+    if (std::abs(values[i] - values[i - 1]) <= kGridTol) {
+      map.fail("sweep", "duplicate excitation value " + std::to_string(values[i]));
+    }
+  }
+  return values;
+}
+
+std::vector<std::string> readScenarios(const ConfigMap& map) {
+  const YAML::Node node = map.node("scenarios");
+  std::vector<std::string> out;
+  auto add = [&](const YAML::Node& n, const std::string& key) {
+    if (!n.IsScalar() || n.Scalar().empty()) {
+      ConfigMap::failAt(n, map.file(), key, "expected a scenario file path");
+    }
+    out.push_back(resolvePath(n.Scalar(), map.file()));
+  };
+  if (!node.IsDefined() || node.IsNull()) {
+    map.fail("scenarios", "required: a scenario file or a list of them");
+  } else if (node.IsScalar()) {
+    add(node, "scenarios");
+  } else if (node.IsSequence()) {
+    if (node.size() == 0) map.fail("scenarios", "expected at least one scenario");
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      add(node[i], "scenarios[" + std::to_string(i) + "]");
+    }
+  } else {
+    map.fail("scenarios", "expected a scenario file or a list of them");
+  }
+  return out;
+}
+
+std::vector<EstimatorSpec> readEstimators(const ConfigMap& map) {
+  const YAML::Node node = map.node("estimators");
+  if (!node.IsDefined() || node.IsNull()) {
+    map.fail("estimators", "required: a list of estimator names or inline configs");
+  }
+  if (!node.IsSequence() || node.size() == 0) {
+    map.fail("estimators", "expected a non-empty list of estimator names or inline configs");
+  }
+  std::vector<EstimatorSpec> out;
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const std::string key = "estimators[" + std::to_string(i) + "]";
+    const YAML::Node e = node[i];
+    EstimatorSpec spec;
+    if (e.IsScalar()) {
+      spec.file = estimatorConfigPath(e.Scalar());
+      spec.config = loadYamlFile(spec.file);
+      const ConfigMap cfg(spec.config, spec.file);
+      cfg.allow("model");
+      cfg.allow("options");
+      spec.type = cfg.string("type");
+      spec.name = cfg.string("name", e.Scalar());
+      cfg.finish();
+    } else if (e.IsMap()) {
+      spec.file = map.file();
+      spec.prefix = key;
+      spec.config = e;
+      const ConfigMap cfg(e, map.file(), key);
+      cfg.allow("model");
+      cfg.allow("options");
+      spec.type = cfg.string("type");
+      spec.name = cfg.string("name", spec.type);
+      cfg.finish();
+    } else {
+      ConfigMap::failAt(e, map.file(), key,
+                        "expected an estimator name or a mapping with type/name/model/options");
+    }
+    if (spec.name.empty()) ConfigMap::failAt(e, map.file(), key, "empty estimator name");
+    if (spec.name.find_first_of("/\\ \t\"") != std::string::npos) {
+      ConfigMap::failAt(e, map.file(), key + ".name",
+                        "estimator name '" + spec.name +
+                            "' must not contain spaces, quotes or slashes (it names files)");
+    }
+    if (!names.insert(spec.name).second) {
+      throw InputError(
+          map.file(), lineOf(e), key,
+          "duplicate estimator name '" + spec.name + "' (give each entry a unique 'name:')");
+    }
+    out.push_back(std::move(spec));
+  }
+  return out;
+}
+}  // namespace
+
+std::vector<double> gridRange(double from, double to, double step) {
+  std::vector<double> out;
+  const int n = static_cast<int>(std::floor((to - from) / step + kGridTol));
+  for (int k = 0; k <= n; ++k) out.push_back(roundGrid(from + k * step));
+  return out;
+}
+
+std::vector<double> Suite::defaultSweep() { return gridRange(0.30, 0.95, 0.05); }
+
+Suite Suite::fromFile(const std::string& path) {
+  const YAML::Node root = loadYamlFile(path);
+  const ConfigMap map(root, path);
+  Suite s;
+  s.file = path;
+  s.name = map.string("name");
+  map.string("description", "");
+  s.scenarios = readScenarios(map);
+  s.estimators = readEstimators(map);
+  s.reference_excitation = roundGrid(map.number("reference_excitation", 0.8, 1e-3, 2.0));
+  s.sweep = readSweep(map);
+  s.seeds = map.integer("seeds", 20, 1, 100000);
+  if (map.has("base_seed")) {
+    s.base_seed = static_cast<long long>(map.integer("base_seed", 0, 0, 2000000000));
+  } else {
+    map.allow("base_seed");
+  }
+  if (map.has("duration_s")) {
+    s.duration_s = map.number("duration_s", 0.0, 0.1, 1e5);
+  } else {
+    map.allow("duration_s");
+  }
+  s.metrics.band = map.number("band", 0.10, 1e-4, 0.99);
+  s.metrics.rmse_skip_s = map.number("rmse_skip_s", 1.0, 0.0, 1e4);
+  s.required_fraction = map.number("required_fraction", 0.95, 0.01, 1.0);
+  s.trace_rate_hz = map.number("trace_rate_hz", 100.0, 0.1, 1e5);
+  map.finish();
+  return s;
+}
+
+void Suite::applyQuick() {
+  seeds = 2;
+  sweep = {0.4, 0.6, 0.8};
+}
+
+void Suite::setSeeds(int n) {
+  if (n < 1) throw InputError("", 0, "seeds", "--seeds must be >= 1");
+  seeds = n;
+}
+
+std::vector<double> Suite::excitations() const {
+  std::vector<double> out = sweep;
+  if (referenceIndex() == static_cast<int>(sweep.size())) out.push_back(reference_excitation);
+  return out;
+}
+
+int Suite::referenceIndex() const {
+  for (std::size_t i = 0; i < sweep.size(); ++i) {
+    if (std::abs(sweep[i] - reference_excitation) <= kGridTol) return static_cast<int>(i);
+  }
+  return static_cast<int>(sweep.size());
+}
+
+bool Suite::onGrid(int excitation_index) const {
+  return excitation_index >= 0 && excitation_index < static_cast<int>(sweep.size());
+}
+
+void Suite::validateEstimators() const {
+  for (const auto& e : estimators) {
+    estimatorRegistry().build(ConfigMap(e.config, e.file, e.prefix));
+  }
+}
+
+}  // namespace motomu::harness

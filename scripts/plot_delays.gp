@@ -1,0 +1,17 @@
+# Adaption delay per friction step and estimator (median over seeds; missing bar = no seed
+# converged) -- the paper's Fig. 2, top right. Variables: datafile, outfile, nest.
+set terminal pngcairo size 1000,550 enhanced font ",11"
+set output outfile
+set datafile missing "?"
+set title "Adaption delay per friction step (median over seeds)"
+set ylabel "adaption delay [s]"
+set xlabel "step (t: {/Symbol l}_{{/Symbol m}x} before -> after)"
+set style data histograms
+set style histogram clustered gap 1
+set style fill solid 0.8 border -1
+set boxwidth 0.9
+set grid ytics
+set yrange [0:*]
+set xtics rotate by -30
+set key outside right top autotitle columnhead
+plot for [i=2:nest+1] datafile using i:xtic(1)

@@ -1,0 +1,14 @@
+# mu-kappa curves of both tyres at each road scaling lambda_mux (the paper's Fig. 1).
+# Variables (gnuplot -e): datafile, outfile, ncurves. Written by `motomu run`.
+set terminal pngcairo size 900,600 enhanced font ",11"
+set output outfile
+set title "Tyre characteristics: {/Symbol m} = F_x / F_z"
+set xlabel "longitudinal slip {/Symbol k} [-]"
+set ylabel "{/Symbol m} = F_x / F_z [-]"
+set grid
+set key outside right top
+set key autotitle columnhead
+set xzeroaxis
+# Columns alternate front/rear per lambda_mux: colour by lambda, dash by tyre.
+plot for [i=2:ncurves+1] datafile using 1:i with lines lw 2 \
+     lc ((i-2)/2+1) dt (((i-2)%2)==0 ? 1 : 2)
