@@ -1,18 +1,38 @@
 #pragma once
 /// @file tyre_impl.hpp
 /// Template definitions of tyre.hpp (included at its end). Written for any scalar T with the
-/// usual arithmetic, comparisons with double, and atan/exp/sin found by ADL (double,
-/// ceres::Jet, Eigen::AutoDiffScalar). Branches only test signs of values, never change the
-/// differentiable expression.
+/// usual arithmetic, comparisons with double, and exp/sin/atan found by ADL (double,
+/// ceres::Jet, Eigen::AutoDiffScalar; atan of AutoDiffScalar is supplied by detail::mfAtan).
+/// Branches only test signs of values, never change the differentiable expression.
 
+#include <Eigen/Core>
 #include <cmath>
+#include <unsupported/Eigen/AutoDiff>
 
 namespace motomu {
+namespace detail {
+
+/// atan for any scalar: std::atan / ADL (double, ceres::Jet) ...
+template <class T>
+T mfAtan(const T& x) {
+  return atan(x);
+}
+
+/// ... and for Eigen::AutoDiffScalar, which (Eigen 3.4) has atan2 but no atan:
+/// d atan(x) = dx / (1 + x^2).
+template <class D>
+Eigen::AutoDiffScalar<typename Eigen::internal::remove_all<D>::type::PlainObject> mfAtan(
+    const Eigen::AutoDiffScalar<D>& x) {
+  using Plain = typename Eigen::internal::remove_all<D>::type::PlainObject;
+  const double v = x.value();
+  return Eigen::AutoDiffScalar<Plain>(std::atan(v), x.derivatives() * (1.0 / (1.0 + v * v)));
+}
+
+}  // namespace detail
 
 template <class T>
 LongitudinalForce<T> pureLongitudinalForce(const MfTyre& p, const T& fz, const T& kappa,
                                            const T& gamma, const T& vx, double pressure) {
-  using std::atan;
   using std::exp;
   using std::sin;
   // F'_z0 = LFZO FNOMIN (4.E1); dfz = (F_z - F'_z0) / F'_z0 (4.E2a);
@@ -50,7 +70,7 @@ LongitudinalForce<T> pureLongitudinalForce(const MfTyre& p, const T& fz, const T
   const T ex = (p.pex1 + p.pex2 * dfz + p.pex3 * dfz * dfz) * (1.0 - p.pex4 * sgn_k) * p.lex;
   // F_x0 = D_x sin(C_x atan(B_x kappa_x - E_x (B_x kappa_x - atan(B_x kappa_x)))) + S_Vx (4.E9)
   const T bk = bx * kappa_x;
-  T fx = dx * sin(cx * atan(bk - ex * (bk - atan(bk)))) + svx;
+  T fx = dx * sin(cx * detail::mfAtan(T(bk - ex * (bk - detail::mfAtan(bk))))) + svx;
   // Rolling backwards (V_x < 0): the whole force changes sign (MF-Tyre 6.1, MFeval).
   if (vx < 0.0) fx = -fx;
   return {fx, mux, kxk};
@@ -73,7 +93,6 @@ T SimplifiedMf::slipStiffness(const T& fz) const {
 
 template <class T>
 T SimplifiedMf::fx(const T& fz, const T& kappa, const T& mu_max) const {
-  using std::atan;
   using std::sin;
   const T d = mu_max * fz;  // peak force
   const double sgn_d = d >= 0.0 ? 1.0 : -1.0;
@@ -82,7 +101,7 @@ T SimplifiedMf::fx(const T& fz, const T& kappa, const T& mu_max) const {
   const double e = kappa >= 0.0 ? e_drive : e_brake;
   const T bk = b * kappa;
   // F_x = mu_max F_z sin(C atan(B kappa - E (B kappa - atan(B kappa))))
-  return d * sin(c * atan(bk - e * (bk - atan(bk))));
+  return d * sin(c * detail::mfAtan(T(bk - e * (bk - detail::mfAtan(bk)))));
 }
 
 }  // namespace motomu

@@ -1,0 +1,121 @@
+/// @file test_tyre_derivatives.cpp
+/// Exact derivatives from the templated tyre models (Eigen's AutoDiffScalar) against central
+/// finite differences: dFx/dkappa, dFx/dFz, dFx/dmu_max of the simplified MF and dFx/dkappa,
+/// dFx/dFz of the full MF, including kappa = 0, large |kappa| and the locked wheel (-1).
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <cmath>
+#include <string>
+#include <unsupported/Eigen/AutoDiff>
+
+#include "motomu/models/tyre.hpp"
+
+namespace motomu {
+namespace {
+
+using Ad3 = Eigen::AutoDiffScalar<Eigen::Vector3d>;
+using Ad2 = Eigen::AutoDiffScalar<Eigen::Vector2d>;
+
+const double kKappas[] = {-1.0, -0.9, -0.3, -0.08, -0.01, 0.0, 0.004, 0.05, 0.2, 0.9};
+
+MfTyre tyreFile(const std::string& path) { return MfTyre::fromFile(path); }
+
+/// |a - b| <= rel * max(|b|, floor)
+void expectClose(double ad, double fd, double rel, double floor, const std::string& what) {
+  EXPECT_NEAR(ad, fd, rel * std::max(std::abs(fd), floor)) << what;
+}
+
+TEST(TyreDerivatives, SimplifiedMfAgainstCentralDifferences) {
+  for (const char* file : {"front_120_70_ZR17.tir", "rear_180_55_ZR17.tir"}) {
+    const MfTyre t = tyreFile(std::string(MOTOMU_DATA_DIR) + "/data/tyres/" + file);
+    for (SlipStiffnessLaw law :
+         {SlipStiffnessLaw::kFull, SlipStiffnessLaw::kLinear, SlipStiffnessLaw::kProportional}) {
+      SimplifiedMfOptions o;
+      o.stiffness_law = law;
+      const SimplifiedMf s = SimplifiedMf::fromTyre(t, o);
+      for (double fz : {300.0, 1200.0, 2500.0}) {
+        for (double mu : {0.25, 1.0, 1.4}) {
+          for (double kappa : kKappas) {
+            const Ad3 k(kappa, 3, 0), f(fz, 3, 1), m(mu, 3, 2);
+            const Ad3 fx = s.fx(f, k, m);
+            const std::string where = std::string(file) + " law=" + toString(law) +
+                                      " Fz=" + std::to_string(fz) + " mu=" + std::to_string(mu) +
+                                      " kappa=" + std::to_string(kappa);
+            EXPECT_DOUBLE_EQ(fx.value(), s.fx(fz, kappa, mu)) << where;
+            const double hk = 1e-7, hf = 1e-4 * fz, hm = 1e-6;
+            const double dk = (s.fx(fz, kappa + hk, mu) - s.fx(fz, kappa - hk, mu)) / (2 * hk);
+            const double df = (s.fx(fz + hf, kappa, mu) - s.fx(fz - hf, kappa, mu)) / (2 * hf);
+            const double dm = (s.fx(fz, kappa, mu + hm) - s.fx(fz, kappa, mu - hm)) / (2 * hm);
+            expectClose(fx.derivatives()(0), dk, 1e-5, 10.0, "dFx/dkappa " + where);
+            expectClose(fx.derivatives()(1), df, 1e-5, 1e-2, "dFx/dFz " + where);
+            expectClose(fx.derivatives()(2), dm, 1e-5, 1.0, "dFx/dmu " + where);
+          }
+        }
+      }
+      // slipStiffness(F_z) derivative.
+      const Ad2 f(1400.0, 2, 0);
+      const double h = 0.1;
+      expectClose(s.slipStiffness(f).derivatives()(0),
+                  (s.slipStiffness(1400.0 + h) - s.slipStiffness(1400.0 - h)) / (2 * h), 1e-7, 1.0,
+                  "dKx/dFz");
+    }
+  }
+}
+
+TEST(TyreDerivatives, FullMfAgainstCentralDifferences) {
+  const std::string shared = MOTOMU_SHARED_TYRES_DIR;
+  const std::string data = std::string(MOTOMU_DATA_DIR) + "/data/tyres/";
+  for (const std::string& path :
+       {data + "front_120_70_ZR17.tir", data + "rear_180_55_ZR17.tir",
+        shared + "/TNO_car205_60R15_MF62.tir", shared + "/MagicFormula52_Parameters.tir",
+        shared + "/MagicFormula61_Parameters.tir"}) {
+    const MfTyre t = tyreFile(path);
+    auto f = [&](double fz, double kappa, double gamma, double vx) {
+      return pureLongitudinalForce<double>(t, fz, kappa, gamma, vx, 0.0);
+    };
+    for (double fz_factor : {0.3, 1.0, 1.7}) {
+      const double fz = fz_factor * t.fnomin;
+      for (double gamma : {0.0, 0.1}) {
+        for (double vx : {12.0, -4.0}) {
+          for (double kappa : kKappas) {
+            const Ad2 k(kappa, 2, 0), z(fz, 2, 1), g(gamma), v(vx);
+            const LongitudinalForce<Ad2> r = pureLongitudinalForce<Ad2>(t, z, k, g, v, 0.0);
+            const std::string where =
+                path + " Fz=" + std::to_string(fz) + " gamma=" + std::to_string(gamma) +
+                " vx=" + std::to_string(vx) + " kappa=" + std::to_string(kappa);
+            EXPECT_DOUBLE_EQ(r.fx.value(), f(fz, kappa, gamma, vx).fx) << where;
+            const double hk = 1e-7, hf = 1e-4 * fz;
+            const double dk =
+                (f(fz, kappa + hk, gamma, vx).fx - f(fz, kappa - hk, gamma, vx).fx) / (2 * hk);
+            const double df =
+                (f(fz + hf, kappa, gamma, vx).fx - f(fz - hf, kappa, gamma, vx).fx) / (2 * hf);
+            expectClose(r.fx.derivatives()(0), dk, 1e-5, 10.0, "dFx/dkappa " + where);
+            expectClose(r.fx.derivatives()(1), df, 1e-5, 1e-2, "dFx/dFz " + where);
+            // mu_x and K_xk depend on F_z only.
+            const double dmu =
+                (f(fz + hf, 0.0, gamma, vx).mux - f(fz - hf, 0.0, gamma, vx).mux) / (2 * hf);
+            expectClose(r.mux.derivatives()(1), dmu, 1e-6, 1e-7, "dmux/dFz " + where);
+            EXPECT_EQ(r.mux.derivatives()(0), 0.0);
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST(TyreDerivatives, SlopeAtZeroSlipIsTheSlipStiffness) {
+  // dFx/dkappa at kappa_x = 0 is K_xk C_x D_x / (C_x D_x + eps) = K_xk to ~1e-9 relative.
+  const MfTyre t = tyreFile(std::string(MOTOMU_DATA_DIR) + "/data/tyres/rear_180_55_ZR17.tir");
+  for (double fz : {500.0, 1600.0, 2600.0}) {
+    const Ad2 k(0.0, 2, 0), z(fz), g(0.0), v(10.0);
+    const LongitudinalForce<Ad2> r = pureLongitudinalForce<Ad2>(t, z, k, g, v);
+    EXPECT_NEAR(r.fx.derivatives()(0), r.kxk.value(), 1e-8 * r.kxk.value());
+    const SimplifiedMf s = SimplifiedMf::fromTyre(t);
+    const Ad3 ks(0.0, 3, 0), fs(fz), ms(0.7);
+    EXPECT_NEAR(s.fx(fs, ks, ms).derivatives()(0), s.slipStiffness(fz), 1e-8 * s.slipStiffness(fz));
+  }
+}
+
+}  // namespace
+}  // namespace motomu
