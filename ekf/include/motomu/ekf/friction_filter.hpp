@@ -1,0 +1,181 @@
+#pragma once
+/// @file friction_filter.hpp
+/// The parts both friction EKFs share, on top of the generic EKF core: input conditioning
+/// (sample interval, torque validity, loads from the previous accepted a_x), the guarded
+/// predict/update step (mu_max bounds, sigma cap, hold, last-good reset) and the counters.
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "motomu/ekf/ekf_core.hpp"
+#include "motomu/ekf/models.hpp"
+#include "motomu/ekf/options.hpp"
+#include "motomu/models/estimator.hpp"
+#include "motomu/models/motorcycle.hpp"
+
+namespace motomu::ekf {
+
+/// Running totals of one filter run (what the status column summarises per sample).
+struct FilterCounters {
+  long updates = 0;       ///< samples processed after initialisation
+  long gated = 0;         ///< samples with at least one gated channel or input
+  long gated_ax = 0;      ///< a_x rejected (Inf or outside the gate)
+  long gated_omega1 = 0;  ///< omega_1 rejected
+  long gated_omega2 = 0;  ///< omega_2 rejected
+  long bad_torque = 0;    ///< T_1/T_2 non-finite or beyond torque_limit (last valid used)
+  long missing = 0;       ///< samples with a NaN measurement channel
+  long hold = 0;          ///< samples with mu_max held
+  long resets = 0;        ///< non-finite / non-PD result replaced by the last good state
+  long gaps = 0;          ///< sample gaps > max_gap (wheel states re-initialised)
+  long clamped = 0;       ///< mu_max mean clamped to its bounds
+  long switches = 0;      ///< structure hand-overs (ekf-paper)
+};
+
+/// Torque, acceleration and time conditioning shared by both filters.
+class InputConditioner {
+ public:
+  explicit InputConditioner(const BikeParameters& bike) : bike_(bike) {
+    // a_x range in which both quasi-static loads stay >= 5 % of m g:
+    //   F_z1 = m (g b - a_x h)/p >= 0.05 m g  <=>  a_x <= g (b - 0.05 p)/h,
+    //   F_z2 = m (g a + a_x h)/p >= 0.05 m g  <=>  a_x >= -g (a - 0.05 p)/h.
+    const double g = bike.gravity, h = bike.cg_height, p = bike.wheelbase;
+    ax_hi_ = g * (bike.cg_to_rear - 0.05 * p) / h;
+    ax_lo_ = -g * (bike.cgToFront() - 0.05 * p) / h;
+  }
+
+  /// A torque channel: finite and |T| <= limit, else the last valid value. Returns 0 when the
+  /// value was used, 1 when NaN (missing), 2 when rejected (Inf or beyond the limit).
+  static int conditionTorque(double raw, double limit, double* last) {
+    if (std::isnan(raw)) return 1;
+    if (!std::isfinite(raw) || std::abs(raw) > limit) return 2;
+    *last = raw;
+    return 0;
+  }
+
+  /// Loads from the previous step's accepted a_x (the paper's estimator form, Klinger et al.),
+  /// F_z1 = m (g b - a_x h)/p, F_z2 = m (g a + a_x h)/p, with a_x clamped to the range above.
+  WheelLoads<double> loads() const {
+    return loadsFromAcceleration(bike_, std::clamp(ax_prev_, ax_lo_, ax_hi_));
+  }
+  void acceptAx(double ax) { ax_prev_ = ax; }
+  void reset() { ax_prev_ = 0.0; }
+
+ private:
+  BikeParameters bike_;
+  double ax_prev_ = 0.0;
+  double ax_lo_ = -10.0, ax_hi_ = 10.0;
+};
+
+/// Initial v_x from the wheel speeds: the mean of the finite omega_i r_i (>= 0), else 0.
+inline double initialSpeed(const Sample& s, const BikeParameters& bike) {
+  double sum = 0.0;
+  int n = 0;
+  if (std::isfinite(s.omega1) && std::abs(s.omega1) < 1e3) {
+    sum += s.omega1 * bike.radius_front;
+    ++n;
+  }
+  if (std::isfinite(s.omega2) && std::abs(s.omega2) < 1e3) {
+    sum += s.omega2 * bike.radius_rear;
+    ++n;
+  }
+  return n > 0 ? std::max(sum / n, 0.0) : 0.0;
+}
+
+/// Measured slip of a wheel against the estimated speed, or 0 when not measured.
+inline double measuredSlip(double omega, double radius, double vx, double v_min) {
+  if (!std::isfinite(omega)) return 0.0;
+  return longitudinalSlip(omega, radius, vx, v_min);
+}
+
+/// The guarded EKF step of one structure (model type). The mu_max state is the last one.
+template <class Model>
+class FrictionFilter {
+ public:
+  using Ekf = ExtendedKalmanFilter<Model>;
+  using State = typename Ekf::State;
+  using Cov = typename Ekf::Cov;
+  using Meas = typename Ekf::Meas;
+  using MeasCov = typename Ekf::MeasCov;
+  static constexpr int kN = Model::kStates;
+  static constexpr int kMu = kN - 1;
+
+  struct StepResult {
+    UpdateReport report;
+    bool reset = false;    ///< non-finite / non-PD result replaced by the last good state
+    bool clamped = false;  ///< mu_max mean clamped to its bounds
+  };
+
+  Ekf ekf;
+  State q_density = State::Zero();  ///< diag of the continuous-time process noise
+  MeasCov r = MeasCov::Identity();  ///< measurement noise covariance
+  double mu_lo = 0.05, mu_hi = 1.6, mu_var_max = 0.64, gate_chi2 = 0.0;
+  bool hold_random_walk = true;
+
+  /// Sets the state and the last good state.
+  void initialise(const State& x, const Cov& p) {
+    ekf.x = x;
+    ekf.P = p;
+    good_x_ = x;
+    good_p_ = p;
+  }
+  void markGood() {
+    good_x_ = ekf.x;
+    good_p_ = ekf.P;
+  }
+
+  /// Predict over u.dt (Q = diag(q_density) dt, the mu_max random walk paused when `hold` and
+  /// !hold_random_walk), then update with y; `hold` zeroes the mu_max row of the gain so the
+  /// update cannot move mu_max (its covariance stays exact: Joseph form).
+  /// Afterwards: mu_max mean clamped to [mu_lo, mu_hi] with P kept (a projection of the mean
+  /// onto the feasible set; the covariance is left as the unconstrained filter's, which keeps
+  /// it PD and lets the filter leave the bound at once when the data say so); the std of
+  /// mu_max capped at sqrt(mu_var_max) by scaling its row and column (congruence D P D, PD
+  /// preserved, correlations kept); any non-finite or non-PD result is replaced by the last
+  /// good state.
+  StepResult step(const Model& model, const ModelInput& u, const Meas& y, bool hold) {
+    StepResult res;
+    Cov q = Cov::Zero();
+    q.diagonal() = q_density * u.dt;
+    if (hold && !hold_random_walk) q(kMu, kMu) = 0.0;
+    ekf.predict(model, u, q);
+    State mask = State::Ones();
+    if (hold) mask(kMu) = 0.0;
+    res.report = ekf.update(model, u, y, r, gate_chi2, mask);
+    double& mu = ekf.x(kMu);
+    if (mu < mu_lo || mu > mu_hi) {
+      mu = std::clamp(mu, mu_lo, mu_hi);
+      res.clamped = true;
+    }
+    if (ekf.P(kMu, kMu) > mu_var_max) {
+      const double s = std::sqrt(mu_var_max / ekf.P(kMu, kMu));
+      ekf.P.row(kMu) *= s;
+      ekf.P.col(kMu) *= s;
+    }
+    if (!healthy()) {
+      ekf.x = good_x_;
+      ekf.P = good_p_;
+      res.reset = true;
+    } else {
+      markGood();
+    }
+    return res;
+  }
+
+  /// Finite state, finite and positive-definite covariance.
+  bool healthy() const {
+    if (!ekf.x.allFinite() || !ekf.P.allFinite()) return false;
+    return Eigen::LLT<Cov>(ekf.P).info() == Eigen::Success;
+  }
+
+  double mu() const { return ekf.x(kMu); }
+  double muSigma() const { return std::sqrt(std::max(ekf.P(kMu, kMu), 0.0)); }
+
+ private:
+  State good_x_ = State::Zero();
+  Cov good_p_ = Cov::Identity();
+};
+
+}  // namespace motomu::ekf

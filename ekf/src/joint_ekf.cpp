@@ -1,0 +1,166 @@
+/// @file joint_ekf.cpp
+/// The joint four-state friction EKF ("ekf"); rules in friction_ekf.hpp / docs/ekf.md.
+#include <algorithm>
+#include <cmath>
+
+#include "motomu/ekf/friction_ekf.hpp"
+
+namespace motomu::ekf {
+
+namespace {
+bool plausibleOmega(double w) { return std::isfinite(w) && std::abs(w) < 1e3; }
+}  // namespace
+
+JointEkf::JointEkf(const EstimatorModel& model, const EkfOptions& options)
+    : options_(options),
+      model_(model),
+      bike_(model.bike),
+      v_min_(model.v_min),
+      inputs_(model.bike) {
+  options_.validate();
+  filter_.q_density << options_.q_vx, options_.q_omega, options_.q_omega, options_.q_mu;
+  filter_.r.setZero();
+  filter_.r(joint::kAx, joint::kAx) = options_.sigma_ax * options_.sigma_ax;
+  filter_.r(joint::kOmega1Meas, joint::kOmega1Meas) = options_.sigma_omega1 * options_.sigma_omega1;
+  filter_.r(joint::kOmega2Meas, joint::kOmega2Meas) = options_.sigma_omega2 * options_.sigma_omega2;
+  filter_.mu_lo = options_.mu_min;
+  filter_.mu_hi = options_.mu_max;
+  filter_.mu_var_max = options_.mu_sigma_max * options_.mu_sigma_max;
+  filter_.gate_chi2 = options_.gate_chi2;
+  filter_.hold_random_walk = options_.hold_random_walk;
+  last_.mu_max = options_.mu0;
+  last_.mu_sigma = options_.mu_sigma0;
+  last_.status = EstimateStatus::kMissing;
+}
+
+void JointEkf::initialise(const Sample& s) {
+  const double v0 = initialSpeed(s, bike_);
+  InputConditioner::conditionTorque(s.T1, options_.torque_limit, &t1_);
+  InputConditioner::conditionTorque(s.T2, options_.torque_limit, &t2_);
+  JointModel::StateT<double> x;
+  x << v0, plausibleOmega(s.omega1) ? s.omega1 : v0 / bike_.radius_front,
+      plausibleOmega(s.omega2) ? s.omega2 : v0 / bike_.radius_rear, options_.mu0;
+  Eigen::Matrix4d p = Eigen::Matrix4d::Zero();
+  const double sw = options_.omega_sigma0 * options_.omega_sigma0;
+  p.diagonal() << options_.vx_sigma0 * options_.vx_sigma0, sw, sw,
+      options_.mu_sigma0 * options_.mu_sigma0;
+  filter_.initialise(x, p);
+  inputs_.reset();
+  t_prev_ = s.t;
+  initialised_ = true;
+}
+
+Estimate JointEkf::finish(const Sample& s, EstimateStatus status, const char* detail,
+                          std::chrono::steady_clock::time_point start) {
+  Estimate e;
+  e.t = s.t;
+  e.mu_max = filter_.mu();
+  e.mu_sigma = filter_.muSigma();
+  e.vx = filter_.ekf.x(joint::kVx);
+  e.omega1 = filter_.ekf.x(joint::kOmega1);
+  e.omega2 = filter_.ekf.x(joint::kOmega2);
+  e.status = status;
+  e.detail = detail;
+  e.update_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+  last_ = e;
+  return e;
+}
+
+Estimate JointEkf::update(const Sample& s) {
+  const auto start = std::chrono::steady_clock::now();
+  if (!initialised_ || !std::isfinite(s.t) || s.t <= t_prev_) {
+    if (!initialised_ && std::isfinite(s.t)) {
+      initialise(s);
+      return finish(s, EstimateStatus::kOk, "", start);
+    }
+    ++counters_.missing;
+    Estimate e = last_;
+    e.status = EstimateStatus::kMissing;
+    e.detail = "time";
+    e.update_us =
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+    return e;
+  }
+  double dt = s.t - t_prev_;
+  t_prev_ = s.t;
+  ++counters_.updates;
+
+  const int c1 = InputConditioner::conditionTorque(s.T1, options_.torque_limit, &t1_);
+  const int c2 = InputConditioner::conditionTorque(s.T2, options_.torque_limit, &t2_);
+  const bool bad_torque = c1 == 2 || c2 == 2;
+  const bool missing_torque = c1 == 1 || c2 == 1;
+  if (bad_torque) ++counters_.bad_torque;
+
+  if (dt > options_.max_gap) {
+    // Re-anchor the wheel states at their measurements; grow v_x, mu_max variances over the gap.
+    ++counters_.gaps;
+    auto& x = filter_.ekf.x;
+    auto& p = filter_.ekf.P;
+    const double gap = dt - options_.max_gap;
+    p(joint::kVx, joint::kVx) += options_.q_vx * gap;
+    p(joint::kMu, joint::kMu) += options_.q_mu * gap;
+    const double w[2] = {s.omega1, s.omega2};
+    const int idx[2] = {joint::kOmega1, joint::kOmega2};
+    const int meas[2] = {joint::kOmega1Meas, joint::kOmega2Meas};
+    for (int i = 0; i < 2; ++i) {
+      if (!plausibleOmega(w[i])) continue;
+      x(idx[i]) = w[i];
+      p.row(idx[i]).setZero();
+      p.col(idx[i]).setZero();
+      p(idx[i], idx[i]) = filter_.r(meas[i], meas[i]);
+    }
+    dt = options_.max_gap;
+  }
+
+  ModelInput u;
+  u.dt = dt;
+  u.torque_front = t1_;
+  u.torque_rear = t2_;
+  const WheelLoads<double> loads = inputs_.loads();
+  u.fz_front = loads.front;
+  u.fz_rear = loads.rear;
+  const double vx = filter_.ekf.x(joint::kVx);
+  u.substeps =
+      rk4Substeps(dt, model_.slipRate(u, vx), options_.stiffness_limit, options_.max_substeps);
+
+  const bool standstill = vx < options_.v_hold;
+  const bool locked =
+      std::abs(measuredSlip(s.omega1, bike_.radius_front, vx, v_min_)) > options_.lock_slip ||
+      std::abs(measuredSlip(s.omega2, bike_.radius_rear, vx, v_min_)) > options_.lock_slip;
+  const bool hold = standstill || locked;
+  if (hold) ++counters_.hold;
+
+  JointModel::MeasT<double> y;
+  y << s.ax, s.omega1, s.omega2;
+  const auto res = filter_.step(model_, u, y, hold);
+  const unsigned ax_bit = 1u << joint::kAx;
+  if (res.report.used & ax_bit) inputs_.acceptAx(s.ax);
+  if (res.report.gated & ax_bit) ++counters_.gated_ax;
+  if (res.report.gated & (1u << joint::kOmega1Meas)) ++counters_.gated_omega1;
+  if (res.report.gated & (1u << joint::kOmega2Meas)) ++counters_.gated_omega2;
+  if (res.report.missing) ++counters_.missing;
+  if (res.clamped) ++counters_.clamped;
+  if (res.report.gated || bad_torque) ++counters_.gated;
+
+  EstimateStatus status = EstimateStatus::kOk;
+  const char* detail = "";
+  if (res.reset) {
+    ++counters_.resets;
+    status = EstimateStatus::kFailed;
+    detail = "reset";
+  } else if (!res.report.ok) {
+    status = EstimateStatus::kFailed;
+    detail = "no-update";
+  } else if (res.report.gated || bad_torque) {
+    status = EstimateStatus::kGated;
+  } else if (hold) {
+    status = EstimateStatus::kHold;
+    detail = standstill ? "standstill" : "lock";
+  } else if (res.report.missing || missing_torque) {
+    status = EstimateStatus::kMissing;
+  }
+  return finish(s, status, detail, start);
+}
+
+}  // namespace motomu::ekf

@@ -1,0 +1,224 @@
+/// @file paper_ekf.cpp
+/// The switching EKF of Klinger et al. ("ekf-paper"); rules in friction_ekf.hpp / docs/ekf.md.
+#include <algorithm>
+#include <cmath>
+
+#include "motomu/ekf/friction_ekf.hpp"
+
+namespace motomu::ekf {
+
+namespace {
+/// A wheel-speed value usable for initialisation / display (not absurd).
+bool plausibleOmega(double w) { return std::isfinite(w) && std::abs(w) < 1e3; }
+}  // namespace
+
+PaperEkf::PaperEkf(const EstimatorModel& model, const EkfOptions& options)
+    : options_(options),
+      front_(model, Wheel::kFront),
+      rear_(model, Wheel::kRear),
+      bike_(model.bike),
+      v_min_(model.v_min),
+      inputs_(model.bike) {
+  options_.validate();
+  filter_.q_density << options_.q_vx, options_.q_omega, options_.q_mu;
+  filter_.r.setZero();
+  filter_.r(wheel::kAx, wheel::kAx) = options_.sigma_ax * options_.sigma_ax;
+  filter_.r(wheel::kOmegaMeas, wheel::kOmegaMeas) = options_.sigma_omega2 * options_.sigma_omega2;
+  filter_.mu_lo = options_.mu_min;
+  filter_.mu_hi = options_.mu_max;
+  filter_.mu_var_max = options_.mu_sigma_max * options_.mu_sigma_max;
+  filter_.gate_chi2 = options_.gate_chi2;
+  filter_.hold_random_walk = options_.hold_random_walk;
+  last_.mu_max = options_.mu0;
+  last_.mu_sigma = options_.mu_sigma0;
+  last_.status = EstimateStatus::kMissing;
+}
+
+void PaperEkf::initialise(const Sample& s) {
+  const double v0 = initialSpeed(s, bike_);
+  InputConditioner::conditionTorque(s.T1, options_.torque_limit, &t1_);
+  InputConditioner::conditionTorque(s.T2, options_.torque_limit, &t2_);
+  mode_ = Mode::kCoast;
+  mode_ = selectMode(t1_, t2_);
+  active_ = mode_ == Mode::kBrake ? Wheel::kFront : Wheel::kRear;
+  const SingleWheelModel& m = model(active_);
+  const double w = active_ == Wheel::kFront ? s.omega1 : s.omega2;
+  const double w_other = active_ == Wheel::kFront ? s.omega2 : s.omega1;
+  const double r_other = active_ == Wheel::kFront ? bike_.radius_rear : bike_.radius_front;
+  omega_other_ = plausibleOmega(w_other) ? w_other : v0 / r_other;
+  SingleWheelModel::StateT<double> x;
+  x << v0, plausibleOmega(w) ? w : v0 / m.radius(), options_.mu0;
+  Eigen::Matrix3d p = Eigen::Matrix3d::Zero();
+  p.diagonal() << options_.vx_sigma0 * options_.vx_sigma0,
+      options_.omega_sigma0 * options_.omega_sigma0, options_.mu_sigma0 * options_.mu_sigma0;
+  const double sw = active_ == Wheel::kFront ? options_.sigma_omega1 : options_.sigma_omega2;
+  filter_.r(wheel::kOmegaMeas, wheel::kOmegaMeas) = sw * sw;
+  filter_.initialise(x, p);
+  inputs_.reset();
+  t_prev_ = s.t;
+  initialised_ = true;
+}
+
+PaperEkf::Mode PaperEkf::selectMode(double t1, double t2) const {
+  const double a1 = std::abs(t1), a2 = std::abs(t2);
+  if (mode_ == Mode::kDrive && a2 > options_.torque_off) return Mode::kDrive;
+  if (mode_ == Mode::kBrake && a1 > options_.torque_off) return Mode::kBrake;
+  const bool on1 = a1 > options_.torque_on, on2 = a2 > options_.torque_on;
+  if (on1 && on2) return a2 >= a1 ? Mode::kDrive : Mode::kBrake;
+  if (on2) return Mode::kDrive;
+  if (on1) return Mode::kBrake;
+  return Mode::kCoast;
+}
+
+void PaperEkf::handOver(Wheel to, const Sample& s) {
+  auto& x = filter_.ekf.x;
+  auto& p = filter_.ekf.P;
+  const double r = to == Wheel::kFront ? bike_.radius_front : bike_.radius_rear;
+  const double sw = to == Wheel::kFront ? options_.sigma_omega1 : options_.sigma_omega2;
+  const double w = to == Wheel::kFront ? s.omega1 : s.omega2;
+  // The wheel that becomes inactive is displayed from its measurement from now on.
+  omega_other_ = x(wheel::kOmega);
+  double var;
+  if (plausibleOmega(w)) {
+    x(wheel::kOmega) = w;
+    var = sw * sw;
+  } else {
+    x(wheel::kOmega) = x(wheel::kVx) / r;
+    var = p(wheel::kVx, wheel::kVx) / (r * r) + options_.omega_sigma0 * options_.omega_sigma0;
+  }
+  // Keep the (v_x, mu_max) block with its cross covariance; the new omega is uncorrelated.
+  p.row(wheel::kOmega).setZero();
+  p.col(wheel::kOmega).setZero();
+  p(wheel::kOmega, wheel::kOmega) = var;
+  filter_.r(wheel::kOmegaMeas, wheel::kOmegaMeas) = sw * sw;
+  filter_.markGood();
+  active_ = to;
+  ++counters_.switches;
+}
+
+Estimate PaperEkf::finish(const Sample& s, EstimateStatus status, const char* detail,
+                          std::chrono::steady_clock::time_point start) {
+  Estimate e;
+  e.t = s.t;
+  e.mu_max = filter_.mu();
+  e.mu_sigma = filter_.muSigma();
+  e.vx = filter_.ekf.x(wheel::kVx);
+  const double w_active = filter_.ekf.x(wheel::kOmega);
+  e.omega1 = active_ == Wheel::kFront ? w_active : omega_other_;
+  e.omega2 = active_ == Wheel::kFront ? omega_other_ : w_active;
+  e.status = status;
+  e.detail = detail;
+  e.update_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+  last_ = e;
+  return e;
+}
+
+Estimate PaperEkf::update(const Sample& s) {
+  const auto start = std::chrono::steady_clock::now();
+  if (!initialised_ || !std::isfinite(s.t) || s.t <= t_prev_) {
+    if (!initialised_ && std::isfinite(s.t)) {
+      initialise(s);
+      return finish(s, EstimateStatus::kOk, "", start);
+    }
+    // No usable time: nothing to predict, repeat the last estimate.
+    ++counters_.missing;
+    Estimate e = last_;
+    e.status = EstimateStatus::kMissing;
+    e.detail = "time";
+    e.update_us =
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+    return e;
+  }
+  double dt = s.t - t_prev_;
+  t_prev_ = s.t;
+  ++counters_.updates;
+
+  // Inputs: invalid torques fall back to the last valid value.
+  const int c1 = InputConditioner::conditionTorque(s.T1, options_.torque_limit, &t1_);
+  const int c2 = InputConditioner::conditionTorque(s.T2, options_.torque_limit, &t2_);
+  const bool bad_torque = c1 == 2 || c2 == 2;
+  const bool missing_torque = c1 == 1 || c2 == 1;
+  if (bad_torque) ++counters_.bad_torque;
+
+  // Structure selection and hand-over.
+  const Mode mode = selectMode(t1_, t2_);
+  const Wheel want =
+      mode == Mode::kDrive ? Wheel::kRear : (mode == Mode::kBrake ? Wheel::kFront : active_);
+  if (want != active_) handOver(want, s);
+  mode_ = mode;
+  const SingleWheelModel& m = model(active_);
+  const double w_meas = active_ == Wheel::kFront ? s.omega1 : s.omega2;
+  const double w_other = active_ == Wheel::kFront ? s.omega2 : s.omega1;
+  if (plausibleOmega(w_other)) omega_other_ = w_other;
+
+  // A long gap: re-anchor the wheel state at its measurement, grow v_x and mu_max variances
+  // by q dt over the gap, and predict only over max_gap.
+  if (dt > options_.max_gap) {
+    ++counters_.gaps;
+    auto& x = filter_.ekf.x;
+    auto& p = filter_.ekf.P;
+    const double gap = dt - options_.max_gap;
+    p(wheel::kVx, wheel::kVx) += options_.q_vx * gap;
+    p(wheel::kMu, wheel::kMu) += options_.q_mu * gap;
+    if (plausibleOmega(w_meas)) {
+      x(wheel::kOmega) = w_meas;
+      p.row(wheel::kOmega).setZero();
+      p.col(wheel::kOmega).setZero();
+      p(wheel::kOmega, wheel::kOmega) = filter_.r(wheel::kOmegaMeas, wheel::kOmegaMeas);
+    }
+    dt = options_.max_gap;
+  }
+
+  ModelInput u;
+  u.dt = dt;
+  u.torque_front = active_ == Wheel::kFront ? t1_ : 0.0;
+  u.torque_rear = active_ == Wheel::kRear ? t2_ : 0.0;
+  const WheelLoads<double> loads = inputs_.loads();
+  u.fz_front = loads.front;
+  u.fz_rear = loads.rear;
+  const double vx = filter_.ekf.x(wheel::kVx);
+  u.substeps = rk4Substeps(dt, m.slipRate(u, vx), options_.stiffness_limit, options_.max_substeps);
+
+  // Hold mu_max: standstill, locked/spinning wheel, or coasting (no structure excited).
+  const bool standstill = vx < options_.v_hold;
+  const bool locked = std::abs(measuredSlip(w_meas, m.radius(), vx, v_min_)) > options_.lock_slip;
+  const bool hold = standstill || locked || mode == Mode::kCoast;
+  if (hold) ++counters_.hold;
+
+  SingleWheelModel::MeasT<double> y;
+  y(wheel::kAx) = s.ax;
+  y(wheel::kOmegaMeas) = w_meas;
+  const auto res = filter_.step(m, u, y, hold);
+  const unsigned ax_bit = 1u << wheel::kAx, w_bit = 1u << wheel::kOmegaMeas;
+  if (res.report.used & ax_bit) inputs_.acceptAx(s.ax);
+  if (res.report.gated & ax_bit) ++counters_.gated_ax;
+  if (res.report.gated & w_bit) {
+    ++(active_ == Wheel::kFront ? counters_.gated_omega1 : counters_.gated_omega2);
+  }
+  if (res.report.missing) ++counters_.missing;
+  if (res.clamped) ++counters_.clamped;
+
+  if (res.report.gated || bad_torque) ++counters_.gated;
+
+  EstimateStatus status = EstimateStatus::kOk;
+  const char* detail = "";
+  if (res.reset) {
+    ++counters_.resets;
+    status = EstimateStatus::kFailed;
+    detail = "reset";
+  } else if (!res.report.ok) {
+    status = EstimateStatus::kFailed;
+    detail = "no-update";
+  } else if (res.report.gated || bad_torque) {
+    status = EstimateStatus::kGated;
+  } else if (hold) {
+    status = EstimateStatus::kHold;
+    detail = standstill ? "standstill" : (locked ? "lock" : "coast");
+  } else if (res.report.missing || missing_torque) {
+    status = EstimateStatus::kMissing;
+  }
+  return finish(s, status, detail, start);
+}
+
+}  // namespace motomu::ekf

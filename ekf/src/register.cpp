@@ -1,0 +1,21 @@
+/// @file register.cpp
+/// Registers the friction EKFs with the estimator factory.
+#include "motomu/ekf/register.hpp"
+
+#include <memory>
+
+#include "motomu/ekf/friction_ekf.hpp"
+#include "motomu/ekf/options.hpp"
+
+namespace motomu::ekf {
+
+void registerEstimators(EstimatorRegistry& registry) {
+  registry.add("ekf-paper", [](const EstimatorModel& model, const ConfigMap& options) {
+    return std::make_unique<PaperEkf>(model, EkfOptions::fromConfig(options, true));
+  });
+  registry.add("ekf", [](const EstimatorModel& model, const ConfigMap& options) {
+    return std::make_unique<JointEkf>(model, EkfOptions::fromConfig(options, false));
+  });
+}
+
+}  // namespace motomu::ekf

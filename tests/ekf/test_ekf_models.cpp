@@ -1,0 +1,206 @@
+/// @file test_ekf_models.cpp
+/// The EKF process/measurement models: AD Jacobians of the discrete (RK4) map and of the
+/// measurement against central finite differences at nominal points, zero slip, near standstill
+/// and wheel lock; model consistency with the shared planar dynamics; the RK4 sub-step rule
+/// keeps the discrete slip mode stable where plain RK4 / Euler at 1 kHz are not.
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <string>
+
+#include "motomu/ekf/ekf_core.hpp"
+#include "motomu/ekf/models.hpp"
+#include "motomu/models/estimator_factory.hpp"
+
+namespace motomu::ekf {
+namespace {
+
+const EstimatorModel& model() {
+  // The default model (sport tourer, rear tyre's simplified MF on both wheels).
+  static const EstimatorModel m =
+      EstimatorModel::fromConfig(ConfigMap(YAML::Load("simplified_mf: {}"), "<test>"));
+  return m;
+}
+
+struct Point {
+  std::string name;
+  double vx, kappa1, kappa2, mu, t1, t2, ax_prev;
+};
+
+// Nominal driving / braking, zero slip, near standstill (below v_min), locked wheel.
+const Point kPoints[] = {
+    {"drive", 20.0, 0.0, 0.06, 1.1, 0.0, 400.0, 3.0},
+    {"brake", 18.0, -0.08, 0.0, 0.9, -500.0, 0.0, -5.0},
+    {"zero_slip", 15.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0},
+    {"near_standstill", 0.4, -0.02, 0.03, 0.8, -20.0, 30.0, 0.5},
+    {"low_speed", 1.6, 0.01, 0.02, 0.6, 0.0, 40.0, 0.2},
+    {"front_locked", 12.0, -1.0, 0.0, 0.7, -900.0, 0.0, -6.0},
+    {"rear_spinning", 10.0, 0.0, 0.6, 0.5, 0.0, 600.0, 2.0},
+    {"low_mu_peak", 20.0, -0.15, 0.12, 0.3, -300.0, 200.0, 0.0},
+};
+
+ModelInput inputFor(const Point& p, double dt, const EstimatorModel& m) {
+  ModelInput u;
+  u.dt = dt;
+  u.torque_front = p.t1;
+  u.torque_rear = p.t2;
+  const WheelLoads<double> loads = loadsFromAcceleration(m.bike, p.ax_prev);
+  u.fz_front = loads.front;
+  u.fz_rear = loads.rear;
+  return u;
+}
+
+double omegaFor(double vx, double kappa, double r, double v_min) {
+  // kappa = (omega r - v) / max(|v|, v_min)  =>  omega = (v + kappa max(|v|, v_min)) / r
+  return (vx + kappa * std::max(std::abs(vx), v_min)) / r;
+}
+
+/// Central differences of g at x, column by column, step h_i = 1e-6 max(1, |x_i|).
+template <int N, int M, class Fn>
+Eigen::Matrix<double, M, N> centralDifferences(const Fn& g, const Eigen::Matrix<double, N, 1>& x) {
+  Eigen::Matrix<double, M, N> j;
+  for (int c = 0; c < N; ++c) {
+    const double h = 1e-6 * std::max(1.0, std::abs(x(c)));
+    Eigen::Matrix<double, N, 1> xp = x, xm = x;
+    xp(c) += h;
+    xm(c) -= h;
+    j.col(c) = (g(xp) - g(xm)) / (2.0 * h);
+  }
+  return j;
+}
+
+template <int N, int M, class Fn>
+void expectJacobianMatches(const Fn& g, const Eigen::Matrix<double, N, 1>& x,
+                           const std::string& what) {
+  Eigen::Matrix<double, M, 1> value;
+  Eigen::Matrix<double, M, N> jac;
+  valueAndJacobian<N, M>(g, x, &value, &jac);
+  const Eigen::Matrix<double, M, 1> direct = g(x);
+  EXPECT_LT((value - direct).cwiseAbs().maxCoeff(), 1e-12 * (1.0 + direct.cwiseAbs().maxCoeff()))
+      << what;
+  const Eigen::Matrix<double, M, N> fd = centralDifferences<N, M>(g, x);
+  for (int r = 0; r < M; ++r) {
+    for (int c = 0; c < N; ++c) {
+      const double scale = 1.0 + std::abs(jac(r, c)) + jac.row(r).cwiseAbs().maxCoeff() * 1e-3;
+      EXPECT_NEAR(jac(r, c), fd(r, c), 2e-6 * scale) << what << " d[" << r << "]/dx[" << c << "]";
+    }
+  }
+}
+
+TEST(EkfModels, JointJacobiansMatchFiniteDifferences) {
+  const JointModel jm(model());
+  for (const Point& p : kPoints) {
+    ModelInput u = inputFor(p, 1e-3, model());
+    u.substeps = rk4Substeps(u.dt, jm.slipRate(u, p.vx), 2.0, 64);
+    JointModel::StateT<double> x;
+    x << p.vx, omegaFor(p.vx, p.kappa1, model().bike.radius_front, model().v_min),
+        omegaFor(p.vx, p.kappa2, model().bike.radius_rear, model().v_min), p.mu;
+    expectJacobianMatches<4, 4>([&](const auto& s) { return jm.transition(s, u); }, x,
+                                p.name + " transition");
+    expectJacobianMatches<4, 3>([&](const auto& s) { return jm.measurement(s, u); }, x,
+                                p.name + " measurement");
+  }
+}
+
+TEST(EkfModels, SingleWheelJacobiansMatchFiniteDifferences) {
+  for (Wheel w : {Wheel::kFront, Wheel::kRear}) {
+    const SingleWheelModel sm(model(), w);
+    for (const Point& p : kPoints) {
+      ModelInput u = inputFor(p, 1e-3, model());
+      u.substeps = rk4Substeps(u.dt, sm.slipRate(u, p.vx), 2.0, 64);
+      const double kappa = w == Wheel::kFront ? p.kappa1 : p.kappa2;
+      SingleWheelModel::StateT<double> x;
+      x << p.vx, omegaFor(p.vx, kappa, sm.radius(), model().v_min), p.mu;
+      const std::string tag = p.name + (w == Wheel::kFront ? " front" : " rear");
+      expectJacobianMatches<3, 3>([&](const auto& s) { return sm.transition(s, u); }, x,
+                                  tag + " transition");
+      expectJacobianMatches<3, 2>([&](const auto& s) { return sm.measurement(s, u); }, x,
+                                  tag + " measurement");
+    }
+  }
+}
+
+TEST(EkfModels, MeasuredAccelerationIsPlanarDynamics) {
+  // a_x of the joint model equals planarDynamics with the simplified MF; the single-wheel
+  // model sets the other wheel's force to zero, so at a free-rolling other wheel both agree.
+  const JointModel jm(model());
+  const SingleWheelModel rear(model(), Wheel::kRear);
+  const Point p = kPoints[0];
+  const ModelInput u = inputFor(p, 1e-3, model());
+  const double w1 = p.vx / model().bike.radius_front;
+  const double w2 = omegaFor(p.vx, p.kappa2, model().bike.radius_rear, model().v_min);
+  JointModel::StateT<double> xj;
+  xj << p.vx, w1, w2, p.mu;
+  SingleWheelModel::StateT<double> xs;
+  xs << p.vx, w2, p.mu;
+  const double fx2 = model().rear.fx(u.fz_rear, p.kappa2, p.mu);
+  const double res = resistiveForce(model().bike, p.vx);
+  const double ax_expected = (fx2 - res) / model().bike.mass;
+  EXPECT_NEAR(jm.measurement(xj, u)(joint::kAx), ax_expected, 1e-9);
+  EXPECT_NEAR(rear.measurement(xs, u)(wheel::kAx), ax_expected, 1e-9);
+  const double dw2 = (p.t2 - model().bike.radius_rear * fx2) / model().bike.inertia_rear;
+  EXPECT_NEAR(jm.derivative(xj, u)(joint::kOmega2), dw2, 1e-9);
+  EXPECT_NEAR(rear.derivative(xs, u)(wheel::kOmega), dw2, 1e-9);
+  EXPECT_EQ(jm.derivative(xj, u)(joint::kMu), 0.0);
+  // A positive drive torque speeds up the wheel relative to a free-rolling one, and the
+  // tyre force (positive slip) accelerates the bike.
+  EXPECT_GT(ax_expected, 0.0);
+}
+
+/// Spectral radius of the discrete Jacobian of the joint model's motion states (v_x, omega_1,
+/// omega_2; mu_max is a constant with eigenvalue 1) at zero slip and speed v, heavy braking loads.
+double spectralRadius(const JointModel& jm, double v, double dt, int substeps, bool euler = false) {
+  Point p{"", v, 0.0, 0.0, 1.0, -600.0, 0.0, -8.0};  // heavy braking loads the front tyre
+  ModelInput u = inputFor(p, dt, model());
+  u.substeps = substeps;
+  JointModel::StateT<double> x;
+  x << v, v / model().bike.radius_front, v / model().bike.radius_rear, 1.0;
+  Eigen::Matrix4d f;
+  JointModel::StateT<double> value;
+  if (euler) {
+    Eigen::Matrix4d a;
+    valueAndJacobian<4, 4>([&](const auto& s) { return jm.derivative(s, u); }, x, &value, &a);
+    f = Eigen::Matrix4d::Identity() + dt * a;
+  } else {
+    valueAndJacobian<4, 4>([&](const auto& s) { return jm.transition(s, u); }, x, &value, &f);
+  }
+  const Eigen::Matrix3d motion = f.topLeftCorner<3, 3>();
+  return motion.eigenvalues().cwiseAbs().maxCoeff();
+}
+
+TEST(EkfModels, SubstepRuleKeepsTheSlipModeStableDownToStandstill) {
+  const JointModel jm(model());
+  const double dt = 1e-3;
+  // The sub-step rule: stable (spectral radius <= 1) at every speed, down to standstill.
+  for (double v : {0.0, 0.3, 1.0, 2.0, 3.0, 5.0, 10.0, 20.0, 40.0}) {
+    Point p{"", v, 0.0, 0.0, 1.0, -600.0, 0.0, -8.0};
+    const ModelInput u = inputFor(p, dt, model());
+    const int n = rk4Substeps(dt, jm.slipRate(u, v), 2.0, 64);
+    EXPECT_LE(spectralRadius(jm, v, dt, n), 1.0) << "v = " << v << " n = " << n;
+  }
+  // Without sub-steps, single RK4 and explicit Euler at 1 kHz break at low speed (the limits
+  // quoted in docs/ekf.md): both unstable at 1 m/s, both stable at 20 m/s.
+  EXPECT_GT(spectralRadius(jm, 1.0, dt, 1), 1.0);
+  EXPECT_GT(spectralRadius(jm, 1.0, dt, 1, true), 1.0);
+  EXPECT_LT(spectralRadius(jm, 20.0, dt, 1), 1.0);
+  EXPECT_LT(spectralRadius(jm, 20.0, dt, 1, true), 1.0);
+}
+
+TEST(EkfModels, SubstepCountFollowsTheSlipRate) {
+  EXPECT_EQ(rk4Substeps(1e-3, 100.0, 2.0, 16), 1);
+  EXPECT_EQ(rk4Substeps(1e-3, 2000.0, 2.0, 16), 1);
+  EXPECT_EQ(rk4Substeps(1e-3, 2001.0, 2.0, 16), 2);
+  EXPECT_EQ(rk4Substeps(1e-3, 1e6, 2.0, 16), 16);
+  EXPECT_EQ(rk4Substeps(0.0, 1e6, 2.0, 16), 1);
+  const JointModel jm(model());
+  Point p{"", 20.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0};
+  const ModelInput u = inputFor(p, 1e-3, model());
+  // lambda = r^2 K_x / (I v): halving the speed doubles it; below v_min it saturates.
+  EXPECT_NEAR(jm.slipRate(u, 10.0), 2.0 * jm.slipRate(u, 20.0), 1e-9);
+  EXPECT_EQ(jm.slipRate(u, 0.2), jm.slipRate(u, model().v_min));
+}
+
+}  // namespace
+}  // namespace motomu::ekf
