@@ -1,0 +1,70 @@
+/// @file cmd_simulate.cpp
+/// `motomu simulate SCENARIO.yaml --out LOG.csv [--excitation E] [--seed N] [--no-truth]`:
+/// runs the scenario's plant simulation, writes the measurement log (columns
+/// t,T1,T2,ax,omega1,omega2 then the truth columns, %.17g) and prints a one-screen summary.
+/// Exit codes: 0 ok (also when a wheelie/stoppie stopped the run: it is printed), 2 bad input.
+#include <cstdint>
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "command.hpp"
+#include "motomu/models/error.hpp"
+#include "motomu/models/simulation.hpp"
+
+namespace {
+
+struct Options {
+  std::string scenario;
+  std::string out;
+  double excitation = 0.0;
+  std::int64_t seed = 0;
+  CLI::Option* excitation_option = nullptr;
+  CLI::Option* seed_option = nullptr;
+  bool no_truth = false;
+};
+
+const char* kCommandLine = "command line";
+
+int run(const Options& o) {
+  motomu::Scenario scenario = motomu::Scenario::fromYamlFile(o.scenario);
+  if (o.excitation_option->count() > 0) {
+    try {
+      scenario.setExcitation(o.excitation);
+    } catch (const std::invalid_argument& e) {
+      throw motomu::InputError(kCommandLine, 0, "--excitation", e.what());
+    }
+  }
+  if (o.seed_option->count() > 0) scenario.seed = static_cast<std::uint64_t>(o.seed);
+  motomu::SimulationResult result = motomu::simulate(scenario);
+  if (o.no_truth) result.log.truth.clear();
+  motomu::writeLogCsv(result.log, o.out);
+  std::cout << motomu::formatSummary(scenario, result);
+  std::cout << "log        " << o.out << " (" << result.log.samples.size() << " rows"
+            << (o.no_truth ? ", no truth columns" : ", with truth columns") << ")\n";
+  if (result.stopped_early) {
+    std::cerr << "motomu simulate: warning: the run stopped at t = " << result.t_end
+              << " s (wheelie/stoppie, see events)\n";
+  }
+  return 0;
+}
+
+motomu::cli::CommandRegistrar reg(20, [](CLI::App& app) {
+  auto* sub = app.add_subcommand(
+      "simulate", "Simulate a scenario (plant, manoeuvre, sensors) and write the log CSV");
+  auto opts = std::make_shared<Options>();
+  sub->add_option("scenario", opts->scenario, "scenario YAML file")->required();
+  sub->add_option("--out,-o", opts->out, "measurement log CSV to write")->required();
+  opts->excitation_option =
+      sub->add_option("--excitation,-e", opts->excitation,
+                      "override the manoeuvre's excitation intensity e (0.01..1)");
+  opts->seed_option =
+      sub->add_option("--seed", opts->seed, "override the scenario's noise seed (>= 0)")
+          ->check(CLI::NonNegativeNumber);
+  sub->add_flag("--no-truth", opts->no_truth,
+                "write only t,T1,T2,ax,omega1,omega2 (what a recorded log has)");
+  return std::function<int()>([opts] { return run(*opts); });
+});
+
+}  // namespace

@@ -1,0 +1,51 @@
+#pragma once
+/// @file scenario.hpp
+/// A simulation scenario: bike, tyres, initial speed, duration, step, sensors, manoeuvre,
+/// friction schedule, seed. Read strictly from YAML (unknown keys, wrong types and out-of-range
+/// values are InputErrors naming file, line and key). Format: docs/plant.md.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "motomu/models/manoeuvre.hpp"
+#include "motomu/models/motorcycle.hpp"
+#include "motomu/models/plant.hpp"
+#include "motomu/models/sensors.hpp"
+#include "motomu/models/tyre.hpp"
+
+namespace motomu {
+
+struct Scenario {
+  std::string source;       ///< YAML file it was read from ("" if built in code)
+  std::string name;         ///< `name:` (default: the file stem)
+  std::string description;  ///< `description:` (free text)
+  std::string bike_file, front_tyre_file, rear_tyre_file;  ///< resolved paths
+  BikeParameters bike;
+  MfTyre front_tyre, rear_tyre;  ///< as read (LMUX from the file; the schedule overrides it)
+  double initial_speed = 20.0;   ///< m/s, wheels free rolling at t = 0
+  double duration = 96.0;        ///< s
+  PlantOptions plant;            ///< `step` (h) and `v_min` from the YAML, rest defaults
+  SensorOptions sensors;
+  ManoeuvreOptions manoeuvre;
+  std::vector<FrictionStep> friction;  ///< lambda_mux schedule (1 before the first entry)
+  std::uint64_t seed = 1;
+
+  /// Top-level keys: name, description, bike, front_tyre, rear_tyre (paths relative to the
+  /// scenario file; defaults data/bikes/sport_tourer.yaml, data/tyres/front_120_70_ZR17.tir,
+  /// data/tyres/rear_180_55_ZR17.tir), initial_speed, duration, step, v_min, sensors {...},
+  /// manoeuvre {...}, friction [{t, lambda_mux}, ...], seed.
+  static Scenario fromYamlFile(const std::string& path);
+  /// The shipped bike and tyres, a 96 s e = 0.8 sawtooth at 20 m/s, no friction steps.
+  static Scenario defaults();
+
+  /// Overrides the excitation (CLI --excitation, harness sweeps). Throws std::invalid_argument
+  /// if the manoeuvre has no excitation or e is outside [0.01, 1].
+  void setExcitation(double e);
+  /// Number of plant steps per sensor sample (rate must divide 1/step).
+  int decimation() const;
+  /// Throws std::invalid_argument naming the first bad field.
+  void validate() const;
+};
+
+}  // namespace motomu

@@ -1,0 +1,299 @@
+/// @file plant.cpp
+/// Plant of plant.hpp: full-MF planar motorcycle, exact load fixed point, RK4, brake
+/// projection. Equations and measured limits: docs/plant.md.
+#include "motomu/models/plant.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace motomu {
+
+namespace {
+void require(bool ok, const std::string& field, const std::string& expectation, double value) {
+  if (!ok) {
+    std::ostringstream msg;
+    msg << field << ": expected " << expectation << ", got " << value;
+    throw std::invalid_argument(msg.str());
+  }
+}
+}  // namespace
+
+void PlantOptions::validate() const {
+  require(std::isfinite(step) && step >= 1e-6 && step <= 0.05, "step", "1e-6 <= h <= 0.05 s", step);
+  require(std::isfinite(v_min) && v_min >= 0.01 && v_min <= 10, "v_min", "0.01 <= v_min <= 10 m/s",
+          v_min);
+  require(std::isfinite(load_tolerance) && load_tolerance >= 1e-15 && load_tolerance <= 1e-3,
+          "load_tolerance", "1e-15 <= tol <= 1e-3", load_tolerance);
+  require(max_load_iterations >= 2 && max_load_iterations <= 1000, "max_load_iterations", "2..1000",
+          max_load_iterations);
+  require(std::isfinite(substep_ratio) && substep_ratio > 0 && substep_ratio <= 2.5,
+          "substep_ratio", "0 < ratio <= 2.5 (RK4 is unstable beyond h/tau = 2.78)", substep_ratio);
+  require(max_substeps >= 1 && max_substeps <= 100000, "max_substeps", "1..100000", max_substeps);
+  require(std::isfinite(lock_speed) && lock_speed >= 0, "lock_speed", "a speed >= 0 m/s",
+          lock_speed);
+}
+
+FrictionSchedule::FrictionSchedule(std::vector<FrictionStep> steps) : steps_(std::move(steps)) {
+  for (std::size_t i = 0; i < steps_.size(); ++i) {
+    const std::string where = "friction[" + std::to_string(i) + "]";
+    require(std::isfinite(steps_[i].t) && steps_[i].t >= 0, where + ".t", "a time >= 0 s",
+            steps_[i].t);
+    if (i > 0) {
+      require(steps_[i].t > steps_[i - 1].t, where + ".t",
+              "a time after the previous entry's (strictly increasing)", steps_[i].t);
+    }
+    require(std::isfinite(steps_[i].lambda_mux) && steps_[i].lambda_mux > 0 &&
+                steps_[i].lambda_mux <= 3,
+            where + ".lambda_mux", "0 < lambda_mux <= 3", steps_[i].lambda_mux);
+  }
+}
+
+double FrictionSchedule::at(double t) const {
+  double lambda = 1.0;
+  for (const auto& s : steps_) {
+    if (s.t <= t) lambda = s.lambda_mux;
+  }
+  return lambda;
+}
+
+Plant::Plant(const BikeParameters& bike, const MfTyre& front, const MfTyre& rear,
+             const PlantOptions& options, FrictionSchedule friction)
+    : bike_(bike), front_(front), rear_(rear), options_(options), friction_(std::move(friction)) {
+  bike_.validate();
+  options_.validate();
+  // The reference mu_max uses the tyres at lambda = 1 whatever LMUX their files carry.
+  MfTyre f1 = front_, r1 = rear_;
+  f1.setScaling("LMUX", 1.0);
+  r1.setScaling("LMUX", 1.0);
+  const WheelLoads<double> w = staticLoads();
+  mu_reference_ = 0.5 * (peakFriction(f1, w.front) + peakFriction(r1, w.rear));
+  rolling_force_ = bike_.rolling_resistance * bike_.mass * bike_.gravity;
+  reset(0.0);
+}
+
+WheelLoads<double> Plant::staticLoads() const { return loadsFromGroundForce(bike_, 0.0); }
+
+void Plant::syncFriction() {
+  // A step at t_s takes effect at the first grid time t_k >= t_s (1e-9 h tolerance).
+  const double lambda = friction_.at(time() + 1e-9 * options_.step);
+  if (lambda != lambda_) {
+    lambda_ = lambda;
+    front_.setScaling("LMUX", lambda);
+    rear_.setScaling("LMUX", lambda);
+  }
+}
+
+void Plant::reset(double speed) {
+  if (!std::isfinite(speed) || speed < 0) {
+    throw std::invalid_argument("plant reset: expected a finite speed >= 0, got " +
+                                std::to_string(speed));
+  }
+  k_ = 0;
+  x_(kVx) = speed;
+  x_(kOmega1) = speed / bike_.radius_front;
+  x_(kOmega2) = speed / bike_.radius_rear;
+  lambda_ = std::numeric_limits<double>::quiet_NaN();  // force the LMUX update
+  syncFriction();
+  s_guess_ = 0.0;
+  s_slope_ = 0.0;
+}
+
+void Plant::setState(const PlantState<double>& x) {
+  for (int i = 0; i < kPlantStates; ++i) {
+    if (!std::isfinite(x(i))) throw std::invalid_argument("plant state: non-finite value");
+  }
+  if (x(kOmega1) < 0 || x(kOmega2) < 0) {
+    throw std::invalid_argument("plant state: wheel speeds must be >= 0");
+  }
+  x_ = x;
+}
+
+double Plant::tyrePeakFriction(int wheel, double fz) const {
+  return peakFriction(wheel == 1 ? front_ : rear_, fz);
+}
+
+double Plant::fxFront(double fz, double kappa, double vx, double* kx) const {
+  if (!(fz > 0.0)) {  // lifted wheel: no contact force (and no MF call at F_z <= 0)
+    *kx = 0.0;
+    return 0.0;
+  }
+  const auto f = pureLongitudinalForce<double>(front_, fz, kappa, 0.0, vx, 0.0);
+  *kx = f.kxk;
+  return f.fx;
+}
+
+double Plant::fxRear(double fz, double kappa, double vx, double* kx) const {
+  if (!(fz > 0.0)) {
+    *kx = 0.0;
+    return 0.0;
+  }
+  const auto f = pureLongitudinalForce<double>(rear_, fz, kappa, 0.0, vx, 0.0);
+  *kx = f.kxk;
+  return f.fx;
+}
+
+PlantEvaluation Plant::evaluate(double torque_front, double torque_rear) const {
+  return evaluateWithGuess(x_, torque_front, torque_rear, s_guess_);
+}
+
+PlantEvaluation Plant::evaluate(const PlantState<double>& x, double torque_front,
+                                double torque_rear) const {
+  return evaluateWithGuess(x, torque_front, torque_rear, s_guess_);
+}
+
+/// Solves the vertical-load loop exactly. With the slips fixed by the state,
+///   S = g(S) = F_x1(F_z1(S), kappa_1) + F_x2(F_z2(S), kappa_2) - F_roll,
+///   F_z1 = (m g b - S h)/p,  F_z2 = (m g a + S h)/p     (loadsFromGroundForce)
+/// is a scalar fixed point; secant iteration on r(S) = S - g(S) from the previous solution,
+/// converged when |r| <= tol (m g + |S|); bisection on [-10 m g, 10 m g] as a fallback.
+PlantEvaluation Plant::evaluateWithGuess(const PlantState<double>& x, double t1, double t2,
+                                         double guess) const {
+  const double v_min = options_.v_min;
+  const double kappa1 = longitudinalSlip(x(kOmega1), bike_.radius_front, x(kVx), v_min);
+  const double kappa2 = longitudinalSlip(x(kOmega2), bike_.radius_rear, x(kVx), v_min);
+  const double roll = rolling_force_ * smoothSign(x(kVx), 0.1);  // as in resistiveForce
+  const double mg = bike_.mass * bike_.gravity;
+
+  double fx1 = 0, fx2 = 0, kx1 = 0, kx2 = 0;
+  int evaluations = 0;
+  // g(S); leaves the forces at loads(S) in fx1, fx2.
+  auto g = [&](double s) {
+    const WheelLoads<double> w = loadsFromGroundForce(bike_, s);
+    fx1 = fxFront(w.front, kappa1, x(kVx), &kx1);
+    fx2 = fxRear(w.rear, kappa2, x(kVx), &kx2);
+    ++evaluations;
+    return fx1 + fx2 - roll;
+  };
+  auto tolerance = [&](double s) { return options_.load_tolerance * (mg + std::abs(s)); };
+
+  if (!std::isfinite(guess)) guess = 0.0;
+  double s0 = guess;
+  double r0 = s0 - g(s0);
+  double s = s0, r = r0;
+  bool converged = std::abs(r0) <= tolerance(s0);
+  if (!converged) {
+    // First step: Newton with the slope g'(S) of the previous solve (a plain fixed-point step
+    // S1 = g(S0) when it is unknown); usually converged after this second evaluation.
+    const double slope = std::isfinite(s_slope_) && s_slope_ < 0.95 ? s_slope_ : 0.0;
+    s = s0 - r0 / (1.0 - slope);
+    r = s - g(s);
+    for (int it = 0; it < options_.max_load_iterations; ++it) {
+      if (std::abs(r) <= tolerance(s)) {
+        converged = true;
+        break;
+      }
+      const double denom = r - r0;
+      double next = (denom != 0.0 && std::isfinite(denom)) ? s - r * (s - s0) / denom : s - r;
+      if (!std::isfinite(next)) next = s - r;
+      s0 = s;
+      r0 = r;
+      s = next;
+      r = s - g(s);
+    }
+  }
+  if (!converged) {
+    // Bisection fallback: r(S) = S - g(S) is continuous, |g| <= the tyres' peak forces, so
+    // r(-10 m g) < 0 < r(10 m g).
+    double lo = -10.0 * mg, hi = 10.0 * mg;
+    for (int it = 0; it < 200; ++it) {
+      s = 0.5 * (lo + hi);
+      r = s - g(s);
+      if (std::abs(r) <= tolerance(s)) break;
+      if (r > 0) {
+        hi = s;
+      } else {
+        lo = s;
+      }
+    }
+  }
+  s_guess_ = s;
+  // Secant slope of r between the last two iterates: r' = 1 - g'.
+  if (evaluations >= 2 && s != s0 && std::isfinite(r - r0)) {
+    const double dr = (r - r0) / (s - s0);
+    if (std::isfinite(dr)) s_slope_ = 1.0 - dr;
+  }
+
+  PlantEvaluation e;
+  const WheelLoads<double> w = loadsFromGroundForce(bike_, s);
+  e.fz1 = w.front;
+  e.fz2 = w.rear;
+  e.ground_force = s;
+  e.kx1 = kx1;
+  e.kx2 = kx2;
+  e.load_iterations = evaluations;
+  // The forces of the last g evaluation belong to the converged loads: planarDynamics gets them
+  // through the tyre callbacks, so its slips and derivatives are the ones solved above.
+  const double f1 = fx1, f2 = fx2;
+  e.dx = planarDynamics<double>(
+      bike_, x, t1, t2, e.fz1, e.fz2, [f1](double, double) { return f1; },
+      [f2](double, double) { return f2; }, v_min, &e.forces);
+  return e;
+}
+
+int Plant::substepsFor(const PlantEvaluation& e) const {
+  // Wheel-slip time constant tau_i = I_i max(|v_x|, v_min) / (r_i^2 K_x,i) (linearised
+  // I_i domega_i/dt = -r_i K_x,i (omega_i r_i - v_x)/v).
+  const double v = std::max(std::abs(x_(kVx)), options_.v_min);
+  double tau = std::numeric_limits<double>::infinity();
+  if (e.kx1 > 0) {
+    tau =
+        std::min(tau, bike_.inertia_front * v / (bike_.radius_front * bike_.radius_front * e.kx1));
+  }
+  if (e.kx2 > 0) {
+    tau = std::min(tau, bike_.inertia_rear * v / (bike_.radius_rear * bike_.radius_rear * e.kx2));
+  }
+  if (!std::isfinite(tau)) return 1;
+  const double n = std::ceil(options_.step / (options_.substep_ratio * tau) - 1e-12);
+  return static_cast<int>(std::clamp(n, 1.0, static_cast<double>(options_.max_substeps)));
+}
+
+StepOutcome Plant::advance(double torque_front, double torque_rear, const PlantEvaluation* start) {
+  if (!std::isfinite(torque_front) || !std::isfinite(torque_rear)) {
+    std::ostringstream msg;
+    msg << "plant: non-finite torque (T1 = " << torque_front << ", T2 = " << torque_rear
+        << ") at t = " << time();
+    throw std::invalid_argument(msg.str());
+  }
+  StepOutcome out;
+  const PlantEvaluation e0 = start ? *start : evaluate(torque_front, torque_rear);
+  out.substeps = substepsFor(e0);
+  const double hs = options_.step / out.substeps;
+  const double torque[2] = {torque_front, torque_rear};
+  PlantState<double> x = x_;
+  auto stage = [&](const PlantState<double>& xs) {
+    const PlantEvaluation e = evaluate(xs, torque_front, torque_rear);
+    out.wheelie = out.wheelie || e.lift_off_front();
+    out.stoppie = out.stoppie || e.lift_off_rear();
+    out.load_iterations += e.load_iterations;
+    return e.dx;
+  };
+  out.wheelie = e0.lift_off_front();
+  out.stoppie = e0.lift_off_rear();
+  for (int i = 0; i < out.substeps; ++i) {
+    // Classical RK4 with the torques held over the step.
+    const PlantState<double> k1 = (i == 0) ? e0.dx : stage(x);
+    const PlantState<double> k2 = stage(x + 0.5 * hs * k1);
+    const PlantState<double> k3 = stage(x + 0.5 * hs * k2);
+    const PlantState<double> k4 = stage(x + hs * k3);
+    x += (hs / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+    // Friction-brake projection: a braking torque cannot spin the wheel backwards; if the
+    // step ends with omega_i < 0 under T_i < 0 the wheel is locked, omega_i = 0.
+    for (int w = 0; w < 2; ++w) {
+      const int idx = w == 0 ? kOmega1 : kOmega2;
+      if (x(idx) < 0.0 && torque[w] < 0.0) x(idx) = 0.0;
+    }
+  }
+  for (int w = 0; w < 2; ++w) {
+    const int idx = w == 0 ? kOmega1 : kOmega2;
+    out.locked[w] = x(idx) == 0.0 && torque[w] < 0.0;
+  }
+  x_ = x;
+  ++k_;
+  syncFriction();
+  return out;
+}
+
+}  // namespace motomu

@@ -1,0 +1,175 @@
+/// @file scenario.cpp
+/// Strict scenario YAML reader (format in docs/plant.md).
+#include "motomu/models/scenario.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+#include <stdexcept>
+
+#include "motomu/models/config.hpp"
+#include "motomu/models/estimator_factory.hpp"
+
+namespace motomu {
+
+namespace {
+constexpr double kMaxDuration = 36000.0;            // s
+constexpr double kMaxSpeed = 150.0;                 // m/s
+constexpr double kMinStep = 1e-5, kMaxStep = 0.01;  // s
+
+/// Plant steps per sensor sample, or 0 if 1/(h rate) is not an integer (to 1e-6).
+int decimationFor(double step, double rate) {
+  const double ratio = 1.0 / (step * rate);
+  const double n = std::round(ratio);
+  if (n < 1 || std::abs(ratio - n) > 1e-6 * n) return 0;
+  return static_cast<int>(n);
+}
+
+std::string requireFile(const ConfigMap& map, const std::string& key, const std::string& path) {
+  if (!std::filesystem::exists(path)) map.fail(key, "file not found: " + path);
+  return path;
+}
+}  // namespace
+
+int Scenario::decimation() const {
+  const int n = decimationFor(plant.step, sensors.rate);
+  if (n == 0) {
+    std::ostringstream msg;
+    msg << "sensors.rate: " << sensors.rate
+        << " Hz does not divide the plant rate 1/step = " << 1.0 / plant.step
+        << " Hz (decimation by an integer)";
+    throw std::invalid_argument(msg.str());
+  }
+  return n;
+}
+
+void Scenario::validate() const {
+  bike.validate();
+  plant.validate();
+  sensors.validate();
+  manoeuvre.validate();
+  auto fail = [](const std::string& field, const std::string& expectation, double v) {
+    std::ostringstream msg;
+    msg << field << ": expected " << expectation << ", got " << v;
+    throw std::invalid_argument(msg.str());
+  };
+  if (!(std::isfinite(initial_speed) && initial_speed >= 0 && initial_speed <= kMaxSpeed)) {
+    fail("initial_speed", "0 <= v <= 150 m/s", initial_speed);
+  }
+  if (!(std::isfinite(duration) && duration > 0 && duration <= kMaxDuration)) {
+    fail("duration", "0 < duration <= 36000 s", duration);
+  }
+  if (!(plant.step >= kMinStep && plant.step <= kMaxStep)) {
+    fail("step", "1e-5 <= step <= 0.01 s", plant.step);
+  }
+  (void)decimation();
+  FrictionSchedule check(friction);  // validates the schedule
+  if (manoeuvre.type == ManoeuvreType::kTorqueCsv &&
+      manoeuvre.torque_table.endTime() < duration - 0.5 * plant.step) {
+    std::ostringstream msg;
+    msg << "manoeuvre.file: the torque file ends at t = " << manoeuvre.torque_table.endTime()
+        << " s, before the scenario duration " << duration << " s";
+    throw std::invalid_argument(msg.str());
+  }
+}
+
+void Scenario::setExcitation(double e) {
+  if (!manoeuvre.usesExcitation()) {
+    throw std::invalid_argument(std::string("scenario manoeuvre '") + toString(manoeuvre.type) +
+                                "' has no excitation to override");
+  }
+  if (!(std::isfinite(e) && e >= 0.01 && e <= 1.0)) {
+    std::ostringstream msg;
+    msg << "excitation: expected 0.01 <= e <= 1, got " << e;
+    throw std::invalid_argument(msg.str());
+  }
+  manoeuvre.excitation = e;
+}
+
+Scenario Scenario::defaults() {
+  Scenario s;
+  s.name = "defaults";
+  s.bike_file = dataPath("data/bikes/sport_tourer.yaml");
+  s.front_tyre_file = dataPath("data/tyres/front_120_70_ZR17.tir");
+  s.rear_tyre_file = dataPath("data/tyres/rear_180_55_ZR17.tir");
+  s.bike = BikeParameters::fromYamlFile(s.bike_file);
+  s.front_tyre = MfTyre::fromFile(s.front_tyre_file);
+  s.rear_tyre = MfTyre::fromFile(s.rear_tyre_file);
+  s.validate();
+  return s;
+}
+
+Scenario Scenario::fromYamlFile(const std::string& path) {
+  const ConfigMap map(loadYamlFile(path), path);
+  Scenario s;
+  s.source = path;
+  s.name = map.string("name", std::filesystem::path(path).stem().string());
+  s.description = map.string("description", "");
+  s.bike_file =
+      requireFile(map, "bike", map.path("bike", dataPath("data/bikes/sport_tourer.yaml")));
+  s.front_tyre_file = requireFile(
+      map, "front_tyre", map.path("front_tyre", dataPath("data/tyres/front_120_70_ZR17.tir")));
+  s.rear_tyre_file = requireFile(
+      map, "rear_tyre", map.path("rear_tyre", dataPath("data/tyres/rear_180_55_ZR17.tir")));
+  s.initial_speed = map.number("initial_speed", s.initial_speed, 0.0, kMaxSpeed);
+  s.duration = map.number("duration", s.duration, 1e-3, kMaxDuration);
+  s.plant.step = map.number("step", s.plant.step, kMinStep, kMaxStep);
+  s.plant.v_min = map.number("v_min", s.plant.v_min, 0.01, 10.0);
+  s.sensors = SensorOptions::fromConfig(map.map("sensors"));
+  if (decimationFor(s.plant.step, s.sensors.rate) == 0) {
+    const ConfigMap sensors = map.map("sensors");
+    std::ostringstream msg;
+    msg << "rate " << s.sensors.rate
+        << " Hz must divide the plant rate 1/step = " << 1.0 / s.plant.step
+        << " Hz (decimation by an integer)";
+    if (sensors.has("rate")) sensors.fail("rate", msg.str());
+    map.fail("step", msg.str());
+  }
+  const ConfigMap manoeuvre = map.map("manoeuvre");
+  s.manoeuvre = ManoeuvreOptions::fromConfig(manoeuvre);
+  if (s.manoeuvre.type == ManoeuvreType::kTorqueCsv &&
+      s.manoeuvre.torque_table.endTime() < s.duration - 0.5 * s.plant.step) {
+    std::ostringstream msg;
+    msg << "the torque file ends at t = " << s.manoeuvre.torque_table.endTime()
+        << " s, before the scenario duration " << s.duration << " s";
+    manoeuvre.fail("file", msg.str());
+  }
+  if (map.has("friction")) {
+    const YAML::Node list = map.node("friction");
+    if (!list.IsSequence()) {
+      map.fail("friction", "expected a list of {t, lambda_mux} entries");
+    }
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string prefix = "friction[" + std::to_string(i) + "]";
+      if (!list[i].IsMap()) {
+        ConfigMap::failAt(list[i], path, prefix, "expected a mapping {t: ..., lambda_mux: ...}");
+      }
+      const ConfigMap entry(list[i], path, prefix);
+      FrictionStep step;
+      step.t = entry.requiredNumber("t", 0.0, s.duration);
+      step.lambda_mux = entry.requiredNumber("lambda_mux", 1e-3, 3.0);
+      entry.finish();
+      if (!s.friction.empty() && !(step.t > s.friction.back().t)) {
+        entry.fail("t", "friction steps must be in strictly increasing time order");
+      }
+      s.friction.push_back(step);
+    }
+  } else {
+    map.allow("friction");
+  }
+  const int seed = map.integer("seed", 1, 0, 2147483647);
+  s.seed = static_cast<std::uint64_t>(seed);
+  map.finish();
+
+  s.bike = BikeParameters::fromYamlFile(s.bike_file);
+  s.front_tyre = MfTyre::fromFile(s.front_tyre_file);
+  s.rear_tyre = MfTyre::fromFile(s.rear_tyre_file);
+  try {
+    s.validate();
+  } catch (const std::invalid_argument& e) {
+    throw InputError(path, 0, "", e.what());
+  }
+  return s;
+}
+
+}  // namespace motomu

@@ -1,0 +1,202 @@
+/// @file simulation.cpp
+/// The simulation loop and its summary.
+#include "motomu/models/simulation.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+namespace motomu {
+
+const char* toString(SimulationEventType type) {
+  switch (type) {
+    case SimulationEventType::kWheelie:
+      return "wheelie";
+    case SimulationEventType::kStoppie:
+      return "stoppie";
+    case SimulationEventType::kWheelLock:
+      return "wheel-lock";
+    case SimulationEventType::kWheelRelease:
+      return "wheel-release";
+  }
+  return "?";
+}
+
+SimulationResult simulate(const Scenario& scenario) {
+  scenario.validate();
+  Plant plant(scenario.bike, scenario.front_tyre, scenario.rear_tyre, scenario.plant,
+              FrictionSchedule(scenario.friction));
+  plant.reset(scenario.initial_speed);
+  SensorModel sensors(scenario.sensors, scenario.seed);
+  const std::unique_ptr<ManoeuvreController> controller =
+      makeController(scenario.manoeuvre, scenario.initial_speed, scenario.duration);
+
+  SimulationResult r;
+  r.decimation = scenario.decimation();
+  r.mu_reference = plant.muReference();
+  const double h = plant.step();
+  const std::int64_t n_steps = std::llround(scenario.duration / h);
+  const std::size_t n_samples = static_cast<std::size_t>(n_steps / r.decimation + 1);
+  r.log.samples.reserve(n_samples);
+  r.log.truth.reserve(n_samples);
+  r.v_min = r.v_max = plant.state()(kVx);
+  double lambda_prev = plant.lambda();
+  bool locked[2] = {false, false};
+
+  for (std::int64_t k = 0;; ++k) {
+    const double t = plant.time();
+    if (plant.lambda() != lambda_prev) {
+      r.friction_steps.push_back(
+          {t, lambda_prev, plant.lambda(), lambda_prev * plant.muReference(), plant.muMax()});
+      lambda_prev = plant.lambda();
+    }
+    const TorqueCommand u = controller->command(plant);
+    const PlantEvaluation e = plant.evaluate(u.front, u.rear);
+    const PlantState<double>& x = plant.state();
+    if (e.lift_off_front() || e.lift_off_rear()) {
+      r.events.push_back(
+          {e.lift_off_front() ? SimulationEventType::kWheelie : SimulationEventType::kStoppie, t,
+           e.lift_off_front() ? 1 : 2, x(kVx)});
+      r.stopped_early = true;
+      break;
+    }
+    controller->observe(plant, u, e);
+    r.v_min = std::min(r.v_min, x(kVx));
+    r.v_max = std::max(r.v_max, x(kVx));
+    if (k % r.decimation == 0) {
+      r.log.samples.push_back(
+          sensors.measure(t, u.front, u.rear, e.forces.ax, x(kOmega1), x(kOmega2)));
+      TruthSample truth;
+      truth.vx = x(kVx);
+      truth.omega1 = x(kOmega1);
+      truth.omega2 = x(kOmega2);
+      truth.mu_max = plant.muMax();
+      truth.lambda_mux = plant.lambda();
+      truth.kappa1 = e.forces.kappa1;
+      truth.kappa2 = e.forces.kappa2;
+      truth.fx1 = e.forces.fx1;
+      truth.fx2 = e.forces.fx2;
+      truth.fz1 = e.fz1;
+      truth.fz2 = e.fz2;
+      truth.mu1 = e.forces.fx1 / e.fz1;
+      truth.mu2 = e.forces.fx2 / e.fz2;
+      r.log.truth.push_back(truth);
+      r.t_end = t;
+    }
+    if (k >= n_steps) break;
+    const StepOutcome out = plant.advance(u.front, u.rear, &e);
+    ++r.plant_steps;
+    r.substeps += out.substeps;
+    r.load_evaluations += e.load_iterations + out.load_iterations;
+    const double v = plant.state()(kVx);
+    for (int w = 0; w < 2; ++w) {
+      const bool now = out.locked[w] && v > scenario.plant.lock_speed;
+      if (now && !locked[w]) {
+        r.events.push_back({SimulationEventType::kWheelLock, plant.time(), w + 1, v});
+      } else if (!out.locked[w] && locked[w]) {
+        r.events.push_back({SimulationEventType::kWheelRelease, plant.time(), w + 1, v});
+      }
+      if (now || !out.locked[w]) locked[w] = now;
+    }
+    if (out.wheelie || out.stoppie) {
+      r.events.push_back(
+          {out.wheelie ? SimulationEventType::kWheelie : SimulationEventType::kStoppie,
+           plant.time(), out.wheelie ? 1 : 2, v});
+      r.stopped_early = true;
+      break;
+    }
+  }
+  r.segments = controller->segments();
+  return r;
+}
+
+std::string formatSummary(const Scenario& s, const SimulationResult& r) {
+  namespace fs = std::filesystem;
+  std::string out;
+  auto line = [&out](const std::string& text) { out += text + "\n"; };
+  line(fmt::format("scenario   {}{}", s.name, s.source.empty() ? "" : " (" + s.source + ")"));
+  line(
+      fmt::format("bike       {} (m = {:.1f} kg, p = {:.3f} m, b = {:.3f} m, h = {:.3f} m); "
+                  "tyres {} / {}",
+                  s.bike.name, s.bike.mass, s.bike.wheelbase, s.bike.cg_to_rear, s.bike.cg_height,
+                  fs::path(s.front_tyre_file).filename().string(),
+                  fs::path(s.rear_tyre_file).filename().string()));
+  line(
+      fmt::format("run        {:.3f} s of {:.3f} s simulated{}, h = {:g} ms, {} samples at {:g} "
+                  "Hz, seed {}",
+                  r.t_end, s.duration, r.stopped_early ? " (STOPPED EARLY)" : "",
+                  s.plant.step * 1e3, r.log.samples.size(), s.sensors.rate, s.seed));
+  if (!r.log.truth.empty()) {
+    line(fmt::format("speed      min {:.2f}  max {:.2f} m/s  (start {:.2f}, end {:.2f})", r.v_min,
+                     r.v_max, r.log.truth.front().vx, r.log.truth.back().vx));
+  }
+  std::string steps;
+  for (const auto& f : r.friction_steps) {
+    steps += fmt::format("{}{:.3f} s: {:.2f} -> {:.2f}", steps.empty() ? "" : ", ", f.t,
+                         f.lambda_before, f.lambda_after);
+  }
+  const double lambda0 = FrictionSchedule(s.friction).at(0.0);
+  line(fmt::format("friction   mu_max = {:.4f} x lambda_mux; lambda_mux(0) = {:.2f}; steps: {}",
+                   r.mu_reference, lambda0, steps.empty() ? "none" : steps));
+  std::string man = fmt::format("manoeuvre  {}", toString(s.manoeuvre.type));
+  if (s.manoeuvre.usesExcitation()) man += fmt::format(", e = {:.3f}", s.manoeuvre.excitation);
+  if (s.manoeuvre.type == ManoeuvreType::kSawtooth) {
+    man += fmt::format(", {:g} s segments", s.manoeuvre.sawtooth.segment);
+  }
+  line(man);
+  if (!r.segments.empty()) {
+    int complete = 0, capped = 0, unconverged = 0;
+    double e_lo = 1e300, e_hi = -1e300;
+    for (const auto& g : r.segments) {
+      if (!g.complete) continue;
+      ++complete;
+      if (g.capped) {
+        ++capped;
+        continue;
+      }
+      if (!g.converged) ++unconverged;
+      e_lo = std::min(e_lo, g.excitation);
+      e_hi = std::max(e_hi, g.excitation);
+    }
+    line(fmt::format(
+        "segments   {} complete, {} capped at {:.2f} x wheelie/stoppie limit, {} not "
+        "converged; per-tyre e on uncapped ones: {}",
+        complete, capped,
+        s.manoeuvre.type == ManoeuvreType::kSawtooth ? s.manoeuvre.sawtooth.wheelie_margin : 0.95,
+        unconverged, complete > capped ? fmt::format("{:.4f} .. {:.4f}", e_lo, e_hi) : "-"));
+    line("max|mu_i|/mu_max at each ramp end (D drive, B brake, * capped, ? incomplete):");
+    std::string row;
+    int in_row = 0;
+    for (const auto& g : r.segments) {
+      if (in_row == 0) row = fmt::format("  {:6.1f} s ", g.t_start);
+      row += fmt::format(" {}{}{}", g.kind == SegmentKind::kDrive ? 'D' : 'B',
+                         g.complete ? fmt::format("{:.2f}", g.excitation_log) : "----",
+                         g.capped ? '*' : (g.complete ? ' ' : '?'));
+      if (++in_row == 10) {
+        line(row);
+        in_row = 0;
+      }
+    }
+    if (in_row > 0) line(row);
+  }
+  if (r.events.empty()) {
+    line("events     none (no wheelie, stoppie or wheel lock)");
+  } else {
+    std::string ev;
+    int shown = 0;
+    for (const auto& e : r.events) {
+      if (shown++ == 8) {
+        ev += fmt::format(", ... ({} events in all)", r.events.size());
+        break;
+      }
+      ev += fmt::format("{}{} wheel {} at {:.3f} s (v = {:.2f} m/s)", ev.empty() ? "" : ", ",
+                        toString(e.type), e.wheel, e.t, e.vx);
+    }
+    line("events     " + ev);
+  }
+  return out;
+}
+
+}  // namespace motomu
