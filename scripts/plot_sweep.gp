@@ -4,10 +4,10 @@ set terminal pngcairo size 900,550 enhanced font ",11"
 set output outfile
 set datafile missing "?"
 set title "Convergence against excitation intensity"
-set xlabel "excitation intensity e = max|{/Symbol m}_i| / {/Symbol m}_{max} [-]"
+set xlabel "excitation intensity e (sweep value: target |{/Symbol m}_i| / {/Symbol m}_{max} at the end of each ramp) [-]"
 set ylabel "converged fraction of steps [-]"
 set grid
 set yrange [0:1.05]
 set key outside right top autotitle columnhead
-plot for [i=2:nest+1] datafile using 1:i with linespoints lw 2 pt (i+4), \
+plot for [i=2:nest+1] datafile using 1:i with linespoints lw 2 pt i+4 dt i-1, \
      required with lines lc rgb "black" dt 2 title sprintf("%.0f %% (threshold rule)", 100*required)

@@ -11,4 +11,4 @@ set key autotitle columnhead
 set xzeroaxis
 # Columns alternate front/rear per lambda_mux: colour by lambda, dash by tyre.
 plot for [i=2:ncurves+1] datafile using 1:i with lines lw 2 \
-     lc ((i-2)/2+1) dt (((i-2)%2)==0 ? 1 : 2)
+     lc (i-2)/2+1 dt 1+(i-2)%2

@@ -1,0 +1,41 @@
+/// @file cmd_merge.cpp
+/// `motomu merge DIR... [--out DIR]`: combines the shard files (DIR/cases/*.jsonl) of
+/// `motomu run --shard K/N` runs into the outputs of one run.
+#include <iostream>
+
+#include "command.hpp"
+#include "motomu/harness/report.hpp"
+#include "motomu/harness/runner.hpp"
+
+namespace motomu::cli {
+namespace {
+
+struct MergeArgs {
+  std::vector<std::string> inputs;
+  std::string out;
+  bool no_figures = false;
+};
+
+int merge(const MergeArgs& a) {
+  const std::string out_dir = a.out.empty() ? a.inputs.front() : a.out;
+  const harness::RunOutput out = harness::mergeShards(a.inputs, out_dir, !a.no_figures);
+  for (const auto& w : out.warnings) std::cerr << "motomu: warning: " << w << "\n";
+  std::cout << harness::comparisonMarkdown(out.summary) << "\n";
+  std::cout << "Merged " << out.results.size() << " cases. Outputs in " << out_dir
+            << ": summary.json, comparison.{csv,md,tex}, traces/, figures/\n";
+  return 0;
+}
+
+const CommandRegistrar kRegistrar(50, [](CLI::App& app) -> std::function<int()> {
+  auto args = std::make_shared<MergeArgs>();
+  CLI::App* sub =
+      app.add_subcommand("merge", "Combine the shards of `motomu run --shard K/N` into one report");
+  sub->add_option("dirs", args->inputs, "Run directories (with cases/*.jsonl) or shard files")
+      ->required();
+  sub->add_option("--out,-o", args->out, "Output directory (default: the first input)");
+  sub->add_flag("--no-figures", args->no_figures, "Skip the gnuplot figures");
+  return [args]() { return merge(*args); };
+});
+
+}  // namespace
+}  // namespace motomu::cli

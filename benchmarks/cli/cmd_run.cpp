@@ -1,0 +1,96 @@
+/// @file cmd_run.cpp
+/// `motomu run [SUITE.yaml] --out DIR [--seeds N] [--jobs N] [--quick] [--shard K/N]`:
+/// runs a benchmark suite and writes summary.json, comparison.{csv,md,tex}, traces/, figures/.
+#include <unistd.h>
+
+#include <iostream>
+#include <optional>
+
+#include "command.hpp"
+#include "motomu/harness/report.hpp"
+#include "motomu/harness/runner.hpp"
+#include "motomu/harness/suite.hpp"
+#include "motomu/models/error.hpp"
+#include "motomu/models/estimator_factory.hpp"
+
+namespace motomu::cli {
+namespace {
+
+struct RunArgs {
+  std::string suite;
+  std::string out;
+  int seeds = 0;
+  int jobs = 0;
+  bool quick = false;
+  std::string shard;
+  bool no_figures = false;
+};
+
+int defaultJobs() {
+  const long n = sysconf(_SC_NPROCESSORS_ONLN);
+  return n > 0 ? static_cast<int>(n) : 1;
+}
+
+void parseShard(const std::string& text, int* k, int* n) {
+  const auto slash = text.find('/');
+  try {
+    if (slash == std::string::npos) throw std::invalid_argument("no slash");
+    std::size_t pos = 0;
+    *k = std::stoi(text.substr(0, slash), &pos);
+    if (pos != slash) throw std::invalid_argument("k");
+    const std::string rest = text.substr(slash + 1);
+    *n = std::stoi(rest, &pos);
+    if (pos != rest.size()) throw std::invalid_argument("n");
+  } catch (const std::exception&) {
+    throw InputError("", 0, "--shard", "expected K/N (e.g. 3/8), got '" + text + "'");
+  }
+  if (*n < 1 || *k < 1 || *k > *n) {
+    throw InputError("", 0, "--shard", "expected 1 <= K <= N, got '" + text + "'");
+  }
+}
+
+int run(const RunArgs& a) {
+  const std::string path = a.suite.empty() ? dataPath("benchmarks/suites/paper.yaml") : a.suite;
+  harness::Suite suite = harness::Suite::fromFile(path);
+  if (a.quick) suite.applyQuick();
+  if (a.seeds > 0) suite.setSeeds(a.seeds);
+  harness::RunOptions opt;
+  opt.out_dir = a.out.empty() ? "results/" + suite.name : a.out;
+  opt.jobs = a.jobs > 0 ? a.jobs : defaultJobs();
+  if (!a.shard.empty()) parseShard(a.shard, &opt.shard_k, &opt.shard_n);
+  opt.progress = isatty(STDERR_FILENO) != 0;
+  opt.figures = !a.no_figures;
+  const harness::RunOutput out = harness::runSuite(suite, opt);
+  for (const auto& w : out.warnings) std::cerr << "motomu: warning: " << w << "\n";
+  if (opt.shard_n > 1) {
+    std::cout << "Shard " << opt.shard_k << "/" << opt.shard_n << ": " << out.results.size()
+              << " cases in " << out.wall_time_s << " s, written to " << out.shard_file
+              << "\nCombine all shards with: motomu merge DIR... --out OUT\n";
+    return 0;
+  }
+  std::cout << harness::comparisonMarkdown(out.summary) << "\n";
+  std::cout << "Wall time " << out.wall_time_s << " s with " << opt.jobs << " job(s).\n";
+  std::cout << "Outputs in " << opt.out_dir
+            << ": summary.json, comparison.{csv,md,tex}, traces/, figures/\n";
+  return 0;
+}
+
+const CommandRegistrar kRegistrar(40, [](CLI::App& app) -> std::function<int()> {
+  auto args = std::make_shared<RunArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "run", "Run a benchmark suite (default benchmarks/suites/paper.yaml) and write the report");
+  sub->add_option("suite", args->suite, "Suite YAML file (default: the paper suite)");
+  sub->add_option("--out,-o", args->out, "Output directory (default: results/SUITE_NAME)");
+  sub->add_option("--seeds", args->seeds, "Override the number of Monte-Carlo seeds")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--jobs,-j", args->jobs, "Worker processes (default: number of CPUs)")
+      ->check(CLI::PositiveNumber);
+  sub->add_flag("--quick", args->quick, "Smoke profile: 2 seeds, sweep {0.4, 0.6, 0.8}");
+  sub->add_option("--shard", args->shard,
+                  "Run only shard K of N (K/N, 1-based) and write DIR/cases/shard-K-of-N.jsonl");
+  sub->add_flag("--no-figures", args->no_figures, "Skip the gnuplot figures");
+  return [args]() { return run(*args); };
+});
+
+}  // namespace
+}  // namespace motomu::cli

@@ -1,0 +1,103 @@
+#pragma once
+/// @file runner.hpp
+/// Runs a suite: cases -> worker processes -> results -> report. One simulation per
+/// (scenario, excitation, seed) is shared by every estimator (identical noise); each estimator
+/// replays that log sample by sample. A case's result depends only on its inputs, so results
+/// are identical for any number of workers and any order (apart from wall-clock timing).
+
+#include <functional>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "motomu/harness/results.hpp"
+#include "motomu/harness/suite.hpp"
+
+namespace motomu {
+struct Scenario;
+}
+
+namespace motomu::harness {
+
+/// A unit of work for a worker: cases of one simulation group (one simulation, several
+/// estimators). `cost` orders the dispatch (longest first).
+struct Task {
+  std::vector<int> case_ids;
+  double cost = 0.0;
+};
+
+/// Executes the cases of one task (all from the same simulation group) and returns one result
+/// per case in the same order. Must not throw for case failures (those are failed results).
+using TaskFunction = std::function<std::vector<CaseResult>(const std::vector<CaseSpec>&)>;
+/// Called after each finished task with (cases done, cases total).
+using ProgressFunction = std::function<void(int, int)>;
+
+/// Runs `tasks` in `jobs` forked worker processes (jobs = 0: in this process), dispatching
+/// longest first to whichever worker is free. A worker that dies (signal, exit) turns the cases
+/// of its task into failed results naming the signal, and is replaced. Results are returned
+/// sorted by case id.
+std::vector<CaseResult> runTasks(const std::vector<CaseSpec>& cases, std::vector<Task> tasks,
+                                 const TaskFunction& fn, int jobs,
+                                 const ProgressFunction& progress = {});
+
+/// Relative cost of one replay of an estimator type, used only to order the dispatch (heavy
+/// tasks first, so the cheap ones fill the gaps at the end): types starting with "mhe" 50,
+/// everything else 1. Measured costs are in the summary (compute_s).
+double estimatorCostWeight(const std::string& type);
+
+/// Splits the cases into tasks: per simulation group one task per heavy estimator (weight > 1)
+/// and one task for all light estimators together (they share one simulation).
+std::vector<Task> makeTasks(const RunInfo& info, const std::vector<CaseSpec>& cases);
+
+/// The loaded suite: its RunInfo and the scenarios (excitation and seed set per case).
+class SuiteRunner {
+ public:
+  explicit SuiteRunner(const Suite& suite);
+  ~SuiteRunner();
+  const RunInfo& info() const { return info_; }
+  const Suite& suite() const { return suite_; }
+  /// Runs the cases of one task (the TaskFunction of the real suite). Keeps the last
+  /// simulation so that consecutive tasks of one group simulate once.
+  std::vector<CaseResult> runTask(const std::vector<CaseSpec>& cases);
+
+ private:
+  struct Cache;
+  Suite suite_;
+  RunInfo info_;
+  std::vector<Scenario> scenarios_;
+  std::unique_ptr<Cache> cache_;
+};
+
+struct RunOptions {
+  std::string out_dir;
+  int jobs = 1;     ///< worker processes (0: in-process, for debugging)
+  int shard_k = 1;  ///< run shard K of N (1-based)
+  int shard_n = 1;
+  bool progress = false;  ///< progress bar on stderr
+  bool figures = true;
+};
+
+struct RunOutput {
+  RunInfo info;
+  std::vector<CaseResult> results;  ///< sorted by case id (this shard's cases only)
+  nlohmann::ordered_json summary;   ///< empty for a partial shard
+  double wall_time_s = 0.0;
+  std::vector<std::string> warnings;
+  std::string shard_file;
+};
+
+/// Runs a suite (or one shard of it) and writes the outputs: always DIR/cases/shard-K-of-N.jsonl;
+/// for a whole run (N = 1) also the report (summary.json, tables, traces, figures).
+RunOutput runSuite(const Suite& suite, const RunOptions& options);
+
+/// Combines the shard files found in DIR/cases/*.jsonl of every dir (or given directly as
+/// files) into the outputs of one run in `out_dir`. Throws InputError when the shards belong
+/// to different suites/settings, a case appears twice or a case is missing.
+RunOutput mergeShards(const std::vector<std::string>& inputs, const std::string& out_dir,
+                      bool figures = true);
+
+/// A progress bar on stderr ("\r[#####.....] 12/40 cases, 0:35 elapsed, ETA 1:10").
+ProgressFunction stderrProgressBar();
+
+}  // namespace motomu::harness

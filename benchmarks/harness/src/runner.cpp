@@ -1,0 +1,384 @@
+/// @file runner.cpp
+/// Suite loading (RunInfo), case execution (simulate once per group, replay every estimator),
+/// tasks, `motomu run` and `motomu merge` logic. Rules in docs/harness.md.
+#include "motomu/harness/runner.hpp"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <set>
+
+#include "motomu/harness/registry.hpp"
+#include "motomu/harness/report.hpp"
+#include "motomu/harness/summary.hpp"
+#include "motomu/models/error.hpp"
+#include "motomu/models/scenario.hpp"
+#include "motomu/models/simulation.hpp"
+
+namespace motomu::harness {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+/// Friction steps of a scenario: schedule entries with t > 0 that change lambda_mux (1 before
+/// the first entry), at most at the end of the run.
+ScenarioInfo scenarioInfo(const Scenario& sc, long long base_seed) {
+  ScenarioInfo info;
+  info.file = sc.source;
+  info.name = sc.name;
+  info.base_seed = base_seed;
+  info.duration_s = sc.duration;
+  double lambda = 1.0;
+  for (const auto& f : sc.friction) {
+    if (f.t <= 0.0) {
+      lambda = f.lambda_mux;
+      info.initial_lambda = lambda;
+      continue;
+    }
+    if (f.t > sc.duration) break;
+    if (f.lambda_mux == lambda) continue;
+    info.step_times.push_back(f.t);
+    info.step_lambda.push_back(f.lambda_mux);
+    lambda = f.lambda_mux;
+  }
+  return info;
+}
+
+/// mu-kappa curves of both tyres of the first scenario at their static loads, for every
+/// lambda_mux of its schedule (1.0 included), kappa in [-0.3, 0.3].
+std::vector<TyreCurve> tyreCurves(const Scenario& sc, const ScenarioInfo& si) {
+  std::set<double> lambdas = {1.0, si.initial_lambda};
+  for (double l : si.step_lambda) lambdas.insert(l);
+  const WheelLoads<double> loads = loadsFromAcceleration(sc.bike, 0.0);
+  std::vector<TyreCurve> out;
+  for (auto it = lambdas.rbegin(); it != lambdas.rend(); ++it) {
+    for (int wheel : {1, 2}) {
+      MfTyre tyre = wheel == 1 ? sc.front_tyre : sc.rear_tyre;
+      tyre.setScaling("LMUX", *it);
+      TyreCurve c;
+      c.tyre = wheel == 1 ? "front" : "rear";
+      c.fz = wheel == 1 ? loads.front : loads.rear;
+      c.lambda_mux = *it;
+      for (int k = -120; k <= 120; ++k) {
+        const double kappa = k * 0.0025;
+        const auto f = pureLongitudinalForce<double>(tyre, c.fz, kappa, 0.0, sc.initial_speed);
+        c.kappa.push_back(kappa);
+        c.mu.push_back(f.fx / c.fz);
+      }
+      out.push_back(std::move(c));
+    }
+  }
+  return out;
+}
+
+std::string describeEvents(const SimulationResult& sim) {
+  std::string s;
+  for (const auto& e : sim.events) {
+    if (e.type != SimulationEventType::kWheelie && e.type != SimulationEventType::kStoppie) {
+      continue;
+    }
+    if (!s.empty()) s += "; ";
+    s += fmt::format("{} at t = {:.3f} s", toString(e.type), e.t);
+  }
+  return s;
+}
+
+}  // namespace
+
+struct SuiteRunner::Cache {
+  int group = -1;
+  std::shared_ptr<SimulationResult> sim;
+  std::string error;
+};
+
+SuiteRunner::SuiteRunner(const Suite& suite) : suite_(suite), cache_(new Cache) {
+  info_.suite_name = suite.name;
+  info_.suite_file = suite.file;
+  for (const auto& e : suite.estimators) {
+    info_.estimator_names.push_back(e.name);
+    info_.estimator_types.push_back(e.type);
+  }
+  for (const auto& path : suite.scenarios) {
+    Scenario sc = Scenario::fromYamlFile(path);
+    if (suite.duration_s) sc.duration = *suite.duration_s;
+    sc.validate();
+    const long long base = suite.base_seed ? *suite.base_seed : static_cast<long long>(sc.seed);
+    info_.scenarios.push_back(scenarioInfo(sc, base));
+    scenarios_.push_back(std::move(sc));
+  }
+  info_.excitations = suite.excitations();
+  info_.sweep_size = static_cast<int>(suite.sweep.size());
+  info_.reference_index = suite.referenceIndex();
+  info_.seeds = suite.seeds;
+  info_.band = suite.metrics.band;
+  info_.rmse_skip_s = suite.metrics.rmse_skip_s;
+  info_.required_fraction = suite.required_fraction;
+  info_.trace_rate_hz = suite.trace_rate_hz;
+  info_.tyre_curves = tyreCurves(scenarios_.front(), info_.scenarios.front());
+}
+
+SuiteRunner::~SuiteRunner() = default;
+
+std::vector<CaseResult> SuiteRunner::runTask(const std::vector<CaseSpec>& cases) {
+  std::vector<CaseResult> out;
+  if (cases.empty()) return out;
+  const CaseSpec& first = cases.front();
+  // One simulation per group, kept for the next task of the same group.
+  if (cache_->group != first.group) {
+    cache_->group = first.group;
+    cache_->sim.reset();
+    cache_->error.clear();
+    try {
+      Scenario sc = scenarios_[first.scenario];
+      sc.setExcitation(first.excitation);
+      sc.seed = static_cast<std::uint64_t>(first.seed);
+      cache_->sim = std::make_shared<SimulationResult>(simulate(sc));
+      if (cache_->sim->stopped_early) {
+        cache_->error = "simulation stopped early: " + describeEvents(*cache_->sim);
+      } else if (!cache_->sim->log.hasTruth() || cache_->sim->log.samples.empty()) {
+        cache_->error = "simulation produced no samples with truth";
+      }
+    } catch (const std::exception& e) {
+      cache_->error = std::string("simulation failed: ") + e.what();
+    }
+  }
+  const ScenarioInfo& si = info_.scenarios[first.scenario];
+  MetricOptions mopt = suite_.metrics;
+  for (const CaseSpec& c : cases) {
+    CaseResult r;
+    r.id = c.id;
+    r.estimator = info_.estimator_names[c.estimator];
+    if (!cache_->error.empty()) {
+      r.message = cache_->error;
+      out.push_back(std::move(r));
+      continue;
+    }
+    const SimulationResult& sim = *cache_->sim;
+    const MeasurementLog& log = sim.log;
+    const std::size_t n = log.samples.size();
+    std::vector<double> t(n), mu_true(n), mu_hat(n), sigma(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      t[i] = log.samples[i].t;
+      mu_true[i] = log.truth[i].mu_max;
+    }
+    for (const auto& seg : sim.segments) {
+      if (seg.complete) r.achieved_excitation.push_back(seg.excitation_log);
+    }
+    try {
+      const EstimatorSpec& spec = suite_.estimators[c.estimator];
+      std::unique_ptr<Estimator> est =
+          estimatorRegistry().build(ConfigMap(spec.config, spec.file, spec.prefix));
+      for (std::size_t i = 0; i < n; ++i) {
+        const auto t0 = Clock::now();
+        const Estimate e = est->update(log.samples[i]);
+        const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+        mu_hat[i] = e.mu_max;
+        sigma[i] = e.mu_sigma;
+        r.update_us.add(us);
+        r.compute_s += us * 1e-6;
+        if (e.iterations > 0) r.iterations.add(e.iterations);
+        ++r.statuses[toString(e.status)];
+      }
+    } catch (const std::exception& e) {
+      r.message = std::string("estimator failed: ") + e.what();
+      out.push_back(std::move(r));
+      continue;
+    }
+    r.ok = true;
+    r.simulated_s = n > 1 ? t.back() - t.front() : 0.0;
+    r.metrics = computeRunMetrics(t, mu_true, mu_hat, si.step_times, mopt);
+    if (c.trace) {
+      // Decimated to trace_rate_hz: a sample is kept when it reaches the next output time.
+      const double dt = 1.0 / info_.trace_rate_hz;
+      double next_t = t.front();
+      std::size_t seg = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (t[i] + 1e-9 < next_t) continue;
+        next_t += dt * std::max(1.0, std::floor((t[i] + 1e-9 - next_t) / dt) + 1.0);
+        while (seg + 1 < sim.segments.size() && sim.segments[seg + 1].t_start <= t[i]) ++seg;
+        TraceRow row;
+        row.t = t[i];
+        row.mu_true = mu_true[i];
+        row.mu_hat = mu_hat[i];
+        row.mu_sigma = sigma[i];
+        row.mu1 = log.truth[i].mu1;
+        row.mu2 = log.truth[i].mu2;
+        row.T1 = log.samples[i].T1;
+        row.T2 = log.samples[i].T2;
+        row.lambda_mux = log.truth[i].lambda_mux;
+        row.excitation = sim.segments.empty() || sim.segments[seg].t_start > t[i]
+                             ? 0.0
+                             : sim.segments[seg].excitation_log;
+        r.trace.push_back(row);
+      }
+    }
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+double estimatorCostWeight(const std::string& type) {
+  return type.rfind("mhe", 0) == 0 ? 50.0 : 1.0;
+}
+
+std::vector<Task> makeTasks(const RunInfo& info, const std::vector<CaseSpec>& cases) {
+  std::vector<Task> tasks;
+  std::map<int, Task> light;  // group -> task of the light estimators
+  std::vector<int> order;     // groups in id order
+  for (const CaseSpec& c : cases) {
+    const double duration = info.scenarios[c.scenario].duration_s;
+    const double w = estimatorCostWeight(info.estimator_types[c.estimator]);
+    if (w > 1.0) {
+      tasks.push_back({{c.id}, w * duration});
+    } else {
+      if (!light.count(c.group)) order.push_back(c.group);
+      light[c.group].case_ids.push_back(c.id);
+      light[c.group].cost += w * duration;
+    }
+  }
+  for (int g : order) tasks.push_back(light[g]);
+  return tasks;
+}
+
+ProgressFunction stderrProgressBar() {
+  const auto t0 = Clock::now();
+  return [t0](int done, int total) {
+    const double el = secondsSince(t0);
+    const int width = 30;
+    const int filled = total > 0 ? width * done / total : width;
+    std::string bar(filled, '#');
+    bar += std::string(width - filled, '.');
+    auto mmss = [](double s) {
+      const int v = static_cast<int>(std::lround(s));
+      return fmt::format("{}:{:02d}", v / 60, v % 60);
+    };
+    std::string eta = done > 0 && done < total ? ", ETA " + mmss(el * (total - done) / done) : "";
+    std::cerr << fmt::format("\r[{}] {}/{} cases, {} elapsed{}   ", bar, done, total, mmss(el), eta)
+              << (done == total ? "\n" : "") << std::flush;
+  };
+}
+
+RunOutput runSuite(const Suite& suite, const RunOptions& options) {
+  if (options.shard_n < 1 || options.shard_k < 1 || options.shard_k > options.shard_n) {
+    throw InputError("", 0, "shard", "expected K/N with 1 <= K <= N");
+  }
+  const auto t0 = Clock::now();
+  suite.validateEstimators();
+  SuiteRunner runner(suite);
+  RunOutput out;
+  out.info = runner.info();
+  const std::vector<CaseSpec> all = enumerateCases(out.info);
+  std::vector<CaseSpec> mine;
+  std::vector<int> ids;
+  for (const auto& c : all) {
+    if (inShard(c, options.shard_k, options.shard_n)) {
+      mine.push_back(c);
+      ids.push_back(c.id);
+    }
+  }
+  std::vector<Task> tasks = makeTasks(out.info, mine);
+  ProgressFunction progress;
+  if (options.progress) progress = stderrProgressBar();
+  out.results = runTasks(
+      all, tasks, [&](const std::vector<CaseSpec>& c) { return runner.runTask(c); }, options.jobs,
+      progress);
+  for (auto& r : out.results) {
+    if (r.estimator.empty()) r.estimator = out.info.estimator_names[all[r.id].estimator];
+  }
+  out.wall_time_s = secondsSince(t0);
+  const fs::path dir(options.out_dir);
+  fs::create_directories(dir / "cases");
+  // Stale shard files of an earlier run would be merged by mistake: remove them.
+  for (const auto& entry : fs::directory_iterator(dir / "cases")) {
+    if (entry.path().extension() == ".jsonl" && options.shard_n == 1) fs::remove(entry.path());
+  }
+  out.shard_file = (dir / "cases" / shardFileName(options.shard_k, options.shard_n)).string();
+  writeShardFile(out.shard_file, out.info, options.shard_k, options.shard_n, ids, out.results,
+                 out.wall_time_s);
+  if (options.shard_n == 1) {
+    out.summary = buildSummary(out.info, out.results, out.wall_time_s, options.jobs);
+    out.warnings =
+        writeReport(options.out_dir, out.info, out.results, out.summary, options.figures);
+  }
+  return out;
+}
+
+RunOutput mergeShards(const std::vector<std::string>& inputs, const std::string& out_dir,
+                      bool figures) {
+  std::vector<std::string> files;
+  for (const auto& in : inputs) {
+    const fs::path p(in);
+    if (fs::is_directory(p / "cases")) {
+      std::vector<std::string> found;
+      for (const auto& e : fs::directory_iterator(p / "cases")) {
+        if (e.path().extension() == ".jsonl") found.push_back(e.path().string());
+      }
+      std::sort(found.begin(), found.end());
+      if (found.empty()) throw InputError(in, 0, "", "no shard files in " + (p / "cases").string());
+      files.insert(files.end(), found.begin(), found.end());
+    } else if (fs::is_regular_file(p)) {
+      files.push_back(p.string());
+    } else {
+      throw InputError(in, 0, "", "neither a run directory (with cases/) nor a shard file");
+    }
+  }
+  if (files.empty()) throw InputError("", 0, "", "nothing to merge");
+  RunOutput out;
+  std::map<int, std::string> owner;
+  std::string reference;
+  std::set<std::pair<int, int>> shards;
+  int n_of = 0;
+  for (const auto& f : files) {
+    ShardFile s = readShardFile(f);
+    const std::string fp = s.info.toJson().dump();
+    if (reference.empty()) {
+      reference = fp;
+      out.info = s.info;
+      n_of = s.n;
+    } else if (fp != reference) {
+      throw InputError(f, 1, "run", "shard of a different suite or settings than " + files.front());
+    }
+    if (!shards.insert({s.k, s.n}).second) {
+      throw InputError(f, 1, "shard", fmt::format("shard {}/{} given twice", s.k, s.n));
+    }
+    for (auto& r : s.results) {
+      auto [it, fresh] = owner.emplace(r.id, f);
+      if (!fresh) {
+        throw InputError(f, 0, "", fmt::format("case {} is also in {}", r.id, it->second));
+      }
+      out.results.push_back(std::move(r));
+    }
+    out.wall_time_s += s.wall_time_s;
+  }
+  const int total = out.info.caseCount();
+  if (static_cast<int>(out.results.size()) != total) {
+    std::string missing;
+    if (n_of > 0) {
+      for (int k = 1; k <= n_of; ++k) {
+        if (!shards.count({k, n_of})) missing += fmt::format(" {}/{}", k, n_of);
+      }
+    }
+    throw InputError(files.front(), 0, "",
+                     fmt::format("the shards hold {} of {} cases{}", out.results.size(), total,
+                                 missing.empty() ? "" : " (missing shards:" + missing + ")"));
+  }
+  std::sort(out.results.begin(), out.results.end(),
+            [](const CaseResult& a, const CaseResult& b) { return a.id < b.id; });
+  out.summary = buildSummary(out.info, out.results, out.wall_time_s, 0);
+  out.warnings = writeReport(out_dir, out.info, out.results, out.summary, figures);
+  return out;
+}
+
+}  // namespace motomu::harness

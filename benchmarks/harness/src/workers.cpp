@@ -1,0 +1,235 @@
+/// @file workers.cpp
+/// Worker processes: fork, one task pipe and one result pipe per worker. The parent writes a
+/// task index ("123\n"); the worker answers with one JSON line {"task": i, "results": [...]}.
+/// Dispatch is dynamic (the next task goes to the first free worker) in the order of `tasks`
+/// after sorting by cost, longest first. Never threads: Ipopt's MUMPS is not thread-safe.
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <deque>
+#include <map>
+#include <stdexcept>
+
+#include "motomu/harness/runner.hpp"
+
+namespace motomu::harness {
+
+namespace {
+
+using nlohmann::json;
+
+std::vector<CaseResult> failedResults(const std::vector<CaseSpec>& cases,
+                                      const std::vector<int>& ids, const std::string& message,
+                                      const RunInfo* info = nullptr) {
+  std::vector<CaseResult> out;
+  for (int id : ids) {
+    CaseResult r;
+    r.id = id;
+    r.estimator = info ? info->estimator_names[cases[id].estimator] : "";
+    r.ok = false;
+    r.message = message;
+    out.push_back(r);
+  }
+  return out;
+}
+
+std::vector<CaseResult> runOne(const std::vector<CaseSpec>& cases, const Task& task,
+                               const TaskFunction& fn) {
+  std::vector<CaseSpec> specs;
+  for (int id : task.case_ids) specs.push_back(cases[id]);
+  try {
+    std::vector<CaseResult> r = fn(specs);
+    if (r.size() != specs.size()) throw std::logic_error("task returned a wrong result count");
+    return r;
+  } catch (const std::exception& e) {
+    return failedResults(cases, task.case_ids, std::string("task failed: ") + e.what());
+  }
+}
+
+bool writeAll(int fd, const std::string& s) {
+  std::size_t done = 0;
+  while (done < s.size()) {
+    const ssize_t n = write(fd, s.data() + done, s.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return false;
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+struct Worker {
+  pid_t pid = -1;
+  int task_fd = -1;    ///< parent writes task indices
+  int result_fd = -1;  ///< parent reads result lines
+  std::string buffer;
+  int task = -1;  ///< task in flight, -1 if idle
+};
+
+/// The worker's loop: read task indices from `in`, answer on `out`, until EOF.
+[[noreturn]] void workerMain(int in, int out, const std::vector<CaseSpec>& cases,
+                             const std::vector<Task>& tasks, const TaskFunction& fn) {
+  std::string buf;
+  char chunk[256];
+  for (;;) {
+    std::size_t nl;
+    while ((nl = buf.find('\n')) == std::string::npos) {
+      const ssize_t n = read(in, chunk, sizeof chunk);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) _exit(0);
+      buf.append(chunk, static_cast<std::size_t>(n));
+    }
+    const int index = std::stoi(buf.substr(0, nl));
+    buf.erase(0, nl + 1);
+    const std::vector<CaseResult> results = runOne(cases, tasks[index], fn);
+    json line = {{"task", index}, {"results", json::array()}};
+    for (const auto& r : results) line["results"].push_back(toJson(r));
+    if (!writeAll(out, line.dump() + "\n")) _exit(3);
+  }
+}
+
+}  // namespace
+
+std::vector<CaseResult> runTasks(const std::vector<CaseSpec>& cases, std::vector<Task> tasks,
+                                 const TaskFunction& fn, int jobs,
+                                 const ProgressFunction& progress) {
+  std::stable_sort(tasks.begin(), tasks.end(),
+                   [](const Task& a, const Task& b) { return a.cost > b.cost; });
+  int total = 0;
+  for (const auto& t : tasks) total += static_cast<int>(t.case_ids.size());
+  std::vector<CaseResult> results;
+  int done = 0;
+  auto collect = [&](std::vector<CaseResult> r) {
+    done += static_cast<int>(r.size());
+    for (auto& x : r) results.push_back(std::move(x));
+    if (progress) progress(done, total);
+  };
+  if (jobs <= 0) {
+    for (const auto& t : tasks) collect(runOne(cases, t, fn));
+  } else {
+    // A worker that died must not kill us with SIGPIPE when we write its next task.
+    struct sigaction ignore {
+    }, old{};
+    ignore.sa_handler = SIG_IGN;
+    sigaction(SIGPIPE, &ignore, &old);
+    std::vector<Worker> workers;
+    auto spawn = [&]() {
+      int to_worker[2], from_worker[2];
+      if (pipe(to_worker) != 0 || pipe(from_worker) != 0) {
+        throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+      }
+      std::fflush(nullptr);
+      const pid_t pid = fork();
+      if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+      if (pid == 0) {
+        for (const auto& w : workers) {
+          if (w.task_fd >= 0) close(w.task_fd);
+          if (w.result_fd >= 0) close(w.result_fd);
+        }
+        close(to_worker[1]);
+        close(from_worker[0]);
+        signal(SIGPIPE, SIG_DFL);
+        workerMain(to_worker[0], from_worker[1], cases, tasks, fn);
+      }
+      close(to_worker[0]);
+      close(from_worker[1]);
+      Worker w;
+      w.pid = pid;
+      w.task_fd = to_worker[1];
+      w.result_fd = from_worker[0];
+      return w;
+    };
+    std::size_t next = 0;
+    const int n_workers = std::min<int>(jobs, static_cast<int>(tasks.size()));
+    for (int i = 0; i < n_workers; ++i) workers.push_back(spawn());
+    auto dispatch = [&](Worker& w) {
+      while (next < tasks.size()) {
+        const int index = static_cast<int>(next++);
+        if (writeAll(w.task_fd, std::to_string(index) + "\n")) {
+          w.task = index;
+          return;
+        }
+        // The worker is gone; its death is noticed on the result pipe. Requeue the task.
+        --next;
+        return;
+      }
+      // Nothing left: close the task pipe so the worker exits.
+      close(w.task_fd);
+      w.task_fd = -1;
+    };
+    for (auto& w : workers) dispatch(w);
+    auto alive = [&]() {
+      for (const auto& w : workers) {
+        if (w.result_fd >= 0) return true;
+      }
+      return false;
+    };
+    while (alive()) {
+      std::vector<pollfd> fds;
+      std::vector<std::size_t> index;
+      for (std::size_t i = 0; i < workers.size(); ++i) {
+        if (workers[i].result_fd >= 0) {
+          fds.push_back({workers[i].result_fd, POLLIN, 0});
+          index.push_back(i);
+        }
+      }
+      if (poll(fds.data(), fds.size(), -1) < 0) {
+        if (errno == EINTR) continue;
+        throw std::runtime_error(std::string("poll: ") + std::strerror(errno));
+      }
+      for (std::size_t f = 0; f < fds.size(); ++f) {
+        if (!(fds[f].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+        Worker& w = workers[index[f]];
+        char chunk[65536];
+        const ssize_t n = read(w.result_fd, chunk, sizeof chunk);
+        if (n < 0 && errno == EINTR) continue;
+        if (n > 0) {
+          w.buffer.append(chunk, static_cast<std::size_t>(n));
+          std::size_t nl;
+          while ((nl = w.buffer.find('\n')) != std::string::npos) {
+            const json line = json::parse(w.buffer.substr(0, nl));
+            w.buffer.erase(0, nl + 1);
+            std::vector<CaseResult> r;
+            for (const auto& x : line.at("results")) r.push_back(caseResultFromJson(x));
+            collect(std::move(r));
+            w.task = -1;
+            dispatch(w);
+          }
+          continue;
+        }
+        // EOF: the worker exited (normally after its task pipe closed, or it died).
+        close(w.result_fd);
+        w.result_fd = -1;
+        if (w.task_fd >= 0) close(w.task_fd);
+        w.task_fd = -1;
+        int status = 0;
+        waitpid(w.pid, &status, 0);
+        if (w.task >= 0) {
+          std::string why = WIFSIGNALED(status)
+                                ? "signal " + std::to_string(WTERMSIG(status)) + " (" +
+                                      strsignal(WTERMSIG(status)) + ")"
+                                : "exit status " + std::to_string(WEXITSTATUS(status));
+          collect(failedResults(cases, tasks[w.task].case_ids, "worker process died: " + why));
+          w.task = -1;
+        }
+        if (next < tasks.size()) {
+          Worker fresh = spawn();
+          w = fresh;
+          dispatch(w);
+        }
+      }
+    }
+    sigaction(SIGPIPE, &old, nullptr);
+  }
+  std::sort(results.begin(), results.end(),
+            [](const CaseResult& a, const CaseResult& b) { return a.id < b.id; });
+  return results;
+}
+
+}  // namespace motomu::harness
