@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <cstdlib>
 #include <sstream>
 
 namespace motomu {
@@ -27,12 +28,22 @@ std::string describe(const YAML::Node& node) {
 
 bool parseDouble(const std::string& text, double& out) {
   if (text.empty()) return false;
-  std::istringstream in(text);
-  in.imbue(std::locale::classic());
-  in >> out;
-  if (in.fail()) return false;
-  in >> std::ws;
-  return in.eof();
+  // YAML spellings of the non-finite values parse, so that they are reported as non-finite.
+  if (text == ".nan" || text == ".NaN" || text == ".NAN") {
+    out = std::nan("");
+    return true;
+  }
+  if (text == ".inf" || text == "+.inf" || text == ".Inf") {
+    out = HUGE_VAL;
+    return true;
+  }
+  if (text == "-.inf" || text == "-.Inf") {
+    out = -HUGE_VAL;
+    return true;
+  }
+  char* end = nullptr;
+  out = std::strtod(text.c_str(), &end);
+  return end != text.c_str() && *end == '\0';
 }
 }  // namespace
 
