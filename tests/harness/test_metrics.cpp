@@ -133,6 +133,20 @@ TEST(Metrics, StepAtTheFirstSampleIsTheInitialCondition) {
   EXPECT_DOUBLE_EQ(m.convergedFraction(), 1.0);
 }
 
+TEST(Metrics, SampleJustBeforeTheStepTimeWithinRoundingBelongsToTheStep) {
+  std::vector<double> t = {0.0, 0.1, 0.2, 0.30000000000000004 - 1e-15, 0.4, 0.5};
+  std::vector<double> mu = {1.0, 1.0, 1.0, 0.5, 0.5, 0.5};
+  std::vector<double> hat = {1.0, 1.0, 1.0, 0.5, 0.5, 0.5};
+  const RunMetrics m = computeRunMetrics(t, mu, hat, {0.30000000000000004}, {0.1, 0.0});
+  ASSERT_EQ(m.windows.size(), 2u);
+  EXPECT_DOUBLE_EQ(m.windows[1].mu_before, 1.0);
+  EXPECT_DOUBLE_EQ(m.windows[1].mu_after, 0.5);
+  EXPECT_EQ(m.windows[1].samples, 3);
+  ASSERT_TRUE(m.windows[1].converged);
+  EXPECT_GE(*m.windows[1].delay_s, 0.0);
+  EXPECT_LT(*m.windows[1].delay_s, 1e-12);
+}
+
 TEST(Metrics, NanEstimateIsOutsideTheBandAndVoidsRmse) {
   Trace tr(4.0, 1.0);
   tr.setTrue(1.0, 0.5);

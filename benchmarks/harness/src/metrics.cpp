@@ -21,6 +21,8 @@ double RunMetrics::convergedFraction() const {
 }
 
 namespace {
+constexpr double kTimeTol = 1e-9;  ///< s
+
 /// |mu_hat - mu_true| <= band * mu_true; false for NaN.
 bool inBand(double mu_true, double mu_hat, double band) {
   return std::abs(mu_hat - mu_true) <= band * mu_true;
@@ -38,7 +40,7 @@ WindowMetrics windowMetrics(const std::vector<double>& t, const std::vector<doub
   w.mu_before = begin > 0 ? mu_true[begin - 1] : mu_true[begin];
   for (std::size_t i = begin; i < end; ++i) {
     if (inBand(mu_true[i], mu_hat[i], band)) {
-      w.first_entry_s = t[i] - t_s;
+      w.first_entry_s = std::max(0.0, t[i] - t_s);
       break;
     }
   }
@@ -47,7 +49,7 @@ WindowMetrics windowMetrics(const std::vector<double>& t, const std::vector<doub
   while (j > begin && inBand(mu_true[j - 1], mu_hat[j - 1], band)) --j;
   if (j < end) {
     w.converged = true;
-    w.delay_s = t[j] - t_s;
+    w.delay_s = std::max(0.0, t[j] - t_s);
   }
   return w;
 }
@@ -65,12 +67,14 @@ RunMetrics computeRunMetrics(const std::vector<double>& t, const std::vector<dou
   // Observable steps: t0 < t_s <= t_last (a step at the first sample is the initial condition).
   std::vector<double> steps;
   for (double ts : step_times) {
-    if (ts > t0 && ts <= t_last) steps.push_back(ts);
+    if (ts > t0 + kTimeTol && ts <= t_last + kTimeTol) steps.push_back(ts);
   }
   std::sort(steps.begin(), steps.end());
   // Window boundaries as sample indices: first sample with t >= t_s.
+  // A sample within kTimeTol of t_s counts as at t_s (sample times are sums of steps).
   auto firstAtOrAfter = [&](double ts) {
-    return static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), ts) - t.begin());
+    return static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), ts - kTimeTol) -
+                                    t.begin());
   };
   const std::size_t first_step = steps.empty() ? t.size() : firstAtOrAfter(steps.front());
   if (first_step > 0) {

@@ -55,7 +55,8 @@ WindowMetrics windowMetrics(const std::vector<double>& t, const std::vector<doub
 /// All metrics of a run. `step_times` are the instants t_s of the friction steps (ascending);
 /// a step at or after the last sample time is not observable and is skipped; a step before or
 /// at the first sample is not a step (it is the initial condition). The window of step k is
-/// the samples with t_s(k) <= t < t_s(k+1) (the last window runs to the end of the run).
+/// the samples with t_s(k) <= t < t_s(k+1) (the last window runs to the end of the run); a
+/// sample time within 1e-9 s of t_s counts as at t_s (delays are clamped at 0).
 RunMetrics computeRunMetrics(const std::vector<double>& t, const std::vector<double>& mu_true,
                              const std::vector<double>& mu_hat,
                              const std::vector<double>& step_times, const MetricOptions& options);

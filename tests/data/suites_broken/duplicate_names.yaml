@@ -1,0 +1,6 @@
+name: broken
+scenarios: s.yaml
+estimators:
+  - {type: ekf, name: same}
+  - type: ekf-paper
+    name: same

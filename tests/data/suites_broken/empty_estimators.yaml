@@ -1,0 +1,3 @@
+name: broken
+scenarios: s.yaml
+estimators: []

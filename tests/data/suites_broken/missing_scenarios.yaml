@@ -1,0 +1,3 @@
+name: broken
+estimators:
+  - {type: ekf, name: a}

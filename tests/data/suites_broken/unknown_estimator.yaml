@@ -1,0 +1,4 @@
+name: broken
+scenarios: s.yaml
+estimators:
+  - no-such-estimator

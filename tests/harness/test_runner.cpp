@@ -1,0 +1,283 @@
+/// @file test_runner.cpp
+/// Worker processes, determinism across job counts, shards + merge, failure reporting.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "motomu/harness/report.hpp"
+#include "motomu/harness/runner.hpp"
+#include "motomu/harness/summary.hpp"
+#include "motomu/models/error.hpp"
+
+namespace motomu::harness {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::ordered_json;
+
+std::vector<CaseSpec> fakeCases(int n) {
+  std::vector<CaseSpec> cases(n);
+  for (int i = 0; i < n; ++i) {
+    cases[i].id = i;
+    cases[i].group = i / 2;
+  }
+  return cases;
+}
+
+/// A deterministic fake case: its numbers depend on the id only. Case 7 kills its worker,
+/// case 9 throws.
+std::vector<CaseResult> fakeTask(const std::vector<CaseSpec>& specs) {
+  std::vector<CaseResult> out;
+  for (const auto& c : specs) {
+    if (c.id == 7) raise(SIGKILL);
+    if (c.id == 9) throw std::runtime_error("boom");
+    CaseResult r;
+    r.id = c.id;
+    r.estimator = "fake";
+    r.ok = true;
+    r.metrics.rmse = 1.0 / (c.id + 3);
+    r.metrics.steps = c.id;
+    out.push_back(r);
+  }
+  return out;
+}
+
+std::string dumpAll(const std::vector<CaseResult>& results) {
+  std::string s;
+  for (const auto& r : results) s += toJson(r).dump() + "\n";
+  return s;
+}
+
+TEST(Workers, SameResultsForAnyJobCountAndFailuresReported) {
+  const auto cases = fakeCases(12);
+  std::vector<Task> tasks;
+  for (int g = 0; g < 6; ++g) tasks.push_back({{2 * g, 2 * g + 1}, static_cast<double>(g % 3)});
+  const auto one = runTasks(cases, tasks, fakeTask, 1);
+  ASSERT_EQ(one.size(), 12u);
+  for (int i = 0; i < 12; ++i) EXPECT_EQ(one[i].id, i);
+  // Case 7 killed its worker: both cases of that task fail with the signal, the rest go on.
+  EXPECT_FALSE(one[6].ok);
+  EXPECT_FALSE(one[7].ok);
+  EXPECT_NE(one[7].message.find("worker process died: signal 9"), std::string::npos)
+      << one[7].message;
+  EXPECT_FALSE(one[9].ok);
+  EXPECT_EQ(one[9].message, "task failed: boom");
+  EXPECT_TRUE(one[11].ok);
+  EXPECT_DOUBLE_EQ(*one[11].metrics.rmse, 1.0 / 14);
+  int progress_calls = 0, last_done = 0;
+  const auto two = runTasks(cases, tasks, fakeTask, 2, [&](int done, int total) {
+    ++progress_calls;
+    EXPECT_EQ(total, 12);
+    EXPECT_GT(done, last_done);
+    last_done = done;
+  });
+  EXPECT_EQ(dumpAll(two), dumpAll(one));
+  EXPECT_EQ(progress_calls, 6);
+  EXPECT_EQ(last_done, 12);
+  EXPECT_EQ(dumpAll(runTasks(cases, tasks, fakeTask, 5)), dumpAll(one));
+}
+
+TEST(Workers, TasksAreSplitByCost) {
+  RunInfo info;
+  info.estimator_names = {"a", "m", "b"};
+  info.estimator_types = {"ekf-paper", "mhe", "ekf"};
+  info.scenarios.resize(1);
+  info.scenarios[0].duration_s = 10;
+  info.excitations = {0.5, 0.8};
+  info.sweep_size = 2;
+  info.reference_index = 1;
+  info.seeds = 2;
+  const auto cases = enumerateCases(info);
+  const auto tasks = makeTasks(info, cases);
+  // Per group: one MHE task and one task with both EKFs.
+  ASSERT_EQ(tasks.size(), 8u);
+  int heavy = 0;
+  for (const auto& t : tasks) {
+    if (t.case_ids.size() == 1) {
+      ++heavy;
+      EXPECT_EQ(cases[t.case_ids[0]].estimator, 1);
+      EXPECT_GT(t.cost, 2 * 10.0);
+    } else {
+      ASSERT_EQ(t.case_ids.size(), 2u);
+      EXPECT_EQ(cases[t.case_ids[0]].group, cases[t.case_ids[1]].group);
+    }
+  }
+  EXPECT_EQ(heavy, 4);
+}
+
+/// The shipped smoke suite (26 s sawtooth, EKFs, 2 seeds, 2 grid points).
+Suite smokeSuite() {
+  return Suite::fromFile(std::string(MOTOMU_DATA_DIR) + "/benchmarks/suites/smoke.yaml");
+}
+
+std::string readFile(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+fs::path tempDir(const std::string& name) {
+  const fs::path d =
+      fs::temp_directory_path() / ("motomu_" + name + "_" + std::to_string(getpid()));
+  fs::remove_all(d);
+  return d;
+}
+
+/// Everything in a run directory that must not depend on jobs, shards or order.
+void expectSameOutputs(const fs::path& a, const fs::path& b) {
+  EXPECT_EQ(stripTiming(readSummaryJson((a / "summary.json").string())),
+            stripTiming(readSummaryJson((b / "summary.json").string())));
+  for (const char* f :
+       {"comparison_steps.csv", "comparison_sweep.csv", "traces/ekf.csv", "traces/ekf-paper.csv"}) {
+    EXPECT_EQ(readFile(a / f), readFile(b / f)) << f;
+  }
+}
+
+TEST(Runner, JobsOneAndTwoGiveIdenticalResults) {
+  const Suite suite = smokeSuite();
+  const fs::path d1 = tempDir("jobs1"), d2 = tempDir("jobs2");
+  RunOptions o;
+  o.figures = false;
+  o.out_dir = d1.string();
+  o.jobs = 1;
+  const RunOutput r1 = runSuite(suite, o);
+  o.out_dir = d2.string();
+  o.jobs = 2;
+  const RunOutput r2 = runSuite(suite, o);
+  ASSERT_EQ(r1.results.size(), 8u);  // 2 excitations x 2 seeds x 2 estimators
+  for (const auto& r : r1.results) EXPECT_TRUE(r.ok) << r.message;
+  EXPECT_EQ(stripTiming(r1.summary), stripTiming(r2.summary));
+  expectSameOutputs(d1, d2);
+  // The reference is on the grid: 2 steps per run, 2 seeds.
+  const json& e = r1.summary["estimators"]["ekf"];
+  ASSERT_EQ(e["steps"].size(), 2u);
+  EXPECT_EQ(e["steps"][0]["runs"], 2);
+  EXPECT_DOUBLE_EQ(e["steps"][0]["t"].get<double>(), 12.0);
+  EXPECT_DOUBLE_EQ(e["steps"][0]["lambda_after"].get<double>(), 0.6);
+  EXPECT_EQ(e["sweep"].size(), 2u);
+  EXPECT_EQ(e["sweep"][1]["steps"], 4);
+  // The seeds differ (noise), the simulation is shared by the estimators.
+  const std::string t_ekf = readFile(d1 / "traces/ekf.csv");
+  EXPECT_GT(t_ekf.size(), 1000u);
+  fs::remove_all(d1);
+  fs::remove_all(d2);
+}
+
+TEST(Runner, ShardsMergeToTheSameOutputs) {
+  const Suite suite = smokeSuite();
+  const fs::path whole = tempDir("whole"), s1 = tempDir("shard1"), s2 = tempDir("shard2"),
+                 s3 = tempDir("shard3"), merged = tempDir("merged");
+  RunOptions o;
+  o.figures = false;
+  o.jobs = 2;
+  o.out_dir = whole.string();
+  runSuite(suite, o);
+  o.jobs = 1;
+  o.shard_n = 3;
+  const fs::path dirs[] = {s1, s2, s3};
+  std::size_t n = 0;
+  for (int k = 1; k <= 3; ++k) {
+    o.shard_k = k;
+    o.out_dir = dirs[k - 1].string();
+    const RunOutput r = runSuite(suite, o);
+    EXPECT_TRUE(r.summary.is_null());
+    EXPECT_TRUE(fs::exists(r.shard_file));
+    n += r.results.size();
+  }
+  EXPECT_EQ(n, 8u);
+  // Incomplete: an error naming the missing shard.
+  try {
+    mergeShards({s1.string(), s3.string()}, merged.string(), false);
+    FAIL() << "merge of 2 of 3 shards must fail";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("missing shards: 2/3"), std::string::npos) << e.what();
+  }
+  // Twice the same shard: an error.
+  EXPECT_THROW(
+      mergeShards({s1.string(), s1.string(), s2.string(), s3.string()}, merged.string(), false),
+      InputError);
+  const RunOutput m = mergeShards({s3.string(), s1.string(), s2.string()}, merged.string(), false);
+  EXPECT_EQ(m.results.size(), 8u);
+  expectSameOutputs(whole, merged);
+  // A whole run's own cases directory merges too (regenerates the report).
+  const fs::path again = tempDir("again");
+  mergeShards({whole.string()}, again.string(), false);
+  expectSameOutputs(whole, again);
+  for (const auto& d : {whole, s1, s2, s3, merged, again}) fs::remove_all(d);
+}
+
+TEST(Runner, ShardsOfDifferentSuitesDoNotMerge) {
+  Suite a = smokeSuite();
+  Suite b = smokeSuite();
+  b.seeds = 1;
+  const fs::path da = tempDir("suite_a"), db = tempDir("suite_b"), out = tempDir("mixed");
+  RunOptions o;
+  o.figures = false;
+  o.shard_n = 2;
+  o.shard_k = 1;
+  o.out_dir = da.string();
+  runSuite(a, o);
+  o.shard_k = 2;
+  o.out_dir = db.string();
+  runSuite(b, o);
+  try {
+    mergeShards({da.string(), db.string()}, out.string(), false);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("different suite or settings"), std::string::npos);
+  }
+  for (const auto& d : {da, db, out}) fs::remove_all(d);
+}
+
+TEST(Runner, FailingSimulationIsReportedNotCounted) {
+  // An excitation the manoeuvre rejects: every case fails with the reason, none converges.
+  Suite s = smokeSuite();
+  s.sweep = {0.8, 1.5};
+  const fs::path d = tempDir("failing");
+  RunOptions o;
+  o.figures = false;
+  o.out_dir = d.string();
+  const RunOutput r = runSuite(s, o);
+  const json& e = r.summary["estimators"]["ekf"];
+  EXPECT_EQ(e["failed_cases"].size(), 2u);  // 2 seeds at e = 1.5
+  EXPECT_NE(e["failed_cases"][0]["message"].get<std::string>().find("simulation failed"),
+            std::string::npos);
+  EXPECT_DOUBLE_EQ(e["sweep"][1]["converged_fraction"].get<double>(), 0.0);
+  EXPECT_EQ(e["sweep"][1]["steps"], 4);
+  EXPECT_TRUE(e["sweep"][1]["delay_median_s"].is_null());
+  EXPECT_TRUE(e["excitation_threshold"].is_null());  // the top of the grid fails
+  EXPECT_EQ(r.summary["cases"]["failed"], 4);
+  const std::string md = readFile(d / "comparison.md");
+  EXPECT_NE(md.find("4 of 8 cases failed"), std::string::npos) << md;
+  fs::remove_all(d);
+}
+
+TEST(Cli, RunShardsAndMergeFromTheCommandLine) {
+  const fs::path d = tempDir("cli");
+  const std::string cli = MOTOMU_CLI;
+  const std::string suite = std::string(MOTOMU_DATA_DIR) + "/benchmarks/suites/smoke.yaml";
+  const std::string base = cli + " run " + suite + " --no-figures --seeds 1 --jobs 2 ";
+  ASSERT_EQ(std::system((base + "--out " + (d / "a").string() + " > /dev/null").c_str()), 0);
+  ASSERT_EQ(
+      std::system((base + "--shard 1/2 --out " + (d / "b").string() + " > /dev/null").c_str()), 0);
+  ASSERT_EQ(
+      std::system((base + "--shard 2/2 --out " + (d / "b").string() + " > /dev/null").c_str()), 0);
+  ASSERT_EQ(std::system((cli + " merge " + (d / "b").string() + " --no-figures > " +
+                         (d / "merge.txt").string())
+                            .c_str()),
+            0);
+  expectSameOutputs(d / "a", d / "b");
+  EXPECT_NE(readFile(d / "merge.txt").find("| ekf-paper | ekf-paper |"), std::string::npos);
+  EXPECT_NE(
+      std::system((base + "--shard 3/2 --out " + (d / "c").string() + " 2> /dev/null").c_str()), 0);
+  fs::remove_all(d);
+}
+
+}  // namespace
+}  // namespace motomu::harness

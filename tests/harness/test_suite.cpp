@@ -1,0 +1,151 @@
+/// @file test_suite.cpp
+/// Suite files: defaults, grid rules, the shipped suites, and bad files with their messages.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "motomu/harness/suite.hpp"
+#include "motomu/models/error.hpp"
+
+namespace motomu::harness {
+namespace {
+
+const std::string kBroken = std::string(MOTOMU_TEST_DATA_DIR) + "/suites_broken/";
+
+/// The message of the InputError that loading `file` throws ("" if it does not throw).
+std::string errorOf(const std::string& file) {
+  try {
+    Suite::fromFile(kBroken + file);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Suite, DefaultGridAndQuickProfile) {
+  const std::vector<double> g = Suite::defaultSweep();
+  ASSERT_EQ(g.size(), 14u);
+  EXPECT_DOUBLE_EQ(g.front(), 0.30);
+  EXPECT_DOUBLE_EQ(g[6], 0.60);  // exact decimal values, no accumulated rounding
+  EXPECT_DOUBLE_EQ(g[10], 0.80);
+  EXPECT_DOUBLE_EQ(g.back(), 0.95);
+  Suite s;
+  s.sweep = g;
+  EXPECT_EQ(s.referenceIndex(), 10);  // 0.8 lies on the grid: reused, not rerun
+  EXPECT_EQ(s.excitations().size(), 14u);
+  s.applyQuick();
+  EXPECT_EQ(s.seeds, 2);
+  EXPECT_EQ(s.sweep, (std::vector<double>{0.4, 0.6, 0.8}));
+  s.reference_excitation = 0.75;  // off the grid: appended, not part of the sweep
+  ASSERT_EQ(s.excitations().size(), 4u);
+  EXPECT_EQ(s.referenceIndex(), 3);
+  EXPECT_FALSE(s.onGrid(3));
+  EXPECT_TRUE(s.onGrid(2));
+}
+
+TEST(Suite, ShippedPaperSuite) {
+  const Suite s = Suite::fromFile(std::string(MOTOMU_DATA_DIR) + "/benchmarks/suites/paper.yaml");
+  EXPECT_EQ(s.name, "paper");
+  ASSERT_EQ(s.estimators.size(), 3u);
+  EXPECT_EQ(s.estimators[0].name, "ekf-paper");
+  EXPECT_EQ(s.estimators[1].name, "ekf");
+  EXPECT_EQ(s.estimators[2].name, "mhe");
+  EXPECT_EQ(s.estimators[2].type, "mhe");
+  EXPECT_EQ(s.seeds, 20);
+  EXPECT_EQ(s.sweep, Suite::defaultSweep());
+  EXPECT_DOUBLE_EQ(s.reference_excitation, 0.8);
+  EXPECT_DOUBLE_EQ(s.metrics.band, 0.10);
+  ASSERT_EQ(s.scenarios.size(), 1u);
+  EXPECT_NE(s.scenarios[0].find("paper_sawtooth.yaml"), std::string::npos);
+  s.validateEstimators();
+}
+
+TEST(Suite, InlineEstimatorsAndRangeSweep) {
+  const std::string dir = std::filesystem::path(testing::TempDir()).lexically_normal().string();
+  const std::string path = (std::filesystem::path(dir) / "inline_suite.yaml").string();
+  std::ofstream(path) << "name: two-ekfs\n"
+                         "scenarios: [a.yaml, /abs/b.yaml]\n"
+                         "estimators:\n"
+                         "  - {type: ekf, name: ekf-a}\n"
+                         "  - {type: ekf, name: ekf-b, options: {}}\n"
+                         "sweep: {from: 0.5, to: 0.7, step: 0.1}\n"
+                         "seeds: 3\n"
+                         "base_seed: 100\n"
+                         "band: 0.05\n";
+  const Suite s = Suite::fromFile(path);
+  ASSERT_EQ(s.estimators.size(), 2u);
+  EXPECT_EQ(s.estimators[0].type, "ekf");
+  EXPECT_EQ(s.estimators[1].name, "ekf-b");
+  EXPECT_EQ(s.sweep, (std::vector<double>{0.5, 0.6, 0.7}));
+  EXPECT_EQ(s.referenceIndex(), 3);  // 0.8 not on this grid
+  EXPECT_EQ(*s.base_seed, 100);
+  EXPECT_DOUBLE_EQ(s.metrics.band, 0.05);
+  EXPECT_EQ(s.scenarios[0], (std::filesystem::path(dir) / "a.yaml").string());  // relative
+  EXPECT_EQ(s.scenarios[1], "/abs/b.yaml");
+}
+
+TEST(Suite, BadFilesNameFileLineAndKey) {
+  EXPECT_EQ(errorOf("unknown_key.yaml")
+                .rfind(kBroken + "unknown_key.yaml:5: key 'sweeps': "
+                                 "unknown key",
+                       0),
+            0u)
+      << errorOf("unknown_key.yaml");
+  EXPECT_EQ(errorOf("bad_band.yaml"),
+            kBroken + "bad_band.yaml:5: key 'band': value 1.5 out of range [0.0001, 0.99]");
+  EXPECT_EQ(errorOf("duplicate_names.yaml"),
+            kBroken +
+                "duplicate_names.yaml:5: key 'estimators[1]': duplicate estimator name "
+                "'same' (give each entry a unique 'name:')");
+  EXPECT_EQ(errorOf("sweep_reversed.yaml"),
+            kBroken + "sweep_reversed.yaml:7: key 'sweep.to': must not be below 'from'");
+  EXPECT_EQ(errorOf("sweep_not_a_number.yaml"),
+            kBroken +
+                "sweep_not_a_number.yaml:5: key 'sweep[1]': expected a finite number, "
+                "got 'high'");
+  EXPECT_NE(errorOf("sweep_duplicate.yaml").find("key 'sweep': duplicate excitation value 0.4"),
+            std::string::npos)
+      << errorOf("sweep_duplicate.yaml");
+  EXPECT_EQ(errorOf("missing_scenarios.yaml"),
+            kBroken +
+                "missing_scenarios.yaml:1: key 'scenarios': required: a scenario file or "
+                "a list of them");
+  EXPECT_NE(errorOf("unknown_estimator.yaml").find("no estimator named 'no-such-estimator'"),
+            std::string::npos);
+  EXPECT_EQ(errorOf("seeds_fraction.yaml"),
+            kBroken + "seeds_fraction.yaml:5: key 'seeds': expected an integer, got '2.5'");
+  EXPECT_EQ(errorOf("estimator_typo.yaml")
+                .rfind(kBroken + "estimator_typo.yaml:5: key 'estimators[0].nmae': unknown key", 0),
+            0u)
+      << errorOf("estimator_typo.yaml");
+  EXPECT_EQ(errorOf("estimator_no_type.yaml"),
+            kBroken +
+                "estimator_no_type.yaml:4: key 'estimators[0].type': required string is "
+                "missing");
+  EXPECT_EQ(errorOf("empty_estimators.yaml"),
+            kBroken +
+                "empty_estimators.yaml:3: key 'estimators': expected a non-empty list of "
+                "estimator names or inline configs");
+  EXPECT_NE(errorOf("no_such_file.yaml").find("cannot open file"), std::string::npos);
+}
+
+TEST(Suite, BadEstimatorOptionsFailBeforeAnyCase) {
+  const std::string path = testing::TempDir() + "/bad_options.yaml";
+  std::ofstream(path) << "name: bad\n"
+                         "scenarios: a.yaml\n"
+                         "estimators:\n"
+                         "  - {type: ekf, name: e, options: {no_such_option: 1}}\n";
+  const Suite s = Suite::fromFile(path);
+  try {
+    s.validateEstimators();
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no_such_option"), std::string::npos) << e.what();
+    EXPECT_EQ(e.file(), path);
+  }
+}
+
+}  // namespace
+}  // namespace motomu::harness
