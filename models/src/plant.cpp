@@ -263,7 +263,14 @@ StepOutcome Plant::advance(double torque_front, double torque_rear, const PlantE
   const double hs = options_.step / out.substeps;
   const double torque[2] = {torque_front, torque_rear};
   PlantState<double> x = x_;
-  auto stage = [&](const PlantState<double>& xs) {
+  // Friction-brake projection: a braking (negative) torque cannot spin a wheel backwards, so
+  // a stage or step state with omega_i < 0 under T_i < 0 is projected onto omega_i = 0 (locked).
+  auto project = [&](PlantState<double>& xs) {
+    if (torque_front < 0.0 && xs(kOmega1) < 0.0) xs(kOmega1) = 0.0;
+    if (torque_rear < 0.0 && xs(kOmega2) < 0.0) xs(kOmega2) = 0.0;
+  };
+  auto stage = [&](PlantState<double> xs) {
+    project(xs);
     const PlantEvaluation e = evaluate(xs, torque_front, torque_rear);
     out.wheelie = out.wheelie || e.lift_off_front();
     out.stoppie = out.stoppie || e.lift_off_rear();
@@ -279,12 +286,7 @@ StepOutcome Plant::advance(double torque_front, double torque_rear, const PlantE
     const PlantState<double> k3 = stage(x + 0.5 * hs * k2);
     const PlantState<double> k4 = stage(x + hs * k3);
     x += (hs / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-    // Friction-brake projection: a braking torque cannot spin the wheel backwards; if the
-    // step ends with omega_i < 0 under T_i < 0 the wheel is locked, omega_i = 0.
-    for (int w = 0; w < 2; ++w) {
-      const int idx = w == 0 ? kOmega1 : kOmega2;
-      if (x(idx) < 0.0 && torque[w] < 0.0) x(idx) = 0.0;
-    }
+    project(x);
   }
   for (int w = 0; w < 2; ++w) {
     const int idx = w == 0 ? kOmega1 : kOmega2;

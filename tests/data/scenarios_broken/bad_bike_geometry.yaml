@@ -1,0 +1,11 @@
+name: broken
+mass: 270.0
+wheelbase: 1.448
+cg_to_rear: 2.0
+cg_height: 0.640
+inertia_front: 0.600
+inertia_rear: 0.800
+radius_front: 0.294
+radius_rear: 0.299
+drag_area: 0.467
+rolling_resistance: 0.015

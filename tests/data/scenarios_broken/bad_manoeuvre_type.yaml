@@ -1,0 +1,3 @@
+duration: 10
+manoeuvre:
+  type: zigzag

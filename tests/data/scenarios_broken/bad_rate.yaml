@@ -1,0 +1,4 @@
+duration: 10
+step: 0.001
+sensors:
+  rate: 300

@@ -1,0 +1,3 @@
+initial_speed: 20
+step: 0.001
+duration: fast

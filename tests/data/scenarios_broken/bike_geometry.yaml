@@ -1,0 +1,2 @@
+duration: 10
+bike: bad_bike_geometry.yaml

@@ -1,0 +1,4 @@
+duration: 10
+manoeuvre:
+  type: sawtooth
+  excitation: 1.5

@@ -1,0 +1,3 @@
+duration: 30
+friction:
+  - {t: 0, lambda_mux: 0}

@@ -1,0 +1,2 @@
+duration: 10
+manoeuvre: sawtooth

@@ -1,0 +1,2 @@
+duration: 10
+bike: no_such_bike.yaml

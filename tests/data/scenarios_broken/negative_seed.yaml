@@ -1,0 +1,2 @@
+duration: 10
+seed: -3

@@ -1,0 +1,2 @@
+duration: 10
+initial_speed: 500

@@ -1,0 +1,4 @@
+duration: 2
+manoeuvre:
+  type: torque_csv
+  file: torque_nan.csv

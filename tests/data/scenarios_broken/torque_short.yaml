@@ -1,0 +1,4 @@
+duration: 10
+manoeuvre:
+  type: torque_csv
+  file: torque_short.csv

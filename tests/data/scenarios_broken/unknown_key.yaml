@@ -1,0 +1,2 @@
+initial_speed: 20
+duraton: 10

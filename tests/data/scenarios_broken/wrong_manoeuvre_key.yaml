@@ -1,0 +1,4 @@
+duration: 10
+manoeuvre:
+  type: coast_down
+  excitation: 0.8

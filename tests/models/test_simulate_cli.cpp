@@ -1,0 +1,123 @@
+/// @file test_simulate_cli.cpp
+/// Runs `motomu simulate` (MOTOMU_CLI): the log header and row count, the summary, the
+/// --excitation / --seed overrides, and exit code 2 with a file/line/key message on bad input.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "motomu/models/log.hpp"
+
+namespace motomu {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int exit_code;
+  std::string out;
+  std::string err;
+};
+
+fs::path tempDir() {
+  const fs::path d = fs::temp_directory_path() /
+                     ("motomu_test_simulate_cli_" + std::to_string(static_cast<long>(::getpid())));
+  fs::create_directories(d);
+  return d;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+Result run(const std::string& args) {
+  const fs::path d = tempDir();
+  const std::string cmd = std::string("'") + MOTOMU_CLI + "' " + args + " >'" +
+                          (d / "out.txt").string() + "' 2>'" + (d / "err.txt").string() + "'";
+  const int status = std::system(cmd.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(d / "out.txt"), slurp(d / "err.txt")};
+}
+
+/// A short sawtooth with one friction step, next to the shipped data (default bike/tyres).
+std::string shortScenario() {
+  const fs::path p = tempDir() / "short.yaml";
+  std::ofstream(p) << "name: short\n"
+                      "initial_speed: 20\n"
+                      "duration: 4\n"
+                      "manoeuvre: {type: sawtooth, excitation: 0.7}\n"
+                      "friction:\n"
+                      "  - {t: 2.0, lambda_mux: 0.6}\n"
+                      "seed: 3\n";
+  return p.string();
+}
+
+TEST(SimulateCli, WritesTheLogAndPrintsTheSummary) {
+  const std::string out = (tempDir() / "log.csv").string();
+  const Result r = run("simulate '" + shortScenario() + "' --out '" + out + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream in(out);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header,
+            "t,T1,T2,ax,omega1,omega2,vx,omega1_true,omega2_true,mu_max,lambda_mux,kappa1,"
+            "kappa2,Fx1,Fx2,Fz1,Fz2,mu1,mu2");
+  const MeasurementLog log = readLogCsv(out);
+  EXPECT_EQ(log.samples.size(), 4001u);
+  EXPECT_TRUE(log.hasTruth());
+  EXPECT_DOUBLE_EQ(log.truth.back().lambda_mux, 0.6);
+  for (const char* part :
+       {"scenario   short", "speed      min", "friction   mu_max", "2.000 s: 1.00 -> 0.60",
+        "manoeuvre  sawtooth, e = 0.700", "segments   2 complete",
+        "max|mu_i|/mu_max at each ramp end", "events     none", "4001 rows"}) {
+    EXPECT_NE(r.out.find(part), std::string::npos) << part << "\n" << r.out;
+  }
+}
+
+TEST(SimulateCli, ExcitationAndSeedOverrides) {
+  const std::string a = (tempDir() / "a.csv").string(), b = (tempDir() / "b.csv").string();
+  const Result ra = run("simulate '" + shortScenario() + "' --out '" + a + "' --excitation 0.5");
+  ASSERT_EQ(ra.exit_code, 0) << ra.err;
+  EXPECT_NE(ra.out.find("e = 0.500"), std::string::npos) << ra.out;
+  const Result rb = run("simulate '" + shortScenario() + "' --out '" + b +
+                        "' --excitation 0.5 --seed 9 --no-truth");
+  ASSERT_EQ(rb.exit_code, 0) << rb.err;
+  EXPECT_NE(rb.out.find("seed 9"), std::string::npos) << rb.out;
+  const MeasurementLog la = readLogCsv(a), lb = readLogCsv(b);
+  EXPECT_FALSE(lb.hasTruth());
+  ASSERT_EQ(la.samples.size(), lb.samples.size());
+  EXPECT_EQ(la.samples[100].T2, lb.samples[100].T2);  // same torques
+  EXPECT_NE(la.samples[100].ax, lb.samples[100].ax);  // other noise
+}
+
+TEST(SimulateCli, BadInputExitsWithTwoAndNamesFileLineKey) {
+  const std::string out = (tempDir() / "never.csv").string();
+  const std::string bad =
+      std::string(MOTOMU_TEST_DATA_DIR) + "/scenarios_broken/unknown_nested_key.yaml";
+  const Result r = run("simulate '" + bad + "' --out '" + out + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("unknown_nested_key.yaml:5"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("key 'sensors.noise.omgea1'"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+
+  const Result e = run("simulate '" + shortScenario() + "' --out '" + out + "' --excitation 2");
+  EXPECT_EQ(e.exit_code, 2);
+  EXPECT_NE(e.err.find("--excitation"), std::string::npos) << e.err;
+
+  const Result missing = run("simulate '" + shortScenario() + "'");  // no --out
+  EXPECT_NE(missing.exit_code, 0);
+
+  const Result nofile = run("simulate /nonexistent/scenario.yaml --out '" + out + "'");
+  EXPECT_EQ(nofile.exit_code, 2);
+  EXPECT_NE(nofile.err.find("/nonexistent/scenario.yaml"), std::string::npos) << nofile.err;
+}
+
+}  // namespace
+}  // namespace motomu
