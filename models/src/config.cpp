@@ -2,9 +2,9 @@
 #include "motomu/models/config.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <cstdlib>
 #include <sstream>
 
 namespace motomu {
@@ -54,8 +54,7 @@ YAML::Node loadYamlFile(const std::string& path) {
     YAML::Node node = YAML::Load(in);
     return node;
   } catch (const YAML::Exception& e) {
-    throw InputError(path, e.mark.line >= 0 ? e.mark.line + 1 : 0, "",
-                     "invalid YAML: " + e.msg);
+    throw InputError(path, e.mark.line >= 0 ? e.mark.line + 1 : 0, "", "invalid YAML: " + e.msg);
   }
 }
 
@@ -66,11 +65,18 @@ std::string resolvePath(const std::string& path, const std::string& relative_to_
   return (fs::path(relative_to_file).parent_path() / p).lexically_normal().string();
 }
 
+namespace {
+/// An absent key yields an invalid yaml-cpp node, which throws on assignment: replace it (and
+/// null) by a fresh empty mapping before it is stored.
+YAML::Node mappingOrEmpty(const YAML::Node& node) {
+  if (!node.IsDefined() || node.IsNull()) return YAML::Node(YAML::NodeType::Map);
+  return node;
+}
+}  // namespace
+
 ConfigMap::ConfigMap(YAML::Node node, std::string file, std::string prefix)
-    : node_(std::move(node)), file_(std::move(file)), prefix_(std::move(prefix)) {
-  if (!node_.IsDefined() || node_.IsNull()) {
-    node_ = YAML::Node(YAML::NodeType::Map);
-  } else if (!node_.IsMap()) {
+    : node_(mappingOrEmpty(node)), file_(std::move(file)), prefix_(std::move(prefix)) {
+  if (!node_.IsMap()) {
     failAt(node_, file_, prefix_, "expected a mapping of key: value, got " + describe(node_));
   }
 }
@@ -213,10 +219,12 @@ std::vector<double> ConfigMap::numberList(const std::string& key) const {
 }
 
 ConfigMap ConfigMap::map(const std::string& key) const {
-  const YAML::Node n = get(key);
-  if (n.IsDefined() && !n.IsNull() && !n.IsMap()) {
-    fail(key, "expected a mapping, got " + describe(n));
+  if (!has(key)) {
+    used_.insert(key);
+    return ConfigMap(YAML::Node(), file_, qualified(key));
   }
+  const YAML::Node n = get(key);
+  if (!n.IsMap()) fail(key, "expected a mapping, got " + describe(n));
   return ConfigMap(n, file_, qualified(key));
 }
 

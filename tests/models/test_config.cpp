@@ -30,6 +30,19 @@ TEST(Config, ReadsNumbersStringsListsAndDefaults) {
   m.finish();
 }
 
+TEST(Config, AbsentOrNullSubMapIsEmpty) {
+  const ConfigMap m = parse("present: {x: 1}\nnull_map:\n");
+  const ConfigMap absent = m.map("absent");
+  EXPECT_FALSE(absent.has("x"));
+  EXPECT_DOUBLE_EQ(absent.number("x", 4.0), 4.0);
+  absent.finish();
+  m.map("null_map").finish();
+  EXPECT_EQ(m.map("present").integer("x", 0, 0, 9), 1);
+  m.finish();
+  EXPECT_NE(messageOf([&] { parse("a: 3\n").map("a"); }).find("expected a mapping"),
+            std::string::npos);
+}
+
 TEST(Config, UnknownKeyNamesFileLineAndKey) {
   const ConfigMap m = parse("a: 1\n\nspeling: 2\n");
   m.number("a");
@@ -65,8 +78,7 @@ TEST(Config, TypeErrorsSayWhatWasExpected) {
 TEST(Config, ChoiceListsTheAlternatives) {
   const ConfigMap m = parse("law: quadratic\n");
   const std::string msg = messageOf([&] { m.choice("law", "full", {"full", "linear"}); });
-  EXPECT_NE(msg.find("expected one of {full, linear}, got 'quadratic'"), std::string::npos)
-      << msg;
+  EXPECT_NE(msg.find("expected one of {full, linear}, got 'quadratic'"), std::string::npos) << msg;
 }
 
 TEST(Config, MissingFileAndSyntaxErrorsNameTheFile) {
