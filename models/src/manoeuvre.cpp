@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -224,31 +225,44 @@ struct RampEnd {
   double tyre_mu_max = 0;  ///< lambda mu_peak,i(F_zi) at the end
   double mu_other = 0.0;   ///< mu of the other wheel
   double mu_max = 0.0;     ///< plant.muMax() at the end
+  bool past_peak = false;  ///< dF_xi/dkappa_i < 0 at the end: the tyre is beyond its peak
 };
 
 /// A ramp law: torques at sample j of the ramp for a peak P and the current speed.
 using RampLaw = std::function<TorqueCommand(std::int64_t j, double peak, double vx)>;
 
-/// Simulates samples 0..n-1 of a ramp on a copy of the plant and evaluates the last one.
+/// Simulates samples 0..n-1 of a ramp on a copy of the plant and evaluates the last one. A
+/// lift-off at the end of the ramp (or on the way, if the plant stops on lift-off) means the
+/// peak was too high.
 RampEnd simulateRamp(Plant plant, const RampLaw& law, std::int64_t n, double peak, int wheel) {
   RampEnd out;
+  const bool stop = plant.options().stop_on_lift_off;
   for (std::int64_t j = 0; j < n; ++j) {
     const TorqueCommand u = law(j, peak, plant.state()(kVx));
     const PlantEvaluation e = plant.evaluate(u.front, u.rear);
-    if (e.lift_off_front() || e.lift_off_rear()) {
+    if ((stop || j == n - 1) && (e.lift_off_front() || e.lift_off_rear())) {
       out.lifted = true;
       return out;
     }
     if (j == n - 1) {
-      const double mu1 = e.forces.fx1 / e.fz1, mu2 = e.forces.fx2 / e.fz2;
+      const double mu1 = tractionCoefficient(e.forces.fx1, e.fz1);
+      const double mu2 = tractionCoefficient(e.forces.fx2, e.fz2);
       out.mu = wheel == 1 ? mu1 : mu2;
       out.mu_other = wheel == 1 ? mu2 : mu1;
       out.tyre_mu_max = plant.tyrePeakFriction(wheel, wheel == 1 ? e.fz1 : e.fz2);
       out.mu_max = plant.muMax();
+      // Slope of the tyre curve at the end-of-ramp slip (central difference).
+      const MfTyre& tyre = wheel == 1 ? plant.frontTyre() : plant.rearTyre();
+      const double fz = wheel == 1 ? e.fz1 : e.fz2;
+      const double kappa = wheel == 1 ? e.forces.kappa1 : e.forces.kappa2;
+      const double vx = plant.state()(kVx), dk = 1e-6;
+      const double slope = pureLongitudinalForce<double>(tyre, fz, kappa + dk, 0.0, vx).fx -
+                           pureLongitudinalForce<double>(tyre, fz, kappa - dk, 0.0, vx).fx;
+      out.past_peak = fz > 0.0 && slope < 0.0;
       return out;
     }
     const StepOutcome s = plant.advance(u.front, u.rear, &e);
-    if (s.wheelie || s.stoppie) {
+    if (stop && (s.wheelie || s.stoppie)) {
       out.lifted = true;
       return out;
     }
@@ -262,42 +276,81 @@ struct ShootResult {
   bool converged = false;
 };
 
-/// Chooses the ramp peak P >= 0 so that |mu_i(end)| = min(e mu_peak,i(end), cap) to `tol`:
-/// first the quasi-static guess p0, then P1 = P0 / (1 + f0) and secant steps on
-/// f(P) = |mu_i(end)| / target(end) - 1 (each f is one simulated ramp on a plant copy).
+/// Chooses the ramp peak P >= 0 so that |mu_i(end)| = min(e mu_peak,i(end), cap) to `tol`.
+/// f(P) = |mu_i(end)| / target(end) - 1 (each f is one simulated ramp on a plant copy) rises
+/// with P up to the tyre's peak and falls beyond it (the wheel spins up or locks), so the
+/// search keeps a bracket [lo, hi] on the rising branch: lo = the largest P with f < 0 below
+/// the peak, hi = the smallest P with f > 0, past the peak (dF_x/dkappa < 0 at the end of the
+/// ramp, or more torque and less mu than a smaller P) or lifting a wheel. Steps: P0 = the
+/// quasi-static guess, then secant (or P / (1 + f) with one point), regula falsi inside a bracket,
+/// bisection when a step leaves it.
 ShootResult shootPeak(const Plant& plant, const RampLaw& law, std::int64_t n, int wheel, double e,
                       double cap, double p0, double tol, int max_iterations) {
+  struct Point {
+    double p, f;
+  };
+  std::vector<Point> rising;  // points with f < 0 on the rising branch, by evaluation order
+  double lo = 0.0, f_lo = -1.0, hi = std::numeric_limits<double>::infinity(), f_hi = 0.0;
+  bool hi_rising = false;  // hi is a point with f > 0 (not a past-peak or lifted one)
+  std::vector<Point> all;
   ShootResult best;
   double best_f = std::numeric_limits<double>::infinity();
-  double pa = std::max(p0, 0.0), fa = 0.0;
-  bool have_a = false;
-  double p = pa;
+  double p = std::max(p0, 0.0);
   for (int it = 0; it < max_iterations; ++it) {
     const RampEnd r = simulateRamp(plant, law, n, p, wheel);
     ++best.iterations;
-    if (r.lifted) {  // overshoot into a wheelie/stoppie: back off, no secant information
-      p *= 0.85;
-      continue;
+    if (r.lifted) {
+      if (p < hi) {
+        hi = p;
+        hi_rising = false;
+      }
+    } else {
+      const double target = std::min(e * r.tyre_mu_max, cap);
+      const double f = std::abs(r.mu) / target - 1.0;
+      if (std::abs(f) < best_f) {
+        best_f = std::abs(f);
+        best.peak = p;
+      }
+      if (std::abs(f) <= tol) {
+        best.converged = true;
+        break;
+      }
+      bool past_peak = r.past_peak;
+      for (const Point& q : all) {
+        if (q.p < p && q.f > f) past_peak = true;  // more torque, less mu: beyond the peak
+        if (q.p > p && q.f < f && q.p < hi) {      // q was beyond the peak
+          hi = q.p;
+          hi_rising = false;
+        }
+      }
+      all.push_back({p, f});
+      if (f > 0.0 || past_peak) {
+        if (p < hi) {
+          hi = p;
+          hi_rising = !past_peak;
+          f_hi = f;
+        }
+      } else if (p >= lo && p < hi) {
+        lo = p;
+        f_lo = f;
+        rising.push_back({p, f});
+      }
     }
-    const double target = std::min(e * r.tyre_mu_max, cap);
-    const double f = std::abs(r.mu) / target - 1.0;
-    if (std::abs(f) < best_f) {
-      best_f = std::abs(f);
-      best.peak = p;
+    double next;
+    if (hi_rising && !rising.empty()) {
+      next = lo - f_lo * (hi - lo) / (f_hi - f_lo);  // regula falsi
+    } else if (rising.size() >= 2) {
+      const Point& a = rising[rising.size() - 2];
+      const Point& b = rising.back();
+      next = b.f != a.f ? b.p - b.f * (b.p - a.p) / (b.f - a.f) : b.p / (1.0 + b.f);
+    } else if (!rising.empty()) {
+      next = lo / (1.0 + f_lo);  // |mu| roughly proportional to P
+    } else {
+      next = std::isfinite(hi) ? 0.5 * hi : 2.0 * p + 1.0;
     }
-    if (std::abs(f) <= tol) {
-      best.converged = true;
-      break;
-    }
-    double next = p / (1.0 + f);  // proportional step (|mu| roughly proportional to P)
-    if (have_a && f != fa) {
-      const double secant = p - f * (p - pa) / (f - fa);
-      if (std::isfinite(secant) && secant > 0) next = secant;
-    }
-    next = std::clamp(next, 0.5 * p, 2.0 * p + 1.0);
-    pa = p;
-    fa = f;
-    have_a = true;
+    if (!std::isfinite(next)) next = std::isfinite(hi) ? 0.5 * (lo + hi) : 2.0 * lo + 1.0;
+    if (std::isfinite(hi) && (next <= lo || next >= hi)) next = 0.5 * (lo + hi);
+    if (!std::isfinite(hi) && next <= lo) next = 1.5 * lo + 1.0;
     p = std::max(next, 0.0);
   }
   return best;
@@ -356,7 +409,8 @@ double liftLimit(const BikeParameters& b, int wheel) {
 
 /// Fills the end-of-ramp fields of a segment record from the main run's evaluation.
 void recordEnd(const Plant& plant, const PlantEvaluation& e, double cap, SegmentResult* rec) {
-  const double mu1 = e.forces.fx1 / e.fz1, mu2 = e.forces.fx2 / e.fz2;
+  const double mu1 = tractionCoefficient(e.forces.fx1, e.fz1);
+  const double mu2 = tractionCoefficient(e.forces.fx2, e.fz2);
   rec->achieved_mu = rec->wheel == 1 ? mu1 : mu2;
   rec->tyre_mu_max = plant.tyrePeakFriction(rec->wheel, rec->wheel == 1 ? e.fz1 : e.fz2);
   const double uncapped = rec->requested * rec->tyre_mu_max;
@@ -518,7 +572,7 @@ class BrakingController : public ManoeuvreController {
     const double lambda_end = plant.friction().at(t_end + 1e-9 * plant.step());
     const double p0 = quasiStaticEnd(plant, 1, e_, cap, lambda_end, plant.state()(kVx)).torque;
     const RampLaw ramp_law = [this](std::int64_t j, double peak, double) { return law(j, peak); };
-    const ShootResult s = shootPeak(plant, ramp_law, n_, 1, e_, cap, p0, 1e-3, 6);
+    const ShootResult s = shootPeak(plant, ramp_law, n_, 1, e_, cap, p0, 1e-3, 8);
     peak_ = s.peak;
     SegmentResult rec;
     rec.kind = SegmentKind::kBrake;

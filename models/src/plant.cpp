@@ -149,6 +149,7 @@ PlantEvaluation Plant::evaluate(const PlantState<double>& x, double torque_front
 ///   F_z1 = (m g b - S h)/p,  F_z2 = (m g a + S h)/p     (loadsFromGroundForce)
 /// is a scalar fixed point; secant iteration on r(S) = S - g(S) from the previous solution,
 /// converged when |r| <= tol (m g + |S|); bisection on [-10 m g, 10 m g] as a fallback.
+/// A load that would be <= 0 is clamped to 0 (lift-off), the other wheel then carries m g.
 PlantEvaluation Plant::evaluateWithGuess(const PlantState<double>& x, double t1, double t2,
                                          double guess) const {
   const double v_min = options_.v_min;
@@ -159,9 +160,21 @@ PlantEvaluation Plant::evaluateWithGuess(const PlantState<double>& x, double t1,
 
   double fx1 = 0, fx2 = 0, kx1 = 0, kx2 = 0;
   int evaluations = 0;
+  // Loads of S, a lifted wheel clamped to 0 (vertical balance F_z1 + F_z2 = m g kept).
+  auto loads = [&](double s) {
+    WheelLoads<double> w = loadsFromGroundForce(bike_, s);
+    if (w.front <= 0.0) {
+      w.front = 0.0;
+      w.rear = mg;
+    } else if (w.rear <= 0.0) {
+      w.rear = 0.0;
+      w.front = mg;
+    }
+    return w;
+  };
   // g(S); leaves the forces at loads(S) in fx1, fx2.
   auto g = [&](double s) {
-    const WheelLoads<double> w = loadsFromGroundForce(bike_, s);
+    const WheelLoads<double> w = loads(s);
     fx1 = fxFront(w.front, kappa1, x(kVx), &kx1);
     fx2 = fxRear(w.rear, kappa2, x(kVx), &kx2);
     ++evaluations;
@@ -217,7 +230,7 @@ PlantEvaluation Plant::evaluateWithGuess(const PlantState<double>& x, double t1,
   }
 
   PlantEvaluation e;
-  const WheelLoads<double> w = loadsFromGroundForce(bike_, s);
+  const WheelLoads<double> w = loads(s);
   e.fz1 = w.front;
   e.fz2 = w.rear;
   e.ground_force = s;

@@ -125,6 +125,7 @@ Scenario Scenario::fromYamlFile(const std::string& path) {
   s.duration = map.number("duration", s.duration, 1e-3, kMaxDuration);
   s.plant.step = map.number("step", s.plant.step, kMinStep, kMaxStep);
   s.plant.v_min = map.number("v_min", s.plant.v_min, 0.01, 10.0);
+  s.plant.stop_on_lift_off = map.choice("lift_off", "clamp", {"clamp", "stop"}) == "stop";
   s.sensors = SensorOptions::fromConfig(subMap(map, "sensors"));
   if (decimationFor(s.plant.step, s.sensors.rate) == 0) {
     const ConfigMap sensors = subMap(map, "sensors");

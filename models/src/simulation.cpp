@@ -18,11 +18,31 @@ const char* toString(SimulationEventType type) {
       return "stoppie";
     case SimulationEventType::kWheelLock:
       return "wheel-lock";
-    case SimulationEventType::kWheelRelease:
-      return "wheel-release";
   }
   return "?";
 }
+
+namespace {
+/// Opens an event when `active` becomes true and closes it when it becomes false.
+struct EventTracker {
+  SimulationEventType type;
+  int wheel;
+  int open = -1;  ///< index of the ongoing event, -1 if none
+  void update(bool active, double t, double vx, std::vector<SimulationEvent>* events) {
+    if (active && open < 0) {
+      open = static_cast<int>(events->size());
+      events->push_back({type, t, wheel, vx, t});
+    } else if (!active && open >= 0) {
+      (*events)[open].t_end = t;
+      open = -1;
+    }
+  }
+  void finish(double t, std::vector<SimulationEvent>* events) {
+    if (open >= 0) (*events)[open].t_end = t;
+    open = -1;
+  }
+};
+}  // namespace
 
 SimulationResult simulate(const Scenario& scenario) {
   scenario.validate();
@@ -32,6 +52,7 @@ SimulationResult simulate(const Scenario& scenario) {
   SensorModel sensors(scenario.sensors, scenario.seed);
   const std::unique_ptr<ManoeuvreController> controller =
       makeController(scenario.manoeuvre, scenario.initial_speed, scenario.duration);
+  const bool stop_on_lift_off = scenario.plant.stop_on_lift_off;
 
   SimulationResult r;
   r.decimation = scenario.decimation();
@@ -43,6 +64,10 @@ SimulationResult simulate(const Scenario& scenario) {
   r.log.truth.reserve(n_samples);
   r.v_min = r.v_max = plant.state()(kVx);
   double lambda_prev = plant.lambda();
+  EventTracker wheelie{SimulationEventType::kWheelie, 1};
+  EventTracker stoppie{SimulationEventType::kStoppie, 2};
+  EventTracker lock[2] = {{SimulationEventType::kWheelLock, 1},
+                          {SimulationEventType::kWheelLock, 2}};
   bool locked[2] = {false, false};
 
   for (std::int64_t k = 0;; ++k) {
@@ -55,13 +80,13 @@ SimulationResult simulate(const Scenario& scenario) {
     const TorqueCommand u = controller->command(plant);
     const PlantEvaluation e = plant.evaluate(u.front, u.rear);
     const PlantState<double>& x = plant.state();
-    if (e.lift_off_front() || e.lift_off_rear()) {
-      r.events.push_back(
-          {e.lift_off_front() ? SimulationEventType::kWheelie : SimulationEventType::kStoppie, t,
-           e.lift_off_front() ? 1 : 2, x(kVx)});
+    if (stop_on_lift_off && (e.lift_off_front() || e.lift_off_rear())) {
+      (e.lift_off_front() ? wheelie : stoppie).update(true, t, x(kVx), &r.events);
       r.stopped_early = true;
       break;
     }
+    wheelie.update(e.lift_off_front(), t, x(kVx), &r.events);
+    stoppie.update(e.lift_off_rear(), t, x(kVx), &r.events);
     controller->observe(plant, u, e);
     r.v_min = std::min(r.v_min, x(kVx));
     r.v_max = std::max(r.v_max, x(kVx));
@@ -80,8 +105,8 @@ SimulationResult simulate(const Scenario& scenario) {
       truth.fx2 = e.forces.fx2;
       truth.fz1 = e.fz1;
       truth.fz2 = e.fz2;
-      truth.mu1 = e.forces.fx1 / e.fz1;
-      truth.mu2 = e.forces.fx2 / e.fz2;
+      truth.mu1 = tractionCoefficient(e.forces.fx1, e.fz1);
+      truth.mu2 = tractionCoefficient(e.forces.fx2, e.fz2);
       r.log.truth.push_back(truth);
       r.t_end = t;
     }
@@ -91,23 +116,27 @@ SimulationResult simulate(const Scenario& scenario) {
     r.substeps += out.substeps;
     r.load_evaluations += e.load_iterations + out.load_iterations;
     const double v = plant.state()(kVx);
-    for (int w = 0; w < 2; ++w) {
-      const bool now = out.locked[w] && v > scenario.plant.lock_speed;
-      if (now && !locked[w]) {
-        r.events.push_back({SimulationEventType::kWheelLock, plant.time(), w + 1, v});
-      } else if (!out.locked[w] && locked[w]) {
-        r.events.push_back({SimulationEventType::kWheelRelease, plant.time(), w + 1, v});
-      }
-      if (now || !out.locked[w]) locked[w] = now;
-    }
-    if (out.wheelie || out.stoppie) {
-      r.events.push_back(
-          {out.wheelie ? SimulationEventType::kWheelie : SimulationEventType::kStoppie,
-           plant.time(), out.wheelie ? 1 : 2, v});
+    if (stop_on_lift_off && (out.wheelie || out.stoppie)) {
+      (out.wheelie ? wheelie : stoppie).update(true, plant.time(), v, &r.events);
       r.stopped_early = true;
       break;
     }
+    for (int w = 0; w < 2; ++w) {
+      // Locked: omega_i held at 0 by the brake. At standstill a wheel is "held", not locked:
+      // below lock_speed an ongoing lock neither starts nor ends.
+      if (!out.locked[w]) {
+        locked[w] = false;
+      } else if (v > scenario.plant.lock_speed) {
+        locked[w] = true;
+      }
+      lock[w].update(locked[w], plant.time(), v, &r.events);
+    }
   }
+  const double t_last = plant.time();
+  wheelie.finish(t_last, &r.events);
+  stoppie.finish(t_last, &r.events);
+  lock[0].finish(t_last, &r.events);
+  lock[1].finish(t_last, &r.events);
   r.segments = controller->segments();
   return r;
 }
@@ -187,12 +216,13 @@ std::string formatSummary(const Scenario& s, const SimulationResult& r) {
     std::string ev;
     int shown = 0;
     for (const auto& e : r.events) {
-      if (shown++ == 8) {
-        ev += fmt::format(", ... ({} events in all)", r.events.size());
+      if (shown++ == 6) {
+        ev += fmt::format("; ... ({} events in all)", r.events.size());
         break;
       }
-      ev += fmt::format("{}{} wheel {} at {:.3f} s (v = {:.2f} m/s)", ev.empty() ? "" : ", ",
-                        toString(e.type), e.wheel, e.t, e.vx);
+      ev +=
+          fmt::format("{}{} wheel {} at {:.3f} s (v = {:.2f} m/s, {:.3f} s long)",
+                      ev.empty() ? "" : "; ", toString(e.type), e.wheel, e.t, e.vx, e.t_end - e.t);
     }
     line("events     " + ev);
   }

@@ -209,16 +209,37 @@ Scenario torqueScenario(const std::string& name, const std::string& csv, double 
   return s;
 }
 
-TEST(Plant, DriveTorqueBeyondTheWheelieLimitEndsInAReportedWheelie) {
+TEST(Plant, DriveTorqueBeyondTheWheelieLimitIsAReportedWheelie) {
   // 1500 N m at the rear exceeds what the tyre transmits; on its way through the peak
-  // (mu_x ~ 1.36 > b/h = 1.075) the front wheel lifts.
-  const Scenario s = torqueScenario("wheelie", "t,T1,T2\n0,0,1500\n3,0,1500\n", 3.0, 20.0);
-  const SimulationResult r = simulate(s);
-  ASSERT_TRUE(allFinite(r));
-  ASSERT_TRUE(r.stopped_early);
-  EXPECT_TRUE(hasEvent(r, SimulationEventType::kWheelie, 1));
-  EXPECT_LT(r.t_end, 0.5);
-  for (const TruthSample& t : r.log.truth) ASSERT_GT(t.fz1, 0.0);  // never integrated through
+  // (mu_x ~ 1.36 > b/h = 1.075) the front wheel lifts, then the spinning tyre's force drops
+  // (mu ~ 0.8 at large slip) and it lands again.
+  Scenario s = torqueScenario("wheelie", "t,T1,T2\n0,0,1500\n3,0,1500\n", 3.0, 20.0);
+  const SimulationResult clamp = simulate(s);
+  ASSERT_TRUE(allFinite(clamp));
+  EXPECT_FALSE(clamp.stopped_early);
+  ASSERT_TRUE(hasEvent(clamp, SimulationEventType::kWheelie, 1));
+  const SimulationEvent& ev = clamp.events.front();
+  EXPECT_GT(ev.t_end, ev.t);
+  EXPECT_LT(ev.t, 0.5);
+  int lifted = 0;
+  for (const TruthSample& t : clamp.log.truth) {
+    ASSERT_GE(t.fz1, 0.0);  // a lifted wheel is clamped, never a negative load
+    if (t.fz1 == 0.0) {
+      ++lifted;
+      EXPECT_EQ(t.fx1, 0.0);
+      EXPECT_EQ(t.mu1, 0.0);
+      EXPECT_DOUBLE_EQ(t.fz2, s.bike.mass * s.bike.gravity);
+    }
+  }
+  EXPECT_EQ(lifted, static_cast<int>(std::llround((ev.t_end - ev.t) / s.plant.step)));
+
+  s.plant.stop_on_lift_off = true;
+  const SimulationResult stop = simulate(s);
+  ASSERT_TRUE(stop.stopped_early);
+  ASSERT_EQ(stop.events.size(), 1u);
+  EXPECT_EQ(stop.events[0].type, SimulationEventType::kWheelie);
+  EXPECT_DOUBLE_EQ(stop.events[0].t, ev.t);
+  for (const TruthSample& t : stop.log.truth) ASSERT_GT(t.fz1, 0.0);  // never integrated through
 }
 
 TEST(Plant, HugeTorquesStayFinite) {
@@ -231,15 +252,19 @@ TEST(Plant, HugeTorquesStayFinite) {
   }
 }
 
-TEST(Plant, HighFrictionHardBrakingEndsInAReportedStoppie) {
+TEST(Plant, HighFrictionHardBrakingIsAReportedStoppie) {
   Scenario s = quiet(ManoeuvreType::kBraking, 3.0, 20.0);
   s.manoeuvre.braking = {0.2, 0.5, 5000.0};
   s.friction = {{0.0, 2.0}};  // mu ~ 2.7: the front tyre can lift the rear wheel
-  const SimulationResult r = simulate(s);
-  ASSERT_TRUE(allFinite(r));
-  ASSERT_TRUE(r.stopped_early);
-  EXPECT_TRUE(hasEvent(r, SimulationEventType::kStoppie, 2));
-  for (const TruthSample& t : r.log.truth) ASSERT_GT(t.fz2, 0.0);
+  const SimulationResult clamp = simulate(s);
+  ASSERT_TRUE(allFinite(clamp));
+  EXPECT_TRUE(hasEvent(clamp, SimulationEventType::kStoppie, 2));
+  for (const TruthSample& t : clamp.log.truth) ASSERT_GE(t.fz2, 0.0);
+  s.plant.stop_on_lift_off = true;
+  const SimulationResult stop = simulate(s);
+  ASSERT_TRUE(stop.stopped_early);
+  EXPECT_TRUE(hasEvent(stop, SimulationEventType::kStoppie, 2));
+  for (const TruthSample& t : stop.log.truth) ASSERT_GT(t.fz2, 0.0);
 }
 
 TEST(Plant, NonFiniteTorqueIsRejected) {

@@ -81,6 +81,30 @@ TEST(Sawtooth, HighExcitationIsCappedBelowTheWheelieLimit) {
   EXPECT_TRUE(r.events.empty());
 }
 
+TEST(Sawtooth, FullExcitationAcrossAnUpStepRunsThroughWithReportedTransients) {
+  // e = 1 targets the tyre's peak: overshooting shooting iterates end past the peak (the wheel
+  // spins up or locks) and must be recognised. The up-step at 8 s comes when the front tyre
+  // is at its wet peak slip: for a few ms the dry tyre's force lifts the rear wheel
+  // (quasi-static loads); the run continues (lift_off: clamp) and reports it.
+  Scenario s = Scenario::defaults();
+  s.duration = 12.0;
+  s.setExcitation(1.0);
+  s.friction = {{0.0, 0.6}, {8.0, 1.0}};
+  const SimulationResult r = simulate(s);
+  EXPECT_FALSE(r.stopped_early);
+  EXPECT_DOUBLE_EQ(r.t_end, 12.0);
+  for (const SegmentResult& g : r.segments) {
+    ASSERT_TRUE(g.complete);
+    if (!g.capped) {
+      EXPECT_NEAR(g.excitation, 1.0, 0.01) << "segment " << g.index;
+    }
+  }
+  for (const SimulationEvent& e : r.events) {
+    EXPECT_LT(e.t_end - e.t, 0.01) << toString(e.type) << " at " << e.t;
+    EXPECT_NEAR(e.t, 8.0, 0.01);
+  }
+}
+
 TEST(Sawtooth, DragCompensationHoldsTheSpeedOverALongRun) {
   Scenario s = sawtooth(0.8, 48.0);
   s.friction.clear();

@@ -26,7 +26,12 @@ struct PlantOptions {
   int max_substeps = 200;
   /// A wheel counts as locked (event) when its brake holds omega_i = 0 above this speed.
   double lock_speed = 0.5;  ///< m/s
-  void validate() const;    ///< throws std::invalid_argument naming the field
+  /// Lift-off (F_z1 <= 0 wheelie, F_z2 <= 0 stoppie) always clamps the lifted wheel's load to 0
+  /// (no tyre force, the other wheel carries m g) and is reported as an event. true: the
+  /// simulation stops at the first lift-off; false: it continues (clamped) and reports the
+  /// event's start and end.
+  bool stop_on_lift_off = false;
+  void validate() const;  ///< throws std::invalid_argument naming the field
 };
 
 /// One instantaneous change of the road scaling factor lambda_mux.
@@ -53,14 +58,19 @@ class FrictionSchedule {
 /// Everything the plant computes at one state and input.
 struct PlantEvaluation {
   PlanarForces<double> forces;  ///< kappa_i, F_xi, F_res, a_x = dv_x/dt
-  double fz1 = 0.0, fz2 = 0.0;  ///< vertical loads from the converged S (may be <= 0: lift-off)
-  double ground_force = 0.0;    ///< S = F_x1 + F_x2 - F_roll (converged)
+  /// Vertical loads from the converged S; a lifted wheel has exactly 0 (and F_x = 0), the
+  /// other one m g (the pitch balance cannot hold: the bike rotates, not modelled).
+  double fz1 = 0.0, fz2 = 0.0;
+  double ground_force = 0.0;  ///< S = F_x1 + F_x2 - F_roll (converged)
   PlantState<double> dx = PlantState<double>::Zero();
   double kx1 = 0.0, kx2 = 0.0;                        ///< MF slip stiffnesses K_xk at the loads, N
   int load_iterations = 0;                            ///< g(S) evaluations used by the fixed point
   bool lift_off_front() const { return fz1 <= 0.0; }  ///< wheelie
   bool lift_off_rear() const { return fz2 <= 0.0; }   ///< stoppie
 };
+
+/// Traction coefficient mu = F_x / F_z, 0 for a lifted wheel (F_z = 0 carries no force).
+inline double tractionCoefficient(double fx, double fz) { return fz > 0.0 ? fx / fz : 0.0; }
 
 /// What happened during one plant step.
 struct StepOutcome {

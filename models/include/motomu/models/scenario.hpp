@@ -25,7 +25,7 @@ struct Scenario {
   MfTyre front_tyre, rear_tyre;  ///< as read (LMUX from the file; the schedule overrides it)
   double initial_speed = 20.0;   ///< m/s, wheels free rolling at t = 0
   double duration = 96.0;        ///< s
-  PlantOptions plant;            ///< `step` (h) and `v_min` from the YAML, rest defaults
+  PlantOptions plant;            ///< `step` (h), `v_min`, `lift_off` from the YAML, rest defaults
   SensorOptions sensors;
   ManoeuvreOptions manoeuvre;
   std::vector<FrictionStep> friction;  ///< lambda_mux schedule (1 before the first entry)
@@ -33,7 +33,8 @@ struct Scenario {
 
   /// Top-level keys: name, description, bike, front_tyre, rear_tyre (paths relative to the
   /// scenario file; defaults data/bikes/sport_tourer.yaml, data/tyres/front_120_70_ZR17.tir,
-  /// data/tyres/rear_180_55_ZR17.tir), initial_speed, duration, step, v_min, sensors {...},
+  /// data/tyres/rear_180_55_ZR17.tir), initial_speed, duration, step, v_min,
+  /// lift_off (clamp | stop: PlantOptions::stop_on_lift_off), sensors {...},
   /// manoeuvre {...}, friction [{t, lambda_mux}, ...], seed.
   static Scenario fromYamlFile(const std::string& path);
   /// The shipped bike and tyres, a 96 s e = 0.8 sawtooth at 20 m/s, no friction steps.

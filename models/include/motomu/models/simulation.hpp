@@ -17,18 +17,20 @@
 namespace motomu {
 
 enum class SimulationEventType {
-  kWheelie,      ///< F_z1 <= 0: the front wheel lifts (the run stops)
-  kStoppie,      ///< F_z2 <= 0: the rear wheel lifts (the run stops)
-  kWheelLock,    ///< the brake holds omega_i = 0 while v_x > PlantOptions::lock_speed
-  kWheelRelease  ///< a locked wheel turns again
+  kWheelie,   ///< F_z1 <= 0: the front wheel lifts
+  kStoppie,   ///< F_z2 <= 0: the rear wheel lifts
+  kWheelLock  ///< the brake holds omega_i = 0 while v_x > PlantOptions::lock_speed
 };
 const char* toString(SimulationEventType type);
 
+/// A wheelie, stoppie or wheel lock, from its first to its last sample. With
+/// PlantOptions::stop_on_lift_off a wheelie/stoppie ends the run (t_end = t).
 struct SimulationEvent {
   SimulationEventType type = SimulationEventType::kWheelie;
-  double t = 0.0;   ///< s
-  int wheel = 1;    ///< the wheel concerned (1 = front, 2 = rear)
-  double vx = 0.0;  ///< m/s at the event
+  double t = 0.0;      ///< s, first sample (or plant step) where it holds
+  int wheel = 1;       ///< the wheel concerned (1 = front, 2 = rear)
+  double vx = 0.0;     ///< m/s at t
+  double t_end = 0.0;  ///< s, first sample where it no longer holds (end of run if ongoing)
 };
 
 /// One instantaneous change of lambda_mux as applied (first plant step at or after its time).
