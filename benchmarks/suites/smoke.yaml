@@ -5,8 +5,8 @@ description: paper_sawtooth cut to 26 s, EKFs only, 2 seeds, sweep {0.6, 0.8}
 scenarios: ../scenarios/paper_sawtooth.yaml
 duration_s: 26.0
 estimators:
-  - {type: ekf-paper, name: ekf-paper}
-  - {type: ekf, name: ekf}
+  - ekf-paper
+  - ekf
 reference_excitation: 0.8
 sweep: [0.6, 0.8]
 seeds: 2

@@ -151,6 +151,8 @@ json toJson(const CaseResult& r) {
   j["converged_steps"] = r.metrics.converged_steps;
   j["simulated_s"] = r.simulated_s;
   j["compute_s"] = r.compute_s;
+  j["replay_s"] = r.replay_s;
+  j["simulation_s"] = r.simulation_s;
   json bins = json::array();
   for (const auto& [b, n] : r.update_us.bins()) bins.push_back({b, n});
   j["update_us"] = {{"bins", bins},
@@ -197,6 +199,8 @@ CaseResult caseResultFromJson(const json& j) {
   r.metrics.converged_steps = j.at("converged_steps").get<int>();
   r.simulated_s = j.at("simulated_s").get<double>();
   r.compute_s = j.at("compute_s").get<double>();
+  r.replay_s = j.at("replay_s").get<double>();
+  r.simulation_s = j.at("simulation_s").get<double>();
   std::map<int, std::int64_t> bins;
   for (const auto& b : j.at("update_us").at("bins"))
     bins[b[0].get<int>()] = b[1].get<std::int64_t>();

@@ -136,7 +136,9 @@ std::vector<CaseResult> SuiteRunner::runTask(const std::vector<CaseSpec>& cases)
   if (cases.empty()) return out;
   const CaseSpec& first = cases.front();
   // One simulation per group, kept for the next task of the same group.
+  double simulation_s = 0.0;
   if (cache_->group != first.group) {
+    const auto sim_t0 = Clock::now();
     cache_->group = first.group;
     cache_->sim.reset();
     cache_->error.clear();
@@ -153,13 +155,17 @@ std::vector<CaseResult> SuiteRunner::runTask(const std::vector<CaseSpec>& cases)
     } catch (const std::exception& e) {
       cache_->error = std::string("simulation failed: ") + e.what();
     }
+    simulation_s = secondsSince(sim_t0);
   }
   const ScenarioInfo& si = info_.scenarios[first.scenario];
   MetricOptions mopt = suite_.metrics;
   for (const CaseSpec& c : cases) {
+    const auto replay_t0 = Clock::now();
     CaseResult r;
     r.id = c.id;
     r.estimator = info_.estimator_names[c.estimator];
+    r.simulation_s = simulation_s;
+    simulation_s = 0.0;  // attributed to the first case of the task
     if (!cache_->error.empty()) {
       r.message = cache_->error;
       out.push_back(std::move(r));
@@ -224,6 +230,7 @@ std::vector<CaseResult> SuiteRunner::runTask(const std::vector<CaseSpec>& cases)
         r.trace.push_back(row);
       }
     }
+    r.replay_s = secondsSince(replay_t0);
     out.push_back(std::move(r));
   }
   return out;

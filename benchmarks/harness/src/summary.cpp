@@ -142,6 +142,22 @@ json buildSummary(const RunInfo& info, std::vector<CaseResult> results_in, doubl
   summary["cases"] = {{"total", static_cast<int>(results.size())}, {"failed", failed_total}};
   summary["wall_time_s"] = wall_time_s;
   summary["jobs"] = jobs;
+  // Where the time goes (worker seconds, summed over all cases).
+  {
+    double sim = 0.0;
+    json replay = json::object(), update = json::object();
+    for (const auto& n : info.estimator_names) {
+      replay[n] = 0.0;
+      update[n] = 0.0;
+    }
+    for (const auto& r : results) {
+      sim += r.simulation_s;
+      const std::string& n = info.estimator_names[cases[r.id].estimator];
+      replay[n] = replay[n].get<double>() + r.replay_s;
+      update[n] = update[n].get<double>() + r.compute_s;
+    }
+    summary["cost_breakdown"] = {{"simulation_s", sim}, {"replay_s", replay}, {"update_s", update}};
+  }
 
   json estimators = json::object();
   for (int m = 0; m < m_count; ++m) {

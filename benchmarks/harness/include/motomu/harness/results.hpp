@@ -84,6 +84,10 @@ struct CaseResult {
   RunMetrics metrics;
   double simulated_s = 0.0;  ///< simulated seconds replayed
   double compute_s = 0.0;    ///< sum of the update wall times
+  double replay_s = 0.0;     ///< wall time of the whole replay (build + updates + metrics)
+  /// Wall time of the simulation this case's worker ran for it (0 when it reused the
+  /// simulation of another case of the same group).
+  double simulation_s = 0.0;
   LogHistogram update_us;
   IntHistogram iterations;
   std::map<std::string, long> statuses;     ///< EstimateStatus word -> count
