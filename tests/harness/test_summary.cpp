@@ -235,6 +235,27 @@ TEST(Exporters, SummaryRoundTripAndTables) {
   fs::remove_all(dir);
 }
 
+TEST(Exporters, FiguresAreRenderedWithGnuplot) {
+  const RunInfo info = makeInfo();
+  const std::vector<CaseResult> results = makeResults(info);
+  const json s = buildSummary(info, results, 1.0, 1);
+  const fs::path dir = fs::temp_directory_path() / ("motomu_figures_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  const std::vector<std::string> warnings = writeReport(dir.string(), info, results, s, true);
+  for (const auto& w : warnings) ADD_FAILURE() << w;
+  for (const char* f : {"tyre_curves.png", "estimates.png", "delays.png", "sweep.png"}) {
+    ASSERT_TRUE(fs::exists(dir / "figures" / f)) << f;
+    EXPECT_GT(fs::file_size(dir / "figures" / f), 1000u) << f;
+  }
+  std::ifstream delays(dir / "figures" / "data" / "delays.dat");
+  std::string header, row;
+  std::getline(delays, header);
+  std::getline(delays, row);
+  EXPECT_EQ(header, "step \"fast\" \"slow\"");
+  EXPECT_EQ(row, "\"10s:1.0→0.5\" 2 3");
+  fs::remove_all(dir);
+}
+
 TEST(Exporters, CaseResultAndShardFileRoundTrip) {
   const RunInfo info = makeInfo();
   const std::vector<CaseResult> results = makeResults(info);

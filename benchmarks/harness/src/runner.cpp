@@ -147,8 +147,13 @@ std::vector<CaseResult> SuiteRunner::runTask(const std::vector<CaseSpec>& cases)
       sc.setExcitation(first.excitation);
       sc.seed = static_cast<std::uint64_t>(first.seed);
       cache_->sim = std::make_shared<SimulationResult>(simulate(sc));
-      if (cache_->sim->stopped_early) {
-        cache_->error = "simulation stopped early: " + describeEvents(*cache_->sim);
+      // A wheelie or stoppie (clamped or stopping the run) leaves the planar model the
+      // estimators presume: the case fails with the event.
+      const std::string lift_off = describeEvents(*cache_->sim);
+      if (!lift_off.empty()) {
+        cache_->error = "simulation: " + lift_off;
+      } else if (cache_->sim->stopped_early) {
+        cache_->error = "simulation stopped early";
       } else if (!cache_->sim->log.hasTruth() || cache_->sim->log.samples.empty()) {
         cache_->error = "simulation produced no samples with truth";
       }
