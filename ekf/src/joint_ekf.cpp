@@ -27,6 +27,8 @@ JointEkf::JointEkf(const EstimatorModel& model, const EkfOptions& options)
   filter_.mu_hi = options_.mu_max;
   filter_.mu_var_max = options_.mu_sigma_max * options_.mu_sigma_max;
   filter_.gate_chi2 = options_.gate_chi2;
+  filter_.gate_reset = options_.gate_reset;
+  filter_.plausible << options_.ax_limit, options_.omega_limit, options_.omega_limit;
   filter_.hold_random_walk = options_.hold_random_walk;
   last_.mu_max = options_.mu0;
   last_.mu_sigma = options_.mu_sigma0;
@@ -86,6 +88,10 @@ Estimate JointEkf::update(const Sample& s) {
   t_prev_ = s.t;
   ++counters_.updates;
 
+  // The torques held over the interval (t_prev, t] are the previous sample's (zero-order
+  // hold, as the plant applies them); this sample's torques act over the next interval.
+  // Invalid torques fall back to the last valid value.
+  const double t1_held = t1_, t2_held = t2_;
   const int c1 = InputConditioner::conditionTorque(s.T1, options_.torque_limit, &t1_);
   const int c2 = InputConditioner::conditionTorque(s.T2, options_.torque_limit, &t2_);
   const bool bad_torque = c1 == 2 || c2 == 2;
@@ -115,8 +121,8 @@ Estimate JointEkf::update(const Sample& s) {
 
   ModelInput u;
   u.dt = dt;
-  u.torque_front = t1_;
-  u.torque_rear = t2_;
+  u.torque_front = t1_held;
+  u.torque_rear = t2_held;
   const WheelLoads<double> loads = inputs_.loads();
   u.fz_front = loads.front;
   u.fz_rear = loads.rear;

@@ -18,7 +18,8 @@ std::pair<std::string, std::string> firstViolation(const EkfOptions& o) {
       {"sigma_omega1", o.sigma_omega1}, {"sigma_omega2", o.sigma_omega2},
       {"mu_sigma_max", o.mu_sigma_max}, {"torque_limit", o.torque_limit},
       {"max_gap", o.max_gap},           {"stiffness_limit", o.stiffness_limit},
-      {"lock_slip", o.lock_slip}};
+      {"lock_slip", o.lock_slip},       {"ax_limit", o.ax_limit},
+      {"omega_limit", o.omega_limit}};
   for (const auto& [key, v] : pos) {
     if (!positive(v)) return {key, "must be a positive finite number"};
   }
@@ -50,6 +51,7 @@ std::pair<std::string, std::string> firstViolation(const EkfOptions& o) {
   if (o.max_substeps < 1 || o.max_substeps > 1000) {
     return {"max_substeps", "must be in [1, 1000]"};
   }
+  if (o.gate_reset < 0) return {"gate_reset", "must be >= 0"};
   if (o.torque_off > o.torque_on) return {"torque_off", "must not exceed torque_on"};
   return {"", ""};
 }
@@ -60,8 +62,17 @@ void EkfOptions::validate(const std::string& file) const {
   if (!key.empty()) throw InputError(file, 0, key, what);
 }
 
-EkfOptions EkfOptions::fromConfig(const ConfigMap& map, bool paper) {
+EkfOptions EkfOptions::defaults(bool paper) {
   EkfOptions o;
+  if (paper) {
+    o.q_omega = 0.2;
+    o.sigma_ax = 0.1;
+  }
+  return o;
+}
+
+EkfOptions EkfOptions::fromConfig(const ConfigMap& map, bool paper) {
+  EkfOptions o = defaults(paper);
   const double big = 1e12;
   o.mu0 = map.number("mu0", o.mu0, 0.0, 10.0);
   o.mu_sigma0 = map.number("mu_sigma0", o.mu_sigma0, 1e-6, 10.0);
@@ -77,6 +88,9 @@ EkfOptions EkfOptions::fromConfig(const ConfigMap& map, bool paper) {
   o.mu_min = map.number("mu_min", o.mu_min, 1e-3, 10.0);
   o.mu_max = map.number("mu_max", o.mu_max, 1e-3, 10.0);
   o.gate_chi2 = map.number("gate_chi2", o.gate_chi2, 0.0, 1e6);
+  o.gate_reset = map.integer("gate_reset", o.gate_reset, 0, 1000000);
+  o.ax_limit = map.number("ax_limit", o.ax_limit, 1.0, 1e4);
+  o.omega_limit = map.number("omega_limit", o.omega_limit, 1.0, 1e5);
   o.torque_limit = map.number("torque_limit", o.torque_limit, 1.0, 1e6);
   o.v_hold = map.number("v_hold", o.v_hold, 0.0, 100.0);
   o.lock_slip = map.number("lock_slip", o.lock_slip, 0.01, 10.0);
@@ -87,6 +101,7 @@ EkfOptions EkfOptions::fromConfig(const ConfigMap& map, bool paper) {
   if (paper) {
     o.torque_on = map.number("torque_on", o.torque_on, 0.0, 1e5);
     o.torque_off = map.number("torque_off", o.torque_off, 0.0, 1e5);
+    o.free_wheel_inertia = map.boolean("free_wheel_inertia", o.free_wheel_inertia);
   }
   const auto [key, what] = firstViolation(o);
   if (!key.empty()) map.fail(key, what);

@@ -14,8 +14,8 @@ bool plausibleOmega(double w) { return std::isfinite(w) && std::abs(w) < 1e3; }
 
 PaperEkf::PaperEkf(const EstimatorModel& model, const EkfOptions& options)
     : options_(options),
-      front_(model, Wheel::kFront),
-      rear_(model, Wheel::kRear),
+      front_(model, Wheel::kFront, options.free_wheel_inertia),
+      rear_(model, Wheel::kRear, options.free_wheel_inertia),
       bike_(model.bike),
       v_min_(model.v_min),
       inputs_(model.bike) {
@@ -28,6 +28,8 @@ PaperEkf::PaperEkf(const EstimatorModel& model, const EkfOptions& options)
   filter_.mu_hi = options_.mu_max;
   filter_.mu_var_max = options_.mu_sigma_max * options_.mu_sigma_max;
   filter_.gate_chi2 = options_.gate_chi2;
+  filter_.gate_reset = options_.gate_reset;
+  filter_.plausible << options_.ax_limit, options_.omega_limit;
   filter_.hold_random_walk = options_.hold_random_walk;
   last_.mu_max = options_.mu0;
   last_.mu_sigma = options_.mu_sigma0;
@@ -92,6 +94,7 @@ void PaperEkf::handOver(Wheel to, const Sample& s) {
   p(wheel::kOmega, wheel::kOmega) = var;
   filter_.r(wheel::kOmegaMeas, wheel::kOmegaMeas) = sw * sw;
   filter_.markGood();
+  filter_.resetGateHistory();
   active_ = to;
   ++counters_.switches;
 }
@@ -134,7 +137,10 @@ Estimate PaperEkf::update(const Sample& s) {
   t_prev_ = s.t;
   ++counters_.updates;
 
-  // Inputs: invalid torques fall back to the last valid value.
+  // The torques held over the interval (t_prev, t] are the previous sample's (zero-order
+  // hold, as the plant applies them); this sample's torques act over the next interval.
+  // Invalid torques fall back to the last valid value.
+  const double t1_held = t1_, t2_held = t2_;
   const int c1 = InputConditioner::conditionTorque(s.T1, options_.torque_limit, &t1_);
   const int c2 = InputConditioner::conditionTorque(s.T2, options_.torque_limit, &t2_);
   const bool bad_torque = c1 == 2 || c2 == 2;
@@ -142,7 +148,7 @@ Estimate PaperEkf::update(const Sample& s) {
   if (bad_torque) ++counters_.bad_torque;
 
   // Structure selection and hand-over.
-  const Mode mode = selectMode(t1_, t2_);
+  const Mode mode = selectMode(t1_held, t2_held);
   const Wheel want =
       mode == Mode::kDrive ? Wheel::kRear : (mode == Mode::kBrake ? Wheel::kFront : active_);
   if (want != active_) handOver(want, s);
@@ -150,7 +156,12 @@ Estimate PaperEkf::update(const Sample& s) {
   const SingleWheelModel& m = model(active_);
   const double w_meas = active_ == Wheel::kFront ? s.omega1 : s.omega2;
   const double w_other = active_ == Wheel::kFront ? s.omega2 : s.omega1;
-  if (plausibleOmega(w_other)) omega_other_ = w_other;
+  // The inactive wheel's speed is only displayed; an absurd value is still reported.
+  const bool other_absurd = !std::isnan(w_other) && !(std::abs(w_other) <= options_.omega_limit);
+  if (std::isfinite(w_other) && !other_absurd) omega_other_ = w_other;
+  if (other_absurd) {
+    ++(active_ == Wheel::kFront ? counters_.gated_omega2 : counters_.gated_omega1);
+  }
 
   // A long gap: re-anchor the wheel state at its measurement, grow v_x and mu_max variances
   // by q dt over the gap, and predict only over max_gap.
@@ -172,8 +183,8 @@ Estimate PaperEkf::update(const Sample& s) {
 
   ModelInput u;
   u.dt = dt;
-  u.torque_front = active_ == Wheel::kFront ? t1_ : 0.0;
-  u.torque_rear = active_ == Wheel::kRear ? t2_ : 0.0;
+  u.torque_front = active_ == Wheel::kFront ? t1_held : 0.0;
+  u.torque_rear = active_ == Wheel::kRear ? t2_held : 0.0;
   const WheelLoads<double> loads = inputs_.loads();
   u.fz_front = loads.front;
   u.fz_rear = loads.rear;
@@ -199,7 +210,8 @@ Estimate PaperEkf::update(const Sample& s) {
   if (res.report.missing) ++counters_.missing;
   if (res.clamped) ++counters_.clamped;
 
-  if (res.report.gated || bad_torque) ++counters_.gated;
+  const bool gated = res.report.gated || bad_torque || other_absurd;
+  if (gated) ++counters_.gated;
 
   EstimateStatus status = EstimateStatus::kOk;
   const char* detail = "";
@@ -210,7 +222,7 @@ Estimate PaperEkf::update(const Sample& s) {
   } else if (!res.report.ok) {
     status = EstimateStatus::kFailed;
     detail = "no-update";
-  } else if (res.report.gated || bad_torque) {
+  } else if (gated) {
     status = EstimateStatus::kGated;
   } else if (hold) {
     status = EstimateStatus::kHold;

@@ -126,7 +126,8 @@ TEST(EkfModels, MeasuredAccelerationIsPlanarDynamics) {
   // a_x of the joint model equals planarDynamics with the simplified MF; the single-wheel
   // model sets the other wheel's force to zero, so at a free-rolling other wheel both agree.
   const JointModel jm(model());
-  const SingleWheelModel rear(model(), Wheel::kRear);
+  const SingleWheelModel rear(model(), Wheel::kRear, /*free_wheel_inertia=*/false);
+  const SingleWheelModel rear_inertia(model(), Wheel::kRear, /*free_wheel_inertia=*/true);
   const Point p = kPoints[0];
   const ModelInput u = inputFor(p, 1e-3, model());
   const double w1 = p.vx / model().bike.radius_front;
@@ -140,6 +141,11 @@ TEST(EkfModels, MeasuredAccelerationIsPlanarDynamics) {
   const double ax_expected = (fx2 - res) / model().bike.mass;
   EXPECT_NEAR(jm.measurement(xj, u)(joint::kAx), ax_expected, 1e-9);
   EXPECT_NEAR(rear.measurement(xs, u)(wheel::kAx), ax_expected, 1e-9);
+  // With the free-rolling front wheel's inertia: (F_x2 - F_res) / (m + I_1 / r_1^2).
+  const BikeParameters& b = model().bike;
+  const double m_eff = b.mass + b.inertia_front / (b.radius_front * b.radius_front);
+  EXPECT_NEAR(rear_inertia.measurement(xs, u)(wheel::kAx), (fx2 - res) / m_eff, 1e-9);
+  EXPECT_NEAR(rear_inertia.derivative(xs, u)(wheel::kVx), (fx2 - res) / m_eff, 1e-9);
   const double dw2 = (p.t2 - model().bike.radius_rear * fx2) / model().bike.inertia_rear;
   EXPECT_NEAR(jm.derivative(xj, u)(joint::kOmega2), dw2, 1e-9);
   EXPECT_NEAR(rear.derivative(xs, u)(wheel::kOmega), dw2, 1e-9);

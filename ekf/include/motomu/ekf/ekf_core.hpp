@@ -129,8 +129,9 @@ class ExtendedKalmanFilter {
   /// innovation nu_i^2 / S_ii exceeds `gate_chi2` (chi-square, 1 dof; <= 0 disables the test) is
   /// dropped and reported as gated. `gain_mask(i)` scales row i of K: 0 keeps state i unchanged
   /// (a "consider" state); the Joseph form stays the exact covariance for any such gain.
+  /// Rows whose bit is set in `bypass_gate` skip the chi-square test (not the Inf test).
   UpdateReport update(const Model& model, const Input& u, const Meas& y, const MeasCov& r,
-                      double gate_chi2, const State& gain_mask) {
+                      double gate_chi2, const State& gain_mask, unsigned bypass_gate = 0) {
     UpdateReport report;
     Meas yhat;
     Eigen::Matrix<double, kM, kN> h;
@@ -149,7 +150,7 @@ class ExtendedKalmanFilter {
         report.gated |= bit;
         continue;
       }
-      if (gate_chi2 > 0.0) {
+      if (gate_chi2 > 0.0 && !(bypass_gate & bit)) {
         const double nu = y(i) - yhat(i);
         const double sii = h.row(i) * P * h.row(i).transpose() + r(i, i);
         if (!(nu * nu <= gate_chi2 * sii)) {

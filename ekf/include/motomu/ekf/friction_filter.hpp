@@ -111,7 +111,9 @@ class FrictionFilter {
   Ekf ekf;
   State q_density = State::Zero();  ///< diag of the continuous-time process noise
   MeasCov r = MeasCov::Identity();  ///< measurement noise covariance
+  Meas plausible = Meas::Constant(std::numeric_limits<double>::infinity());  ///< |y_i| limits
   double mu_lo = 0.05, mu_hi = 1.6, mu_var_max = 0.64, gate_chi2 = 0.0;
+  int gate_reset = 0;  ///< consecutive gate rejections after which a channel is re-admitted
   bool hold_random_walk = true;
 
   /// Sets the state and the last good state.
@@ -143,7 +145,28 @@ class FrictionFilter {
     ekf.predict(model, u, q);
     State mask = State::Ones();
     if (hold) mask(kMu) = 0.0;
-    res.report = ekf.update(model, u, y, r, gate_chi2, mask);
+    // Physically implausible values are outliers whatever the filter thinks: +Inf -> gated.
+    // A channel the chi-square gate has rejected gate_reset times in a row is not an outlier
+    // but a filter that has lost the track: its next plausible value bypasses the gate.
+    Meas ym = y;
+    unsigned bypass = 0;
+    for (int i = 0; i < Ekf::kM; ++i) {
+      if (std::isfinite(ym(i)) && std::abs(ym(i)) > plausible(i)) {
+        ym(i) = std::numeric_limits<double>::infinity();
+      }
+      if (gate_reset > 0 && consecutive_gated_[i] >= gate_reset) bypass |= 1u << i;
+    }
+    res.report = ekf.update(model, u, ym, r, gate_chi2, mask, bypass);
+    for (int i = 0; i < Ekf::kM; ++i) {
+      const unsigned bit = 1u << i;
+      const bool chi2_rejected = (res.report.gated & bit) && std::isfinite(ym(i));
+      if (chi2_rejected) {
+        ++consecutive_gated_[i];
+      } else if (res.report.used & bit) {
+        if (bypass & bit) ++readmitted;
+        consecutive_gated_[i] = 0;
+      }
+    }
     double& mu = ekf.x(kMu);
     if (mu < mu_lo || mu > mu_hi) {
       mu = std::clamp(mu, mu_lo, mu_hi);
@@ -170,12 +193,20 @@ class FrictionFilter {
     return Eigen::LLT<Cov>(ekf.P).info() == Eigen::Success;
   }
 
+  /// Forget the gate history (e.g. after a structure hand-over).
+  void resetGateHistory() {
+    for (int& c : consecutive_gated_) c = 0;
+  }
+
+  long readmitted = 0;  ///< channel values that bypassed the gate after gate_reset rejections
+
   double mu() const { return ekf.x(kMu); }
   double muSigma() const { return std::sqrt(std::max(ekf.P(kMu, kMu), 0.0)); }
 
  private:
   State good_x_ = State::Zero();
   Cov good_p_ = Cov::Identity();
+  int consecutive_gated_[Ekf::kM] = {};
 };
 
 }  // namespace motomu::ekf

@@ -68,8 +68,12 @@ struct ModelInput {
 };
 
 /// The paper's single-wheel structure: states [v_x, omega_i, mu_max], input T_i, measurements
-/// [a_x, omega_i]. The other wheel is presumed free rolling: F_x,other = 0 (its omega is not a
-/// state), so a_x = (F_xi - F_res)/m.
+/// [a_x, omega_i]. The other wheel o is presumed free rolling (kappa_o = 0, omega_o = v_x/r_o,
+/// not a state). Its tyre force is then what spins it up or down with the bike,
+///   F_xo = -(I_o / r_o^2) dv_x/dt    (I_o domega_o/dt = -r_o F_xo, T_o = 0),
+/// so m dv_x/dt = F_xi + F_xo - F_res gives
+///   dv_x/dt = a_x = (F_xi - F_res) / (m + I_o / r_o^2)           (free_wheel_inertia = true),
+/// or, with the paper's plain F_xo = 0,  a_x = (F_xi - F_res) / m   (free_wheel_inertia = false).
 class SingleWheelModel {
  public:
   static constexpr int kStates = wheel::kN;
@@ -80,11 +84,15 @@ class SingleWheelModel {
   template <class T>
   using MeasT = Eigen::Matrix<T, kMeasurements, 1>;
 
-  SingleWheelModel(const EstimatorModel& model, Wheel wheel)
+  SingleWheelModel(const EstimatorModel& model, Wheel wheel, bool free_wheel_inertia = true)
       : bike_(model.bike),
         tyre_(wheel == Wheel::kFront ? model.front : model.rear),
         wheel_(wheel),
-        v_min_(model.v_min) {}
+        v_min_(model.v_min) {
+    const double io = wheel == Wheel::kFront ? bike_.inertia_rear : bike_.inertia_front;
+    const double ro = wheel == Wheel::kFront ? bike_.radius_rear : bike_.radius_front;
+    mass_ratio_ = free_wheel_inertia ? bike_.mass / (bike_.mass + io / (ro * ro)) : 1.0;
+  }
 
   Wheel wheel() const { return wheel_; }
   double radius() const { return wheel_ == Wheel::kFront ? bike_.radius_front : bike_.radius_rear; }
@@ -122,10 +130,10 @@ class SingleWheelModel {
         front ? planarDynamics<T>(bike_, p, t1, t2, fz1, fz2, active, free_rolling, v_min_)
               : planarDynamics<T>(bike_, p, t1, t2, fz1, fz2, free_rolling, active, v_min_);
     StateT<T> dx;
-    dx(wheel::kVx) = dp(kVx);
+    dx(wheel::kVx) = dp(kVx) * T(mass_ratio_);  // (F_xi - F_res) / m_eff
     dx(wheel::kOmega) = front ? dp(kOmega1) : dp(kOmega2);
     dx(wheel::kMu) = T(0.0);
-    if (ax) *ax = dp(kVx);
+    if (ax) *ax = dx(wheel::kVx);
     return dx;
   }
 
@@ -152,6 +160,7 @@ class SingleWheelModel {
   SimplifiedMf tyre_;
   Wheel wheel_;
   double v_min_;
+  double mass_ratio_ = 1.0;  ///< m / m_eff, m_eff = m + I_o / r_o^2 (or 1: F_xo = 0)
 };
 
 /// The joint structure: states [v_x, omega_1, omega_2, mu_max], inputs T_1, T_2, measurements

@@ -1,0 +1,40 @@
+# Joint four-state friction EKF (docs/ekf.md): states v_x, omega_1, omega_2, mu_max; inputs
+# T_1, T_2; measurements a_x, omega_1, omega_2; one mu_max for both tyres.
+# Every option below is the built-in default (tuned on benchmarks/scenarios/paper_sawtooth.yaml
+# at e = 0.8, see docs/ekf.md); delete a line to fall back to the same default.
+type: ekf
+name: ekf
+model:
+  same_tyres: true          # the rear tyre's simplified MF on both wheels (paper)
+  simplified_mf: {stiffness_law: full, sign_dependent_curvature: true}
+options:
+  # Initial state (v_x and omega_i start from the first wheel-speed samples).
+  mu0: 1.0
+  mu_sigma0: 0.4
+  vx_sigma0: 0.5            # m/s
+  omega_sigma0: 1.0         # rad/s
+  # Process noise, continuous-time spectral densities (Q = diag(q) dt).
+  q_vx: 0.0005              # (m/s)^2/s
+  q_omega: 2.0             # (rad/s)^2/s
+  q_mu: 0.02                # 1/s, random walk of mu_max
+  mu_sigma_max: 0.8
+  # Measurement noise (standard deviations).
+  sigma_ax: 0.05            # m/s^2
+  sigma_omega1: 0.3         # rad/s
+  sigma_omega2: 0.3         # rad/s
+  # Bounds, gate, plausibility.
+  mu_min: 0.05
+  mu_max: 1.6
+  gate_chi2: 25.0           # per channel, 1 dof; 0 = off
+  gate_reset: 20            # consecutive rejections after which a channel is re-admitted
+  ax_limit: 50.0            # m/s^2
+  omega_limit: 500.0        # rad/s
+  torque_limit: 5000.0      # N m
+  # Degraded operation.
+  v_hold: 2.0               # m/s
+  lock_slip: 0.5
+  hold_random_walk: true
+  max_gap: 0.05             # s
+  # Discretisation: RK4 sub-steps so that h lambda_slip <= stiffness_limit.
+  stiffness_limit: 2.0
+  max_substeps: 16
