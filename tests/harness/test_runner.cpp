@@ -84,8 +84,8 @@ TEST(Workers, SameResultsForAnyJobCountAndFailuresReported) {
 
 TEST(Workers, TasksAreSplitByCost) {
   RunInfo info;
-  info.estimator_names = {"a", "m", "b"};
-  info.estimator_types = {"ekf-paper", "mhe", "ekf"};
+  info.estimator_names = {"a", "m", "b", "m2"};
+  info.estimator_types = {"ekf-paper", "mhe", "ekf", "mhe"};
   info.scenarios.resize(1);
   info.scenarios[0].duration_s = 10;
   info.excitations = {0.5, 0.8};
@@ -94,20 +94,29 @@ TEST(Workers, TasksAreSplitByCost) {
   info.seeds = 2;
   const auto cases = enumerateCases(info);
   const auto tasks = makeTasks(info, cases);
-  // Per group: one MHE task and one task with both EKFs.
+  // Per group: the first MHE with both EKFs (one simulation), the second MHE alone.
   ASSERT_EQ(tasks.size(), 8u);
-  int heavy = 0;
+  std::vector<int> seen(cases.size(), 0);
   for (const auto& t : tasks) {
+    for (int id : t.case_ids) {
+      ++seen[id];
+      EXPECT_EQ(cases[id].group, cases[t.case_ids[0]].group);
+    }
     if (t.case_ids.size() == 1) {
-      ++heavy;
-      EXPECT_EQ(cases[t.case_ids[0]].estimator, 1);
-      EXPECT_GT(t.cost, 2 * 10.0);
+      EXPECT_EQ(cases[t.case_ids[0]].estimator, 3);
+      EXPECT_DOUBLE_EQ(t.cost, 500.0);
     } else {
-      ASSERT_EQ(t.case_ids.size(), 2u);
-      EXPECT_EQ(cases[t.case_ids[0]].group, cases[t.case_ids[1]].group);
+      ASSERT_EQ(t.case_ids.size(), 3u);
+      EXPECT_EQ(cases[t.case_ids[0]].estimator, 0);
+      EXPECT_EQ(cases[t.case_ids[1]].estimator, 1);
+      EXPECT_EQ(cases[t.case_ids[2]].estimator, 2);
+      EXPECT_DOUBLE_EQ(t.cost, 520.0);
     }
   }
-  EXPECT_EQ(heavy, 4);
+  for (int n : seen) EXPECT_EQ(n, 1);
+  // Without a heavy estimator: one task per group.
+  info.estimator_types = {"ekf-paper", "ekf", "ekf", "ekf"};
+  EXPECT_EQ(makeTasks(info, enumerateCases(info)).size(), 4u);
 }
 
 /// The shipped smoke suite (26 s sawtooth, EKFs, 2 seeds, 2 grid points).

@@ -246,21 +246,38 @@ double estimatorCostWeight(const std::string& type) {
 }
 
 std::vector<Task> makeTasks(const RunInfo& info, const std::vector<CaseSpec>& cases) {
+  // Per group: one task per heavy estimator; the light ones join the group's first task (so a
+  // group with one MHE is simulated once), or form a task of their own if there is no heavy one.
   std::vector<Task> tasks;
-  std::map<int, Task> light;  // group -> task of the light estimators
-  std::vector<int> order;     // groups in id order
+  std::map<int, std::vector<std::size_t>> heavy_tasks;  // group -> indices into tasks
+  std::map<int, std::vector<const CaseSpec*>> light;
+  std::vector<int> order;
   for (const CaseSpec& c : cases) {
-    const double duration = info.scenarios[c.scenario].duration_s;
+    if (!heavy_tasks.count(c.group) && !light.count(c.group)) order.push_back(c.group);
     const double w = estimatorCostWeight(info.estimator_types[c.estimator]);
     if (w > 1.0) {
-      tasks.push_back({{c.id}, w * duration});
+      heavy_tasks[c.group].push_back(tasks.size());
+      tasks.push_back({{c.id}, w * info.scenarios[c.scenario].duration_s});
     } else {
-      if (!light.count(c.group)) order.push_back(c.group);
-      light[c.group].case_ids.push_back(c.id);
-      light[c.group].cost += w * duration;
+      light[c.group].push_back(&c);
     }
   }
-  for (int g : order) tasks.push_back(light[g]);
+  for (int g : order) {
+    if (!light.count(g)) continue;
+    Task* target = nullptr;
+    if (heavy_tasks.count(g)) {
+      target = &tasks[heavy_tasks[g].front()];
+    } else {
+      tasks.push_back({});
+      target = &tasks.back();
+    }
+    for (const CaseSpec* c : light[g]) {
+      target->case_ids.push_back(c->id);
+      target->cost += estimatorCostWeight(info.estimator_types[c->estimator]) *
+                      info.scenarios[c->scenario].duration_s;
+    }
+    std::sort(target->case_ids.begin(), target->case_ids.end());
+  }
   return tasks;
 }
 

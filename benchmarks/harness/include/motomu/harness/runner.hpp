@@ -46,8 +46,9 @@ std::vector<CaseResult> runTasks(const std::vector<CaseSpec>& cases, std::vector
 /// everything else 1. Measured costs are in the summary (compute_s).
 double estimatorCostWeight(const std::string& type);
 
-/// Splits the cases into tasks: per simulation group one task per heavy estimator (weight > 1)
-/// and one task for all light estimators together (they share one simulation).
+/// Splits the cases into tasks: per simulation group one task per heavy estimator (weight > 1);
+/// the light estimators join the group's first heavy task (one simulation per group in the
+/// common case of one MHE), or form one task together when the group has no heavy estimator.
 std::vector<Task> makeTasks(const RunInfo& info, const std::vector<CaseSpec>& cases);
 
 /// The loaded suite: its RunInfo and the scenarios (excitation and seed set per case).
