@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 
@@ -72,72 +73,76 @@ const char* applicationStatusName(Ipopt::ApplicationReturnStatus s) {
 /// budget in intermediate_callback. Nothing else.
 class TnlpAdapter : public Ipopt::TNLP {
  public:
-  TnlpAdapter(Nlp& nlp, bool warm_duals, Clock::time_point deadline, bool has_deadline,
-              SolveResult& result)
-      : nlp_(nlp),
-        warm_duals_(warm_duals),
-        deadline_(deadline),
-        has_deadline_(has_deadline),
-        result_(result) {}
+  /// Points the adapter at the NLP of the next solve (the adapter itself may be reused for
+  /// ReOptimizeTNLP, which requires the same TNLP object).
+  void bind(Nlp* nlp, bool warm_duals, Clock::time_point deadline, bool has_deadline,
+            SolveResult* result) {
+    nlp_ = nlp;
+    warm_duals_ = warm_duals;
+    deadline_ = deadline;
+    has_deadline_ = has_deadline;
+    result_ = result;
+    timed_out_ = false;
+  }
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac_g,
                     Ipopt::Index& nnz_h_lag, IndexStyleEnum& index_style) override {
-    n = nlp_.numVariables();
-    m = nlp_.numConstraints();
-    nnz_jac_g = nlp_.numJacobianNonzeros();
-    nnz_h_lag = nlp_.numHessianNonzeros();
+    n = nlp_->numVariables();
+    m = nlp_->numConstraints();
+    nnz_jac_g = nlp_->numJacobianNonzeros();
+    nnz_h_lag = nlp_->numHessianNonzeros();
     index_style = C_STYLE;
     return true;
   }
   bool get_bounds_info(Ipopt::Index, Ipopt::Number* x_l, Ipopt::Number* x_u, Ipopt::Index,
                        Ipopt::Number* g_l, Ipopt::Number* g_u) override {
-    nlp_.bounds(x_l, x_u, g_l, g_u);
+    nlp_->bounds(x_l, x_u, g_l, g_u);
     return true;
   }
   bool get_starting_point(Ipopt::Index, bool init_x, Ipopt::Number* x, bool init_z,
                           Ipopt::Number* z_l, Ipopt::Number* z_u, Ipopt::Index, bool init_lambda,
                           Ipopt::Number* lambda) override {
-    if (init_x) nlp_.startingPoint(x);
+    if (init_x) nlp_->startingPoint(x);
     if (init_z || init_lambda) {
       if (!warm_duals_) return false;
-      return nlp_.startingMultipliers(z_l, z_u, lambda);
+      return nlp_->startingMultipliers(z_l, z_u, lambda);
     }
     return true;
   }
   bool eval_f(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Number& f) override {
-    return nlp_.objective(x, new_x, &f);
+    return nlp_->objective(x, new_x, &f);
   }
   bool eval_grad_f(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Number* grad) override {
-    return nlp_.gradient(x, new_x, grad);
+    return nlp_->gradient(x, new_x, grad);
   }
   bool eval_g(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Index,
               Ipopt::Number* g) override {
-    return nlp_.constraints(x, new_x, g);
+    return nlp_->constraints(x, new_x, g);
   }
   bool eval_jac_g(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Index, Ipopt::Index,
                   Ipopt::Index* rows, Ipopt::Index* cols, Ipopt::Number* values) override {
-    return nlp_.jacobian(x, new_x, rows, cols, values);
+    return nlp_->jacobian(x, new_x, rows, cols, values);
   }
   bool eval_h(Ipopt::Index, const Ipopt::Number* x, bool new_x, Ipopt::Number obj_factor,
               Ipopt::Index, const Ipopt::Number* lambda, bool, Ipopt::Index, Ipopt::Index* rows,
               Ipopt::Index* cols, Ipopt::Number* values) override {
-    return nlp_.hessian(x, new_x, obj_factor, lambda, rows, cols, values);
+    return nlp_->hessian(x, new_x, obj_factor, lambda, rows, cols, values);
   }
   void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x,
                          const Ipopt::Number* z_l, const Ipopt::Number* z_u, Ipopt::Index m,
                          const Ipopt::Number*, const Ipopt::Number* lambda, Ipopt::Number obj_value,
                          const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
-    result_.x.assign(x, x + n);
-    result_.z_l.assign(z_l, z_l + n);
-    result_.z_u.assign(z_u, z_u + n);
-    result_.lambda.assign(lambda, lambda + m);
-    result_.objective = obj_value;
+    result_->x.assign(x, x + n);
+    result_->z_l.assign(z_l, z_l + n);
+    result_->z_u.assign(z_u, z_u + n);
+    result_->lambda.assign(lambda, lambda + m);
+    result_->objective = obj_value;
   }
   bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter, Ipopt::Number, Ipopt::Number,
                              Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number,
                              Ipopt::Number, Ipopt::Number, Ipopt::Index, const Ipopt::IpoptData*,
                              Ipopt::IpoptCalculatedQuantities*) override {
-    result_.iterations = iter;
+    result_->iterations = iter;
     if (has_deadline_ && Clock::now() > deadline_) {
       timed_out_ = true;
       return false;
@@ -147,11 +152,11 @@ class TnlpAdapter : public Ipopt::TNLP {
   bool timedOut() const { return timed_out_; }
 
  private:
-  Nlp& nlp_;
-  bool warm_duals_;
+  Nlp* nlp_ = nullptr;
+  bool warm_duals_ = false;
   Clock::time_point deadline_;
-  bool has_deadline_;
-  SolveResult& result_;
+  bool has_deadline_ = false;
+  SolveResult* result_ = nullptr;
   bool timed_out_ = false;
 };
 
@@ -175,12 +180,17 @@ void IpoptOptions::validate() const {
   if (mu_strategy != "monotone" && mu_strategy != "adaptive")
     throw std::invalid_argument("ipopt option mu_strategy must be monotone or adaptive");
   if (!std::isfinite(budget_ms)) throw std::invalid_argument("budget_ms must be finite");
+  if (bound_mult_init_method != "constant" && bound_mult_init_method != "mu-based")
+    throw std::invalid_argument("ipopt option bound_mult_init_method must be constant or mu-based");
+  if (mumps_mem_percent < 0) throw std::invalid_argument("ipopt option mumps_mem_percent < 0");
   if (print_level < 0 || print_level > 12)
     throw std::invalid_argument("ipopt option print_level must be in [0, 12]");
 }
 
 struct IpoptSolver::Impl {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
+  Ipopt::SmartPtr<TnlpAdapter> adapter;  ///< of the last solve (for ReOptimizeTNLP)
+  int n = -1, m = -1, nnz_jac = -1, nnz_h = -1;
 };
 
 IpoptSolver::IpoptSolver(const IpoptOptions& options) : options_(options), impl_(new Impl) {
@@ -199,6 +209,8 @@ IpoptSolver::IpoptSolver(const IpoptOptions& options) : options_(options), impl_
   o.SetNumericValue("warm_start_bound_push", options_.warm_start_bound_push);
   o.SetNumericValue("warm_start_mult_bound_push", options_.warm_start_mult_bound_push);
   o.SetNumericValue("bound_push", options_.bound_push);
+  o.SetIntegerValue("mumps_mem_percent", options_.mumps_mem_percent);
+  o.SetStringValue("bound_mult_init_method", options_.bound_mult_init_method);
   // The NLPs supply an exact (or Gauss-Newton) Hessian; never let Ipopt fall back to BFGS.
   o.SetStringValue("hessian_approximation", "exact");
   // An empty options stream: never read a stray ipopt.opt from the working directory.
@@ -218,12 +230,26 @@ SolveResult IpoptSolver::solve(Nlp& nlp) {
   const auto deadline =
       start + std::chrono::duration_cast<Clock::duration>(
                   std::chrono::duration<double, std::milli>(has_deadline ? options_.budget_ms : 0));
-  Ipopt::SmartPtr<TnlpAdapter> tnlp =
-      new TnlpAdapter(nlp, options_.warm_start_init_point, deadline, has_deadline, result);
+  const bool same_shape = IsValid(impl_->adapter) && impl_->n == nlp.numVariables() &&
+                          impl_->m == nlp.numConstraints() &&
+                          impl_->nnz_jac == nlp.numJacobianNonzeros() &&
+                          impl_->nnz_h == nlp.numHessianNonzeros();
+  const bool reoptimize = options_.reoptimize && same_shape;
+  if (!reoptimize) {
+    impl_->adapter = new TnlpAdapter;
+    impl_->n = nlp.numVariables();
+    impl_->m = nlp.numConstraints();
+    impl_->nnz_jac = nlp.numJacobianNonzeros();
+    impl_->nnz_h = nlp.numHessianNonzeros();
+  }
+  Ipopt::SmartPtr<TnlpAdapter> tnlp = impl_->adapter;
+  tnlp->bind(&nlp, options_.warm_start_init_point, deadline, has_deadline, &result);
   Ipopt::ApplicationReturnStatus st;
   try {
-    st = impl_->app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(tnlp)));
+    const Ipopt::SmartPtr<Ipopt::TNLP> t(GetRawPtr(tnlp));
+    st = reoptimize ? impl_->app->ReOptimizeTNLP(t) : impl_->app->OptimizeTNLP(t);
   } catch (const std::exception& e) {
+    impl_->adapter = nullptr;
     result.status = SolveStatus::kFailed;
     result.status_text = std::string("exception: ") + e.what();
     result.wall_us = std::chrono::duration<double, std::micro>(Clock::now() - start).count();

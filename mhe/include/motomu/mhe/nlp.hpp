@@ -75,9 +75,19 @@ struct IpoptOptions {
   double warm_start_bound_push = 1e-9;
   double warm_start_mult_bound_push = 1e-9;
   double bound_push = 1e-2;
+  /// Initial bound multipliers without a dual warm start: "constant" (Ipopt's default, z = 1,
+  /// which leaves a complementarity error of the order of the slacks for the first
+  /// iterations) or "mu-based" (z = mu_init / slack).
+  std::string bound_mult_init_method = "constant";
   /// Wall-clock budget per solve in ms, checked in Ipopt's intermediate callback (returning
   /// false there stops Ipopt with User_Requested_Stop). <= 0: no budget.
   double budget_ms = 0.0;
+  /// Reuse Ipopt's algorithm objects via ReOptimizeTNLP when the NLP has the same shape as
+  /// the previous one (Ipopt 3.11: max_cpu_time then accumulates, so it is never used here).
+  bool reoptimize = false;
+  /// MUMPS workspace head-room in percent (Ipopt's default 1000 allocates and page-faults
+  /// ~10x the needed memory on every solve).
+  int mumps_mem_percent = 1000;
   /// Ipopt's `print_level` (0 = silent). The banner is always suppressed (`sb yes`).
   int print_level = 0;
   /// Throws std::invalid_argument naming the first bad field.

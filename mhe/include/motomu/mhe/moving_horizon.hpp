@@ -1,0 +1,341 @@
+#pragma once
+/// @file moving_horizon.hpp
+/// The moving window, generic in the model: intervals in, shifted warm starts, arrival cost
+/// updates, Ipopt solves and the fall-back on failure. The motorcycle estimator (mhe.hpp) and
+/// the linear-Gaussian oracle test both run this class.
+///
+/// Arrival cost on the first window node z_0 = [x_0; p]:  1/2 |z_0 - a|^2_{P^-1}. When the
+/// window is full and a new interval arrives, the oldest interval 0 leaves and (a, P) move to
+/// node 1 by one EKF step over interval 0, linearised at the current estimate z_0* (H = de/dz,
+/// A = dF/dz, W the IRLS weights of the residuals, Q_0 = diag(S_0^2, sigma_p^2)):
+///   P+ = (P^-1 + H^T W H)^-1,            P' = Phi P+ Phi^T + Q_0,   Phi = [A; 0 I]
+///   filtered mean:  z+ = z_0* + P+ (P^-1 (a - z_0*) - H^T psi(e(z_0*))),  a' = [F(z+); p+]
+///   smoothed mean:  a' = [x_1*; p*]   (the current estimate of the new first node)
+/// (Rao, Rawlings & Lee, Automatica 37, 2001, "filtering" and "smoothing" updates.) For a
+/// linear-Gaussian model the filtered update makes the MHE equal to the Kalman filter for any
+/// N, the smoothed one for N = 1. If the update fails (LLT not positive definite, non-finite)
+/// P' = P_fixed and the smoothed mean are used instead, and the fall-back is counted.
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "motomu/mhe/nlp.hpp"
+#include "motomu/mhe/window_nlp.hpp"
+
+namespace motomu::mhe {
+
+enum class ArrivalMode { kEkf, kFixed };
+enum class ArrivalMean { kFiltered, kSmoothed };
+
+struct HorizonOptions {
+  int horizon = 20;                         ///< N, intervals in a full window
+  ArrivalMode arrival = ArrivalMode::kEkf;  ///< covariance update, or always P_fixed
+  ArrivalMean arrival_mean = ArrivalMean::kFiltered;
+  RobustLoss loss;  ///< Huber on the measurement residuals
+  HessianMode hessian = HessianMode::kGaussNewton;
+  bool warm_start_duals = false;  ///< pass the shifted bound multipliers to Ipopt
+  IpoptOptions ipopt;
+};
+
+/// Outcome of one window solve.
+struct HorizonStep {
+  SolveStatus status = SolveStatus::kFailed;
+  std::string status_text;
+  int iterations = 0;
+  double solve_us = 0.0;
+  bool arrival_fallback = false;  ///< this step's arrival update fell back to P_fixed
+};
+
+template <class Model>
+class MovingHorizon {
+ public:
+  static constexpr int NX = Model::kStates;
+  static constexpr int NP = Model::kParams;
+  static constexpr int NA = NX + NP;
+  using Interval = typename Model::Interval;
+  using Nlp = WindowNlp<Model>;
+  using VecX = Eigen::Matrix<double, NX, 1>;
+  using VecP = Eigen::Matrix<double, NP, 1>;
+  using VecA = Eigen::Matrix<double, NA, 1>;
+  using MatA = Eigen::Matrix<double, NA, NA>;
+
+  /// The first window node starts with the prior (x0, p0) with covariance P0; P_fixed is the
+  /// arrival covariance of the fixed mode and of the fall-back.
+  MovingHorizon(const Model& model, const HorizonOptions& options, const VecX& x0, const VecP& p0,
+                const MatA& p_initial, const MatA& p_fixed)
+      : model_(model), options_(options), solver_(options.ipopt), p_fixed_(p_fixed) {
+    if (options_.horizon < 1) throw std::invalid_argument("horizon must be >= 1");
+    nodes_.push_back(x0);
+    p_ = p0;
+    arrival_mean_ = stack(x0, p0);
+    arrival_cov_ = options_.arrival == ArrivalMode::kFixed ? p_fixed : p_initial;
+    if (!factor(arrival_cov_, &arrival_weight_) || !factor(p_fixed_, &fixed_weight_))
+      throw std::invalid_argument("arrival covariances must be symmetric positive definite");
+    if (options_.arrival == ArrivalMode::kFixed) arrival_weight_ = fixed_weight_;
+  }
+
+  /// Adds one interval (shifting the window when full) and solves. On failure the trajectory
+  /// stays the prediction of the previous one.
+  HorizonStep push(const Interval& d) {
+    HorizonStep step;
+    // Predict the new node from the last one: the warm start of the new node.
+    std::vector<double> scratch(model_.residualCount(d));
+    VecX next;
+    model_.evaluate(nodes_.back(), p_, d, &next, scratch.data());
+    if (!next.allFinite()) next = nodes_.back();
+    nodes_.push_back(clampState(next));
+    intervals_.push_back(d);
+    if (zl_.size() > 0) {  // duals of the new node: copy of the last node's
+      zl_.push_back(zl_.back());
+      zu_.push_back(zu_.back());
+    }
+    if (static_cast<int>(intervals_.size()) > options_.horizon) {
+      step.arrival_fallback = !shiftArrival();
+      if (step.arrival_fallback) ++arrival_fallbacks_;
+      intervals_.pop_front();
+      nodes_.pop_front();
+      if (zl_.size() > 0) {
+        zl_.pop_front();
+        zu_.pop_front();
+      }
+    }
+    solve(&step);
+    return step;
+  }
+
+  const VecX& lastNode() const { return nodes_.back(); }
+  const VecP& params() const { return p_; }
+  const std::deque<VecX>& nodes() const { return nodes_; }
+  int intervals() const { return static_cast<int>(intervals_.size()); }
+  int arrivalFallbacks() const { return arrival_fallbacks_; }
+  const MatA& arrivalCovariance() const { return arrival_cov_; }
+  const VecA& arrivalMean() const { return arrival_mean_; }
+  /// Covariance of [x_N; p] at the last node: the arrival covariance carried along the whole
+  /// window by the EKF recursion at the current trajectory (equals the smoothing marginal of
+  /// the last node for a linear-Gaussian model). Valid after push().
+  const MatA& lastCovariance() const { return last_cov_; }
+  const Model& model() const { return model_; }
+  Model& model() { return model_; }
+  const HorizonOptions& options() const { return options_; }
+
+ private:
+  static VecA stack(const VecX& x, const VecP& p) {
+    VecA a;
+    a.template head<NX>() = x;
+    if constexpr (NP > 0) a.template tail<NP>() = p;
+    return a;
+  }
+  /// W with W^T W = P^-1: W = L^-1 for P = L L^T.
+  static bool factor(const MatA& p, MatA* w) {
+    if (!p.allFinite()) return false;
+    Eigen::LLT<MatA> llt(0.5 * (p + p.transpose()));
+    if (llt.info() != Eigen::Success) return false;
+    *w = llt.matrixL().solve(MatA::Identity());
+    return w->allFinite();
+  }
+  VecX clampState(const VecX& x) const {
+    return x.cwiseMax(model_.stateLower()).cwiseMin(model_.stateUpper());
+  }
+  VecP clampParams(const VecP& p) const {
+    return p.cwiseMax(model_.paramLower()).cwiseMin(model_.paramUpper());
+  }
+
+  const HessianPattern& pattern(int n_int) {
+    auto it = patterns_.find(n_int);
+    if (it == patterns_.end())
+      it = patterns_.emplace(n_int, HessianPattern::window(NX, NP, n_int)).first;
+    return it->second;
+  }
+
+  std::unique_ptr<Nlp> makeNlp() {
+    std::vector<const Interval*> ptrs;
+    for (const Interval& d : intervals_) ptrs.push_back(&d);
+    return std::make_unique<Nlp>(model_, ptrs, arrival_mean_, arrival_weight_, options_.loss,
+                                 options_.hessian, &pattern(static_cast<int>(ptrs.size())));
+  }
+
+  Eigen::VectorXd trajectory() const {
+    const int n_nodes = static_cast<int>(nodes_.size());
+    Eigen::VectorXd z(n_nodes * NX + NP);
+    for (int k = 0; k < n_nodes; ++k) z.template segment<NX>(k * NX) = nodes_[k];
+    if constexpr (NP > 0) z.template tail<NP>() = p_;
+    return z;
+  }
+  void setTrajectory(const Eigen::VectorXd& z) {
+    for (std::size_t k = 0; k < nodes_.size(); ++k)
+      nodes_[k] = z.template segment<NX>(static_cast<Eigen::Index>(k) * NX);
+    if constexpr (NP > 0) p_ = z.template tail<NP>();
+  }
+
+  void solve(HorizonStep* step) {
+    std::unique_ptr<Nlp> nlp = makeNlp();
+    const Eigen::VectorXd z0 = trajectory();
+    nlp->setStart(z0);
+    if (options_.warm_start_duals && zl_.size() != nodes_.size()) {
+      // No duals yet (first solve, after a failure): the barrier's central path z s = mu_init.
+      Eigen::VectorXd lo(z0.size()), hi(z0.size()), zl, zu;
+      nlp->bounds(lo.data(), hi.data(), nullptr, nullptr);
+      zl = Eigen::VectorXd::Zero(z0.size()), zu = Eigen::VectorXd::Zero(z0.size());
+      const double mu = options_.ipopt.mu_init;
+      for (Eigen::Index i = 0; i < z0.size(); ++i) {
+        if (lo(i) > -kNoBound) zl(i) = mu / std::max(z0(i) - lo(i), 1e-8);
+        if (hi(i) < kNoBound) zu(i) = mu / std::max(hi(i) - z0(i), 1e-8);
+      }
+      nlp->setStartMultipliers(zl, zu);
+    } else if (options_.warm_start_duals) {
+      Eigen::VectorXd zl(z0.size()), zu(z0.size());
+      for (std::size_t k = 0; k < nodes_.size(); ++k) {
+        zl.template segment<NX>(static_cast<Eigen::Index>(k) * NX) = zl_[k];
+        zu.template segment<NX>(static_cast<Eigen::Index>(k) * NX) = zu_[k];
+      }
+      if constexpr (NP > 0) {
+        zl.template tail<NP>() = zl_p_;
+        zu.template tail<NP>() = zu_p_;
+      }
+      nlp->setStartMultipliers(zl, zu);
+    }
+    const SolveResult r = solver_.solve(*nlp);
+    step->status = r.status;
+    step->status_text = r.status_text;
+    step->iterations = r.iterations;
+    step->solve_us = r.wall_us;
+    if (r.status == SolveStatus::kSolved) {
+      const Eigen::VectorXd z = Eigen::Map<const Eigen::VectorXd>(r.x.data(), z0.size());
+      setTrajectory(z);
+      storeDuals(r);
+    }
+    // Linearisation of the current trajectory (solution, or the prediction after a failure):
+    // the arrival update of the next shift and the last-node covariance.
+    const Eigen::VectorXd z = trajectory();
+    lin_ok_ = nlp->linearizeAt(z);
+    if (lin_ok_) {
+      lin_block0_ = nlp->block(0);
+      propagateCovariance(*nlp);
+    } else {
+      last_cov_ = arrival_cov_;
+    }
+    lin_z0_ = stack(nodes_[0], p_);
+    lin_x1_ = nodes_[1];
+  }
+
+  void storeDuals(const SolveResult& r) {
+    if (!options_.warm_start_duals || r.z_l.empty()) return;
+    zl_.clear(), zu_.clear();
+    for (std::size_t k = 0; k < nodes_.size(); ++k) {
+      zl_.push_back(Eigen::Map<const VecX>(r.z_l.data() + k * NX));
+      zu_.push_back(Eigen::Map<const VecX>(r.z_u.data() + k * NX));
+    }
+    if constexpr (NP > 0) {
+      zl_p_ = Eigen::Map<const VecP>(r.z_l.data() + nodes_.size() * NX);
+      zu_p_ = Eigen::Map<const VecP>(r.z_u.data() + nodes_.size() * NX);
+    }
+  }
+
+  /// One EKF step of (P, [a]) over interval k at linearisation b; q_params adds the parameter
+  /// random walk. Returns false when not positive definite / not finite.
+  bool ekfStep(const typename Nlp::Block& b, const MatA& p, bool q_params, MatA* p_plus,
+               MatA* p_next, const Interval& d) const {
+    Eigen::VectorXd w(b.residuals.size());
+    for (int i = 0; i < w.size(); ++i) w(i) = options_.loss.weight(b.residuals(i));
+    Eigen::LLT<MatA> llt_p(p);
+    if (llt_p.info() != Eigen::Success) return false;
+    const MatA info = llt_p.solve(MatA::Identity()) + b.jac.transpose() * w.asDiagonal() * b.jac;
+    Eigen::LLT<MatA> llt_i(0.5 * (info + info.transpose()));
+    if (llt_i.info() != Eigen::Success) return false;
+    *p_plus = llt_i.solve(MatA::Identity());
+    MatA phi = MatA::Identity();
+    phi.template topRows<NX>() = b.a;
+    MatA q = MatA::Zero();
+    const VecX s = model_.processSigma(d);
+    q.template topLeftCorner<NX, NX>() = s.cwiseProduct(s).asDiagonal();
+    if constexpr (NP > 0) {
+      if (q_params) {
+        const VecP sp = model_.parameterSigma(d);
+        q.template bottomRightCorner<NP, NP>() = sp.cwiseProduct(sp).asDiagonal();
+      }
+    }
+    *p_next = phi * (*p_plus) * phi.transpose() + q;
+    *p_next = 0.5 * (*p_next + p_next->transpose());
+    return p_plus->allFinite() && p_next->allFinite();
+  }
+
+  void propagateCovariance(const Nlp& nlp) {
+    MatA p = arrival_cov_, p_plus, p_next;
+    for (int k = 0; k < nlp.numIntervals(); ++k) {
+      if (!ekfStep(nlp.block(k), p, false, &p_plus, &p_next, intervals_[k])) {
+        last_cov_ = arrival_cov_;
+        return;
+      }
+      p = p_next;
+    }
+    last_cov_ = p;
+  }
+
+  /// Moves the arrival cost from node 0 to node 1 (interval 0 leaves). False = fell back.
+  bool shiftArrival() {
+    const VecA smoothed = stack(lin_x1_, p_);
+    if (options_.arrival == ArrivalMode::kFixed) {
+      arrival_mean_ = smoothed;
+      return true;  // fixed by choice, not a fall-back
+    }
+    MatA p_plus, p_next;
+    bool ok =
+        lin_ok_ && ekfStep(lin_block0_, arrival_cov_, true, &p_plus, &p_next, intervals_.front());
+    VecA mean = smoothed;
+    if (ok && options_.arrival_mean == ArrivalMean::kFiltered) {
+      // z+ = z0* + P+ (P^-1 (a - z0*) - H^T psi(e))
+      Eigen::VectorXd psi(lin_block0_.residuals.size());
+      for (int i = 0; i < psi.size(); ++i) psi(i) = options_.loss.psi(lin_block0_.residuals(i));
+      Eigen::LLT<MatA> llt_p(arrival_cov_);
+      const VecA rhs = llt_p.solve(arrival_mean_ - lin_z0_) - lin_block0_.jac.transpose() * psi;
+      const VecA zp = lin_z0_ + p_plus * rhs;
+      VecX xp = clampState(zp.template head<NX>());
+      VecP pp;
+      if constexpr (NP > 0) pp = clampParams(zp.template tail<NP>());
+      std::vector<double> scratch(model_.residualCount(intervals_.front()));
+      VecX next;
+      model_.evaluate(xp, pp, intervals_.front(), &next, scratch.data());
+      mean = stack(clampState(next), pp);
+      ok = mean.allFinite();
+    }
+    MatA w;
+    if (ok) ok = factor(p_next, &w);
+    if (ok) {
+      arrival_cov_ = p_next;
+      arrival_weight_ = w;
+      arrival_mean_ = mean;
+      return true;
+    }
+    arrival_cov_ = p_fixed_;
+    arrival_weight_ = fixed_weight_;
+    arrival_mean_ = smoothed;
+    return false;
+  }
+
+  Model model_;
+  HorizonOptions options_;
+  IpoptSolver solver_;
+  std::deque<Interval> intervals_;
+  std::deque<VecX> nodes_;
+  VecP p_;
+  VecA arrival_mean_;
+  MatA arrival_cov_, arrival_weight_, p_fixed_, fixed_weight_, last_cov_ = MatA::Identity();
+  std::deque<VecX> zl_, zu_;
+  VecP zl_p_, zu_p_;
+  std::map<int, HessianPattern> patterns_;
+  // Linearisation of interval 0 at the current trajectory (for the next shift).
+  bool lin_ok_ = false;
+  typename Nlp::Block lin_block0_;
+  VecA lin_z0_;
+  VecX lin_x1_;
+  int arrival_fallbacks_ = 0;
+};
+
+}  // namespace motomu::mhe

@@ -1,0 +1,245 @@
+/// @file mhe_estimator.cpp
+/// MheEstimator: sample bookkeeping around MovingHorizon<MotorcycleMheModel<...>>.
+///
+/// Timeline: the first sample defines node 0 (prior from its wheel speeds). Sample j's
+/// measurements and torques enter when sample j+1 arrives (then h_j = t_{j+1} - t_j is known).
+/// When a sample arrives at least 1/rate after the last node it becomes the next node: the
+/// interval is closed, the window solved, and the estimate is the last node, i.e. the state at
+/// this sample's time. Every other update propagates the last estimate by one RK4 sample step.
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <vector>
+
+#include "motomu/mhe/mhe.hpp"
+
+namespace motomu::mhe {
+
+struct MheEstimator::Impl {
+  virtual ~Impl() = default;
+  virtual Estimate update(const Sample& s) = 0;
+  MheStatistics stats;
+};
+
+namespace {
+
+template <bool RW>
+class Runner : public MheEstimator::Impl {
+ public:
+  using Model = MotorcycleMheModel<RW>;
+  using Horizon = MovingHorizon<Model>;
+  static constexpr int NX = Model::kStates;
+  static constexpr int NA = Horizon::NA;
+  static constexpr int kMu = 3;  ///< index of mu in [x; p]
+
+  Runner(const EstimatorModel& model, const MheOptions& o)
+      : o_(o), model_(model, o.model), node_period_(1.0 / o.rate) {
+    hopt_.horizon = o.horizon;
+    hopt_.arrival = o.arrival;
+    hopt_.arrival_mean = o.arrival_mean;
+    hopt_.loss.delta = o.huber_delta;
+    hopt_.hessian = o.hessian;
+    hopt_.warm_start_duals = o.warm_start_duals;
+    hopt_.ipopt = o.ipopt;
+    hopt_.ipopt.warm_start_init_point = o.warm_start_duals;
+    mu_ = o.mu0;
+    mu_var_ = o.mu_sigma0 * o.mu_sigma0;
+  }
+
+  Estimate update(const Sample& in) override {
+    Sample s = sanitize(in);
+    const bool all_measured =
+        std::isfinite(s.ax) && std::isfinite(s.omega1) && std::isfinite(s.omega2);
+    if (!horizon_) {
+      if (!std::isfinite(s.t) || !(std::isfinite(s.omega1) || std::isfinite(s.omega2)))
+        return holdEstimate(in.t, EstimateStatus::kMissing, "waiting for a wheel speed");
+      start(s, o_.mu_sigma0 * o_.mu_sigma0);
+      return estimate(s.t, all_measured ? EstimateStatus::kOk : EstimateStatus::kMissing, "");
+    }
+    const double h = s.t - prev_.t;
+    if (!(h > 0.0)) {  // NaN or non-increasing time: ignore the sample
+      return estimate(prev_.t, EstimateStatus::kMissing, "sample time not increasing: ignored");
+    }
+    if (h > o_.max_gap) {
+      if (!(std::isfinite(s.omega1) || std::isfinite(s.omega2)))
+        return estimate(prev_.t, EstimateStatus::kMissing, "gap: waiting for a wheel speed");
+      ++stats.restarts;
+      const double var = std::min(mu_var_ + o_.model.q_mu * h, o_.mu_sigma0 * o_.mu_sigma0);
+      start(s, var);
+      return estimate(s.t, EstimateStatus::kMissing, "sample gap: window restarted");
+    }
+    // Sample prev_ is complete now.
+    MheSample m;
+    m.h = h;
+    m.t1 = prev_.T1, m.t2 = prev_.T2;
+    m.ax = prev_.ax, m.omega1 = prev_.omega1, m.omega2 = prev_.omega2;
+    pending_.push_back(m);
+    if (std::isfinite(prev_.ax)) last_ax_ = prev_.ax;
+    propagate(m);
+    prev_ = s;
+
+    EstimateStatus status = all_measured ? EstimateStatus::kOk : EstimateStatus::kMissing;
+    std::string detail;
+    int iterations = 0;
+    if (s.t - t_node_ >= node_period_ - 0.5 * h) {
+      MheInterval d = model_.makeInterval(std::move(pending_), state_(kVx), last_ax_);
+      pending_.clear();
+      t_node_ = s.t;
+      const HorizonStep step = horizon_->push(d);
+      ++stats.solves;
+      stats.iterations += step.iterations;
+      stats.solve_us += step.solve_us;
+      if (step.arrival_fallback) ++stats.arrival_fallbacks;
+      iterations = step.iterations;
+      if (step.status != SolveStatus::kSolved) {
+        status = step.status == SolveStatus::kTimeout ? EstimateStatus::kTimeout
+                                                      : EstimateStatus::kFailed;
+        detail = step.status_text;
+        if (step.status == SolveStatus::kNonFinite) detail += " (non-finite solution)";
+        (step.status == SolveStatus::kTimeout ? stats.timeouts : stats.failures)++;
+      }
+      // Solved: the last node. Otherwise the previous solution propagated by the model (the
+      // horizon keeps it as its trajectory and warm start).
+      setFromNode();
+    }
+    Estimate e = estimate(s.t, status, detail);
+    e.iterations = iterations;
+    return e;
+  }
+
+ private:
+  Sample sanitize(const Sample& in) {
+    Sample s = in;
+    auto torque = [&](double v, double* last) {
+      if (std::isfinite(v) && std::abs(v) <= o_.torque_limit) *last = v;
+      return *last;
+    };
+    s.T1 = torque(in.T1, &last_t1_);
+    s.T2 = torque(in.T2, &last_t2_);
+    auto meas = [](double v) { return std::isfinite(v) ? v : std::nan(""); };
+    s.ax = meas(in.ax);
+    s.omega1 = meas(in.omega1);
+    s.omega2 = meas(in.omega2);
+    if (std::isfinite(s.omega1) && s.omega1 < 0.0) s.omega1 = std::nan("");
+    if (std::isfinite(s.omega2) && s.omega2 < 0.0) s.omega2 = std::nan("");
+    return s;
+  }
+
+  void start(const Sample& s, double mu_var) {
+    const BikeParameters& b = model_.estimatorModel().bike;
+    const double w1 =
+        std::isfinite(s.omega1) ? s.omega1 : s.omega2 * b.radius_rear / b.radius_front;
+    const double w2 =
+        std::isfinite(s.omega2) ? s.omega2 : s.omega1 * b.radius_front / b.radius_rear;
+    const double v = std::max(0.5 * (w1 * b.radius_front + w2 * b.radius_rear), o_.model.vx_min);
+    typename Horizon::VecX x0;
+    x0(kVx) = v, x0(kOmega1) = w1, x0(kOmega2) = w2;
+    typename Horizon::VecP p0;
+    if constexpr (RW) {
+      x0(kMu) = mu_;
+    } else {
+      p0(0) = mu_;
+    }
+    typename Horizon::MatA p_init = Horizon::MatA::Zero(), p_fixed = Horizon::MatA::Zero();
+    p_init.diagonal() << o_.vx_sigma0 * o_.vx_sigma0, o_.omega_sigma0 * o_.omega_sigma0,
+        o_.omega_sigma0 * o_.omega_sigma0, mu_var;
+    p_fixed.diagonal() << o_.fixed_vx_sigma * o_.fixed_vx_sigma,
+        o_.fixed_omega_sigma * o_.fixed_omega_sigma, o_.fixed_omega_sigma * o_.fixed_omega_sigma,
+        o_.fixed_mu_sigma * o_.fixed_mu_sigma;
+    horizon_ = std::make_unique<Horizon>(model_, hopt_, x0, p0, p_init, p_fixed);
+    state_ = x0.template head<3>();
+    mu_var_ = mu_var;
+    pending_.clear();
+    prev_ = s;
+    t_node_ = s.t;
+    if (std::isfinite(s.ax)) last_ax_ = s.ax;
+  }
+
+  /// One sample step of the reported estimate (RK4 with the sample's torques).
+  void propagate(const MheSample& m) {
+    MheInterval d = model_.makeInterval({m}, state_(kVx), last_ax_);
+    typename Horizon::VecX x, next;
+    x.template head<3>() = state_;
+    typename Horizon::VecP p;
+    if constexpr (RW) {
+      x(kMu) = mu_;
+    } else {
+      p(0) = mu_;
+    }
+    double res[3];
+    model_.evaluate(x, p, d, &next, res);
+    if (next.allFinite()) {
+      state_ = next.template head<3>().cwiseMax(model_.stateLower().template head<3>());
+    }
+  }
+
+  void setFromNode() {
+    const typename Horizon::VecX& x = horizon_->lastNode();
+    state_ = x.template head<3>();
+    if constexpr (RW) {
+      mu_ = x(kMu);
+    } else {
+      mu_ = horizon_->params()(0);
+    }
+    const double var = horizon_->lastCovariance()(kMu, kMu);
+    if (std::isfinite(var) && var >= 0.0) mu_var_ = var;
+  }
+
+  Estimate estimate(double t, EstimateStatus status, const std::string& detail) const {
+    Estimate e;
+    e.t = t;
+    e.mu_max = mu_;
+    e.mu_sigma = std::sqrt(mu_var_);
+    e.vx = state_(kVx);
+    e.omega1 = state_(kOmega1);
+    e.omega2 = state_(kOmega2);
+    e.status = status;
+    if (status == EstimateStatus::kOk && o_.v_hold > 0.0 && e.vx < o_.v_hold)
+      e.status = EstimateStatus::kHold;
+    e.detail = detail;
+    return e;
+  }
+  Estimate holdEstimate(double t, EstimateStatus status, const std::string& detail) const {
+    Estimate e = estimate(std::isfinite(t) ? t : 0.0, status, detail);
+    return e;
+  }
+
+  MheOptions o_;
+  Model model_;
+  HorizonOptions hopt_;
+  double node_period_;
+  std::unique_ptr<Horizon> horizon_;
+  std::vector<MheSample> pending_;
+  Sample prev_;
+  double t_node_ = 0.0;
+  double last_ax_ = 0.0, last_t1_ = 0.0, last_t2_ = 0.0;
+  PlantState<double> state_ = PlantState<double>::Zero();
+  double mu_ = 1.0, mu_var_ = 0.16;
+};
+
+}  // namespace
+
+MheEstimator::MheEstimator(const EstimatorModel& model, const MheOptions& options)
+    : options_(options) {
+  options_.validate();
+  if (options_.mu_model == MuModel::kRandomWalk) {
+    impl_ = std::make_unique<Runner<true>>(model, options_);
+  } else {
+    impl_ = std::make_unique<Runner<false>>(model, options_);
+  }
+}
+
+MheEstimator::~MheEstimator() = default;
+
+Estimate MheEstimator::update(const Sample& sample) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Estimate e = impl_->update(sample);
+  e.update_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  return e;
+}
+
+const MheStatistics& MheEstimator::statistics() const { return impl_->stats; }
+
+}  // namespace motomu::mhe

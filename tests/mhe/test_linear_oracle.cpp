@@ -1,0 +1,219 @@
+/// @file test_linear_oracle.cpp
+/// Oracle: on a linear-Gaussian model the MHE with an EKF-updated arrival cost is the Kalman
+/// filter (horizon 1 with either arrival mean; any horizon with the filtered mean).
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "motomu/mhe/moving_horizon.hpp"
+
+namespace motomu::mhe {
+namespace {
+
+/// x_{k+1} = A x_k + B u_k + w_k,  y_k = C x_k + v_k,  w ~ N(0, diag(q^2)), v ~ N(0, r^2).
+/// With kParams = 1 the last state of the "plain" model becomes a window-constant parameter
+/// with a random walk sigma_p between windows (the MHE's constant-mu mode).
+template <int NP>
+struct LinearModel {
+  static constexpr int kStates = 2;
+  static constexpr int kParams = NP;
+  struct Interval {
+    double u = 0.0;
+    double y = 0.0;
+    bool measured = true;
+  };
+  Eigen::Matrix2d a{{1.0, 0.05}, {-0.3, 0.9}};
+  Eigen::Vector2d b{0.0, 0.05};
+  Eigen::RowVector2d c{1.0, 0.5};
+  double c_param = 0.7;  ///< y += c_param p (NP = 1)
+  double a_param = 0.2;  ///< x_1 += a_param p per step (NP = 1)
+  Eigen::Vector2d q{0.03, 0.05};
+  double r = 0.2;
+  double q_param = 0.01;
+
+  int residualCount(const Interval& d) const { return d.measured ? 1 : 0; }
+  template <class T>
+  void evaluate(const Eigen::Matrix<T, 2, 1>& x, const Eigen::Matrix<T, NP, 1>& p,
+                const Interval& d, Eigen::Matrix<T, 2, 1>* next, T* res) const {
+    *next = a.cast<T>() * x + b.cast<T>() * T(d.u);
+    T y_model = T(c(0)) * x(0) + T(c(1)) * x(1);
+    if constexpr (NP > 0) {
+      (*next)(1) += T(a_param) * p(0);
+      y_model += T(c_param) * p(0);
+    }
+    if (d.measured) res[0] = (T(d.y) - y_model) / T(r);
+  }
+  Eigen::Vector2d processSigma(const Interval&) const { return q; }
+  Eigen::Matrix<double, NP, 1> parameterSigma(const Interval&) const {
+    return Eigen::Matrix<double, NP, 1>::Constant(q_param);
+  }
+  Eigen::Vector2d stateLower() const { return Eigen::Vector2d::Constant(-kNoBound); }
+  Eigen::Vector2d stateUpper() const { return Eigen::Vector2d::Constant(kNoBound); }
+  Eigen::Matrix<double, NP, 1> paramLower() const {
+    return Eigen::Matrix<double, NP, 1>::Constant(-kNoBound);
+  }
+  Eigen::Matrix<double, NP, 1> paramUpper() const {
+    return Eigen::Matrix<double, NP, 1>::Constant(kNoBound);
+  }
+};
+
+/// The Kalman filter on the augmented state [x; p] (predict form: x^-_{k+1} after step k).
+template <int NP>
+struct Kalman {
+  static constexpr int NA = 2 + NP;
+  using Vec = Eigen::Matrix<double, NA, 1>;
+  using Mat = Eigen::Matrix<double, NA, NA>;
+  Vec x;
+  Mat p;
+  void step(const LinearModel<NP>& m, const typename LinearModel<NP>::Interval& d) {
+    Eigen::Matrix<double, 1, NA> h;
+    h.template head<2>() = m.c;
+    Mat phi = Mat::Identity();
+    phi.template topLeftCorner<2, 2>() = m.a;
+    Vec bu = Vec::Zero();
+    bu.template head<2>() = m.b * d.u;
+    Mat q = Mat::Zero();
+    q.template topLeftCorner<2, 2>() = m.q.cwiseProduct(m.q).asDiagonal();
+    if constexpr (NP > 0) {
+      h(2) = m.c_param;
+      phi(1, 2) = m.a_param;
+      q(2, 2) = m.q_param * m.q_param;
+    }
+    if (d.measured) {
+      const double s = (h * p * h.transpose())(0, 0) + m.r * m.r;
+      const Vec k = p * h.transpose() / s;
+      x += k * (d.y - (h * x)(0, 0));
+      p = (Mat::Identity() - k * h) * p * (Mat::Identity() - k * h).transpose() +
+          k * (m.r * m.r) * k.transpose();  // Joseph form
+    }
+    x = phi * x + bu;
+    p = phi * p * phi.transpose() + q;
+  }
+};
+
+template <int NP>
+void runOracle(int horizon, ArrivalMean mean_mode, int steps, double tol) {
+  LinearModel<NP> model;
+  HorizonOptions o;
+  o.horizon = horizon;
+  o.arrival = ArrivalMode::kEkf;
+  o.arrival_mean = mean_mode;
+  o.ipopt.tol = 1e-10;
+  o.ipopt.acceptable_tol = 1e-9;
+  o.ipopt.max_iter = 50;
+  using MH = MovingHorizon<LinearModel<NP>>;
+  typename MH::VecX x0(0.5, -0.2);
+  typename MH::VecP p0 = MH::VecP::Constant(0.3);
+  typename MH::MatA p_init = MH::MatA::Identity() * 0.5;
+  p_init(0, 1) = p_init(1, 0) = 0.1;
+  MH mhe(model, o, x0, p0, p_init, MH::MatA::Identity());
+
+  Kalman<NP> kf;
+  kf.x.template head<2>() = x0;
+  if constexpr (NP > 0) kf.x(2) = p0(0);
+  kf.p = p_init;
+
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> n01;
+  Eigen::Vector2d x_true(0.0, 0.0);
+  double p_true = -0.4;
+  for (int k = 0; k < steps; ++k) {
+    typename LinearModel<NP>::Interval d;
+    d.u = std::sin(0.1 * k) * 3.0;
+    d.measured = (k % 7) != 3;  // some missing measurements
+    double y = model.c * x_true + model.r * n01(rng);
+    if constexpr (NP > 0) y += model.c_param * p_true;
+    d.y = y;
+    x_true = model.a * x_true + model.b * d.u +
+             Eigen::Vector2d(model.q(0) * n01(rng), model.q(1) * n01(rng));
+    if constexpr (NP > 0) x_true(1) += model.a_param * p_true;
+
+    const HorizonStep st = mhe.push(d);
+    kf.step(model, d);
+    ASSERT_EQ(st.status, SolveStatus::kSolved) << st.status_text << " at step " << k;
+    ASSERT_LE(st.iterations, 3);  // a QP: one Newton step (plus Ipopt's convergence check)
+    ASSERT_FALSE(st.arrival_fallback);
+    for (int i = 0; i < 2; ++i)
+      ASSERT_NEAR(mhe.lastNode()(i), kf.x(i), tol) << "state " << i << " step " << k;
+    if constexpr (NP > 0) ASSERT_NEAR(mhe.params()(0), kf.x(2), tol) << "param, step " << k;
+    // The carried covariance of the last node is the KF covariance (the window keeps p
+    // constant, so the KF's last random-walk increment q_p^2 is not in it).
+    typename Kalman<NP>::Mat expected = kf.p;
+    if constexpr (NP > 0) expected(2, 2) -= model.q_param * model.q_param;
+    for (int i = 0; i < Kalman<NP>::NA; ++i) {
+      for (int j = 0; j < Kalman<NP>::NA; ++j) {
+        ASSERT_NEAR(mhe.lastCovariance()(i, j), expected(i, j), 1e-9) << i << "," << j;
+      }
+    }
+  }
+  EXPECT_EQ(mhe.arrivalFallbacks(), 0);
+}
+
+TEST(LinearOracle, HorizonOneFilteredArrivalEqualsKalmanFilter) {
+  runOracle<0>(1, ArrivalMean::kFiltered, 60, 1e-6);
+}
+
+TEST(LinearOracle, HorizonOneSmoothedArrivalEqualsKalmanFilter) {
+  runOracle<0>(1, ArrivalMean::kSmoothed, 60, 1e-6);
+}
+
+TEST(LinearOracle, LongerHorizonFilteredArrivalEqualsKalmanFilter) {
+  runOracle<0>(5, ArrivalMean::kFiltered, 60, 1e-6);
+}
+
+TEST(LinearOracle, WindowConstantParameterEqualsAugmentedKalmanFilterAtHorizonOne) {
+  runOracle<1>(1, ArrivalMean::kFiltered, 60, 1e-6);
+}
+
+TEST(LinearOracle, SmoothedArrivalDiffersFromKalmanFilterForLongerHorizons) {
+  // Guard against a test that cannot fail: with N > 1 the smoothed mean double-counts the
+  // window's data, so the oracle must detect a difference there.
+  LinearModel<0> model;
+  HorizonOptions o;
+  o.horizon = 4;
+  o.arrival_mean = ArrivalMean::kSmoothed;
+  o.ipopt.tol = 1e-10;
+  o.ipopt.acceptable_tol = 1e-9;
+  using MH = MovingHorizon<LinearModel<0>>;
+  MH mhe(model, o, MH::VecX(0.5, -0.2), MH::VecP(), MH::MatA::Identity() * 0.5,
+         MH::MatA::Identity());
+  Kalman<0> kf;
+  kf.x = Eigen::Vector2d(0.5, -0.2);
+  kf.p = Eigen::Matrix2d::Identity() * 0.5;
+  double max_diff = 0.0;
+  for (int k = 0; k < 30; ++k) {
+    LinearModel<0>::Interval d;
+    d.u = std::sin(0.1 * k) * 3.0;
+    d.y = std::cos(0.3 * k);
+    mhe.push(d);
+    kf.step(model, d);
+    max_diff = std::max(max_diff, (mhe.lastNode() - kf.x).cwiseAbs().maxCoeff());
+  }
+  EXPECT_GT(max_diff, 1e-4);
+}
+
+TEST(LinearOracle, FixedArrivalWeightIsUsedAsGiven) {
+  LinearModel<0> model;
+  HorizonOptions o;
+  o.horizon = 1;
+  o.arrival = ArrivalMode::kFixed;
+  o.ipopt.tol = 1e-10;
+  o.ipopt.acceptable_tol = 1e-9;
+  using MH = MovingHorizon<LinearModel<0>>;
+  const MH::MatA fixed = MH::MatA::Identity() * 2.0;
+  MH mhe(model, o, MH::VecX(0.0, 0.0), MH::VecP(), MH::MatA::Identity() * 0.5, fixed);
+  for (int k = 0; k < 5; ++k) {
+    LinearModel<0>::Interval d;
+    d.y = 1.0;
+    mhe.push(d);
+    EXPECT_TRUE(mhe.arrivalCovariance().isApprox(fixed));
+  }
+  EXPECT_EQ(mhe.arrivalFallbacks(), 0);
+}
+
+}  // namespace
+}  // namespace motomu::mhe
