@@ -25,16 +25,6 @@ int decimationFor(double step, double rate) {
   return static_cast<int>(n);
 }
 
-/// map.map(key), or an empty mapping when the key is absent (ConfigMap::map throws yaml-cpp's
-/// InvalidNode for an absent key).
-ConfigMap subMap(const ConfigMap& map, const std::string& key) {
-  if (!map.has(key)) {
-    map.allow(key);
-    return ConfigMap(YAML::Node(), map.file(), map.qualified(key));
-  }
-  return map.map(key);
-}
-
 std::string requireFile(const ConfigMap& map, const std::string& key, const std::string& path) {
   if (!std::filesystem::exists(path)) map.fail(key, "file not found: " + path);
   return path;
@@ -126,9 +116,9 @@ Scenario Scenario::fromYamlFile(const std::string& path) {
   s.plant.step = map.number("step", s.plant.step, kMinStep, kMaxStep);
   s.plant.v_min = map.number("v_min", s.plant.v_min, 0.01, 10.0);
   s.plant.stop_on_lift_off = map.choice("lift_off", "clamp", {"clamp", "stop"}) == "stop";
-  s.sensors = SensorOptions::fromConfig(subMap(map, "sensors"));
+  s.sensors = SensorOptions::fromConfig(map.map("sensors"));
   if (decimationFor(s.plant.step, s.sensors.rate) == 0) {
-    const ConfigMap sensors = subMap(map, "sensors");
+    const ConfigMap sensors = map.map("sensors");
     std::ostringstream msg;
     msg << "rate " << s.sensors.rate
         << " Hz must divide the plant rate 1/step = " << 1.0 / s.plant.step
@@ -136,7 +126,7 @@ Scenario Scenario::fromYamlFile(const std::string& path) {
     if (sensors.has("rate")) sensors.fail("rate", msg.str());
     map.fail("step", msg.str());
   }
-  const ConfigMap manoeuvre = subMap(map, "manoeuvre");
+  const ConfigMap manoeuvre = map.map("manoeuvre");
   s.manoeuvre = ManoeuvreOptions::fromConfig(manoeuvre);
   if (s.manoeuvre.type == ManoeuvreType::kTorqueCsv &&
       s.manoeuvre.torque_table.endTime() < s.duration - 0.5 * s.plant.step) {

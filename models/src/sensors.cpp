@@ -17,16 +17,6 @@ void check(double v, double lo, double hi, const std::string& field, const std::
   }
 }
 
-/// map.map(key), or an empty mapping when the key is absent (ConfigMap::map throws yaml-cpp's
-/// InvalidNode for an absent key).
-ConfigMap subMap(const ConfigMap& map, const std::string& key) {
-  if (!map.has(key)) {
-    map.allow(key);
-    return ConfigMap(YAML::Node(), map.file(), map.qualified(key));
-  }
-  return map.map(key);
-}
-
 // Ranges shared by validate() and fromConfig().
 constexpr double kMaxRate = 1e6;          // Hz
 constexpr double kMaxAxNoise = 100.0;     // m/s^2
@@ -54,21 +44,21 @@ SensorOptions SensorOptions::fromConfig(const ConfigMap& map) {
   SensorOptions o;
   o.rate = map.number("rate", o.rate, 1e-3, kMaxRate);
   {
-    const ConfigMap n = subMap(map, "noise");
+    const ConfigMap n = map.map("noise");
     o.noise.ax = n.number("ax", o.noise.ax, 0, kMaxAxNoise);
     o.noise.omega1 = n.number("omega1", o.noise.omega1, 0, kMaxOmegaNoise);
     o.noise.omega2 = n.number("omega2", o.noise.omega2, 0, kMaxOmegaNoise);
     n.finish();
   }
   {
-    const ConfigMap b = subMap(map, "bias");
+    const ConfigMap b = map.map("bias");
     o.bias.ax = b.number("ax", o.bias.ax, -kMaxAxNoise, kMaxAxNoise);
     o.bias.omega1 = b.number("omega1", o.bias.omega1, -kMaxOmegaNoise, kMaxOmegaNoise);
     o.bias.omega2 = b.number("omega2", o.bias.omega2, -kMaxOmegaNoise, kMaxOmegaNoise);
     b.finish();
   }
   {
-    const ConfigMap t = subMap(map, "torque_noise");
+    const ConfigMap t = map.map("torque_noise");
     o.torque_noise_front = t.number("T1", o.torque_noise_front, 0, kMaxTorqueNoise);
     o.torque_noise_rear = t.number("T2", o.torque_noise_rear, 0, kMaxTorqueNoise);
     t.finish();
