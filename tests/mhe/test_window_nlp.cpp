@@ -1,0 +1,246 @@
+/// @file test_window_nlp.cpp
+/// The MHE window NLP on the motorcycle model: gradient, Gauss-Newton and exact Hessian
+/// against finite differences (the solver path itself uses none), sparsity, Jet2 arithmetic.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "motomu/mhe/motorcycle_model.hpp"
+#include "motomu/mhe/window_nlp.hpp"
+#include "motomu/models/estimator_factory.hpp"
+
+namespace motomu::mhe {
+namespace {
+
+EstimatorModel testModel() {
+  return EstimatorModel::fromConfig(
+      ConfigMap(YAML::Load("{simplified_mf: {}, same_tyres: false}"), "<test>"));
+}
+
+/// Three intervals of ten 1 kHz samples with a braking and a driving torque and noisy
+/// measurements around a trajectory at about 20 m/s.
+template <bool RW>
+std::vector<MheInterval> makeIntervals(const MotorcycleMheModel<RW>& model, int missing_every) {
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> n01;
+  std::vector<MheInterval> out;
+  int j = 0;
+  for (int k = 0; k < 3; ++k) {
+    std::vector<MheSample> s(10);
+    for (MheSample& m : s) {
+      m.h = 1e-3;
+      m.t1 = -150.0 - 40.0 * k;
+      m.t2 = 60.0 + 30.0 * k;
+      m.ax = -2.0 + 0.3 * n01(rng);
+      m.omega1 = 20.0 / 0.294 * (1.0 - 0.03) + 0.3 * n01(rng);
+      m.omega2 = 20.0 / 0.299 * (1.0 + 0.01) + 0.3 * n01(rng);
+      if (missing_every > 0 && (++j % missing_every) == 0) m.omega1 = std::nan("");
+    }
+    out.push_back(model.makeInterval(s, 20.0, 0.0));
+  }
+  return out;
+}
+
+template <bool RW>
+Eigen::VectorXd startPoint(int n_nodes) {
+  constexpr int NX = MotorcycleMheModel<RW>::kStates;
+  Eigen::VectorXd z(n_nodes * NX + (RW ? 0 : 1));
+  for (int k = 0; k < n_nodes; ++k) {
+    z(k * NX + 0) = 20.0 - 0.02 * k;
+    z(k * NX + 1) = 20.0 / 0.294 * (1.0 - 0.025 - 0.003 * k);
+    z(k * NX + 2) = 20.0 / 0.299 * (1.0 + 0.012);
+    if (RW) z(k * NX + 3) = 0.9 + 0.01 * k;
+  }
+  if (!RW) z(z.size() - 1) = 0.9;
+  return z;
+}
+
+template <bool RW>
+struct Fixture {
+  using Model = MotorcycleMheModel<RW>;
+  using Nlp = WindowNlp<Model>;
+  static constexpr int NA = Nlp::NA;
+  Model model{testModel(), MotorcycleModelSettings{}};
+  std::vector<MheInterval> intervals;
+  std::vector<const MheInterval*> ptrs;
+  typename Nlp::VecA mean;
+  typename Nlp::MatA weight;
+
+  explicit Fixture(int missing_every = 0) {
+    intervals = makeIntervals(model, missing_every);
+    for (const MheInterval& d : intervals) ptrs.push_back(&d);
+    mean.setZero();
+    mean(0) = 20.1, mean(1) = 66.0, mean(2) = 67.5, mean(3) = 1.0;
+    weight = Nlp::MatA::Identity();
+    weight(0, 0) = 2.0, weight(3, 3) = 1.0 / 0.3, weight(1, 0) = 0.3;
+  }
+  Nlp make(HessianMode mode, double huber = 0.0) {
+    return Nlp(model, ptrs, mean, weight, RobustLoss{huber}, mode);
+  }
+};
+
+Eigen::VectorXd fdGradient(Nlp& nlp, const Eigen::VectorXd& z) {
+  Eigen::VectorXd g(z.size());
+  for (Eigen::Index i = 0; i < z.size(); ++i) {
+    const double h = 1e-6 * std::max(1.0, std::abs(z(i)));
+    Eigen::VectorXd zp = z, zm = z;
+    zp(i) += h, zm(i) -= h;
+    double fp, fm;
+    nlp.objective(zp.data(), true, &fp);
+    nlp.objective(zm.data(), true, &fm);
+    g(i) = (fp - fm) / (2 * h);
+  }
+  return g;
+}
+
+template <class N>
+Eigen::MatrixXd fdHessian(N& nlp, const Eigen::VectorXd& z) {
+  const Eigen::Index n = z.size();
+  Eigen::MatrixXd h(n, n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double d = 1e-5 * std::max(1.0, std::abs(z(i)));
+    Eigen::VectorXd zp = z, zm = z, gp(n), gm(n);
+    zp(i) += d, zm(i) -= d;
+    nlp.gradient(zp.data(), true, gp.data());
+    nlp.gradient(zm.data(), true, gm.data());
+    h.col(i) = (gp - gm) / (2 * d);
+  }
+  return 0.5 * (h + h.transpose());
+}
+
+template <class N>
+Eigen::MatrixXd fdResidualJacobian(N& nlp, const Eigen::VectorXd& z) {
+  const Eigen::VectorXd r0 = nlp.residualVector(z);
+  Eigen::MatrixXd j(r0.size(), z.size());
+  for (Eigen::Index i = 0; i < z.size(); ++i) {
+    const double d = 1e-6 * std::max(1.0, std::abs(z(i)));
+    Eigen::VectorXd zp = z, zm = z;
+    zp(i) += d, zm(i) -= d;
+    j.col(i) = (nlp.residualVector(zp) - nlp.residualVector(zm)) / (2 * d);
+  }
+  return j;
+}
+
+double relErr(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return (a - b).cwiseAbs().maxCoeff() / std::max(1.0, b.cwiseAbs().maxCoeff());
+}
+
+template <bool RW>
+void checkDerivatives(int missing_every) {
+  Fixture<RW> fx(missing_every);
+  auto nlp = fx.make(HessianMode::kExact);
+  const Eigen::VectorXd z = startPoint<RW>(4);
+  ASSERT_EQ(nlp.numVariables(), z.size());
+  Eigen::VectorXd g(z.size());
+  ASSERT_TRUE(nlp.gradient(z.data(), true, g.data()));
+  const Eigen::VectorXd g_fd = fdGradient(nlp, z);
+  EXPECT_LT(relErr(g, g_fd), 1e-6) << "gradient\n" << g.transpose() << "\n" << g_fd.transpose();
+
+  // Exact Hessian vs finite differences of the (AD) gradient.
+  const Eigen::MatrixXd h_exact = nlp.denseHessian(z);
+  const Eigen::MatrixXd h_fd = fdHessian(nlp, z);
+  EXPECT_LT(relErr(h_exact, h_fd), 1e-5);
+
+  // Gauss-Newton Hessian = J^T J with J the finite-difference Jacobian of all residuals.
+  auto gn = fx.make(HessianMode::kGaussNewton);
+  const Eigen::MatrixXd j = fdResidualJacobian(gn, z);
+  EXPECT_LT(relErr(gn.denseHessian(z), j.transpose() * j), 1e-6);
+  // ... and 1/2 |r|^2 is the objective, J^T r its gradient.
+  double f;
+  ASSERT_TRUE(gn.objective(z.data(), true, &f));
+  EXPECT_NEAR(f, 0.5 * gn.residualVector(z).squaredNorm(), 1e-9 * f);
+  EXPECT_LT(relErr(g, j.transpose() * gn.residualVector(z)), 1e-6);
+  // The second-order part alone (exact - GN) against its finite-difference counterpart, so
+  // that an error in it cannot hide behind the much larger Gauss-Newton part.
+  const Eigen::MatrixXd second = h_exact - gn.denseHessian(z);
+  const Eigen::MatrixXd second_fd = h_fd - j.transpose() * j;
+  std::cout << "second max " << second.cwiseAbs().maxCoeff() << " err "
+            << (second - second_fd).cwiseAbs().maxCoeff() << " hmax "
+            << h_exact.cwiseAbs().maxCoeff() << "\n";
+  EXPECT_GT(second.cwiseAbs().maxCoeff(), 1.0);
+  EXPECT_LT(relErr(second, second_fd), 1e-3);
+}
+
+TEST(WindowNlp, RandomWalkDerivativesMatchFiniteDifferences) { checkDerivatives<true>(0); }
+TEST(WindowNlp, ConstantMuDerivativesMatchFiniteDifferences) { checkDerivatives<false>(0); }
+TEST(WindowNlp, DerivativesWithMissingMeasurements) { checkDerivatives<true>(7); }
+
+TEST(WindowNlp, HuberGradientAndHessians) {
+  Fixture<true> fx;
+  const double delta = 0.5;
+  auto exact = fx.make(HessianMode::kExact, delta);
+  auto gn = fx.make(HessianMode::kGaussNewton, delta);
+  const Eigen::VectorXd z = startPoint<true>(4);
+  const Eigen::VectorXd r = gn.residualVector(z);
+  // Residuals on both sides of delta, none at the kink (FD would straddle it).
+  int outside = 0;
+  for (Eigen::Index i = 0; i < r.size(); ++i) {
+    ASSERT_GT(std::abs(std::abs(r(i)) - delta), 1e-3) << i;
+    outside += std::abs(r(i)) > delta;
+  }
+  ASSERT_GT(outside, 0);
+  Eigen::VectorXd g(z.size());
+  ASSERT_TRUE(exact.gradient(z.data(), true, g.data()));
+  EXPECT_LT(relErr(g, fdGradient(exact, z)), 1e-6);
+  EXPECT_LT(relErr(exact.denseHessian(z), fdHessian(exact, z)), 1e-5);
+  // GN with IRLS weights w_i = min(1, delta/|e_i|): J^T W J. The measurement residuals are the
+  // only robust ones; arrival and process-noise weights stay 1.
+  const Eigen::MatrixXd j = fdResidualJacobian(gn, z);
+  Eigen::VectorXd w = Eigen::VectorXd::Ones(r.size());
+  int pos = Fixture<true>::NA;
+  for (int k = 0; k < 3; ++k) {
+    for (int i = 0; i < fx.intervals[k].residual_count; ++i, ++pos)
+      w(pos) = std::min(1.0, delta / std::abs(r(pos)));
+    pos += 4;
+  }
+  ASSERT_EQ(pos, r.size());
+  EXPECT_LT(relErr(gn.denseHessian(z), j.transpose() * w.asDiagonal() * j), 1e-6);
+}
+
+TEST(WindowNlp, SparsityIsFixedPerLengthAndCoversTheHessian) {
+  for (int n_int : {1, 2, 5}) {
+    const HessianPattern p = HessianPattern::window(4, 0, n_int);
+    EXPECT_EQ(p.n, (n_int + 1) * 4);
+    // Block tridiagonal: per interval the (x_k,x_k) lower triangle and a full (x_{k+1}, x_k).
+    EXPECT_EQ(static_cast<int>(p.rows.size()), n_int * (10 + 16) + 4);
+    for (std::size_t e = 0; e < p.rows.size(); ++e) EXPECT_GE(p.rows[e], p.cols[e]);
+  }
+  // Every structurally nonzero entry of the dense exact Hessian is in the pattern.
+  Fixture<false> fx;
+  auto nlp = fx.make(HessianMode::kExact);
+  const Eigen::VectorXd z = startPoint<false>(4);
+  const Eigen::MatrixXd h = nlp.denseHessian(z);
+  const HessianPattern p = HessianPattern::window(3, 1, 3);
+  for (Eigen::Index r = 0; r < h.rows(); ++r)
+    for (Eigen::Index c = 0; c <= r; ++c)
+      if (h(r, c) != 0.0) EXPECT_GE(p.at(static_cast<int>(r), static_cast<int>(c)), 0);
+}
+
+TEST(Jet2, SecondDerivativesOfElementaryFunctions) {
+  // f(x, y) = atan(x y) + sin(x) / y + sqrt(x) exp(y) - |y|, at (0.7, -1.3)
+  const double x = 0.7, y = -1.3;
+  using J = Jet2<2>;
+  const J jx = J::variable(x, 0), jy = J::variable(y, 1);
+  const J f = atan(jx * jy) + sin(jx) / jy + sqrt(jx) * exp(jy) - abs(jy);
+  auto fv = [](double a, double b) {
+    return std::atan(a * b) + std::sin(a) / b + std::sqrt(a) * std::exp(b) - std::abs(b);
+  };
+  EXPECT_NEAR(f.v, fv(x, y), 1e-14);
+  const double h = 1e-4;
+  const double fxx = (fv(x + h, y) - 2 * fv(x, y) + fv(x - h, y)) / (h * h);
+  const double fyy = (fv(x, y + h) - 2 * fv(x, y) + fv(x, y - h)) / (h * h);
+  const double fxy =
+      (fv(x + h, y + h) - fv(x + h, y - h) - fv(x - h, y + h) + fv(x - h, y - h)) / (4 * h * h);
+  EXPECT_NEAR(f.g(0), (fv(x + h, y) - fv(x - h, y)) / (2 * h), 1e-7);
+  EXPECT_NEAR(f.g(1), (fv(x, y + h) - fv(x, y - h)) / (2 * h), 1e-7);
+  EXPECT_NEAR(f.H(0, 0), fxx, 1e-5);
+  EXPECT_NEAR(f.H(1, 1), fyy, 1e-5);
+  EXPECT_NEAR(f.H(0, 1), fxy, 1e-5);
+  EXPECT_NEAR(f.H(1, 0), fxy, 1e-5);
+}
+
+}  // namespace
+}  // namespace motomu::mhe
