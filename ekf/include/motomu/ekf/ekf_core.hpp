@@ -163,36 +163,51 @@ class ExtendedKalmanFilter {
     }
     if (m == 0) return report;
 
-    using RowsN = Eigen::Matrix<double, Eigen::Dynamic, kN, 0, kM, kN>;
-    using RowsM = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kM, kM>;
-    using Vec = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kM, 1>;
-    RowsN hs(m, kN);
-    RowsM rs(m, m);
-    Vec nu(m);
+    // All rows: fixed-size types (the common case, faster); else the compacted rows in
+    // dynamic-size types with a fixed maximum (no heap allocation either way).
+    if (m == kM) {
+      if (!correct<kM, kM>(h, y - yhat, r, gain_mask)) {
+        report.ok = false;
+        report.used = 0;
+      }
+      return report;
+    }
+    Eigen::Matrix<double, Eigen::Dynamic, kN, 0, kM, kN> hs(m, kN);
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kM, kM> rs(m, m);
+    Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kM, 1> nu(m);
     for (int a = 0; a < m; ++a) {
       hs.row(a) = h.row(idx[a]);
       nu(a) = y(idx[a]) - yhat(idx[a]);
       for (int b = 0; b < m; ++b) rs(a, b) = r(idx[a], idx[b]);
     }
-    const RowsN hp = hs * P;  // H P (m x n)
-    RowsM s = hp * hs.transpose() + rs;
-    const Eigen::LLT<RowsM> llt(s);
-    if (llt.info() != Eigen::Success) {
+    if (!correct<Eigen::Dynamic, kM>(hs, nu, rs, gain_mask)) {
       report.ok = false;
       report.used = 0;
-      return report;
     }
+    return report;
+  }
+
+  void symmetrize() { P = 0.5 * (P + P.transpose()).eval(); }
+
+ private:
+  /// The correction on the selected rows (R rows, at most MaxR): false if S is not PD.
+  template <int R, int MaxR, class H, class Nu, class Rm>
+  bool correct(const H& hs, const Nu& nu, const Rm& rs, const State& gain_mask) {
+    using RowsN = Eigen::Matrix<double, R, kN, 0, MaxR, kN>;
+    using RowsM = Eigen::Matrix<double, R, R, 0, MaxR, MaxR>;
+    const RowsN hp = hs * P;  // H P (m x n)
+    const RowsM s = hp * hs.transpose() + rs;
+    const Eigen::LLT<RowsM> llt(s);
+    if (llt.info() != Eigen::Success) return false;
     // K^T = S^-1 H P (P and S symmetric).
-    Eigen::Matrix<double, kN, Eigen::Dynamic, 0, kN, kM> k = llt.solve(hp).transpose();
+    Eigen::Matrix<double, kN, R, 0, kN, MaxR> k = llt.solve(hp).transpose();
     for (int i = 0; i < kN; ++i) k.row(i) *= gain_mask(i);
     x += k * nu;
     const Cov a = Cov::Identity() - k * hs;
     P = a * P * a.transpose() + k * rs * k.transpose();
     symmetrize();
-    return report;
+    return true;
   }
-
-  void symmetrize() { P = 0.5 * (P + P.transpose()).eval(); }
 };
 
 }  // namespace motomu::ekf

@@ -57,6 +57,18 @@ inline int rk4Substeps(double dt, double lambda, double limit, int max_substeps)
   return n >= max_substeps ? max_substeps : static_cast<int>(n);
 }
 
+/// The simplified MF with its slip stiffness frozen at the load fz: K_x(fz) evaluated once
+/// (F_z is an input held over the interval, not a state), then the proportional law
+/// K = F_z k1 LKX with k1 = K_x(fz) / (fz LKX) returns exactly that value at fz. Saves the
+/// exp() of the load law in every AD evaluation; F_x(fz, kappa, mu) is unchanged.
+inline SimplifiedMf frozenAtLoad(const SimplifiedMf& tyre, double fz) {
+  SimplifiedMf t = tyre;
+  const double kx = tyre.slipStiffness(fz);
+  t.stiffness_law = SlipStiffnessLaw::kProportional;
+  t.kx1 = fz > 0.0 && t.lkx != 0.0 ? kx / (fz * t.lkx) : 0.0;
+  return t;
+}
+
 /// Inputs held over one sample interval.
 struct ModelInput {
   double dt = 1e-3;           ///< s
@@ -116,32 +128,16 @@ class SingleWheelModel {
   /// force set to zero.
   template <class T>
   StateT<T> derivative(const StateT<T>& x, const Input& u, T* ax = nullptr) const {
-    const bool front = wheel_ == Wheel::kFront;
-    const T mu = x(wheel::kMu);
-    PlantState<T> p;
-    p(kVx) = x(wheel::kVx);
-    p(kOmega1) = front ? x(wheel::kOmega) : x(wheel::kVx) / T(bike_.radius_front);
-    p(kOmega2) = front ? x(wheel::kVx) / T(bike_.radius_rear) : x(wheel::kOmega);
-    auto active = [&](const T& fz, const T& kappa) { return tyre_.fx(fz, kappa, mu); };
-    auto free_rolling = [](const T&, const T&) { return T(0.0); };
-    const T t1(front ? u.torque_front : 0.0), t2(front ? 0.0 : u.torque_rear);
-    const T fz1(u.fz_front), fz2(u.fz_rear);
-    const PlantState<T> dp =
-        front ? planarDynamics<T>(bike_, p, t1, t2, fz1, fz2, active, free_rolling, v_min_)
-              : planarDynamics<T>(bike_, p, t1, t2, fz1, fz2, free_rolling, active, v_min_);
-    StateT<T> dx;
-    dx(wheel::kVx) = dp(kVx) * T(mass_ratio_);  // (F_xi - F_res) / m_eff
-    dx(wheel::kOmega) = front ? dp(kOmega1) : dp(kOmega2);
-    dx(wheel::kMu) = T(0.0);
-    if (ax) *ax = dx(wheel::kVx);
-    return dx;
+    return derivativeWith(x, u, frozenAtLoad(tyre_, load(u)), ax);
   }
 
   /// x_k = RK4(x_{k-1}) over u.dt with u.substeps sub-steps.
   template <class T>
   StateT<T> transition(const StateT<T>& x, const Input& u) const {
-    return rungeKutta4<T, kStates>([&](const StateT<T>& s) { return derivative(s, u); }, x, u.dt,
-                                   u.substeps);
+    const SimplifiedMf tyre = frozenAtLoad(tyre_, load(u));
+    return rungeKutta4<T, kStates>(
+        [&](const StateT<T>& s) { return derivativeWith(s, u, tyre, static_cast<T*>(nullptr)); }, x,
+        u.dt, u.substeps);
   }
 
   /// y = [a_x, omega_i] at the state x (a_x = dv_x/dt of the model).
@@ -156,6 +152,30 @@ class SingleWheelModel {
   }
 
  private:
+  template <class T>
+  StateT<T> derivativeWith(const StateT<T>& x, const Input& u, const SimplifiedMf& tyre,
+                           T* ax) const {
+    const bool front = wheel_ == Wheel::kFront;
+    const T mu = x(wheel::kMu);
+    PlantState<T> p;
+    p(kVx) = x(wheel::kVx);
+    p(kOmega1) = front ? x(wheel::kOmega) : x(wheel::kVx) / T(bike_.radius_front);
+    p(kOmega2) = front ? x(wheel::kVx) / T(bike_.radius_rear) : x(wheel::kOmega);
+    auto active = [&](const T& fz, const T& kappa) { return tyre.fx(fz, kappa, mu); };
+    auto free_rolling = [](const T&, const T&) { return T(0.0); };
+    const T t1(front ? u.torque_front : 0.0), t2(front ? 0.0 : u.torque_rear);
+    const T fz1(u.fz_front), fz2(u.fz_rear);
+    const PlantState<T> dp =
+        front ? planarDynamics<T>(bike_, p, t1, t2, fz1, fz2, active, free_rolling, v_min_)
+              : planarDynamics<T>(bike_, p, t1, t2, fz1, fz2, free_rolling, active, v_min_);
+    StateT<T> dx;
+    dx(wheel::kVx) = dp(kVx) * T(mass_ratio_);  // (F_xi - F_res) / m_eff
+    dx(wheel::kOmega) = front ? dp(kOmega1) : dp(kOmega2);
+    dx(wheel::kMu) = T(0.0);
+    if (ax) *ax = dx(wheel::kVx);
+    return dx;
+  }
+
   BikeParameters bike_;
   SimplifiedMf tyre_;
   Wheel wheel_;
@@ -192,28 +212,19 @@ class JointModel {
 
   template <class T>
   StateT<T> derivative(const StateT<T>& x, const Input& u, T* ax = nullptr) const {
-    const T mu = x(joint::kMu);
-    PlantState<T> p;
-    p(kVx) = x(joint::kVx);
-    p(kOmega1) = x(joint::kOmega1);
-    p(kOmega2) = x(joint::kOmega2);
-    auto fx1 = [&](const T& fz, const T& kappa) { return front_.fx(fz, kappa, mu); };
-    auto fx2 = [&](const T& fz, const T& kappa) { return rear_.fx(fz, kappa, mu); };
-    const PlantState<T> dp = planarDynamics<T>(bike_, p, T(u.torque_front), T(u.torque_rear),
-                                               T(u.fz_front), T(u.fz_rear), fx1, fx2, v_min_);
-    StateT<T> dx;
-    dx(joint::kVx) = dp(kVx);
-    dx(joint::kOmega1) = dp(kOmega1);
-    dx(joint::kOmega2) = dp(kOmega2);
-    dx(joint::kMu) = T(0.0);
-    if (ax) *ax = dp(kVx);
-    return dx;
+    return derivativeWith(x, u, frozenAtLoad(front_, u.fz_front), frozenAtLoad(rear_, u.fz_rear),
+                          ax);
   }
 
   template <class T>
   StateT<T> transition(const StateT<T>& x, const Input& u) const {
-    return rungeKutta4<T, kStates>([&](const StateT<T>& s) { return derivative(s, u); }, x, u.dt,
-                                   u.substeps);
+    const SimplifiedMf front = frozenAtLoad(front_, u.fz_front);
+    const SimplifiedMf rear = frozenAtLoad(rear_, u.fz_rear);
+    return rungeKutta4<T, kStates>(
+        [&](const StateT<T>& s) {
+          return derivativeWith(s, u, front, rear, static_cast<T*>(nullptr));
+        },
+        x, u.dt, u.substeps);
   }
 
   template <class T>
@@ -228,6 +239,27 @@ class JointModel {
   }
 
  private:
+  template <class T>
+  StateT<T> derivativeWith(const StateT<T>& x, const Input& u, const SimplifiedMf& front,
+                           const SimplifiedMf& rear, T* ax) const {
+    const T mu = x(joint::kMu);
+    PlantState<T> p;
+    p(kVx) = x(joint::kVx);
+    p(kOmega1) = x(joint::kOmega1);
+    p(kOmega2) = x(joint::kOmega2);
+    auto fx1 = [&](const T& fz, const T& kappa) { return front.fx(fz, kappa, mu); };
+    auto fx2 = [&](const T& fz, const T& kappa) { return rear.fx(fz, kappa, mu); };
+    const PlantState<T> dp = planarDynamics<T>(bike_, p, T(u.torque_front), T(u.torque_rear),
+                                               T(u.fz_front), T(u.fz_rear), fx1, fx2, v_min_);
+    StateT<T> dx;
+    dx(joint::kVx) = dp(kVx);
+    dx(joint::kOmega1) = dp(kOmega1);
+    dx(joint::kOmega2) = dp(kOmega2);
+    dx(joint::kMu) = T(0.0);
+    if (ax) *ax = dp(kVx);
+    return dx;
+  }
+
   BikeParameters bike_;
   SimplifiedMf front_;
   SimplifiedMf rear_;

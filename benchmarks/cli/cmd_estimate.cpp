@@ -1,0 +1,130 @@
+/// @file cmd_estimate.cpp
+/// `motomu estimate --log LOG.csv (--estimator NAME | --config FILE) --out EST.csv`: replays a
+/// measurement log (columns t,T1,T2,ax,omega1,omega2; truth and extra columns ignored) through
+/// one estimator and writes one row per sample:
+///   t,mu_max,mu_sigma,vx,omega1,omega2,status,update_us
+/// (%.17g, status a short word: ok, gated, hold, missing, failed, timeout; update_us the wall
+/// time of that update in microseconds). `--estimator NAME` loads
+/// benchmarks/estimators/NAME.yaml. Prints a short summary: samples, final mu_max, status
+/// counts, update time mean/p99/max and the real-time factor.
+/// Exit codes: 0 ok, 2 bad input (missing column, bad config: the message names file, line and
+/// key).
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "command.hpp"
+#include "motomu/harness/registry.hpp"
+#include "motomu/models/error.hpp"
+#include "motomu/models/estimator.hpp"
+#include "motomu/models/log.hpp"
+
+namespace {
+
+struct Options {
+  std::string log;
+  std::string estimator;
+  std::string config;
+  std::string out;
+  bool quiet = false;
+};
+
+constexpr int kStatusCount = 6;
+const motomu::EstimateStatus kStatuses[kStatusCount] = {
+    motomu::EstimateStatus::kOk,     motomu::EstimateStatus::kGated,
+    motomu::EstimateStatus::kHold,   motomu::EstimateStatus::kMissing,
+    motomu::EstimateStatus::kFailed, motomu::EstimateStatus::kTimeout};
+
+int run(const Options& o) {
+  const std::string config_path =
+      o.config.empty() ? motomu::harness::estimatorConfigPath(o.estimator) : o.config;
+  const motomu::MeasurementLog log = motomu::readLogCsv(o.log);
+  auto estimator = motomu::harness::estimatorRegistry().buildFromFile(config_path);
+
+  std::FILE* out = std::fopen(o.out.c_str(), "w");
+  if (!out) throw motomu::InputError(o.out, 0, "--out", "cannot open the output file");
+  std::fprintf(out, "t,mu_max,mu_sigma,vx,omega1,omega2,status,update_us\n");
+
+  std::array<long, kStatusCount> counts{};
+  std::vector<double> update_us;
+  update_us.reserve(log.samples.size());
+  motomu::Estimate last;
+  for (const motomu::Sample& s : log.samples) {
+    last = estimator->update(s);
+    std::fprintf(out, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%s,%.3f\n", last.t, last.mu_max,
+                 last.mu_sigma, last.vx, last.omega1, last.omega2, motomu::toString(last.status),
+                 last.update_us);
+    for (int i = 0; i < kStatusCount; ++i) counts[i] += last.status == kStatuses[i];
+    update_us.push_back(last.update_us);
+  }
+  if (std::fclose(out) != 0) {
+    throw motomu::InputError(o.out, 0, "--out", "error while writing the output file");
+  }
+  if (o.quiet) return 0;
+
+  const size_t n = update_us.size();
+  std::cout << "estimator  " << estimator->name() << " (" << config_path << ")\n";
+  std::cout << "log        " << o.log << ": " << n << " samples";
+  if (n > 0) {
+    std::cout << ", t = " << log.samples.front().t << " .. " << log.samples.back().t << " s";
+  }
+  std::cout << "\n";
+  if (n == 0) {
+    std::cout << "estimates  " << o.out << " (header only)\n";
+    return 0;
+  }
+  char line[256];
+  std::snprintf(line, sizeof line, "final      mu_max = %.4f +- %.4f (%s)\n", last.mu_max,
+                last.mu_sigma, motomu::toString(last.status));
+  std::cout << line;
+  std::cout << "status    ";
+  for (int i = 0; i < kStatusCount; ++i) {
+    std::cout << " " << motomu::toString(kStatuses[i]) << " " << counts[i];
+  }
+  std::cout << "\n";
+  double sum = 0.0;
+  for (double u : update_us) sum += u;
+  std::vector<double> sorted = update_us;
+  std::sort(sorted.begin(), sorted.end());
+  const double p99 = sorted[std::min(n - 1, static_cast<size_t>(0.99 * static_cast<double>(n)))];
+  const double span = n > 1 ? log.samples.back().t - log.samples.front().t : 0.0;
+  std::snprintf(line, sizeof line,
+                "update_us  mean %.3f  median %.3f  p99 %.3f  max %.3f  (total %.3f s",
+                sum / static_cast<double>(n), sorted[n / 2], p99, sorted.back(), sum * 1e-6);
+  std::cout << line;
+  if (span > 0.0 && sum > 0.0) {
+    std::snprintf(line, sizeof line, ", real-time factor %.0f", span / (sum * 1e-6));
+    std::cout << line;
+  }
+  std::cout << ")\n";
+  std::cout << "estimates  " << o.out << " (" << n << " rows)\n";
+  return 0;
+}
+
+motomu::cli::CommandRegistrar reg(30, [](CLI::App& app) {
+  auto* sub = app.add_subcommand(
+      "estimate", "Replay a measurement log through one estimator and write the estimates CSV");
+  auto opts = std::make_shared<Options>();
+  sub->add_option("--log,-l", opts->log, "measurement log CSV (t,T1,T2,ax,omega1,omega2)")
+      ->required();
+  auto* name = sub->add_option("--estimator,-e", opts->estimator,
+                               "shipped estimator by name (benchmarks/estimators/NAME.yaml)");
+  auto* config = sub->add_option("--config,-c", opts->config, "estimator config YAML file");
+  name->excludes(config);
+  config->excludes(name);
+  sub->add_option("--out,-o", opts->out, "estimates CSV to write")->required();
+  sub->add_flag("--quiet,-q", opts->quiet, "no summary");
+  return std::function<int()>([opts, name, config] {
+    if (name->count() == 0 && config->count() == 0) {
+      throw motomu::InputError("command line", 0, "--estimator",
+                               "one of --estimator NAME or --config FILE is required");
+    }
+    return run(*opts);
+  });
+});
+
+}  // namespace

@@ -1,0 +1,113 @@
+/// @file micro_ekf.cpp
+/// Google-Benchmark micro benchmark: one update of each friction EKF (ekf-paper, ekf) with the
+/// shipped configs, on a recorded stream of paper_sawtooth samples (e = 0.8, replayed in a loop
+/// so every phase - drive, brake, coasting, hand-over - is in the mix). Also the two halves of
+/// an update (predict, measurement update) of the joint filter's core. Goal: <= 1 us per
+/// update.
+#include <benchmark/benchmark.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "motomu/ekf/ekf_core.hpp"
+#include "motomu/ekf/models.hpp"
+#include "motomu/ekf/register.hpp"
+#include "motomu/harness/registry.hpp"
+#include "motomu/models/estimator_factory.hpp"
+#include "motomu/models/scenario.hpp"
+#include "motomu/models/simulation.hpp"
+
+namespace {
+
+/// 24 s of paper_sawtooth samples (two friction levels, six drive/brake pairs).
+const std::vector<motomu::Sample>& samples() {
+  static const std::vector<motomu::Sample> s = [] {
+    motomu::Scenario sc = motomu::Scenario::fromYamlFile(
+        motomu::dataPath("benchmarks/scenarios/paper_sawtooth.yaml"));
+    sc.duration = 24.0;
+    sc.setExcitation(0.8);
+    return motomu::simulate(sc).log.samples;
+  }();
+  return s;
+}
+
+void estimatorUpdate(benchmark::State& state, const std::string& name) {
+  const std::vector<motomu::Sample>& stream = samples();
+  auto estimator = motomu::harness::estimatorRegistry().buildFromFile(
+      motomu::harness::estimatorConfigPath(name));
+  // Replays the stream with continuing time stamps so the filter never sees a restart.
+  const double period = stream.back().t - stream.front().t + (stream[1].t - stream[0].t);
+  size_t k = 0;
+  double offset = 0.0;
+  for (auto _ : state) {
+    motomu::Sample s = stream[k];
+    s.t += offset;
+    benchmark::DoNotOptimize(estimator->update(s));
+    if (++k == stream.size()) {
+      k = 0;
+      offset += period;
+    }
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+
+void BM_EkfPaperUpdate(benchmark::State& state) { estimatorUpdate(state, "ekf-paper"); }
+void BM_EkfJointUpdate(benchmark::State& state) { estimatorUpdate(state, "ekf"); }
+
+/// The joint core alone at a driving point: predict (RK4 + AD Jacobian) and update (AD
+/// measurement Jacobian, 3-row Joseph update).
+struct JointCore {
+  motomu::EstimatorModel model = motomu::EstimatorModel::fromConfig(
+      motomu::ConfigMap(YAML::Load("simplified_mf: {}"), "<micro>"));
+  motomu::ekf::JointModel jm{model};
+  motomu::ekf::ExtendedKalmanFilter<motomu::ekf::JointModel> ekf;
+  motomu::ekf::ModelInput u;
+  Eigen::Matrix4d q = Eigen::Vector4d(5e-7, 2e-3, 2e-3, 2e-5).asDiagonal();
+  Eigen::Matrix3d r = Eigen::Vector3d(0.05 * 0.05, 0.09, 0.09).asDiagonal();
+  Eigen::Vector3d y;
+  JointCore() {
+    ekf.x << 20.0, 20.0 / model.bike.radius_front, 20.6 / model.bike.radius_rear, 1.1;
+    ekf.P = Eigen::Vector4d(0.01, 0.1, 0.1, 0.04).asDiagonal();
+    const auto loads = motomu::loadsFromAcceleration(model.bike, 3.0);
+    u.dt = 1e-3;
+    u.torque_rear = 400.0;
+    u.fz_front = loads.front;
+    u.fz_rear = loads.rear;
+    u.substeps = 1;
+    y << 3.0, ekf.x(1), ekf.x(2);
+  }
+};
+
+void BM_EkfJointCorePredict(benchmark::State& state) {
+  JointCore c;
+  const auto x0 = c.ekf.x;
+  const auto p0 = c.ekf.P;
+  for (auto _ : state) {
+    c.ekf.x = x0;
+    c.ekf.P = p0;
+    c.ekf.predict(c.jm, c.u, c.q);
+    benchmark::DoNotOptimize(c.ekf.P);
+  }
+}
+
+void BM_EkfJointCoreUpdate(benchmark::State& state) {
+  JointCore c;
+  const auto x0 = c.ekf.x;
+  const auto p0 = c.ekf.P;
+  const Eigen::Vector4d ones = Eigen::Vector4d::Ones();
+  for (auto _ : state) {
+    c.ekf.x = x0;
+    c.ekf.P = p0;
+    benchmark::DoNotOptimize(c.ekf.update(c.jm, c.u, c.y, c.r, 25.0, ones));
+  }
+}
+
+BENCHMARK(BM_EkfPaperUpdate);
+BENCHMARK(BM_EkfJointUpdate);
+BENCHMARK(BM_EkfJointCorePredict);
+BENCHMARK(BM_EkfJointCoreUpdate);
+
+}  // namespace
+
+BENCHMARK_MAIN();
