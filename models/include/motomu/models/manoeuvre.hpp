@@ -36,7 +36,7 @@ struct SawtoothOptions {
   /// its target, so only half of a constant extra force adds impulse, and F_res acts over both
   /// segments of a pair. The limit keeps a ramp (from T_comp to the peak) at low friction.
   double drag_factor = 4.0;
-  double speed_gain = 0.5;        ///< 1/s (2/segment would cancel a deviation in one pair)
+  double speed_gain = 1.0;        ///< 1/s (= 2/segment: cancels a deviation in about one pair)
   double max_compensation = 0.5;  ///< fraction of the end-of-ramp target force
   double tolerance = 1e-3;        ///< shooting stops when |mu_end/target - 1| <= tolerance
   int max_iterations = 6;         ///< shooting simulations per segment
