@@ -80,20 +80,6 @@ std::vector<std::string> readScenarios(const ConfigMap& map) {
   return out;
 }
 
-/// Workaround for ConfigMap(missing node) throwing yaml-cpp's InvalidNode in config.cpp (it
-/// assigns to a zombie node): give the estimator config the optional mappings that the
-/// factory reads (model, model.simplified_mf, options) as empty mappings. No change of meaning.
-YAML::Node withOptionalMaps(const YAML::Node& config) {
-  YAML::Node c = YAML::Clone(config);
-  if (!c["model"] || c["model"].IsNull()) c["model"] = YAML::Node(YAML::NodeType::Map);
-  if (c["model"].IsMap() &&
-      (!c["model"]["simplified_mf"] || c["model"]["simplified_mf"].IsNull())) {
-    c["model"]["simplified_mf"] = YAML::Node(YAML::NodeType::Map);
-  }
-  if (!c["options"] || c["options"].IsNull()) c["options"] = YAML::Node(YAML::NodeType::Map);
-  return c;
-}
-
 std::vector<EstimatorSpec> readEstimators(const ConfigMap& map) {
   const YAML::Node node = map.node("estimators");
   if (!node.IsDefined() || node.IsNull()) {
@@ -142,7 +128,6 @@ std::vector<EstimatorSpec> readEstimators(const ConfigMap& map) {
           map.file(), lineOf(e), key,
           "duplicate estimator name '" + spec.name + "' (give each entry a unique 'name:')");
     }
-    spec.config = withOptionalMaps(spec.config);
     out.push_back(std::move(spec));
   }
   return out;
