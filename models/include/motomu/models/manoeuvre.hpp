@@ -39,7 +39,7 @@ struct SawtoothOptions {
   double speed_gain = 1.0;        ///< 1/s (= 2/segment: cancels a deviation in about one pair)
   double max_compensation = 0.5;  ///< fraction of the end-of-ramp target force
   double tolerance = 1e-3;        ///< shooting stops when |mu_end/target - 1| <= tolerance
-  int max_iterations = 6;         ///< shooting simulations per segment
+  int max_iterations = 8;         ///< shooting simulations per segment (at most)
   void validate() const;          ///< throws std::invalid_argument
 };
 
