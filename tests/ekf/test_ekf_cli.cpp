@@ -1,0 +1,167 @@
+/// @file test_ekf_cli.cpp
+/// `motomu estimate` end to end (the MOTOMU_CLI binary): output format, one row per sample,
+/// --estimator and --config, and clear errors for a log missing a column, an unknown
+/// estimator name, both or neither of --estimator/--config.
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "motomu/models/log.hpp"
+#include "motomu/models/scenario.hpp"
+#include "motomu/models/simulation.hpp"
+
+namespace motomu {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string output;  ///< stdout and stderr
+};
+
+CommandResult runCli(const std::string& args) {
+  const std::string cmd = std::string(MOTOMU_CLI) + " " + args + " 2>&1";
+  CommandResult r;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) return r;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) r.output.append(buf, n);
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::vector<std::string> readLines(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+class EstimateCli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = fs::temp_directory_path() / ("motomu_ekf_cli_" + std::to_string(getpid()));
+    fs::create_directories(dir_);
+    Scenario s = Scenario::defaults();
+    s.duration = 3.0;
+    s.friction = {{1.5, 0.6}};
+    const SimulationResult sim = simulate(s);
+    samples_ = sim.log.samples.size();
+    writeLogCsv(sim.log, (dir_ / "log.csv").string());
+  }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
+  static std::string path(const std::string& name) { return (dir_ / name).string(); }
+
+  static fs::path dir_;
+  static size_t samples_;
+};
+fs::path EstimateCli::dir_;
+size_t EstimateCli::samples_ = 0;
+
+TEST_F(EstimateCli, WritesOneRowPerSampleForEachShippedEkf) {
+  for (const std::string name : {"ekf-paper", "ekf"}) {
+    const std::string out = path("est_" + name + ".csv");
+    const CommandResult r =
+        runCli("estimate --log " + path("log.csv") + " --estimator " + name + " --out " + out);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("final"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("update_us"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("gated"), std::string::npos) << r.output;
+    const std::vector<std::string> lines = readLines(out);
+    ASSERT_EQ(lines.size(), samples_ + 1);
+    EXPECT_EQ(lines[0], "t,mu_max,mu_sigma,vx,omega1,omega2,status,update_us");
+    // Every row: 8 fields, finite numbers, a known status word.
+    for (size_t i = 1; i < lines.size(); ++i) {
+      std::stringstream ss(lines[i]);
+      std::vector<std::string> f;
+      for (std::string field; std::getline(ss, field, ',');) f.push_back(field);
+      ASSERT_EQ(f.size(), 8u) << lines[i];
+      for (int c : {0, 1, 2, 3, 4, 5, 7}) {
+        EXPECT_TRUE(std::isfinite(std::strtod(f[c].c_str(), nullptr))) << lines[i];
+      }
+      const std::string& st = f[6];
+      EXPECT_TRUE(st == "ok" || st == "gated" || st == "hold" || st == "missing" ||
+                  st == "failed" || st == "timeout")
+          << st;
+    }
+  }
+}
+
+TEST_F(EstimateCli, ConfigFileGivesTheSameEstimatesAsTheName) {
+  const std::string by_name = path("by_name.csv"), by_config = path("by_config.csv");
+  ASSERT_EQ(runCli("estimate --log " + path("log.csv") + " --estimator ekf -q --out " + by_name)
+                .exit_code,
+            0);
+  ASSERT_EQ(runCli("estimate --log " + path("log.csv") + " --config " + MOTOMU_DATA_DIR +
+                   "/benchmarks/estimators/ekf.yaml -q --out " + by_config)
+                .exit_code,
+            0);
+  const auto a = readLines(by_name), b = readLines(by_config);
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    // Compare all columns but update_us (wall time).
+    EXPECT_EQ(a[i].substr(0, a[i].rfind(',')), b[i].substr(0, b[i].rfind(','))) << i;
+  }
+}
+
+TEST_F(EstimateCli, LogMissingAColumnIsAClearError) {
+  // Drop the omega2 column.
+  const std::vector<std::string> lines = readLines(path("log.csv"));
+  std::ofstream bad(path("no_omega2.csv"));
+  for (const std::string& line : lines) {
+    std::stringstream ss(line);
+    std::vector<std::string> f;
+    for (std::string field; std::getline(ss, field, ',');) f.push_back(field);
+    std::string out;
+    for (size_t c = 0; c < f.size(); ++c) {
+      if (c == 5) continue;  // t,T1,T2,ax,omega1,omega2,...
+      out += (out.empty() ? "" : ",") + f[c];
+    }
+    bad << out << "\n";
+  }
+  bad.close();
+  const CommandResult r =
+      runCli("estimate --log " + path("no_omega2.csv") + " --estimator ekf --out " + path("x.csv"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("omega2"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("no_omega2.csv"), std::string::npos) << r.output;
+}
+
+TEST_F(EstimateCli, BadEstimatorArgumentsAreClearErrors) {
+  CommandResult r = runCli("estimate --log " + path("log.csv") +
+                           " --estimator no-such-filter --out " + path("x.csv"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("no-such-filter"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("ekf-paper"), std::string::npos) << r.output;  // lists the names
+
+  r = runCli("estimate --log " + path("log.csv") + " --out " + path("x.csv"));
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("--estimator"), std::string::npos) << r.output;
+
+  r = runCli("estimate --log " + path("log.csv") + " --estimator ekf --config " + MOTOMU_DATA_DIR +
+             "/benchmarks/estimators/ekf.yaml --out " + path("x.csv"));
+  EXPECT_NE(r.exit_code, 0) << r.output;
+
+  // A config with a bad option: exit 2, the message names the key.
+  std::ofstream cfg(path("bad.yaml"));
+  cfg << "type: ekf\nmodel: {simplified_mf: {}}\noptions:\n  q_mu: -1\n";
+  cfg.close();
+  r = runCli("estimate --log " + path("log.csv") + " --config " + path("bad.yaml") + " --out " +
+             path("x.csv"));
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("options.q_mu"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("bad.yaml:4"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace motomu
