@@ -146,12 +146,11 @@ std::string formatSummary(const Scenario& s, const SimulationResult& r) {
   std::string out;
   auto line = [&out](const std::string& text) { out += text + "\n"; };
   line(fmt::format("scenario   {}{}", s.name, s.source.empty() ? "" : " (" + s.source + ")"));
-  line(
-      fmt::format("bike       {} (m = {:.1f} kg, p = {:.3f} m, b = {:.3f} m, h = {:.3f} m); "
-                  "tyres {} / {}",
-                  s.bike.name, s.bike.mass, s.bike.wheelbase, s.bike.cg_to_rear, s.bike.cg_height,
-                  fs::path(s.front_tyre_file).filename().string(),
-                  fs::path(s.rear_tyre_file).filename().string()));
+  line(fmt::format("bike       {}: m = {:.1f} kg, p = {:.3f} m, b = {:.3f} m, h = {:.3f} m",
+                   s.bike.name, s.bike.mass, s.bike.wheelbase, s.bike.cg_to_rear,
+                   s.bike.cg_height));
+  line(fmt::format("tyres      {} / {}", fs::path(s.front_tyre_file).filename().string(),
+                   fs::path(s.rear_tyre_file).filename().string()));
   line(
       fmt::format("run        {:.3f} s of {:.3f} s simulated{}, h = {:g} ms, {} samples at {:g} "
                   "Hz, seed {}",
@@ -161,14 +160,19 @@ std::string formatSummary(const Scenario& s, const SimulationResult& r) {
     line(fmt::format("speed      min {:.2f}  max {:.2f} m/s  (start {:.2f}, end {:.2f})", r.v_min,
                      r.v_max, r.log.truth.front().vx, r.log.truth.back().vx));
   }
-  std::string steps;
-  for (const auto& f : r.friction_steps) {
-    steps += fmt::format("{}{:.3f} s: {:.2f} -> {:.2f}", steps.empty() ? "" : ", ", f.t,
-                         f.lambda_before, f.lambda_after);
-  }
   const double lambda0 = FrictionSchedule(s.friction).at(0.0);
-  line(fmt::format("friction   mu_max = {:.4f} x lambda_mux; lambda_mux(0) = {:.2f}; steps: {}",
-                   r.mu_reference, lambda0, steps.empty() ? "none" : steps));
+  line(fmt::format("friction   mu_max = {:.4f} x lambda_mux; lambda_mux(0) = {:.2f}; {} step{}",
+                   r.mu_reference, lambda0, r.friction_steps.size(),
+                   r.friction_steps.size() == 1 ? "" : "s"));
+  std::string steps;
+  for (std::size_t i = 0; i < r.friction_steps.size(); ++i) {
+    const FrictionChange& f = r.friction_steps[i];
+    steps += fmt::format("  {:8.3f} s: {:.2f} -> {:.2f}", f.t, f.lambda_before, f.lambda_after);
+    if (i % 3 == 2 || i + 1 == r.friction_steps.size()) {
+      line("          " + steps);
+      steps.clear();
+    }
+  }
   std::string man = fmt::format("manoeuvre  {}", toString(s.manoeuvre.type));
   if (s.manoeuvre.usesExcitation()) man += fmt::format(", e = {:.3f}", s.manoeuvre.excitation);
   if (s.manoeuvre.type == ManoeuvreType::kSawtooth) {
@@ -191,10 +195,14 @@ std::string formatSummary(const Scenario& s, const SimulationResult& r) {
     }
     line(fmt::format(
         "segments   {} complete, {} capped at {:.2f} x wheelie/stoppie limit, {} not "
-        "converged; per-tyre e on uncapped ones: {}",
+        "converged",
         complete, capped,
         s.manoeuvre.type == ManoeuvreType::kSawtooth ? s.manoeuvre.sawtooth.wheelie_margin : 0.95,
-        unconverged, complete > capped ? fmt::format("{:.4f} .. {:.4f}", e_lo, e_hi) : "-"));
+        unconverged));
+    line(fmt::format(
+        "           per-tyre e = |mu_i| / (lambda mu_peak,i) at the ramp ends, uncapped: "
+        "{}",
+        complete > capped ? fmt::format("{:.4f} .. {:.4f}", e_lo, e_hi) : "-"));
     line("max|mu_i|/mu_max at each ramp end (D drive, B brake, * capped, ? incomplete):");
     std::string row;
     int in_row = 0;
