@@ -30,7 +30,7 @@ struct BikeParameters {
   double inertia_rear = 0.800;   ///< kg m^2, spin inertia I_2
   double radius_front = 0.294;   ///< m, r_1 (rolling radius used for slip and torque)
   double radius_rear = 0.299;    ///< m, r_2
-  double drag_area = 0.55;       ///< m^2, C_d A
+  double drag_area = 0.467;      ///< m^2, C_d A (Cossalter, sport tourer)
   double air_density = 1.2;      ///< kg/m^3
   double rolling_resistance = 0.015;  ///< -, f_r
   double gravity = 9.81;              ///< m/s^2
