@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "motomu/mhe/mhe.hpp"
@@ -48,28 +49,44 @@ class Runner : public MheEstimator::Impl {
   }
 
   Estimate update(const Sample& in) override {
-    Sample s = sanitize(in);
-    const bool all_measured =
-        std::isfinite(s.ax) && std::isfinite(s.omega1) && std::isfinite(s.omega2);
-    if (!horizon_) {
-      if (!std::isfinite(s.t) || !(std::isfinite(s.omega1) || std::isfinite(s.omega2)))
-        return holdEstimate(in.t, EstimateStatus::kMissing, "waiting for a wheel speed");
-      start(s, o_.mu_sigma0 * o_.mu_sigma0);
-      return estimate(s.t, all_measured ? EstimateStatus::kOk : EstimateStatus::kMissing, "");
+    bool gated = false, missing = false;
+    const Sample s = sanitize(in, &gated, &missing);
+    const EstimateStatus base = gated     ? EstimateStatus::kGated
+                                : missing ? EstimateStatus::kMissing
+                                          : EstimateStatus::kOk;
+    if (!std::isfinite(in.t)) {
+      return estimate(last_t_, EstimateStatus::kMissing, "sample time not finite: ignored");
+    }
+    last_t_ = in.t;
+    if (!started_) {
+      if (!hasWheelSpeed(s)) return estimate(in.t, EstimateStatus::kMissing, "no wheel speed");
+      startOrHold(s, mu_var_);
+      return estimate(in.t, base, "");
     }
     const double h = s.t - prev_.t;
-    if (!(h > 0.0)) {  // NaN or non-increasing time: ignore the sample
-      return estimate(prev_.t, EstimateStatus::kMissing, "sample time not increasing: ignored");
+    if (!(h > 0.0)) {
+      return estimate(in.t, EstimateStatus::kMissing, "sample time not increasing: ignored");
     }
     if (h > o_.max_gap) {
-      if (!(std::isfinite(s.omega1) || std::isfinite(s.omega2)))
-        return estimate(prev_.t, EstimateStatus::kMissing, "gap: waiting for a wheel speed");
+      if (!hasWheelSpeed(s)) {
+        return estimate(in.t, EstimateStatus::kMissing, "sample gap, no wheel speed");
+      }
       ++stats.restarts;
-      const double var = std::min(mu_var_ + o_.model.q_mu * h, o_.mu_sigma0 * o_.mu_sigma0);
-      start(s, var);
-      return estimate(s.t, EstimateStatus::kMissing, "sample gap: window restarted");
+      startOrHold(s, std::min(mu_var_ + o_.model.q_mu * h, o_.mu_sigma0 * o_.mu_sigma0));
+      return estimate(in.t, base == EstimateStatus::kOk ? EstimateStatus::kMissing : base,
+                      "sample gap: window restarted");
     }
-    // Sample prev_ is complete now.
+    if (!horizon_) {  // held below v_hold: follow the wheel speeds, keep mu_max
+      prev_ = s;
+      if (hasWheelSpeed(s) && measuredSpeed(s) >= o_.v_hold) {
+        startOrHold(s, std::min(mu_var_ + o_.model.q_mu * (s.t - hold_since_),
+                                o_.mu_sigma0 * o_.mu_sigma0));
+      } else if (hasWheelSpeed(s)) {
+        setFromMeasurement(s);
+      }
+      return estimate(in.t, base, "");
+    }
+    // Sample prev_ is complete now (its interval h is known).
     MheSample m;
     m.h = h;
     m.t1 = prev_.T1, m.t2 = prev_.T2;
@@ -79,7 +96,7 @@ class Runner : public MheEstimator::Impl {
     propagate(m);
     prev_ = s;
 
-    EstimateStatus status = all_measured ? EstimateStatus::kOk : EstimateStatus::kMissing;
+    EstimateStatus status = base;
     std::string detail;
     int iterations = 0;
     if (s.t - t_node_ >= node_period_ - 0.5 * h) {
@@ -102,39 +119,90 @@ class Runner : public MheEstimator::Impl {
       // Solved: the last node. Otherwise the previous solution propagated by the model (the
       // horizon keeps it as its trajectory and warm start).
       setFromNode();
+      if (o_.v_hold > 0.0 && state_(kVx) < o_.v_hold) {
+        horizon_.reset();  // too slow to tell anything about mu_max: hold it
+        hold_since_ = s.t;
+      }
     }
-    Estimate e = estimate(s.t, status, detail);
+    Estimate e = estimate(in.t, status, detail);
     e.iterations = iterations;
     return e;
   }
 
  private:
-  Sample sanitize(const Sample& in) {
+  /// Plausibility gate. NaN measurements are missing; +-Inf, |a_x| > ax_limit and |omega_i| >
+  /// omega_limit are gated (both enter the model as "not measured"). A NaN torque is missing,
+  /// an infinite one or |T| > torque_limit gated; either way the last valid torque is held.
+  Sample sanitize(const Sample& in, bool* gated, bool* missing) {
     Sample s = in;
     auto torque = [&](double v, double* last) {
-      if (std::isfinite(v) && std::abs(v) <= o_.torque_limit) *last = v;
+      if (std::isfinite(v) && std::abs(v) <= o_.torque_limit) {
+        *last = v;
+      } else {
+        (std::isnan(v) ? *missing : *gated) = true;
+      }
       return *last;
     };
     s.T1 = torque(in.T1, &last_t1_);
     s.T2 = torque(in.T2, &last_t2_);
-    auto meas = [](double v) { return std::isfinite(v) ? v : std::nan(""); };
-    s.ax = meas(in.ax);
-    s.omega1 = meas(in.omega1);
-    s.omega2 = meas(in.omega2);
-    if (std::isfinite(s.omega1) && s.omega1 < 0.0) s.omega1 = std::nan("");
-    if (std::isfinite(s.omega2) && s.omega2 < 0.0) s.omega2 = std::nan("");
+    auto meas = [&](double v, double limit) {
+      if (std::isnan(v)) {
+        *missing = true;
+        return v;
+      }
+      if (!(std::abs(v) <= limit)) {
+        *gated = true;
+        return std::numeric_limits<double>::quiet_NaN();
+      }
+      return v;
+    };
+    s.ax = meas(in.ax, o_.ax_limit);
+    s.omega1 = meas(in.omega1, o_.omega_limit);
+    s.omega2 = meas(in.omega2, o_.omega_limit);
     return s;
   }
 
-  void start(const Sample& s, double mu_var) {
+  static bool hasWheelSpeed(const Sample& s) {
+    return std::isfinite(s.omega1) || std::isfinite(s.omega2);
+  }
+  /// Mean of the measured wheel speeds omega_i r_i (m/s).
+  double measuredSpeed(const Sample& s) const {
+    const BikeParameters& b = model_.estimatorModel().bike;
+    const double v1 = s.omega1 * b.radius_front, v2 = s.omega2 * b.radius_rear;
+    if (!std::isfinite(v1)) return v2;
+    if (!std::isfinite(v2)) return v1;
+    return 0.5 * (v1 + v2);
+  }
+  /// States from the wheel speeds (a missing one from the other at zero slip).
+  void setFromMeasurement(const Sample& s) {
     const BikeParameters& b = model_.estimatorModel().bike;
     const double w1 =
         std::isfinite(s.omega1) ? s.omega1 : s.omega2 * b.radius_rear / b.radius_front;
     const double w2 =
         std::isfinite(s.omega2) ? s.omega2 : s.omega1 * b.radius_front / b.radius_rear;
-    const double v = std::max(0.5 * (w1 * b.radius_front + w2 * b.radius_rear), o_.model.vx_min);
+    state_(kVx) = std::max(0.5 * (w1 * b.radius_front + w2 * b.radius_rear), o_.model.vx_min);
+    state_(kOmega1) = std::max(w1, 0.0);
+    state_(kOmega2) = std::max(w2, 0.0);
+  }
+
+  /// (Re)starts the window at sample s, or holds when the bike is slower than v_hold.
+  void startOrHold(const Sample& s, double mu_var) {
+    started_ = true;
+    mu_var_ = mu_var;
+    prev_ = s;
+    setFromMeasurement(s);
+    if (o_.v_hold > 0.0 && measuredSpeed(s) < o_.v_hold) {
+      horizon_.reset();
+      hold_since_ = s.t;
+      return;
+    }
+    start(s, mu_var);
+  }
+
+  /// A new window with node 0 at sample s: prior from the wheel speeds and mu_max.
+  void start(const Sample& s, double mu_var) {
     typename Horizon::VecX x0;
-    x0(kVx) = v, x0(kOmega1) = w1, x0(kOmega2) = w2;
+    x0.template head<3>() = state_;
     typename Horizon::VecP p0;
     if constexpr (RW) {
       x0(kMu) = mu_;
@@ -148,10 +216,7 @@ class Runner : public MheEstimator::Impl {
         o_.fixed_omega_sigma * o_.fixed_omega_sigma, o_.fixed_omega_sigma * o_.fixed_omega_sigma,
         o_.fixed_mu_sigma * o_.fixed_mu_sigma;
     horizon_ = std::make_unique<Horizon>(model_, hopt_, x0, p0, p_init, p_fixed);
-    state_ = x0.template head<3>();
-    mu_var_ = mu_var;
     pending_.clear();
-    prev_ = s;
     t_node_ = s.t;
     if (std::isfinite(s.ax)) last_ax_ = s.ax;
   }
@@ -195,13 +260,8 @@ class Runner : public MheEstimator::Impl {
     e.omega1 = state_(kOmega1);
     e.omega2 = state_(kOmega2);
     e.status = status;
-    if (status == EstimateStatus::kOk && o_.v_hold > 0.0 && e.vx < o_.v_hold)
-      e.status = EstimateStatus::kHold;
+    if (status == EstimateStatus::kOk && !horizon_) e.status = EstimateStatus::kHold;
     e.detail = detail;
-    return e;
-  }
-  Estimate holdEstimate(double t, EstimateStatus status, const std::string& detail) const {
-    Estimate e = estimate(std::isfinite(t) ? t : 0.0, status, detail);
     return e;
   }
 
@@ -213,6 +273,9 @@ class Runner : public MheEstimator::Impl {
   std::vector<MheSample> pending_;
   Sample prev_;
   double t_node_ = 0.0;
+  double last_t_ = 0.0;      ///< last finite sample time (echoed for a NaN time)
+  double hold_since_ = 0.0;  ///< time the hold below v_hold began
+  bool started_ = false;     ///< a first sample with a wheel speed was seen
   double last_ax_ = 0.0, last_t1_ = 0.0, last_t2_ = 0.0;
   PlantState<double> state_ = PlantState<double>::Zero();
   double mu_ = 1.0, mu_var_ = 0.16;

@@ -53,7 +53,9 @@ void MheOptions::validate(const std::string& file) const {
                                {"fixed_vx_sigma", fixed_vx_sigma},
                                {"fixed_omega_sigma", fixed_omega_sigma},
                                {"max_gap", max_gap},
-                               {"torque_limit", torque_limit}}) {
+                               {"torque_limit", torque_limit},
+                               {"ax_limit", ax_limit},
+                               {"omega_limit", omega_limit}}) {
     if (!(v > 0.0) || !std::isfinite(v)) bad(key, "must be > 0");
   }
   if (!(huber_delta >= 0.0) || !std::isfinite(huber_delta))
@@ -109,6 +111,8 @@ MheOptions MheOptions::fromConfig(const ConfigMap& map) {
   o.max_gap = map.number("max_gap", o.max_gap, 1e-6, 1e3);
   o.torque_limit = map.number("torque_limit", o.torque_limit, 1.0, 1e6);
   o.v_hold = map.number("v_hold", o.v_hold, 0.0, 100.0);
+  o.ax_limit = map.number("ax_limit", o.ax_limit, 1e-3, 1e4);
+  o.omega_limit = map.number("omega_limit", o.omega_limit, 1e-3, 1e5);
   o.ipopt.budget_ms = map.number("budget_ms", o.ipopt.budget_ms, 0.0, 1e4);
   if (map.has("ipopt")) {
     const ConfigMap ip = map.map("ipopt");

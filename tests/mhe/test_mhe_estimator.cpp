@@ -1,0 +1,224 @@
+/// @file test_mhe_estimator.cpp
+/// The `mhe` estimator behind the estimator contract: the shared conformance fixture, options,
+/// failure handling, bounds under adversarial data, sample bookkeeping.
+
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "estimator_conformance.hpp"
+#include "motomu/mhe/mhe.hpp"
+#include "motomu/mhe/register.hpp"
+#include "motomu/models/error.hpp"
+
+namespace motomu {
+
+namespace conformance {
+
+/// The shipped mhe.yaml with the wall-clock budget switched off: the budget is the one
+/// deliberately machine-dependent element (a loaded machine times out other solves), and the
+/// fixture asks for bit-identical runs. The budget path has its own tests below.
+ConformanceCase mheCase() {
+  ConformanceCase c;
+  c.name = "mhe";
+  c.config_file = MOTOMU_DATA_DIR "/benchmarks/estimators/mhe.yaml";
+  c.build = [](const ConfigMap& config) {
+    YAML::Node root = YAML::Clone(config.yaml());
+    root["options"]["budget_ms"] = 0;
+    EstimatorRegistry registry;
+    mhe::registerEstimators(registry);
+    return registry.build(ConfigMap(root, config.file()));
+  };
+  c.bad_options = {{"horizon", "-3"},         {"mu_min", "2.0"},      {"rate", "0"},
+                   {"mu_model", "sometimes"}, {"hessian", "bfgs"},    {"q_mu", "-1"},
+                   {"sigma_ax", "0"},         {"arrival", "magic"},   {"warm_start", "dual"},
+                   {"stiffness_limit", "3"},  {"ipopt", "{tol: -1}"}, {"ipopt", "{bogus: 1}"}};
+  return c;
+}
+
+INSTANTIATE_TEST_SUITE_P(Mhe, EstimatorConformance, ::testing::Values(mheCase()),
+                         conformanceCaseName);
+
+}  // namespace conformance
+
+namespace mhe {
+namespace {
+
+EstimatorModel testModel() {
+  return EstimatorModel::fromConfig(ConfigMap(YAML::Load("{same_tyres: false}"), "<test>"));
+}
+
+MheOptions shippedOptions() {
+  const std::string file = MOTOMU_DATA_DIR "/benchmarks/estimators/mhe.yaml";
+  const ConfigMap root(loadYamlFile(file), file);
+  const ConfigMap options = root.map("options");
+  MheOptions o = MheOptions::fromConfig(options);
+  options.finish();
+  return o;
+}
+
+std::vector<Sample> sawtooth(double duration, std::uint64_t seed = 1) {
+  Scenario s = Scenario::defaults();
+  s.duration = duration;
+  s.seed = seed;
+  return simulate(s).log.samples;
+}
+
+TEST(MheOptions, ShippedFileLoadsAndValidates) {
+  const MheOptions o = shippedOptions();
+  EXPECT_EQ(o.horizon, 20);
+  EXPECT_DOUBLE_EQ(o.rate, 100.0);
+  EXPECT_NO_THROW(o.validate());
+}
+
+TEST(MheOptions, UnknownAndBadKeysAreInputErrorsNamingTheKey) {
+  auto expectError = [](const std::string& yaml, const std::string& key) {
+    try {
+      const ConfigMap map(YAML::Load(yaml), "opts.yaml");
+      MheOptions::fromConfig(map);
+      map.finish();
+      ADD_FAILURE() << yaml << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("opts.yaml"), std::string::npos) << e.what();
+    }
+  };
+  expectError("{horizn: 20}", "horizn");
+  expectError("{horizon: 2.5}", "horizon");
+  expectError("{ipopt: {tol: 1e-3, max_itr: 3}}", "ipopt.max_itr");
+  expectError("{ipopt: {mu_strategy: quick}}", "mu_strategy");
+  expectError("{mu0: 2.0}", "mu0");  // outside [mu_min, mu_max]
+  expectError("{mu_min: 0.5, mu_max: 0.4}", "mu_min");
+  expectError("{ipopt: {tol: 1e-2, acceptable_tol: 1e-3}}", "ipopt");
+  expectError("{budget_ms: -1}", "budget_ms");
+}
+
+TEST(MheEstimator, SolvesOnlyAtNodesAndReportsIterations) {
+  MheOptions o = shippedOptions();
+  o.ipopt.budget_ms = 0.0;
+  MheEstimator est(testModel(), o);
+  const std::vector<Sample> samples = sawtooth(1.0);
+  int solves = 0;
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    const Estimate e = est.update(samples[k]);
+    EXPECT_EQ(e.t, samples[k].t);
+    EXPECT_GE(e.update_us, 0.0);
+    // 1 kHz samples, 100 Hz nodes: every tenth sample (after the first) closes an interval.
+    if (k > 0 && k % 10 == 0) {
+      EXPECT_GE(e.iterations, 1) << k;
+      EXPECT_EQ(e.status, EstimateStatus::kOk) << k << " " << e.detail;
+      ++solves;
+    } else {
+      EXPECT_EQ(e.iterations, 0) << k;
+    }
+  }
+  EXPECT_EQ(est.statistics().solves, solves);
+  EXPECT_EQ(est.statistics().failures + est.statistics().timeouts, 0);
+}
+
+TEST(MheEstimator, TimeoutKeepsThePropagatedEstimateAndRecovers) {
+  MheOptions o = shippedOptions();
+  o.ipopt.budget_ms = 1e-6;  // every solve stops at its first intermediate callback
+  MheEstimator est(testModel(), o);
+  const std::vector<Sample> samples = sawtooth(0.5);
+  double mu0 = std::nan("");
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    const Estimate e = est.update(samples[k]);
+    ASSERT_TRUE(std::isfinite(e.mu_max) && std::isfinite(e.vx) && std::isfinite(e.omega1));
+    if (k == 0) mu0 = e.mu_max;
+    EXPECT_EQ(e.mu_max, mu0);  // never solved: the prior's mu_max, propagated states
+    if (k > 0 && k % 10 == 0) {
+      EXPECT_EQ(e.status, EstimateStatus::kTimeout);
+      EXPECT_EQ(e.detail, "User_Requested_Stop");
+    }
+  }
+  EXPECT_EQ(est.statistics().timeouts, est.statistics().solves);
+  // The propagated states follow the bike (the model is run with the logged torques).
+  const Estimate last = est.update(samples.back());
+  EXPECT_NEAR(last.vx, samples.back().omega2 * 0.299, 0.5);
+}
+
+TEST(MheEstimator, FailedSolvesReportIpoptStatusAndRecover) {
+  MheOptions o = shippedOptions();
+  o.ipopt.budget_ms = 0.0;
+  o.ipopt.tol = 1e-12;  // unreachable in one iteration ...
+  o.ipopt.acceptable_tol = 1e-12;
+  o.ipopt.max_iter = 1;  // ... so every solve ends with Maximum_Iterations_Exceeded
+  MheEstimator est(testModel(), o);
+  const std::vector<Sample> samples = sawtooth(0.3);
+  int failed = 0;
+  for (const Sample& s : samples) {
+    const Estimate e = est.update(s);
+    ASSERT_TRUE(std::isfinite(e.mu_max) && std::isfinite(e.mu_sigma));
+    if (e.status == EstimateStatus::kFailed) {
+      EXPECT_EQ(e.detail, "Maximum_Iterations_Exceeded");
+      ++failed;
+    }
+  }
+  EXPECT_GT(failed, 0);
+  EXPECT_EQ(est.statistics().failures, failed);
+}
+
+TEST(MheEstimator, BoundsHoldUnderAdversarialData) {
+  MheOptions o = shippedOptions();
+  o.ipopt.budget_ms = 20.0;  // garbage data: some solves time out, the bounds hold regardless
+  o.model.mu_min = 0.2;
+  o.model.mu_max = 1.2;
+  o.mu0 = 0.8;
+  for (MuModel mode : {MuModel::kRandomWalk, MuModel::kConstant}) {
+    o.mu_model = mode;
+    MheEstimator est(testModel(), o);
+    std::vector<Sample> samples = sawtooth(2.0, 5);
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (std::size_t k = 300; k < samples.size(); ++k) {
+      Sample& s = samples[k];
+      if (k < 800) {  // the wheels claim huge slip with tiny torques: mu_max "must" be tiny
+        s.omega1 = 0.5 * s.omega1, s.omega2 = 1.8 * s.omega2, s.T1 = 0.0, s.T2 = 5.0;
+      } else if (k < 1300) {  // full brake torque without any deceleration: mu_max "huge"
+        s.T1 = -2500.0, s.ax = 0.0, s.omega1 = 20.0 / 0.294;
+      } else {  // noise in every channel, speed collapsing to standstill
+        s.ax = 20.0 * u(rng), s.T1 = 2000.0 * u(rng), s.T2 = 2000.0 * u(rng);
+        s.omega1 = std::max(0.0, 60.0 * (1.0 - (k - 1300) / 500.0) + 30.0 * u(rng));
+        s.omega2 = std::max(0.0, 60.0 * (1.0 - (k - 1300) / 500.0) + 30.0 * u(rng));
+      }
+    }
+    double lo = 10.0, hi = -10.0;
+    for (const Sample& s : samples) {
+      const Estimate e = est.update(s);
+      ASSERT_TRUE(std::isfinite(e.mu_max) && std::isfinite(e.vx) && std::isfinite(e.mu_sigma));
+      ASSERT_GE(e.mu_max, o.model.mu_min);
+      ASSERT_LE(e.mu_max, o.model.mu_max);
+      ASSERT_GE(e.vx, o.model.vx_min);
+      ASSERT_GE(e.omega1, 0.0);
+      ASSERT_GE(e.omega2, 0.0);
+      lo = std::min(lo, e.mu_max), hi = std::max(hi, e.mu_max);
+    }
+    // The data did push the estimate into both bounds (the bounds were exercised).
+    EXPECT_LT(lo, o.model.mu_min + 0.05);
+    EXPECT_GT(hi, o.model.mu_max - 0.05);
+  }
+}
+
+TEST(MheEstimator, ConstantMuModeAndFixedArrivalRun) {
+  MheOptions o = shippedOptions();
+  o.ipopt.budget_ms = 0.0;
+  o.mu_model = MuModel::kConstant;
+  o.arrival = ArrivalMode::kFixed;
+  o.huber_delta = 2.0;
+  MheEstimator est(testModel(), o);
+  for (const Sample& s : sawtooth(1.0)) {
+    const Estimate e = est.update(s);
+    ASSERT_TRUE(std::isfinite(e.mu_max));
+    ASSERT_NE(e.status, EstimateStatus::kFailed) << e.detail;
+  }
+  EXPECT_GT(est.statistics().solves, 90);
+}
+
+}  // namespace
+}  // namespace mhe
+}  // namespace motomu
