@@ -99,13 +99,21 @@ Estimate JointEkf::update(const Sample& s) {
   if (bad_torque) ++counters_.bad_torque;
 
   if (dt > options_.max_gap) {
-    // Re-anchor the wheel states at their measurements; grow v_x, mu_max variances over the gap.
+    // No prediction across a long gap: v_x restarts from the wheel speeds (vx_sigma0), the
+    // wheel states from their measurements, uncorrelated; mu_max is kept with its variance
+    // grown by q_mu dt.
     ++counters_.gaps;
     auto& x = filter_.ekf.x;
     auto& p = filter_.ekf.P;
-    const double gap = dt - options_.max_gap;
-    p(joint::kVx, joint::kVx) += options_.q_vx * gap;
-    p(joint::kMu, joint::kMu) += options_.q_mu * gap;
+    p(joint::kMu, joint::kMu) += options_.q_mu * dt;
+    if (plausibleOmega(s.omega1) || plausibleOmega(s.omega2)) {
+      x(joint::kVx) = initialSpeed(s, bike_);
+      p.row(joint::kVx).setZero();
+      p.col(joint::kVx).setZero();
+      p(joint::kVx, joint::kVx) = options_.vx_sigma0 * options_.vx_sigma0;
+    } else {
+      p(joint::kVx, joint::kVx) += options_.q_vx * dt;
+    }
     const double w[2] = {s.omega1, s.omega2};
     const int idx[2] = {joint::kOmega1, joint::kOmega2};
     const int meas[2] = {joint::kOmega1Meas, joint::kOmega2Meas};
@@ -116,7 +124,7 @@ Estimate JointEkf::update(const Sample& s) {
       p.col(idx[i]).setZero();
       p(idx[i], idx[i]) = filter_.r(meas[i], meas[i]);
     }
-    dt = options_.max_gap;
+    dt = 0.0;
   }
 
   ModelInput u;
@@ -158,11 +166,11 @@ Estimate JointEkf::update(const Sample& s) {
   } else if (!res.report.ok) {
     status = EstimateStatus::kFailed;
     detail = "no-update";
-  } else if (res.report.gated || bad_torque) {
-    status = EstimateStatus::kGated;
   } else if (hold) {
     status = EstimateStatus::kHold;
     detail = standstill ? "standstill" : "lock";
+  } else if (res.report.gated || bad_torque) {
+    status = EstimateStatus::kGated;
   } else if (res.report.missing || missing_torque) {
     status = EstimateStatus::kMissing;
   }

@@ -163,22 +163,29 @@ Estimate PaperEkf::update(const Sample& s) {
     ++(active_ == Wheel::kFront ? counters_.gated_omega2 : counters_.gated_omega1);
   }
 
-  // A long gap: re-anchor the wheel state at its measurement, grow v_x and mu_max variances
-  // by q dt over the gap, and predict only over max_gap.
+  // A long gap: no prediction across it. v_x restarts from the wheel speeds (vx_sigma0) and
+  // the wheel state from its measurement, uncorrelated; mu_max is kept with its variance grown
+  // by q_mu dt (random walk over the gap).
   if (dt > options_.max_gap) {
     ++counters_.gaps;
     auto& x = filter_.ekf.x;
     auto& p = filter_.ekf.P;
-    const double gap = dt - options_.max_gap;
-    p(wheel::kVx, wheel::kVx) += options_.q_vx * gap;
-    p(wheel::kMu, wheel::kMu) += options_.q_mu * gap;
+    p(wheel::kMu, wheel::kMu) += options_.q_mu * dt;
+    if (plausibleOmega(s.omega1) || plausibleOmega(s.omega2)) {
+      x(wheel::kVx) = initialSpeed(s, bike_);
+      p.row(wheel::kVx).setZero();
+      p.col(wheel::kVx).setZero();
+      p(wheel::kVx, wheel::kVx) = options_.vx_sigma0 * options_.vx_sigma0;
+    } else {
+      p(wheel::kVx, wheel::kVx) += options_.q_vx * dt;
+    }
     if (plausibleOmega(w_meas)) {
       x(wheel::kOmega) = w_meas;
       p.row(wheel::kOmega).setZero();
       p.col(wheel::kOmega).setZero();
       p(wheel::kOmega, wheel::kOmega) = filter_.r(wheel::kOmegaMeas, wheel::kOmegaMeas);
     }
-    dt = options_.max_gap;
+    dt = 0.0;
   }
 
   ModelInput u;
@@ -222,11 +229,11 @@ Estimate PaperEkf::update(const Sample& s) {
   } else if (!res.report.ok) {
     status = EstimateStatus::kFailed;
     detail = "no-update";
-  } else if (gated) {
-    status = EstimateStatus::kGated;
   } else if (hold) {
     status = EstimateStatus::kHold;
     detail = standstill ? "standstill" : (locked ? "lock" : "coast");
+  } else if (gated) {
+    status = EstimateStatus::kGated;
   } else if (res.report.missing || missing_torque) {
     status = EstimateStatus::kMissing;
   }
