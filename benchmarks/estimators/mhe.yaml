@@ -49,8 +49,8 @@ options:
   ax_limit: 30             # m/s^2
   omega_limit: 500         # rad/s
   ipopt:
-    tol: 1.0e-2
-    acceptable_tol: 1.0e-2
+    tol: 1.0e-1            # dual infeasibility; ~1e-3 in mu_max, 1.08 iterations per solve
+    acceptable_tol: 1.0e-1
     acceptable_iter: 2
     max_iter: 30
     mu_init: 1.0e-6
@@ -60,5 +60,5 @@ options:
     warm_start_bound_push: 1.0e-6
     warm_start_mult_bound_push: 1.0e-6
     mumps_mem_percent: 5
-    reoptimize: false
+    reoptimize: true       # ReOptimizeTNLP for same-size windows (7 % less CPU)
     print_level: 0

@@ -107,6 +107,7 @@ class Runner : public MheEstimator::Impl {
       ++stats.solves;
       stats.iterations += step.iterations;
       stats.solve_us += step.solve_us;
+      stats.eval_us += step.eval_us;
       if (step.arrival_fallback) ++stats.arrival_fallbacks;
       iterations = step.iterations;
       if (step.status != SolveStatus::kSolved) {

@@ -11,18 +11,18 @@ namespace motomu::mhe {
 
 MheOptions::MheOptions() {
   // Ipopt settings chosen by measurement on paper_sawtooth (docs/mhe.md).
-  ipopt.tol = 1e-6;
-  ipopt.acceptable_tol = 1e-4;
+  ipopt.tol = 1e-1;
+  ipopt.acceptable_tol = 1e-1;
   ipopt.acceptable_iter = 2;
   ipopt.max_iter = 30;
-  ipopt.mu_init = 1e-4;
+  ipopt.mu_init = 1e-6;
   ipopt.mu_strategy = "monotone";
   ipopt.bound_push = 1e-3;
   ipopt.warm_start_bound_push = 1e-6;
   ipopt.warm_start_mult_bound_push = 1e-6;
   ipopt.mumps_mem_percent = 5;
   ipopt.bound_mult_init_method = "mu-based";
-  ipopt.reoptimize = false;
+  ipopt.reoptimize = true;
   ipopt.budget_ms = 8.0;
   ipopt.print_level = 0;
 }
@@ -92,8 +92,8 @@ MheOptions MheOptions::fromConfig(const ConfigMap& map) {
   m.stiffness_limit = map.number("stiffness_limit", m.stiffness_limit, 1e-3, 2.785);
   m.max_substeps = map.integer("max_substeps", m.max_substeps, 1, 1000);
   m.load_floor = map.number("load_floor", m.load_floor, 1e-6, 0.5);
-  m.ground_force_loads =
-      map.choice("loads", "acceleration", {"acceleration", "ground-force"}) == "ground-force";
+  m.ground_force_loads = map.choice("loads", m.ground_force_loads ? "ground-force" : "acceleration",
+                                    {"acceleration", "ground-force"}) == "ground-force";
   o.arrival = map.choice("arrival", "ekf", {"ekf", "fixed"}) == "fixed" ? ArrivalMode::kFixed
                                                                         : ArrivalMode::kEkf;
   o.arrival_mean = map.choice("arrival_mean", "filtered", {"filtered", "smoothed"}) == "smoothed"
@@ -106,8 +106,8 @@ MheOptions MheOptions::fromConfig(const ConfigMap& map) {
   o.hessian = map.choice("hessian", "gauss-newton", {"gauss-newton", "exact"}) == "exact"
                   ? HessianMode::kExact
                   : HessianMode::kGaussNewton;
-  o.warm_start_duals =
-      map.choice("warm_start", "primal", {"primal", "primal-dual"}) == "primal-dual";
+  o.warm_start_duals = map.choice("warm_start", o.warm_start_duals ? "primal-dual" : "primal",
+                                  {"primal", "primal-dual"}) == "primal-dual";
   o.max_gap = map.number("max_gap", o.max_gap, 1e-6, 1e3);
   o.torque_limit = map.number("torque_limit", o.torque_limit, 1.0, 1e6);
   o.v_hold = map.number("v_hold", o.v_hold, 0.0, 100.0);

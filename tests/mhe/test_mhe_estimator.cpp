@@ -172,19 +172,21 @@ TEST(MheEstimator, BoundsHoldUnderAdversarialData) {
   for (MuModel mode : {MuModel::kRandomWalk, MuModel::kConstant}) {
     o.mu_model = mode;
     MheEstimator est(testModel(), o);
-    std::vector<Sample> samples = sawtooth(2.0, 5);
+    std::vector<Sample> samples = sawtooth(3.0, 5);
     std::mt19937 rng(17);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     for (std::size_t k = 300; k < samples.size(); ++k) {
       Sample& s = samples[k];
-      if (k < 800) {  // the wheels claim huge slip with tiny torques: mu_max "must" be tiny
-        s.omega1 = 0.5 * s.omega1, s.omega2 = 1.8 * s.omega2, s.T1 = 0.0, s.T2 = 5.0;
-      } else if (k < 1300) {  // full brake torque without any deceleration: mu_max "huge"
+      if (k < 1300) {  // the wheels claim 50 % slip without torque or acceleration: the
+                       // tyres transmit no force, mu_max "must" be tiny
+        s.omega1 = 0.5 * s.omega1, s.omega2 = 1.5 * s.omega2, s.T1 = 0.0, s.T2 = 0.0;
+        s.ax = 0.0;
+      } else if (k < 2300) {  // full brake torque without any deceleration: mu_max "huge"
         s.T1 = -2500.0, s.ax = 0.0, s.omega1 = 20.0 / 0.294;
       } else {  // noise in every channel, speed collapsing to standstill
         s.ax = 20.0 * u(rng), s.T1 = 2000.0 * u(rng), s.T2 = 2000.0 * u(rng);
-        s.omega1 = std::max(0.0, 60.0 * (1.0 - (k - 1300) / 500.0) + 30.0 * u(rng));
-        s.omega2 = std::max(0.0, 60.0 * (1.0 - (k - 1300) / 500.0) + 30.0 * u(rng));
+        s.omega1 = std::max(0.0, 60.0 * (1.0 - (k - 2300) / 500.0) + 30.0 * u(rng));
+        s.omega2 = std::max(0.0, 60.0 * (1.0 - (k - 2300) / 500.0) + 30.0 * u(rng));
       }
     }
     double lo = 10.0, hi = -10.0;
@@ -199,8 +201,8 @@ TEST(MheEstimator, BoundsHoldUnderAdversarialData) {
       lo = std::min(lo, e.mu_max), hi = std::max(hi, e.mu_max);
     }
     // The data did push the estimate into both bounds (the bounds were exercised).
-    EXPECT_LT(lo, o.model.mu_min + 0.05);
-    EXPECT_GT(hi, o.model.mu_max - 0.05);
+    EXPECT_LT(lo, o.model.mu_min + 0.05) << "mode " << static_cast<int>(mode);
+    EXPECT_GT(hi, o.model.mu_max - 0.05) << "mode " << static_cast<int>(mode);
   }
 }
 

@@ -42,9 +42,9 @@ struct MheOptions {
 
   double huber_delta = 0.0;  ///< > 0: Huber measurement cost with this threshold (whitened)
   HessianMode hessian = HessianMode::kGaussNewton;
-  bool warm_start_duals = false;  ///< warm start: primal (false) or primal-dual (true)
-  double max_gap = 0.05;          ///< s; a longer gap between samples restarts the window
-  double torque_limit = 5000.0;   ///< N m; |T_i| beyond it (or non-finite): last valid T_i held
+  bool warm_start_duals = true;  ///< warm start: primal (false) or primal-dual (true)
+  double max_gap = 0.05;         ///< s; a longer gap between samples restarts the window
+  double torque_limit = 5000.0;  ///< N m; |T_i| beyond it (or non-finite): last valid T_i held
   /// m/s; below it (measured wheel speed, or the estimated v_x at a node) the window is
   /// stopped and mu_max held (status hold) until the bike is faster again (0 = never).
   double v_hold = 2.0;
@@ -69,6 +69,7 @@ struct MheStatistics {
   long restarts = 0;  ///< window restarts after a sample gap
   long iterations = 0;
   double solve_us = 0.0;  ///< sum of the Ipopt solve wall times
+  double eval_us = 0.0;   ///< part of solve_us in the NLP evaluations (model, AD, Hessian)
 };
 
 class MheEstimator : public Estimator {

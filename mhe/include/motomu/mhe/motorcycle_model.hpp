@@ -36,7 +36,7 @@ struct MotorcycleModelSettings {
   double sigma_ax = 0.3;     ///< m/s^2, measurement std (sensor + model mismatch)
   double sigma_omega = 0.3;  ///< rad/s
   double q_vx = 0.05;        ///< (m/s)^2/s, process noise density of v_x
-  double q_omega = 5.0;      ///< (rad/s)^2/s, of omega_i
+  double q_omega = 1.0;      ///< (rad/s)^2/s, of omega_i
   double q_mu = 0.01;        ///< 1/s, random walk density of mu_max
   double vx_min = 0.1;       ///< m/s, lower bound of v_x (a true NLP bound)
   double mu_min = 0.05;      ///< bounds of mu_max
@@ -47,7 +47,7 @@ struct MotorcycleModelSettings {
   /// Loads from the measured a_x alone (loadsFromAcceleration, as the paper's EKF), or from
   /// the ground force S = m a_x + F_aero(v_x) (loadsFromGroundForce: the aerodynamic drag
   /// acts at the c.g. height and transfers load, as in the plant).
-  bool ground_force_loads = false;
+  bool ground_force_loads = true;
 };
 
 /// Data of one sample inside an interval.

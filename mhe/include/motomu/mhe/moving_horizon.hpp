@@ -50,6 +50,7 @@ struct HorizonStep {
   std::string status_text;
   int iterations = 0;
   double solve_us = 0.0;
+  double eval_us = 0.0;           ///< part of solve_us spent in the NLP's evaluations (model, AD)
   bool arrival_fallback = false;  ///< this step's arrival update fell back to P_fixed
 };
 
@@ -206,6 +207,7 @@ class MovingHorizon {
     step->status_text = r.status_text;
     step->iterations = r.iterations;
     step->solve_us = r.wall_us;
+    step->eval_us = nlp->evaluationMicroseconds();
     if (r.status == SolveStatus::kSolved) {
       const Eigen::VectorXd z = Eigen::Map<const Eigen::VectorXd>(r.x.data(), z0.size());
       setTrajectory(z);

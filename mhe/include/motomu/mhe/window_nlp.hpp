@@ -33,6 +33,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
@@ -231,6 +232,7 @@ class WindowNlp : public Nlp {
       return true;
     }
     if (!ensureJacobians(x, new_x)) return false;
+    EvalTimer timer(&eval_us_);
     std::fill(values, values + pattern_->rows.size(), 0.0);
     addLocalMatrix(arrival_info_, 0, values);
     for (int k = 0; k < numIntervals(); ++k) {
@@ -278,6 +280,8 @@ class WindowNlp : public Nlp {
     return ensureJacobians(z.data(), true);
   }
   const Block& block(int k) const { return blocks_[k]; }
+  /// Wall time spent in this NLP's model evaluations and Hessian assembly, microseconds.
+  double evaluationMicroseconds() const { return eval_us_; }
 
   /// All whitened residuals of the cost in a fixed order (arrival, then per interval the
   /// measurement residuals and the process-noise residuals), at z. For tests.
@@ -342,9 +346,21 @@ class WindowNlp : public Nlp {
     return true;
   }
 
+  /// Adds the wall time of its scope to eval_us_ (where the time of a solve goes).
+  struct EvalTimer {
+    explicit EvalTimer(double* acc) : acc_(acc), t0_(std::chrono::steady_clock::now()) {}
+    ~EvalTimer() {
+      *acc_ +=
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0_).count();
+    }
+    double* acc_;
+    std::chrono::steady_clock::time_point t0_;
+  };
+
   bool ensureValues(const double* x, bool new_x) {
     loadX(x, new_x);
     if (have_values_) return values_ok_;
+    EvalTimer timer(&eval_us_);
     const VecP p = params();
     double f = 0.5 * (arrival_weight_ * (arrivalVector() - arrival_mean_)).squaredNorm();
     for (int k = 0; k < numIntervals(); ++k) {
@@ -364,6 +380,7 @@ class WindowNlp : public Nlp {
   bool ensureJacobians(const double* x, bool new_x) {
     loadX(x, new_x);
     if (have_jacobians_) return jacobians_ok_;
+    EvalTimer timer(&eval_us_);
     using T = Ad<NA>;
     const VecP p = params();
     Eigen::Matrix<T, NX, 1> xa;
@@ -442,6 +459,7 @@ class WindowNlp : public Nlp {
   Eigen::VectorXd start_, start_zl_, start_zu_;
   Eigen::VectorXd z_;
   double f_ = 0.0;
+  double eval_us_ = 0.0;
   bool jacobian_with_objective_ = true;
   bool have_x_ = false, have_values_ = false, have_jacobians_ = false;
   bool values_ok_ = false, jacobians_ok_ = false;

@@ -1,0 +1,125 @@
+/// @file micro_mhe.cpp
+/// Google-Benchmark micro benchmark of the moving-horizon estimator: one MHE update (the
+/// update that closes an interval and solves the window with Ipopt) for N in {10, 20, 50},
+/// with the shipped benchmarks/estimators/mhe.yaml (budget included) on a stream of
+/// paper_sawtooth samples (e = 0.8, replayed with continuing time stamps, so every phase -
+/// drive, brake, coasting, friction steps - is in the mix). The benchmark time is the wall time
+/// of the solving updates only (manual timing); the counters give the distribution over the
+/// run (median, p90, p99, max), Ipopt iterations per solve, the share of a solve spent in
+/// the NLP evaluations (model + AD + Hessian assembly), the cost of the cheap updates between
+/// nodes, and the real-time figure: the sum of update_us over all updates per simulated second.
+/// Goal (issue 4): median <= 2 ms, p99 <= 10 ms at N >= 20; <= 0.2 s per simulated second.
+#include <benchmark/benchmark.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "motomu/mhe/mhe.hpp"
+#include "motomu/models/estimator_factory.hpp"
+#include "motomu/models/scenario.hpp"
+#include "motomu/models/simulation.hpp"
+
+namespace {
+
+/// 24 s of paper_sawtooth samples (two friction levels, six drive/brake pairs).
+const std::vector<motomu::Sample>& samples() {
+  static const std::vector<motomu::Sample> s = [] {
+    motomu::Scenario sc = motomu::Scenario::fromYamlFile(
+        motomu::dataPath("benchmarks/scenarios/paper_sawtooth.yaml"));
+    sc.duration = 24.0;
+    sc.setExcitation(0.8);
+    return motomu::simulate(sc).log.samples;
+  }();
+  return s;
+}
+
+/// The shipped mhe.yaml with `horizon` = n.
+std::unique_ptr<motomu::mhe::MheEstimator> shipped(int n) {
+  const std::string file = motomu::dataPath("benchmarks/estimators/mhe.yaml");
+  YAML::Node root = motomu::loadYamlFile(file);
+  root["options"]["horizon"] = n;
+  const motomu::ConfigMap config(root, file);
+  const motomu::EstimatorModel model = motomu::EstimatorModel::fromConfig(config.map("model"));
+  const motomu::ConfigMap options = config.map("options");
+  auto est = std::make_unique<motomu::mhe::MheEstimator>(
+      model, motomu::mhe::MheOptions::fromConfig(options));
+  options.finish();
+  return est;
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5));
+  return v[k];
+}
+
+void BM_MheUpdate(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const std::vector<motomu::Sample>& stream = samples();
+  auto est = shipped(n);
+  const double period = stream.back().t - stream.front().t + (stream[1].t - stream[0].t);
+  std::size_t k = 0;
+  double offset = 0.0;
+  auto next = [&]() {
+    motomu::Sample s = stream[k];
+    s.t += offset;
+    if (++k == stream.size()) k = 0, offset += period;
+    return s;
+  };
+  // Warm-up: 1 s, the window is full and in steady state.
+  for (int i = 0; i < 1000; ++i) est->update(next());
+  const motomu::mhe::MheStatistics before = est->statistics();
+  std::vector<double> solve_us, cheap_us;
+  double total_us = 0.0, t_first = -1.0, t_last = 0.0;
+  long iterations = 0;
+  for (auto _ : state) {
+    // Cheap updates up to the next node, then the solving update (the one timed).
+    for (;;) {
+      const motomu::Sample s = next();
+      const motomu::Estimate e = est->update(s);
+      benchmark::DoNotOptimize(e.mu_max);
+      total_us += e.update_us;
+      if (t_first < 0.0) t_first = s.t;
+      t_last = s.t;
+      const bool solved =
+          est->statistics().solves > before.solves + static_cast<long>(solve_us.size());
+      if (solved) {
+        solve_us.push_back(e.update_us);
+        iterations += e.iterations;
+        state.SetIterationTime(1e-6 * e.update_us);
+        break;
+      }
+      cheap_us.push_back(e.update_us);
+    }
+  }
+  const motomu::mhe::MheStatistics& after = est->statistics();
+  const double solves = static_cast<double>(solve_us.size());
+  state.counters["median_us"] = quantile(solve_us, 0.5);
+  state.counters["p90_us"] = quantile(solve_us, 0.9);
+  state.counters["p99_us"] = quantile(solve_us, 0.99);
+  state.counters["max_us"] = quantile(solve_us, 1.0);
+  state.counters["iter_mean"] = static_cast<double>(iterations) / std::max(1.0, solves);
+  state.counters["eval_share"] =
+      (after.eval_us - before.eval_us) / std::max(1e-9, after.solve_us - before.solve_us);
+  state.counters["between_us"] = quantile(cheap_us, 0.5);
+  state.counters["timeouts"] = static_cast<double>(after.timeouts - before.timeouts);
+  state.counters["failures"] = static_cast<double>(after.failures - before.failures);
+  state.counters["s_per_sim_s"] = 1e-6 * total_us / std::max(1e-9, t_last - t_first);
+}
+
+// 2400 solves = 24 s of MHE nodes: the whole stream once per run.
+BENCHMARK(BM_MheUpdate)
+    ->Arg(10)
+    ->Arg(20)
+    ->Arg(50)
+    ->UseManualTime()
+    ->Iterations(2400)
+    ->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
