@@ -115,12 +115,17 @@ double Plant::tyrePeakFriction(int wheel, double fz) const {
   return peakFriction(wheel == 1 ? front_ : rear_, fz);
 }
 
+// The MF is evaluated at V_x = |v_x|: the plant's slip kappa = -(v_x - omega r)/max(|v_x|,
+// v_min) already has the sign of the sliding for either direction of travel, so F_x0(kappa)
+// opposes the slip velocity as it is. The MF's sign flip for V_x < 0 belongs to a slip
+// defined with the signed speed; applied here it would push a bike sliding backwards on a
+// locked wheel further backwards (test PlantFuzz.TyreForceOpposesTheSlipVelocity...).
 double Plant::fxFront(double fz, double kappa, double vx, double* kx) const {
   if (!(fz > 0.0)) {  // lifted wheel: no contact force (and no MF call at F_z <= 0)
     *kx = 0.0;
     return 0.0;
   }
-  const auto f = pureLongitudinalForce<double>(front_, fz, kappa, 0.0, vx, 0.0);
+  const auto f = pureLongitudinalForce<double>(front_, fz, kappa, 0.0, std::abs(vx), 0.0);
   *kx = f.kxk;
   return f.fx;
 }
@@ -130,7 +135,7 @@ double Plant::fxRear(double fz, double kappa, double vx, double* kx) const {
     *kx = 0.0;
     return 0.0;
   }
-  const auto f = pureLongitudinalForce<double>(rear_, fz, kappa, 0.0, vx, 0.0);
+  const auto f = pureLongitudinalForce<double>(rear_, fz, kappa, 0.0, std::abs(vx), 0.0);
   *kx = f.kxk;
   return f.fx;
 }

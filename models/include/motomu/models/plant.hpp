@@ -1,9 +1,10 @@
 #pragma once
 /// @file plant.hpp
 /// The simulation plant: the planar three-DOF motorcycle of motorcycle.hpp with the full Magic
-/// Formula per wheel (front tyre on wheel 1, rear tyre on wheel 2, gamma = 0, V_x = v_x, file
-/// pressure), the vertical-load algebraic loop solved exactly at every stage, a friction brake
-/// that cannot spin a wheel backwards, and RK4 integration. See docs/plant.md.
+/// Formula per wheel (front tyre on wheel 1, rear tyre on wheel 2, gamma = 0, V_x = |v_x| since
+/// the slip already carries the direction, file pressure), the vertical-load algebraic loop solved
+/// exactly at every stage, a friction brake that cannot spin a wheel backwards, and RK4
+/// integration. See docs/plant.md.
 
 #include <cstdint>
 #include <vector>
