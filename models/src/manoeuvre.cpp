@@ -74,6 +74,11 @@ bool ManoeuvreOptions::usesExcitation() const {
          (type == ManoeuvreType::kBraking && braking.torque == 0.0);
 }
 
+bool ManoeuvreOptions::isOpenLoop() const {
+  return type == ManoeuvreType::kCoastDown || type == ManoeuvreType::kTorqueCsv ||
+         (type == ManoeuvreType::kBraking && braking.torque > 0.0);
+}
+
 void ManoeuvreOptions::validate() const {
   if (usesExcitation()) {
     check(in(excitation, kMinExcitation, kMaxExcitation), "excitation", "0.01 <= e <= 1",

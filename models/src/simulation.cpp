@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <memory>
+#include <stdexcept>
 
 namespace motomu {
 
@@ -42,14 +44,16 @@ struct EventTracker {
     open = -1;
   }
 };
-}  // namespace
 
-SimulationResult simulate(const Scenario& scenario) {
+/// The simulation loop. With `sensors` the samples are sensor readings; without, they are the
+/// exact signals the sensor model would be given (applied torques, a_x = dv_x/dt, omega_i),
+/// which resample() turns into the readings of any seed. Nothing in the loop reads a sample:
+/// the manoeuvre sees the plant (truth) only, so the trajectory does not depend on `sensors`.
+SimulationResult run(const Scenario& scenario, SensorModel* sensors) {
   scenario.validate();
   Plant plant(scenario.bike, scenario.front_tyre, scenario.rear_tyre, scenario.plant,
               FrictionSchedule(scenario.friction));
   plant.reset(scenario.initial_speed);
-  SensorModel sensors(scenario.sensors, scenario.seed);
   const std::unique_ptr<ManoeuvreController> controller =
       makeController(scenario.manoeuvre, scenario.initial_speed, scenario.duration);
   const bool stop_on_lift_off = scenario.plant.stop_on_lift_off;
@@ -91,8 +95,12 @@ SimulationResult simulate(const Scenario& scenario) {
     r.v_min = std::min(r.v_min, x(kVx));
     r.v_max = std::max(r.v_max, x(kVx));
     if (k % r.decimation == 0) {
-      r.log.samples.push_back(
-          sensors.measure(t, u.front, u.rear, e.forces.ax, x(kOmega1), x(kOmega2)));
+      if (sensors) {
+        r.log.samples.push_back(
+            sensors->measure(t, u.front, u.rear, e.forces.ax, x(kOmega1), x(kOmega2)));
+      } else {
+        r.log.samples.push_back({t, u.front, u.rear, e.forces.ax, x(kOmega1), x(kOmega2)});
+      }
       TruthSample truth;
       truth.vx = x(kVx);
       truth.omega1 = x(kOmega1);
@@ -138,7 +146,107 @@ SimulationResult simulate(const Scenario& scenario) {
   lock[0].finish(t_last, &r.events);
   lock[1].finish(t_last, &r.events);
   r.segments = controller->segments();
+  r.noise_free = sensors == nullptr;
+  r.truth_key = truthKey(scenario);
   return r;
+}
+
+}  // namespace
+
+std::string truthKey(const Scenario& s) {
+  // Everything that shapes the trajectory or the sample grid, exactly (%.17g); not the seed,
+  // the sensor noise or the bias (they only enter resample()).
+  std::string k =
+      fmt::format("{}|{}|{}|{}|{:.17g}|{:.17g}|{:.17g}|{:.17g}|{}|{:.17g}|{}|{:.17g}", s.bike_file,
+                  s.front_tyre_file, s.rear_tyre_file, s.bike.name, s.bike.mass, s.initial_speed,
+                  s.duration, s.plant.step, s.plant.stop_on_lift_off, s.plant.v_min,
+                  toString(s.manoeuvre.type), s.manoeuvre.excitation);
+  const BikeParameters& b = s.bike;
+  for (double v :
+       {b.wheelbase, b.cg_to_rear, b.cg_height, b.inertia_front, b.inertia_rear, b.radius_front,
+        b.radius_rear, b.drag_area, b.air_density, b.rolling_resistance, b.gravity}) {
+    k += fmt::format(",{:.17g}", v);
+  }
+  for (const MfTyre* t : {&s.front_tyre, &s.rear_tyre}) {
+    k += fmt::format("|{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}", t->lfzo, t->lcx,
+                     t->lmux, t->lex, t->lkx, t->lhx, t->lvx);
+  }
+  for (const FrictionStep& f : s.friction) k += fmt::format("|{:.17g}:{:.17g}", f.t, f.lambda_mux);
+  const SawtoothOptions& w = s.manoeuvre.sawtooth;
+  k += fmt::format("|saw {:.17g},{:.17g},{},{:.17g},{:.17g},{:.17g},{:.17g},{}", w.segment,
+                   w.wheelie_margin, w.drag_compensation, w.drag_factor, w.speed_gain,
+                   w.max_compensation, w.tolerance, w.max_iterations);
+  const BrakingOptions& br = s.manoeuvre.braking;
+  k += fmt::format("|brake {:.17g},{:.17g},{:.17g}", br.start, br.ramp, br.torque);
+  k += fmt::format("|speed {:.17g},{:.17g}", s.manoeuvre.constant_speed.speed,
+                   s.manoeuvre.constant_speed.gain);
+  k += fmt::format("|rate {:.17g}|{}", s.sensors.rate, s.manoeuvre.torque_file);
+  return k;
+}
+
+SimulationResult simulate(const Scenario& scenario) {
+  SensorModel sensors(scenario.sensors, scenario.seed);
+  return run(scenario, &sensors);
+}
+
+SimulationResult simulateTruth(const Scenario& scenario) { return run(scenario, nullptr); }
+
+bool resamplingIsExact(const Scenario& scenario) {
+  const bool torque_noise =
+      scenario.sensors.torque_noise_front != 0.0 || scenario.sensors.torque_noise_rear != 0.0;
+  return !torque_noise || scenario.manoeuvre.isOpenLoop();
+}
+
+SimulationResult resample(const Scenario& scenario, const SimulationResult& truth,
+                          std::uint64_t seed) {
+  if (!resamplingIsExact(scenario)) {
+    throw std::invalid_argument(fmt::format(
+        "resample: scenario '{}' has torque noise (T1 {:g}, T2 {:g} N m) and the closed-loop "
+        "manoeuvre '{}': run simulate() for each seed",
+        scenario.name, scenario.sensors.torque_noise_front, scenario.sensors.torque_noise_rear,
+        toString(scenario.manoeuvre.type)));
+  }
+  if (!truth.noise_free) {
+    throw std::invalid_argument(
+        "resample: expected the noise-free result of simulateTruth(), got a simulate() result");
+  }
+  if (truth.truth_key != truthKey(scenario)) {
+    throw std::invalid_argument(
+        "resample: the truth was simulated for another scenario (bike, tyres, speed, duration, "
+        "step, manoeuvre, excitation, friction or sensor rate differ)");
+  }
+  if (truth.log.samples.size() != truth.log.truth.size()) {
+    throw std::invalid_argument("resample: the truth log has samples and truth of unequal length");
+  }
+  SimulationResult r;
+  r.log.truth = truth.log.truth;
+  r.events = truth.events;
+  r.friction_steps = truth.friction_steps;
+  r.segments = truth.segments;
+  r.stopped_early = truth.stopped_early;
+  r.t_end = truth.t_end;
+  r.v_min = truth.v_min;
+  r.v_max = truth.v_max;
+  r.mu_reference = truth.mu_reference;
+  r.plant_steps = truth.plant_steps;
+  r.substeps = truth.substeps;
+  r.load_evaluations = truth.load_evaluations;
+  r.decimation = truth.decimation;
+  r.truth_key = truth.truth_key;
+  r.log.samples = applySensors(scenario.sensors, truth.log.samples, seed);
+  return r;
+}
+
+std::vector<Sample> applySensors(const SensorOptions& options, const std::vector<Sample>& exact,
+                                 std::uint64_t seed) {
+  SensorModel sensors(options, seed);
+  std::vector<Sample> out;
+  out.reserve(exact.size());
+  // The same calls in the same order as simulate(): bit-identical readings.
+  for (const Sample& s : exact) {
+    out.push_back(sensors.measure(s.t, s.T1, s.T2, s.ax, s.omega1, s.omega2));
+  }
+  return out;
 }
 
 std::string formatSummary(const Scenario& s, const SimulationResult& r) {

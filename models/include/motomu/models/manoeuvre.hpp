@@ -93,6 +93,10 @@ struct ManoeuvreOptions {
   TorqueTable torque_table;  ///< torque_csv: the loaded file
 
   bool usesExcitation() const;
+  /// True if the torques do not depend on the plant state: coast_down, torque_csv and braking
+  /// with a fixed torque. sawtooth (shooting, drag compensation), braking to an excitation and
+  /// constant_speed are closed-loop (on the true state).
+  bool isOpenLoop() const;
   void validate() const;
   /// Keys: type (sawtooth | constant_speed | coast_down | braking | torque_csv) and the keys of
   /// that type only: sawtooth {excitation, segment, wheelie_margin, drag_compensation,

@@ -8,6 +8,7 @@
 /// mu_peak,i = D_x/F_z of tyre i (peakFriction) at LMUX = 1 and its static load
 /// (Plant::muMax()). See docs/plant.md.
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -51,11 +52,56 @@ struct SimulationResult {
   double mu_reference = 0.0;            ///< mu_max at lambda = 1
   long long plant_steps = 0, substeps = 0, load_evaluations = 0;  ///< effort counters
   int decimation = 1;                                             ///< plant steps per logged sample
+  /// true for simulateTruth(): the samples are the exact signals (no noise, no bias).
+  bool noise_free = false;
+  std::string truth_key;  ///< truthKey() of the scenario that produced it
 };
 
 /// Runs the scenario. Deterministic: the same scenario and seed give a bit-identical result.
 /// Throws std::invalid_argument for an invalid scenario.
 SimulationResult simulate(const Scenario& scenario);
+
+/// Simulating many seeds of one scenario (the benchmark harness: 20 seeds per excitation).
+/// The plant trajectory never depends on the seed: the manoeuvres read the plant's true state,
+/// never a sensor sample, and the plant always gets the exact torques (torque noise only enters
+/// the logged T_1, T_2). So the truth can be simulated once and the sensor log produced per
+/// seed, bit-identical to simulate() with that seed:
+///
+///   const SimulationResult truth = simulateTruth(scenario);        // once, ~0.4 s
+///   for (seed : seeds) {
+///     SimulationResult r = resample(scenario, truth, seed);        // ~ms: noise only
+///     // r == simulate(scenario with .seed = seed), bit for bit (test SimulateTruth.*)
+///   }
+///
+/// simulateTruth(): simulate() without the sensor model: log.samples hold the exact signals
+/// the sensors would be given (applied T_1, T_2, a_x = dv_x/dt, omega_1, omega_2), truth,
+/// events, segments, friction steps as simulate(); noise_free = true. Does not depend on
+/// scenario.seed, sensors.noise or sensors.bias.
+SimulationResult simulateTruth(const Scenario& scenario);
+
+/// True if resample() is allowed for the scenario: no torque noise, or an open-loop manoeuvre
+/// (isOpenLoop). This is the conservative contract asked for by the harness: with torque noise
+/// and a closed-loop manoeuvre, call simulate() per seed.
+bool resamplingIsExact(const Scenario& scenario);
+
+/// The simulate() result for `seed`, built from `truth` = simulateTruth(scenario') where
+/// scenario' may differ from `scenario` only in seed, sensors.noise, sensors.bias and
+/// sensors.torque_noise (those that do not shape the trajectory). The `seed` argument is used,
+/// not scenario.seed. Throws std::invalid_argument if !resamplingIsExact(scenario), if `truth`
+/// is not noise-free (a simulate() result) or was simulated for another scenario (truthKey).
+SimulationResult resample(const Scenario& scenario, const SimulationResult& truth,
+                          std::uint64_t seed);
+
+/// The sensor readings of `exact` signals (simulateTruth()'s samples) for `seed`: the sensor
+/// model of simulate(), called in the same order on the same values. Cheaper than resample()
+/// when the caller keeps the truth columns of the noise-free result.
+std::vector<Sample> applySensors(const SensorOptions& options, const std::vector<Sample>& exact,
+                                 std::uint64_t seed);
+
+/// Identity of what shapes a trajectory and its sample grid: bike, tyres (incl. scaling
+/// factors), initial speed, duration, step, v_min, lift_off, manoeuvre, friction schedule,
+/// sensor rate; not the seed, noise or bias.
+std::string truthKey(const Scenario& scenario);
 
 /// The one-screen summary printed by `motomu simulate`.
 std::string formatSummary(const Scenario& scenario, const SimulationResult& result);
