@@ -17,7 +17,7 @@ options:
   # Process noise, continuous-time spectral densities (Q = diag(q) dt).
   q_vx: 0.0005              # (m/s)^2/s
   q_omega: 0.2              # (rad/s)^2/s
-  q_mu: 0.02                # 1/s, random walk of mu_max
+  q_mu: 0.01                # 1/s, random walk of mu_max
   mu_sigma_max: 0.8
   # Measurement noise (standard deviations).
   sigma_ax: 0.1             # m/s^2
@@ -43,3 +43,4 @@ options:
   torque_on: 5.0            # N m
   torque_off: 2.0           # N m
   free_wheel_inertia: true
+  switch_hold: 0.05         # s: mu_max held, a_x unused after a hand-over

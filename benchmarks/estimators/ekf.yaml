@@ -16,7 +16,7 @@ options:
   # Process noise, continuous-time spectral densities (Q = diag(q) dt).
   q_vx: 0.0005              # (m/s)^2/s
   q_omega: 2.0             # (rad/s)^2/s
-  q_mu: 0.02                # 1/s, random walk of mu_max
+  q_mu: 0.005               # 1/s, random walk of mu_max
   mu_sigma_max: 0.8
   # Measurement noise (standard deviations).
   sigma_ax: 0.05            # m/s^2

@@ -149,7 +149,11 @@ Estimate JointEkf::update(const Sample& s) {
   y << s.ax, s.omega1, s.omega2;
   const auto res = filter_.step(model_, u, y, hold);
   const unsigned ax_bit = 1u << joint::kAx;
-  if (res.report.used & ax_bit) inputs_.acceptAx(s.ax);
+  // The next step's loads use this sample's measured a_x (the paper's rule) whenever it is
+  // plausible, also when the gate rejected it for the state update: the gate fires exactly at
+  // torque steps, where stale loads would bias mu_max (a spike is bounded by ax_limit and the
+  // load clamp).
+  if (std::isfinite(s.ax) && std::abs(s.ax) <= options_.ax_limit) inputs_.acceptAx(s.ax);
   if (res.report.gated & ax_bit) ++counters_.gated_ax;
   if (res.report.gated & (1u << joint::kOmega1Meas)) ++counters_.gated_omega1;
   if (res.report.gated & (1u << joint::kOmega2Meas)) ++counters_.gated_omega2;

@@ -29,7 +29,8 @@ std::pair<std::string, std::string> firstViolation(const EkfOptions& o) {
                                                    {"gate_chi2", o.gate_chi2},
                                                    {"v_hold", o.v_hold},
                                                    {"torque_on", o.torque_on},
-                                                   {"torque_off", o.torque_off}};
+                                                   {"torque_off", o.torque_off},
+                                                   {"switch_hold", o.switch_hold}};
   for (const auto& [key, v] : nonneg) {
     if (!nonNegative(v)) return {key, "must be a non-negative finite number"};
   }
@@ -66,6 +67,7 @@ EkfOptions EkfOptions::defaults(bool paper) {
   EkfOptions o;
   if (paper) {
     o.q_omega = 0.2;
+    o.q_mu = 0.01;
     o.sigma_ax = 0.1;
   }
   return o;
@@ -102,6 +104,7 @@ EkfOptions EkfOptions::fromConfig(const ConfigMap& map, bool paper) {
     o.torque_on = map.number("torque_on", o.torque_on, 0.0, 1e5);
     o.torque_off = map.number("torque_off", o.torque_off, 0.0, 1e5);
     o.free_wheel_inertia = map.boolean("free_wheel_inertia", o.free_wheel_inertia);
+    o.switch_hold = map.number("switch_hold", o.switch_hold, 0.0, 10.0);
   }
   const auto [key, what] = firstViolation(o);
   if (!key.empty()) map.fail(key, what);

@@ -2,6 +2,7 @@
 /// The switching EKF of Klinger et al. ("ekf-paper"); rules in friction_ekf.hpp / docs/ekf.md.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "motomu/ekf/friction_ekf.hpp"
 
@@ -95,6 +96,7 @@ void PaperEkf::handOver(Wheel to, const Sample& s) {
   filter_.r(wheel::kOmegaMeas, wheel::kOmegaMeas) = sw * sw;
   filter_.markGood();
   filter_.resetGateHistory();
+  switch_time_ = s.t;
   active_ = to;
   ++counters_.switches;
 }
@@ -201,20 +203,26 @@ Estimate PaperEkf::update(const Sample& s) {
   // Hold mu_max: standstill, locked/spinning wheel, or coasting (no structure excited).
   const bool standstill = vx < options_.v_hold;
   const bool locked = std::abs(measuredSlip(w_meas, m.radius(), vx, v_min_)) > options_.lock_slip;
-  const bool hold = standstill || locked || mode == Mode::kCoast;
+  const bool settling = s.t - switch_time_ < options_.switch_hold;
+  const bool hold = standstill || locked || settling || mode == Mode::kCoast;
   if (hold) ++counters_.hold;
 
   SingleWheelModel::MeasT<double> y;
-  y(wheel::kAx) = s.ax;
+  y(wheel::kAx) = settling ? std::numeric_limits<double>::quiet_NaN() : s.ax;
   y(wheel::kOmegaMeas) = w_meas;
   const auto res = filter_.step(m, u, y, hold);
   const unsigned ax_bit = 1u << wheel::kAx, w_bit = 1u << wheel::kOmegaMeas;
-  if (res.report.used & ax_bit) inputs_.acceptAx(s.ax);
+  // The next step's loads use this sample's measured a_x (the paper's rule) whenever it is
+  // plausible, also when the gate rejected it for the state update: the gate fires exactly at
+  // torque steps, where stale loads would bias mu_max (a spike is bounded by ax_limit and the
+  // load clamp).
+  if (std::isfinite(s.ax) && std::abs(s.ax) <= options_.ax_limit) inputs_.acceptAx(s.ax);
   if (res.report.gated & ax_bit) ++counters_.gated_ax;
   if (res.report.gated & w_bit) {
     ++(active_ == Wheel::kFront ? counters_.gated_omega1 : counters_.gated_omega2);
   }
-  if (res.report.missing) ++counters_.missing;
+  const unsigned missing = res.report.missing & ~(settling ? ax_bit : 0u);  // not the dropped a_x
+  if (missing) ++counters_.missing;
   if (res.clamped) ++counters_.clamped;
 
   const bool gated = res.report.gated || bad_torque || other_absurd;
@@ -231,10 +239,10 @@ Estimate PaperEkf::update(const Sample& s) {
     detail = "no-update";
   } else if (hold) {
     status = EstimateStatus::kHold;
-    detail = standstill ? "standstill" : (locked ? "lock" : "coast");
+    detail = standstill ? "standstill" : (locked ? "lock" : (settling ? "switch" : "coast"));
   } else if (gated) {
     status = EstimateStatus::kGated;
-  } else if (res.report.missing || missing_torque) {
+  } else if (missing || missing_torque) {
     status = EstimateStatus::kMissing;
   }
   return finish(s, status, detail, start);

@@ -26,6 +26,8 @@ namespace motomu::ekf {
 /// Hand-over (wheel A -> B): v_x and mu_max and their 2x2 covariance block (incl. the cross
 /// covariance) are kept; omega_B starts from its measurement with the measurement variance
 /// (or v_x / r_B with variance P_vv / r_B^2 + omega_sigma0^2 when not measured), uncorrelated.
+/// For switch_hold s after a hand-over mu_max is held and a_x is not used (the released wheel
+/// still carries its slip, a force the new structure does not model; status hold "switch").
 /// Coasting (neither torque): the last structure keeps running with its (small) measured
 /// torque, so v_x follows drag and the free-rolling wheel's speed; mu_max is held (zero gain
 /// row, status hold); its random walk continues if hold_random_walk.
@@ -63,8 +65,9 @@ class PaperEkf final : public Estimator {
   Wheel active_ = Wheel::kRear;
   bool initialised_ = false;
   double t_prev_ = 0.0;
-  double t1_ = 0.0, t2_ = 0.0;  ///< last valid torques
-  double omega_other_ = 0.0;    ///< last valid measurement of the inactive wheel
+  double t1_ = 0.0, t2_ = 0.0;   ///< last valid torques
+  double omega_other_ = 0.0;     ///< last valid measurement of the inactive wheel
+  double switch_time_ = -1e300;  ///< time of the last hand-over
   Estimate last_;
 };
 

@@ -55,7 +55,7 @@ class InputConditioner {
     return 0;
   }
 
-  /// Loads from the previous step's accepted a_x (the paper's estimator form, Klinger et al.),
+  /// Loads from the previous step's measured a_x (the paper's estimator form, Klinger et al.),
   /// F_z1 = m (g b - a_x h)/p, F_z2 = m (g a + a_x h)/p, with a_x clamped to the range above.
   WheelLoads<double> loads() const {
     return loadsFromAcceleration(bike_, std::clamp(ax_prev_, ax_lo_, ax_hi_));

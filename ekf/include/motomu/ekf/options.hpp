@@ -20,7 +20,7 @@ struct EkfOptions {
   // --- Process noise: continuous-time spectral densities, Q = diag(q) dt ------------------
   double q_vx = 0.0005;       ///< (m/s)^2 / s
   double q_omega = 2.0;       ///< (rad/s)^2 / s
-  double q_mu = 0.02;         ///< 1 / s, random walk of mu_max
+  double q_mu = 0.005;        ///< 1 / s, random walk of mu_max
   double mu_sigma_max = 0.8;  ///< cap of the std of mu_max (row/column scaled, stays PD)
 
   // --- Measurement noise (standard deviations) ---------------------------------------------
@@ -55,10 +55,14 @@ struct EkfOptions {
   /// The free-rolling (unmodelled) wheel's force spins it with the bike,
   /// F_xo = -(I_o/r_o^2) dv_x/dt; false: F_xo = 0 as in the paper (see models.hpp).
   bool free_wheel_inertia = true;
+  /// s after a hand-over during which mu_max is held and a_x is not used: the wheel that was
+  /// just released still carries its slip (neither driven nor free rolling), a force the new
+  /// structure does not model.
+  double switch_hold = 0.05;
 
   /// The defaults of each filter: the in-class values are the joint filter's ("ekf"); the
   /// switching filter ("ekf-paper") differs in the noise tuning (both tuned on paper_sawtooth,
-  /// docs/ekf.md): q_omega 0.2, sigma_ax 0.1.
+  /// docs/ekf.md): q_omega 0.2, q_mu 0.01, sigma_ax 0.1.
   static EkfOptions defaults(bool paper);
 
   /// Throws InputError (key named) on violated cross-field rules.
