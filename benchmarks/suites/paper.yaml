@@ -10,7 +10,11 @@ scenarios: ../scenarios/paper_sawtooth.yaml
 estimators:
   - ekf-paper   # benchmarks/estimators/ekf-paper.yaml
   - ekf
-  - mhe
+  # The shipped MHE without its wall-clock budget (budget_ms: 8 in mhe.yaml): a solve stopped
+  # by the clock depends on the machine's load, which would make the study differ between
+  # runs and job counts. Ipopt's max_iter still bounds every solve; the update-time columns
+  # show whether the MHE would meet a real-time budget.
+  - {use: mhe, name: mhe, options: {budget_ms: 0}}
 reference_excitation: 0.8
 sweep: {from: 0.30, to: 0.95, step: 0.05}
 seeds: 20            # seed_k = base_seed + k, base_seed = the scenario's seed

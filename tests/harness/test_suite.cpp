@@ -53,6 +53,7 @@ TEST(Suite, ShippedPaperSuite) {
   EXPECT_EQ(s.estimators[1].name, "ekf");
   EXPECT_EQ(s.estimators[2].name, "mhe");
   EXPECT_EQ(s.estimators[2].type, "mhe");
+  EXPECT_DOUBLE_EQ(s.estimators[2].config["options"]["budget_ms"].as<double>(), 0.0);
   EXPECT_EQ(s.seeds, 20);
   EXPECT_EQ(s.sweep, Suite::defaultSweep());
   EXPECT_DOUBLE_EQ(s.reference_excitation, 0.8);
@@ -144,6 +145,69 @@ TEST(Suite, BadEstimatorOptionsFailBeforeAnyCase) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("no_such_option"), std::string::npos) << e.what();
     EXPECT_EQ(e.file(), path);
+  }
+}
+
+}  // namespace
+}  // namespace motomu::harness
+
+namespace motomu::harness {
+namespace {
+
+TEST(Suite, ShippedConfigWithOverrides) {
+  const std::string path = testing::TempDir() + "/use_suite.yaml";
+  std::ofstream(path) << "name: overrides\n"
+                         "scenarios: a.yaml\n"
+                         "estimators:\n"
+                         "  - ekf\n"
+                         "  - use: ekf\n"
+                         "    name: ekf-slow\n"
+                         "    options: {q_mu: 0.001}\n";
+  const Suite s = Suite::fromFile(path);
+  ASSERT_EQ(s.estimators.size(), 2u);
+  const EstimatorSpec& e = s.estimators[1];
+  EXPECT_EQ(e.name, "ekf-slow");
+  EXPECT_EQ(e.type, "ekf");
+  EXPECT_EQ(e.file, std::string(MOTOMU_DATA_DIR) + "/benchmarks/estimators/ekf.yaml");
+  EXPECT_DOUBLE_EQ(e.config["options"]["q_mu"].as<double>(), 0.001);
+  // Every other option of the shipped file is kept.
+  const YAML::Node shipped = YAML::LoadFile(e.file);
+  for (auto it = shipped["options"].begin(); it != shipped["options"].end(); ++it) {
+    const std::string k = it->first.Scalar();
+    if (k != "q_mu") EXPECT_TRUE(e.config["options"][k].IsDefined()) << k;
+  }
+  EXPECT_EQ(e.config["name"].as<std::string>(), "ekf-slow");
+  EXPECT_FALSE(s.estimators[0].config["options"]["q_mu"].as<double>() == 0.001);
+  s.validateEstimators();
+}
+
+TEST(Suite, BadOverridesNameTheSuiteEntry) {
+  const std::string path = testing::TempDir() + "/use_bad.yaml";
+  std::ofstream(path) << "name: overrides\n"
+                         "scenarios: a.yaml\n"
+                         "estimators:\n"
+                         "  - use: ekf\n"
+                         "    options: {no_such_option: 1}\n";
+  const Suite s = Suite::fromFile(path);
+  try {
+    s.validateEstimators();
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), path);
+    EXPECT_EQ(e.line(), 4);
+    EXPECT_EQ(e.key(), "estimators[0]");
+    EXPECT_NE(std::string(e.what()).find("no_such_option"), std::string::npos) << e.what();
+  }
+  const std::string path2 = testing::TempDir() + "/use_bad2.yaml";
+  std::ofstream(path2) << "name: overrides\n"
+                          "scenarios: a.yaml\n"
+                          "estimators:\n"
+                          "  - {use: ekf, optoins: {}}\n";
+  try {
+    Suite::fromFile(path2);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "estimators[0].optoins");
   }
 }
 

@@ -80,6 +80,19 @@ std::vector<std::string> readScenarios(const ConfigMap& map) {
   return out;
 }
 
+/// Merges `src` into `target`: mappings key by key (recursively), anything else replaces.
+void deepMerge(YAML::Node target, const YAML::Node& src) {
+  for (auto it = src.begin(); it != src.end(); ++it) {
+    const std::string k = it->first.Scalar();
+    YAML::Node t = target[k];
+    if (it->second.IsMap() && t.IsDefined() && t.IsMap()) {
+      deepMerge(t, it->second);
+    } else {
+      target[k] = YAML::Clone(it->second);
+    }
+  }
+}
+
 std::vector<EstimatorSpec> readEstimators(const ConfigMap& map) {
   const YAML::Node node = map.node("estimators");
   if (!node.IsDefined() || node.IsNull()) {
@@ -103,6 +116,32 @@ std::vector<EstimatorSpec> readEstimators(const ConfigMap& map) {
       spec.type = cfg.string("type");
       spec.name = cfg.string("name", e.Scalar());
       cfg.finish();
+    } else if (e.IsMap() && e["use"]) {
+      // A shipped config with overrides: {use: NAME, name: ..., model: {...}, options: {...}}.
+      const ConfigMap cfg(e, map.file(), key);
+      const std::string use = cfg.string("use");
+      spec.file = estimatorConfigPath(use);
+      YAML::Node base = YAML::Clone(loadYamlFile(spec.file));
+      if (!base.IsMap()) ConfigMap::failAt(base, spec.file, "", "expected a mapping");
+      const ConfigMap base_cfg(base, spec.file);
+      spec.type = base_cfg.string("type");
+      spec.name = cfg.string("name", use);
+      for (const char* k : {"model", "options"}) {
+        if (!cfg.has(k)) {
+          cfg.allow(k);
+          continue;
+        }
+        const YAML::Node o = cfg.node(k);
+        if (!o.IsMap()) ConfigMap::failAt(o, map.file(), key + "." + k, "expected a mapping");
+        if (!base[k] || !base[k].IsMap()) base[k] = YAML::Node(YAML::NodeType::Map);
+        deepMerge(base[k], o);
+      }
+      cfg.finish();
+      base["name"] = spec.name;
+      spec.config = base;
+      spec.overrides_file = map.file();
+      spec.overrides_line = lineOf(e);
+      spec.overrides_key = key;
     } else if (e.IsMap()) {
       spec.file = map.file();
       spec.prefix = key;
@@ -202,7 +241,15 @@ bool Suite::onGrid(int excitation_index) const {
 
 void Suite::validateEstimators() const {
   for (const auto& e : estimators) {
-    estimatorRegistry().build(ConfigMap(e.config, e.file, e.prefix));
+    try {
+      estimatorRegistry().build(ConfigMap(e.config, e.file, e.prefix));
+    } catch (const InputError& err) {
+      if (e.overrides_file.empty()) throw;
+      // The merged config mixes the shipped file and the suite's overrides: name both.
+      throw InputError(
+          e.overrides_file, e.overrides_line, e.overrides_key,
+          "estimator '" + e.name + "' (shipped config with these overrides): " + err.what());
+    }
   }
 }
 

@@ -15,13 +15,18 @@
 
 namespace motomu::harness {
 
-/// One estimator of a suite: a shipped config by name, or an inline config mapping.
+/// One estimator of a suite: a shipped config by name, a shipped config with overrides
+/// (`{use: NAME, name, model, options}`), or an inline config mapping.
 struct EstimatorSpec {
   std::string name;    ///< display name, unique within the suite
   std::string type;    ///< estimator type (ekf-paper, ekf, mhe, ...)
   YAML::Node config;   ///< the whole estimator config (type/name/model/options)
   std::string file;    ///< the file the config is in (relative paths resolve against it)
   std::string prefix;  ///< key path of the config inside `file` ("" for a whole file)
+  /// For `use:` entries: where the overrides are (named in build errors); file empty otherwise.
+  std::string overrides_file;
+  int overrides_line = 0;
+  std::string overrides_key;
 };
 
 struct Suite {
