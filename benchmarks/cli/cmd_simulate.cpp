@@ -1,13 +1,17 @@
 /// @file cmd_simulate.cpp
-/// `motomu simulate SCENARIO.yaml --out LOG.csv [--excitation E] [--seed N] [--no-truth]`:
-/// runs the scenario's plant simulation, writes the measurement log (columns
-/// t,T1,T2,ax,omega1,omega2 then the truth columns, %.17g) and prints a one-screen summary.
-/// Exit codes: 0 ok (also when a wheelie/stoppie stopped the run: it is printed), 2 bad input.
+/// `motomu simulate SCENARIO.yaml --out LOG.csv [--excitation E] [--seed N] [--no-truth]
+///  [--scale [front:|rear:]NAME=VALUE]...`: runs the scenario's plant simulation (--scale
+/// overrides a Magic Formula scaling factor of both or one plant tyre, after the scenario's),
+/// writes the measurement log (columns t,T1,T2,ax,omega1,omega2 then the truth columns, %.17g) and
+/// prints a one-screen summary. Exit codes: 0 ok (also when a wheelie/stoppie stopped the run: it
+/// is printed), 2 bad input.
 #include <cstdint>
+#include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "command.hpp"
 #include "motomu/models/error.hpp"
@@ -23,6 +27,7 @@ struct Options {
   CLI::Option* excitation_option = nullptr;
   CLI::Option* seed_option = nullptr;
   bool no_truth = false;
+  std::vector<std::string> scales;
 };
 
 const char* kCommandLine = "command line";
@@ -34,6 +39,30 @@ int run(const Options& o) {
       scenario.setExcitation(o.excitation);
     } catch (const std::invalid_argument& e) {
       throw motomu::InputError(kCommandLine, 0, "--excitation", e.what());
+    }
+  }
+  for (const std::string& spec : o.scales) {
+    // [front:|rear:]NAME=VALUE
+    std::string which = "both", rest = spec;
+    const size_t colon = spec.find(':');
+    if (colon != std::string::npos) {
+      which = spec.substr(0, colon);
+      rest = spec.substr(colon + 1);
+    }
+    const size_t eq = rest.find('=');
+    const std::string name = eq == std::string::npos ? "" : rest.substr(0, eq);
+    const std::string value = eq == std::string::npos ? "" : rest.substr(eq + 1);
+    char* end = nullptr;
+    const double v = std::strtod(value.c_str(), &end);
+    if (name.empty() || value.empty() || end != value.c_str() + value.size()) {
+      throw motomu::InputError(
+          kCommandLine, 0, "--scale",
+          "expected [front:|rear:]NAME=VALUE (e.g. LKX=0.9), got '" + spec + "'");
+    }
+    try {
+      scenario.setTyreScaling(which, name, v);
+    } catch (const std::invalid_argument& e) {
+      throw motomu::InputError(kCommandLine, 0, "--scale " + name, e.what());
     }
   }
   if (o.seed_option->count() > 0) scenario.seed = static_cast<std::uint64_t>(o.seed);
@@ -62,6 +91,9 @@ motomu::cli::CommandRegistrar reg(20, [](CLI::App& app) {
   opts->seed_option =
       sub->add_option("--seed", opts->seed, "override the scenario's noise seed (>= 0)")
           ->check(CLI::NonNegativeNumber);
+  sub->add_option("--scale", opts->scales,
+                  "override an MF scaling factor of the plant tyres, [front:|rear:]NAME=VALUE "
+                  "(LFZO, LCX, LEX, LKX, LHX, LVX; repeatable; LMUX is the friction schedule)");
   sub->add_flag("--no-truth", opts->no_truth,
                 "write only t,T1,T2,ax,omega1,omega2 (what a recorded log has)");
   return std::function<int()>([opts] { return run(*opts); });

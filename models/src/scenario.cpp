@@ -2,6 +2,7 @@
 /// Strict scenario YAML reader (format in docs/plant.md).
 #include "motomu/models/scenario.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -16,6 +17,24 @@ namespace {
 constexpr double kMaxDuration = 36000.0;            // s
 constexpr double kMaxSpeed = 150.0;                 // m/s
 constexpr double kMinStep = 1e-5, kMaxStep = 0.01;  // s
+constexpr double kMaxScaling = 10.0;                // MF scaling factors: 0..10
+
+/// Reads `front_tyre_scaling` / `rear_tyre_scaling`: a map {NAME: value} of MF scaling factors.
+void readTyreScaling(const ConfigMap& map, const std::string& key, const std::string& which,
+                     Scenario* s) {
+  if (!map.has(key)) return;
+  const ConfigMap m = map.map(key);
+  for (const auto& entry : m.yaml()) {
+    const std::string name = entry.first.as<std::string>();
+    const double value = m.number(name, 1.0, 0.0, kMaxScaling);
+    try {
+      s->setTyreScaling(which, name, value);
+    } catch (const std::invalid_argument& e) {
+      m.fail(name, e.what());
+    }
+  }
+  m.finish();
+}
 
 /// Plant steps per sensor sample, or 0 if 1/(h rate) is not an integer (to 1e-6).
 int decimationFor(double step, double rate) {
@@ -71,6 +90,28 @@ void Scenario::validate() const {
         << " s, before the scenario duration " << duration << " s";
     throw std::invalid_argument(msg.str());
   }
+}
+
+void Scenario::setTyreScaling(const std::string& which, const std::string& name, double value) {
+  if (which != "front" && which != "rear" && which != "both") {
+    throw std::invalid_argument("tyre scaling: expected the tyre front, rear or both, got '" +
+                                which + "'");
+  }
+  std::string upper = name;
+  for (char& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  if (upper == "LMUX") {
+    throw std::invalid_argument(
+        "scaling factor LMUX is the road friction: set it with the friction schedule "
+        "(friction: [{t, lambda_mux}])");
+  }
+  if (!(std::isfinite(value) && value >= 0.0 && value <= kMaxScaling)) {
+    std::ostringstream msg;
+    msg << "scaling factor " << upper << ": expected a value in [0, " << kMaxScaling << "], got "
+        << value;
+    throw std::invalid_argument(msg.str());
+  }
+  if (which != "rear") front_tyre.setScaling(upper, value);
+  if (which != "front") rear_tyre.setScaling(upper, value);
 }
 
 void Scenario::setExcitation(double e) {
@@ -160,11 +201,15 @@ Scenario Scenario::fromYamlFile(const std::string& path) {
   }
   const int seed = map.integer("seed", 1, 0, 2147483647);
   s.seed = static_cast<std::uint64_t>(seed);
+  map.allow("front_tyre_scaling");
+  map.allow("rear_tyre_scaling");
   map.finish();
 
   s.bike = BikeParameters::fromYamlFile(s.bike_file);
   s.front_tyre = MfTyre::fromFile(s.front_tyre_file);
   s.rear_tyre = MfTyre::fromFile(s.rear_tyre_file);
+  readTyreScaling(map, "front_tyre_scaling", "front", &s);
+  readTyreScaling(map, "rear_tyre_scaling", "rear", &s);
   try {
     s.validate();
   } catch (const std::invalid_argument& e) {

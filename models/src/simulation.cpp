@@ -259,6 +259,13 @@ std::string formatSummary(const Scenario& s, const SimulationResult& r) {
                    s.bike.cg_height));
   line(fmt::format("tyres      {} / {}", fs::path(s.front_tyre_file).filename().string(),
                    fs::path(s.rear_tyre_file).filename().string()));
+  // Scaling factors other than 1 (a plant/estimator mismatch knob): shown, never hidden.
+  std::string scaled;
+  for (const char* name : {"LFZO", "LCX", "LEX", "LKX", "LHX", "LVX"}) {
+    const double f = s.front_tyre.scaling(name), r = s.rear_tyre.scaling(name);
+    if (f != 1.0 || r != 1.0) scaled += fmt::format(" {} {:g}/{:g}", name, f, r);
+  }
+  if (!scaled.empty()) line("scaling   " + scaled + " (front/rear)");
   line(
       fmt::format("run        {:.3f} s of {:.3f} s simulated{}, h = {:g} ms, {} samples at {:g} "
                   "Hz, seed {}",

@@ -143,6 +143,60 @@ TEST(Scenario, ExcitationOverride) {
   EXPECT_THROW(s.setExcitation(0.5), std::invalid_argument);
 }
 
+TEST(Scenario, TyreScalingFactorsOverrideThePlantTyres) {
+  const std::string path = tempPath("scaling.yaml");
+  std::ofstream(path) << "duration: 1\n"
+                         "front_tyre_scaling: {LKX: 0.8, lcx: 1.05}\n"
+                         "rear_tyre_scaling:\n"
+                         "  LFZO: 1.2\n"
+                         "  LEX: 0.0\n";
+  const Scenario s = Scenario::fromYamlFile(path);
+  EXPECT_EQ(s.front_tyre.lkx, 0.8);
+  EXPECT_EQ(s.front_tyre.lcx, 1.05);
+  EXPECT_EQ(s.front_tyre.lfzo, 1.0);
+  EXPECT_EQ(s.rear_tyre.lfzo, 1.2);
+  EXPECT_EQ(s.rear_tyre.lex, 0.0);
+  EXPECT_EQ(s.rear_tyre.lkx, 1.0);
+
+  Scenario d = Scenario::defaults();
+  d.setTyreScaling("both", "LHX", 0.5);
+  EXPECT_EQ(d.front_tyre.lhx, 0.5);
+  EXPECT_EQ(d.rear_tyre.lhx, 0.5);
+  d.setTyreScaling("rear", "lvx", 2.0);
+  EXPECT_EQ(d.front_tyre.lvx, 1.0);
+  EXPECT_EQ(d.rear_tyre.lvx, 2.0);
+  EXPECT_THROW(d.setTyreScaling("middle", "LKX", 1.0), std::invalid_argument);
+  EXPECT_THROW(d.setTyreScaling("both", "LKX", 11.0), std::invalid_argument);
+  EXPECT_THROW(d.setTyreScaling("both", "LMUX", 0.5), std::invalid_argument);
+  EXPECT_THROW(d.setTyreScaling("both", "LMUY", 0.5), std::invalid_argument);
+}
+
+TEST(Scenario, BadTyreScalingNamesFileLineAndKey) {
+  struct Case {
+    const char* yaml;
+    const char* location;
+    const char* key;
+    const char* text;
+  };
+  for (const Case& c : {
+           Case{"duration: 1\nfront_tyre_scaling: {LMUX: 0.5}\n", ":2", "front_tyre_scaling.LMUX",
+                "friction schedule"},
+           Case{"duration: 1\nrear_tyre_scaling:\n  LKX: 0.9\n  LMUY: 0.5\n", ":4",
+                "rear_tyre_scaling.LMUY", "unknown scaling factor"},
+           Case{"duration: 1\nrear_tyre_scaling:\n  LKX: 12\n", ":3", "rear_tyre_scaling.LKX",
+                "out of range"},
+           Case{"duration: 1\nrear_tyre_scaling: 0.9\n", ":2", "rear_tyre_scaling",
+                "expected a mapping"},
+       }) {
+    const std::string path = tempPath("bad_scaling.yaml");
+    std::ofstream(path) << c.yaml;
+    const std::string msg = loadError(path);
+    EXPECT_NE(msg.find(path + c.location), std::string::npos) << msg;
+    EXPECT_NE(msg.find(std::string("key '") + c.key + "'"), std::string::npos) << msg;
+    EXPECT_NE(msg.find(c.text), std::string::npos) << msg;
+  }
+}
+
 TEST(Bike, SportTourerHasTheCossalterValues) {
   const BikeParameters b = BikeParameters::fromYamlFile(repo("data/bikes/sport_tourer.yaml"));
   EXPECT_DOUBLE_EQ(b.mass, 270.0);

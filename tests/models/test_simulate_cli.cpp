@@ -97,6 +97,32 @@ TEST(SimulateCli, ExcitationAndSeedOverrides) {
   EXPECT_NE(la.samples[100].ax, lb.samples[100].ax);  // other noise
 }
 
+TEST(SimulateCli, ScaleOverridesThePlantTyresAndIsShown) {
+  const std::string a = (tempDir() / "scale_a.csv").string();
+  const std::string b = (tempDir() / "scale_b.csv").string();
+  const Result ra = run("simulate '" + shortScenario() + "' --out '" + a + "'");
+  ASSERT_EQ(ra.exit_code, 0) << ra.err;
+  EXPECT_EQ(ra.out.find("scaling"), std::string::npos) << ra.out;  // nothing scaled
+  const Result rb = run("simulate '" + shortScenario() + "' --out '" + b +
+                        "' --scale LKX=0.8 --scale rear:LCX=1.1");
+  ASSERT_EQ(rb.exit_code, 0) << rb.err;
+  EXPECT_NE(rb.out.find("LCX 1/1.1 LKX 0.8/0.8 (front/rear)"), std::string::npos) << rb.out;
+  const MeasurementLog la = readLogCsv(a), lb = readLogCsv(b);
+  ASSERT_EQ(la.samples.size(), lb.samples.size());
+  EXPECT_NE(la.truth[500].kappa2, lb.truth[500].kappa2);  // softer tyre, more slip
+
+  const std::string out = (tempDir() / "never_scale.csv").string();
+  for (const char* bad : {"LMUX=0.5", "LKX", "LKX=abc", "middle:LKX=1", "LQQ=1"}) {
+    const Result r =
+        run("simulate '" + shortScenario() + "' --out '" + out + "' --scale '" + bad + "'");
+    EXPECT_EQ(r.exit_code, 2) << bad;
+    EXPECT_NE(r.err.find("--scale"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(out));
+  }
+  const Result mux = run("simulate '" + shortScenario() + "' --out '" + out + "' --scale LMUX=0.5");
+  EXPECT_NE(mux.err.find("friction schedule"), std::string::npos) << mux.err;
+}
+
 TEST(SimulateCli, BadInputExitsWithTwoAndNamesFileLineKey) {
   const std::string out = (tempDir() / "never.csv").string();
   const std::string bad =

@@ -33,13 +33,20 @@ struct Scenario {
 
   /// Top-level keys: name, description, bike, front_tyre, rear_tyre (paths relative to the
   /// scenario file; defaults data/bikes/sport_tourer.yaml, data/tyres/front_120_70_ZR17.tir,
-  /// data/tyres/rear_180_55_ZR17.tir), initial_speed, duration, step, v_min,
+  /// data/tyres/rear_180_55_ZR17.tir), front_tyre_scaling / rear_tyre_scaling {NAME: value}
+  /// (setTyreScaling, each value in [0, 10]), initial_speed, duration, step, v_min,
   /// lift_off (clamp | stop: PlantOptions::stop_on_lift_off), sensors {...},
   /// manoeuvre {...}, friction [{t, lambda_mux}, ...], seed.
   static Scenario fromYamlFile(const std::string& path);
   /// The shipped bike and tyres, a 96 s e = 0.8 sawtooth at 20 m/s, no friction steps.
   static Scenario defaults();
 
+  /// Overrides a Magic Formula scaling factor of the plant's tyres (`which`: "front", "rear"
+  /// or "both"; names as MfTyre::setScaling: LFZO, LCX, LEX, LKX, LHX, LVX). LMUX is the road
+  /// and belongs to the friction schedule: it is rejected here. Throws std::invalid_argument
+  /// naming the factor (YAML `front_tyre_scaling` / `rear_tyre_scaling`, CLI
+  /// `motomu simulate --scale [front:|rear:]NAME=VALUE`).
+  void setTyreScaling(const std::string& which, const std::string& name, double value);
   /// Overrides the excitation (CLI --excitation, harness sweeps). Throws std::invalid_argument
   /// if the manoeuvre has no excitation or e is outside [0.01, 1].
   void setExcitation(double e);
