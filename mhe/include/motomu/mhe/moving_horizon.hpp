@@ -102,6 +102,7 @@ class MovingHorizon {
       if (step.arrival_fallback) ++arrival_fallbacks_;
       intervals_.pop_front();
       nodes_.pop_front();
+      if (!prev_blocks_.empty()) prev_blocks_.pop_front();
       if (zl_.size() > 0) {
         zl_.pop_front();
         zu_.pop_front();
@@ -179,6 +180,9 @@ class MovingHorizon {
     std::unique_ptr<Nlp> nlp = makeNlp();
     const Eigen::VectorXd z0 = trajectory();
     nlp->setStart(z0);
+    // The previous linearisations of the intervals still in the window (shifted with it).
+    for (std::size_t k = 0; k < prev_blocks_.size(); ++k)
+      nlp->seedBlock(static_cast<int>(k), prev_blocks_[k]);
     if (options_.warm_start_duals && zl_.size() != nodes_.size()) {
       // No duals yet (first solve, after a failure): the barrier's central path z s = mu_init.
       Eigen::VectorXd lo(z0.size()), hi(z0.size()), zl, zu;
@@ -217,8 +221,10 @@ class MovingHorizon {
     // the arrival update of the next shift and the last-node covariance.
     const Eigen::VectorXd z = trajectory();
     lin_ok_ = nlp->linearizeAt(z);
+    prev_blocks_.clear();
     if (lin_ok_) {
       lin_block0_ = nlp->block(0);
+      for (int k = 0; k < nlp->numIntervals(); ++k) prev_blocks_.push_back(nlp->block(k));
       propagateCovariance(*nlp);
     } else {
       last_cov_ = arrival_cov_;
@@ -335,6 +341,7 @@ class MovingHorizon {
   // Linearisation of interval 0 at the current trajectory (for the next shift).
   bool lin_ok_ = false;
   typename Nlp::Block lin_block0_;
+  std::deque<typename Nlp::Block> prev_blocks_;  ///< linearisations at the current trajectory
   VecA lin_z0_;
   VecX lin_x1_;
   int arrival_fallbacks_ = 0;

@@ -271,7 +271,20 @@ class WindowNlp : public Nlp {
     VecX defect;                ///< x_{k+1} - F(x_k, p)
     MatXA a;                    ///< dF / d[x_k; p]
     VecX inv_sigma;             ///< S_k^-1 diagonal
+    VecX next;                  ///< F(x_k, p)
+    VecA at;                    ///< the point [x_k; p] of this linearisation
   };
+
+  /// Offers the linearisation of interval k from an earlier NLP over the same interval data
+  /// (the shifted previous window): used instead of a new AD pass whenever [x_k; p] equals
+  /// its point exactly, as it does at the warm start.
+  void seedBlock(int k, const Block& b) {
+    if (k < 0 || k >= numIntervals() || b.residuals.size() != blocks_[k].residuals.size()) return;
+    if (seeds_.empty()) seeds_.resize(blocks_.size());
+    seeds_[k] = b;
+    seeded_.resize(blocks_.size(), false);
+    seeded_[k] = true;
+  }
 
   /// Residuals and Jacobians of every interval at z (reuses the cache when z is the point of
   /// the last evaluation). False when something is not finite.
@@ -391,6 +404,19 @@ class WindowNlp : public Nlp {
     for (int k = 0; k < numIntervals(); ++k) {
       Block& b = blocks_[k];
       const VecX xk = node(k);
+      b.at.template head<NX>() = xk;
+      if constexpr (NP > 0) b.at.template tail<NP>() = p;
+      if (!seeded_.empty() && seeded_[k] && seeds_[k].at == b.at) {
+        b.residuals = seeds_[k].residuals;
+        b.jac = seeds_[k].jac;
+        b.a = seeds_[k].a;
+        b.next = seeds_[k].next;
+        b.defect = node(k + 1) - b.next;
+        for (int i = 0; i < b.residuals.size(); ++i) f += 0.5 * loss_.rho(b.residuals(i));
+        f += 0.5 * b.inv_sigma.cwiseProduct(b.defect).squaredNorm();
+        ok = ok && b.jac.allFinite() && b.a.allFinite();
+        continue;
+      }
       for (int i = 0; i < NX; ++i) xa(i) = T(xk(i), NA, i);
       for (int i = 0; i < NP; ++i) pa(i) = T(p(i), NA, NX + i);
       Eigen::Matrix<T, NX, 1> next;
@@ -402,7 +428,8 @@ class WindowNlp : public Nlp {
         b.jac.row(i) = derivativesOf(res[i]).transpose();
       }
       for (int i = 0; i < NX; ++i) {
-        b.defect(i) = z_(nodeIndex(k + 1, i)) - next(i).value();
+        b.next(i) = next(i).value();
+        b.defect(i) = z_(nodeIndex(k + 1, i)) - b.next(i);
         b.a.row(i) = derivativesOf(next(i)).transpose();
       }
       for (int i = 0; i < b.residuals.size(); ++i) f += 0.5 * loss_.rho(b.residuals(i));
@@ -454,6 +481,8 @@ class WindowNlp : public Nlp {
   HessianMode hessian_mode_;
   int n_ = 0;
   std::vector<Block> blocks_;
+  std::vector<Block> seeds_;
+  std::vector<bool> seeded_;
   HessianPattern own_pattern_;
   const HessianPattern* pattern_ = nullptr;
   Eigen::VectorXd start_, start_zl_, start_zu_;
