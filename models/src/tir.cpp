@@ -78,7 +78,9 @@ class TirParser {
   explicit TirParser(std::string name) { tir_.path = std::move(name); }
 
   TirFile parse(const std::string& text) {
-    std::istringstream in(text);
+    // A UTF-8 byte-order mark (files saved by Windows editors) is not part of the first line.
+    const bool bom = text.compare(0, 3, "\xEF\xBB\xBF") == 0;
+    std::istringstream in(bom ? text.substr(3) : text);
     std::string raw;
     int line_no = 0;
     while (std::getline(in, raw)) {

@@ -147,6 +147,45 @@ TEST(TirReader, SyntaxVariants) {
   EXPECT_EQ(pressureIncrement(t, 250000), 0.0);
 }
 
+TEST(TirReader, MoreSyntaxEdgeCases) {
+  // UTF-8 byte-order mark, whitespace-only lines, a tab before '=', number forms .5, 1., 1E+03,
+  // -.25e-1, '$' and '!' directly after a number, '!' and '=' inside a quoted string, a last
+  // line without a newline, CR-LF after a comment.
+  const std::string text =
+      "\xEF\xBB\xBF[MDI_HEADER]\r\n"
+      "   \t \r\n"
+      "FILE_TYPE\t= 'tir' \t\r\n"
+      "$ comment with CR-LF\r\n"
+      "[MODEL]\n"
+      "FITTYP\t\t=61$no space before the comment\n"
+      "TYRESIDE = 'a ! b = c'\n"
+      "[DIMENSION]\n"
+      "UNLOADED_RADIUS = .5\n"
+      "[VERTICAL]\n"
+      "FNOMIN = 1E+03!bang\n"
+      "[LONGITUDINAL_COEFFICIENTS]\n"
+      "PCX1 = 1.\n"
+      "PDX2 = -.25e-1";
+  const TirFile tir = parseTirText(text, "edge.tir");
+  EXPECT_EQ(tir.strings.at("FILE_TYPE"), "tir");
+  EXPECT_EQ(tir.sections.at("FILE_TYPE"), "MDI_HEADER");
+  EXPECT_EQ(tir.strings.at("TYRESIDE"), "a ! b = c");
+  EXPECT_EQ(tir.numbers.at("FITTYP"), 61);
+  EXPECT_EQ(tir.numbers.at("UNLOADED_RADIUS"), 0.5);
+  EXPECT_EQ(tir.numbers.at("FNOMIN"), 1000);
+  EXPECT_EQ(tir.numbers.at("PCX1"), 1.0);
+  EXPECT_EQ(tir.numbers.at("PDX2"), -0.025);
+  EXPECT_EQ(tir.lineOf("PDX2"), 14);
+  const MfTyre t = MfTyre::fromTir(tir);
+  EXPECT_EQ(t.version, MfVersion::kMf61);
+  EXPECT_EQ(t.pdx2, -0.025);
+  // Hex floats, inf and nan are not .tir numbers; a BOM in the middle is not skipped.
+  for (const char* bad : {"0x1p3", "inf", "nan", "1e999", "1,5"}) {
+    EXPECT_THROW(parseTirText(std::string("[A]\nK = ") + bad + "\n", "bad.tir"), InputError) << bad;
+  }
+  EXPECT_THROW(parseTirText("[A]\n\xEF\xBB\xBF[B]\n", "bom.tir"), InputError);
+}
+
 TEST(TirReader, FittypCodesAndPac2002) {
   auto version = [](const std::string& model_lines) {
     return MfTyre::fromTir(parseTirText("[MODEL]\n" + model_lines +
