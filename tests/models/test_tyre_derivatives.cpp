@@ -1,7 +1,8 @@
 /// @file test_tyre_derivatives.cpp
 /// Exact derivatives from the templated tyre models (Eigen's AutoDiffScalar) against central
 /// finite differences: dFx/dkappa, dFx/dFz, dFx/dmu_max of the simplified MF and dFx/dkappa,
-/// dFx/dFz of the full MF, including kappa = 0, large |kappa| and the locked wheel (-1).
+/// dFx/dFz of the full MF, including kappa = 0, large |kappa| (up to -8 and 12) and the locked
+/// wheel (-1).
 #include <gtest/gtest.h>
 
 #include <Eigen/Core>
@@ -17,7 +18,10 @@ namespace {
 using Ad3 = Eigen::AutoDiffScalar<Eigen::Vector3d>;
 using Ad2 = Eigen::AutoDiffScalar<Eigen::Vector2d>;
 
-const double kKappas[] = {-1.0, -0.9, -0.3, -0.08, -0.01, 0.0, 0.004, 0.05, 0.2, 0.9};
+/// kappa = 0 (where E switches with sgn kappa), the locked wheel (-1) and large |kappa| as a
+/// pull-away or a slide below v_min gives them (kappa = (omega r - v)/v_min).
+const double kKappas[] = {-8.0,  -1.0, -0.9, -0.3, -0.08, -0.01, 0.0,
+                          0.004, 0.05, 0.2,  0.9,  3.0,   12.0};
 
 MfTyre tyreFile(const std::string& path) { return MfTyre::fromFile(path); }
 
