@@ -67,9 +67,9 @@ SimulationResult simulate(const Scenario& scenario);
 /// the logged T_1, T_2). So the truth can be simulated once and the sensor log produced per
 /// seed, bit-identical to simulate() with that seed:
 ///
-///   const SimulationResult truth = simulateTruth(scenario);        // once, ~0.4 s
+///   const SimulationResult truth = simulateTruth(scenario);        // once, ~0.38 s
 ///   for (seed : seeds) {
-///     SimulationResult r = resample(scenario, truth, seed);        // ~ms: noise only
+///     SimulationResult r = resample(scenario, truth, seed);        // ~13 ms: noise only
 ///     // r == simulate(scenario with .seed = seed), bit for bit (test SimulateTruth.*)
 ///   }
 ///
