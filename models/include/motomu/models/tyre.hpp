@@ -40,9 +40,9 @@ struct TirFile {
 /// Accepted syntax (TNO/MDI property files): `[SECTION]` headers; `KEY = value` with any spaces
 /// or tabs, value a number or a quoted string ('...' or "..."), optionally followed by a `$` or
 /// `!` comment; comment lines starting with `$` or `!`; blank lines; tables: a `{name name ...}`
-/// header followed by rows with as many numbers; LF or CRLF line ends; a leading UTF-8 BOM. Everything else (a key
-/// before the first section, an unquoted word as value, an unterminated string, a bad key name,
-/// a duplicate key, a table row of the wrong width) is rejected.
+/// header followed by rows with as many numbers; LF or CRLF line ends; a leading UTF-8 BOM.
+/// Everything else (a key before the first section, an unquoted word as value, an unterminated
+/// string, a bad key name, a duplicate key, a table row of the wrong width) is rejected.
 TirFile readTirFile(const std::string& path);
 /// Same, from text (for tests); `name` is used in error messages.
 TirFile parseTirText(const std::string& text, const std::string& name);
