@@ -22,16 +22,16 @@ using PlantState = Eigen::Matrix<T, kPlantStates, 1>;
 
 struct BikeParameters {
   std::string name = "sport-tourer";
-  double mass = 270.0;           ///< kg, bike + rider
-  double wheelbase = 1.448;      ///< m, p
-  double cg_to_rear = 0.688;     ///< m, b (horizontal, from the rear contact point)
-  double cg_height = 0.640;      ///< m, h
-  double inertia_front = 0.600;  ///< kg m^2, spin inertia I_1
-  double inertia_rear = 0.800;   ///< kg m^2, spin inertia I_2
-  double radius_front = 0.294;   ///< m, r_1 (rolling radius used for slip and torque)
-  double radius_rear = 0.299;    ///< m, r_2
-  double drag_area = 0.467;      ///< m^2, C_d A (Cossalter, sport tourer)
-  double air_density = 1.2;      ///< kg/m^3
+  double mass = 270.0;                ///< kg, bike + rider
+  double wheelbase = 1.448;           ///< m, p
+  double cg_to_rear = 0.688;          ///< m, b (horizontal, from the rear contact point)
+  double cg_height = 0.640;           ///< m, h
+  double inertia_front = 0.600;       ///< kg m^2, spin inertia I_1
+  double inertia_rear = 0.800;        ///< kg m^2, spin inertia I_2
+  double radius_front = 0.294;        ///< m, r_1 (rolling radius used for slip and torque)
+  double radius_rear = 0.299;         ///< m, r_2
+  double drag_area = 0.467;           ///< m^2, C_d A (Cossalter, sport tourer)
+  double air_density = 1.2;           ///< kg/m^3
   double rolling_resistance = 0.015;  ///< -, f_r
   double gravity = 9.81;              ///< m/s^2
 
