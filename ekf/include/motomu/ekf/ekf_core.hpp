@@ -137,6 +137,9 @@ class ExtendedKalmanFilter {
     Eigen::Matrix<double, kM, kN> h;
     valueAndJacobian<kN, kM>([&](const auto& xs) { return model.measurement(xs, u); }, x, &yhat,
                              &h);
+    // H P and S = H P H^T + R of all rows once: the gate uses S_ii, the update the rows kept.
+    const Eigen::Matrix<double, kM, kN> hp = h * P;
+    const MeasCov s = hp * h.transpose() + r;
     // Rows that are measured, finite and inside the gate.
     int idx[kM];
     int m = 0;
@@ -152,8 +155,7 @@ class ExtendedKalmanFilter {
       }
       if (gate_chi2 > 0.0 && !(bypass_gate & bit)) {
         const double nu = y(i) - yhat(i);
-        const double sii = h.row(i) * P * h.row(i).transpose() + r(i, i);
-        if (!(nu * nu <= gate_chi2 * sii)) {
+        if (!(nu * nu <= gate_chi2 * s(i, i))) {
           report.gated |= bit;
           continue;
         }
@@ -166,21 +168,25 @@ class ExtendedKalmanFilter {
     // All rows: fixed-size types (the common case, faster); else the compacted rows in
     // dynamic-size types with a fixed maximum (no heap allocation either way).
     if (m == kM) {
-      if (!correct<kM, kM>(h, y - yhat, r, gain_mask)) {
+      if (!correct<kM, kM>(h, hp, s, y - yhat, r, gain_mask)) {
         report.ok = false;
         report.used = 0;
       }
       return report;
     }
-    Eigen::Matrix<double, Eigen::Dynamic, kN, 0, kM, kN> hs(m, kN);
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kM, kM> rs(m, m);
+    Eigen::Matrix<double, Eigen::Dynamic, kN, 0, kM, kN> hs(m, kN), hps(m, kN);
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kM, kM> rs(m, m), ss(m, m);
     Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kM, 1> nu(m);
     for (int a = 0; a < m; ++a) {
       hs.row(a) = h.row(idx[a]);
+      hps.row(a) = hp.row(idx[a]);
       nu(a) = y(idx[a]) - yhat(idx[a]);
-      for (int b = 0; b < m; ++b) rs(a, b) = r(idx[a], idx[b]);
+      for (int b = 0; b < m; ++b) {
+        rs(a, b) = r(idx[a], idx[b]);
+        ss(a, b) = s(idx[a], idx[b]);
+      }
     }
-    if (!correct<Eigen::Dynamic, kM>(hs, nu, rs, gain_mask)) {
+    if (!correct<Eigen::Dynamic, kM>(hs, hps, ss, nu, rs, gain_mask)) {
       report.ok = false;
       report.used = 0;
     }
@@ -190,13 +196,12 @@ class ExtendedKalmanFilter {
   void symmetrize() { P = 0.5 * (P + P.transpose()).eval(); }
 
  private:
-  /// The correction on the selected rows (R rows, at most MaxR): false if S is not PD.
-  template <int R, int MaxR, class H, class Nu, class Rm>
-  bool correct(const H& hs, const Nu& nu, const Rm& rs, const State& gain_mask) {
-    using RowsN = Eigen::Matrix<double, R, kN, 0, MaxR, kN>;
+  /// The correction on the selected rows (R rows, at most MaxR) given H, H P and
+  /// S = H P H^T + R of those rows: false if S is not positive definite.
+  template <int R, int MaxR, class H, class Hp, class S, class Nu, class Rm>
+  bool correct(const H& hs, const Hp& hp, const S& s, const Nu& nu, const Rm& rs,
+               const State& gain_mask) {
     using RowsM = Eigen::Matrix<double, R, R, 0, MaxR, MaxR>;
-    const RowsN hp = hs * P;  // H P (m x n)
-    const RowsM s = hp * hs.transpose() + rs;
     const Eigen::LLT<RowsM> llt(s);
     if (llt.info() != Eigen::Success) return false;
     // K^T = S^-1 H P (P and S symmetric).

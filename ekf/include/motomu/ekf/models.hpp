@@ -69,6 +69,26 @@ inline SimplifiedMf frozenAtLoad(const SimplifiedMf& tyre, double fz) {
   return t;
 }
 
+/// frozenAtLoad with a one-entry cache (the load is the same for all evaluations of a step).
+/// Not thread-safe, like the estimators that own it.
+class FrozenTyre {
+ public:
+  explicit FrozenTyre(const SimplifiedMf& tyre) : tyre_(tyre), frozen_(frozenAtLoad(tyre, 0.0)) {}
+  const SimplifiedMf& at(double fz) const {
+    if (fz != fz_) {
+      frozen_ = frozenAtLoad(tyre_, fz);
+      fz_ = fz;
+    }
+    return frozen_;
+  }
+  const SimplifiedMf& tyre() const { return tyre_; }
+
+ private:
+  SimplifiedMf tyre_;
+  mutable SimplifiedMf frozen_;
+  mutable double fz_ = 0.0;
+};
+
 /// Inputs held over one sample interval.
 struct ModelInput {
   double dt = 1e-3;           ///< s
@@ -99,6 +119,7 @@ class SingleWheelModel {
   SingleWheelModel(const EstimatorModel& model, Wheel wheel, bool free_wheel_inertia = true)
       : bike_(model.bike),
         tyre_(wheel == Wheel::kFront ? model.front : model.rear),
+        frozen_(tyre_),
         wheel_(wheel),
         v_min_(model.v_min) {
     const double io = wheel == Wheel::kFront ? bike_.inertia_rear : bike_.inertia_front;
@@ -121,20 +142,20 @@ class SingleWheelModel {
 
   /// Slip-mode rate of the modelled wheel at speed vx (see slipModeRate).
   double slipRate(const Input& u, double vx) const {
-    return slipModeRate(tyre_, load(u), radius(), inertia(), vx, v_min_);
+    return slipModeRate(frozen_.at(load(u)), load(u), radius(), inertia(), vx, v_min_);
   }
 
   /// Continuous-time right-hand side, from the shared planarDynamics with the other wheel's
   /// force set to zero.
   template <class T>
   StateT<T> derivative(const StateT<T>& x, const Input& u, T* ax = nullptr) const {
-    return derivativeWith(x, u, frozenAtLoad(tyre_, load(u)), ax);
+    return derivativeWith(x, u, frozen_.at(load(u)), ax);
   }
 
   /// x_k = RK4(x_{k-1}) over u.dt with u.substeps sub-steps.
   template <class T>
   StateT<T> transition(const StateT<T>& x, const Input& u) const {
-    const SimplifiedMf tyre = frozenAtLoad(tyre_, load(u));
+    const SimplifiedMf& tyre = frozen_.at(load(u));
     return rungeKutta4<T, kStates>(
         [&](const StateT<T>& s) { return derivativeWith(s, u, tyre, static_cast<T*>(nullptr)); }, x,
         u.dt, u.substeps);
@@ -178,6 +199,7 @@ class SingleWheelModel {
 
   BikeParameters bike_;
   SimplifiedMf tyre_;
+  FrozenTyre frozen_;
   Wheel wheel_;
   double v_min_;
   double mass_ratio_ = 1.0;  ///< m / m_eff, m_eff = m + I_o / r_o^2 (or 1: F_xo = 0)
@@ -196,7 +218,12 @@ class JointModel {
   using MeasT = Eigen::Matrix<T, kMeasurements, 1>;
 
   explicit JointModel(const EstimatorModel& model)
-      : bike_(model.bike), front_(model.front), rear_(model.rear), v_min_(model.v_min) {}
+      : bike_(model.bike),
+        front_(model.front),
+        rear_(model.rear),
+        frozen_front_(model.front),
+        frozen_rear_(model.rear),
+        v_min_(model.v_min) {}
 
   const BikeParameters& bike() const { return bike_; }
   const SimplifiedMf& front() const { return front_; }
@@ -205,21 +232,21 @@ class JointModel {
 
   /// The faster of the two wheels' slip modes at speed vx.
   double slipRate(const Input& u, double vx) const {
-    return std::max(
-        slipModeRate(front_, u.fz_front, bike_.radius_front, bike_.inertia_front, vx, v_min_),
-        slipModeRate(rear_, u.fz_rear, bike_.radius_rear, bike_.inertia_rear, vx, v_min_));
+    return std::max(slipModeRate(frozen_front_.at(u.fz_front), u.fz_front, bike_.radius_front,
+                                 bike_.inertia_front, vx, v_min_),
+                    slipModeRate(frozen_rear_.at(u.fz_rear), u.fz_rear, bike_.radius_rear,
+                                 bike_.inertia_rear, vx, v_min_));
   }
 
   template <class T>
   StateT<T> derivative(const StateT<T>& x, const Input& u, T* ax = nullptr) const {
-    return derivativeWith(x, u, frozenAtLoad(front_, u.fz_front), frozenAtLoad(rear_, u.fz_rear),
-                          ax);
+    return derivativeWith(x, u, frozen_front_.at(u.fz_front), frozen_rear_.at(u.fz_rear), ax);
   }
 
   template <class T>
   StateT<T> transition(const StateT<T>& x, const Input& u) const {
-    const SimplifiedMf front = frozenAtLoad(front_, u.fz_front);
-    const SimplifiedMf rear = frozenAtLoad(rear_, u.fz_rear);
+    const SimplifiedMf& front = frozen_front_.at(u.fz_front);
+    const SimplifiedMf& rear = frozen_rear_.at(u.fz_rear);
     return rungeKutta4<T, kStates>(
         [&](const StateT<T>& s) {
           return derivativeWith(s, u, front, rear, static_cast<T*>(nullptr));
@@ -263,6 +290,7 @@ class JointModel {
   BikeParameters bike_;
   SimplifiedMf front_;
   SimplifiedMf rear_;
+  FrozenTyre frozen_front_, frozen_rear_;
   double v_min_;
 };
 
