@@ -111,7 +111,7 @@ std::string comparisonCsv(const json& s) {
   out << "estimator,type,reference_excitation,excitation_threshold,delay_median_s,delay_max_s,"
          "first_entry_median_s,converged_fraction,rmse,max_abs_error,update_us_median,"
          "update_us_p99,update_us_max,iterations_median,iterations_max,real_time_factor,"
-         "failed_cases\n";
+         "failed_cases,solve_update_us_median,solve_update_us_p99,compute_s\n";
   for (const auto& [name, e] : estimators(s).items()) {
     out << csvText(name) << "," << csvText(e.at("type").get<std::string>()) << ","
         << csvNum(e.at("reference_excitation")) << "," << csvNum(e.at("excitation_threshold"))
@@ -121,7 +121,9 @@ std::string comparisonCsv(const json& s) {
         << csvNum(e.at("max_abs_error")) << "," << csvNum(e.at("update_us").at("median")) << ","
         << csvNum(e.at("update_us").at("p99")) << "," << csvNum(e.at("update_us").at("max")) << ","
         << csvNum(e.at("iterations").at("median")) << "," << csvNum(e.at("iterations").at("max"))
-        << "," << csvNum(e.at("real_time_factor")) << "," << e.at("failed_cases").size() << "\n";
+        << "," << csvNum(e.at("real_time_factor")) << "," << e.at("failed_cases").size() << ","
+        << csvNum(e.at("solve_update_us").at("median")) << ","
+        << csvNum(e.at("solve_update_us").at("p99")) << "," << csvNum(e.at("compute_s")) << "\n";
   }
   return out.str();
 }
@@ -183,6 +185,26 @@ std::string comparisonMarkdown(const json& s) {
         << " | " << percent(e.at("converged_fraction")) << " | " << fix(e.at("rmse"), 3, "-")
         << " | " << fix(e.at("update_us").at("median"), 1, "-") << " | "
         << fix(e.at("update_us").at("p99"), 1, "-") << " | " << e.at("failed_cases").size()
+        << " |\n";
+  }
+  // Cost.
+  out << "\nCost at the reference excitation: wall time per update; solver updates are those "
+         "reporting iterations > 0.\n\n";
+  out << "| estimator | update median [µs] | update p99 [µs] | update max [µs] | "
+         "solver update median [µs] | solver update p99 [µs] | iterations median / max | "
+         "real-time factor | compute, all cases [s] |\n";
+  out << "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const auto& [name, e] : estimators(s).items()) {
+    const json& u = e.at("update_us");
+    const json& v = e.at("solve_update_us");
+    const json& it = e.at("iterations");
+    out << "| " << name << " | " << fix(u.at("median"), 1, "-") << " | " << fix(u.at("p99"), 1, "-")
+        << " | " << fix(u.at("max"), 0, "-") << " | " << fix(v.at("median"), 1, "-") << " | "
+        << fix(v.at("p99"), 1, "-") << " | "
+        << (it.at("median").is_null() ? std::string("-")
+                                      : std::to_string(it.at("median").get<int>()) + " / " +
+                                            std::to_string(it.at("max").get<int>()))
+        << " | " << fix(e.at("real_time_factor"), 1, "-") << " | " << fix(e.at("compute_s"), 1, "-")
         << " |\n";
   }
   // Per-step delay table (the paper's bar chart).

@@ -18,6 +18,19 @@ std::optional<double> numOpt(const json& j) {
   if (j.is_null()) return std::nullopt;
   return j.get<double>();
 }
+
+json histogramJson(const LogHistogram& h) {
+  json bins = json::array();
+  for (const auto& [b, n] : h.bins()) bins.push_back({b, n});
+  return {{"bins", bins}, {"min", h.min()}, {"max", h.max()}, {"sum", h.sum()}};
+}
+
+LogHistogram histogramFromJson(const json& j) {
+  std::map<int, std::int64_t> bins;
+  for (const auto& b : j.at("bins")) bins[b[0].get<int>()] = b[1].get<std::int64_t>();
+  return LogHistogram::fromParts(bins, j.at("min").get<double>(), j.at("max").get<double>(),
+                                 j.at("sum").get<double>());
+}
 }  // namespace
 
 int RunInfo::caseCount() const {
@@ -153,12 +166,8 @@ json toJson(const CaseResult& r) {
   j["compute_s"] = r.compute_s;
   j["replay_s"] = r.replay_s;
   j["simulation_s"] = r.simulation_s;
-  json bins = json::array();
-  for (const auto& [b, n] : r.update_us.bins()) bins.push_back({b, n});
-  j["update_us"] = {{"bins", bins},
-                    {"min", r.update_us.min()},
-                    {"max", r.update_us.max()},
-                    {"sum", r.update_us.sum()}};
+  j["update_us"] = histogramJson(r.update_us);
+  j["solve_us"] = histogramJson(r.solve_us);
   json it = json::array();
   for (const auto& [v, n] : r.iterations.bins()) it.push_back({v, n});
   j["iterations"] = it;
@@ -201,12 +210,8 @@ CaseResult caseResultFromJson(const json& j) {
   r.compute_s = j.at("compute_s").get<double>();
   r.replay_s = j.at("replay_s").get<double>();
   r.simulation_s = j.at("simulation_s").get<double>();
-  std::map<int, std::int64_t> bins;
-  for (const auto& b : j.at("update_us").at("bins"))
-    bins[b[0].get<int>()] = b[1].get<std::int64_t>();
-  r.update_us = LogHistogram::fromParts(bins, j.at("update_us").at("min").get<double>(),
-                                        j.at("update_us").at("max").get<double>(),
-                                        j.at("update_us").at("sum").get<double>());
+  r.update_us = histogramFromJson(j.at("update_us"));
+  r.solve_us = histogramFromJson(j.at("solve_us"));
   for (const auto& b : j.at("iterations"))
     r.iterations.bins()[b[0].get<int>()] = b[1].get<std::int64_t>();
   r.statuses = j.at("statuses").get<std::map<std::string, long>>();

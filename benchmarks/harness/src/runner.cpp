@@ -199,7 +199,10 @@ std::vector<CaseResult> SuiteRunner::runTask(const std::vector<CaseSpec>& cases)
         sigma[i] = e.mu_sigma;
         r.update_us.add(us);
         r.compute_s += us * 1e-6;
-        if (e.iterations > 0) r.iterations.add(e.iterations);
+        if (e.iterations > 0) {
+          r.iterations.add(e.iterations);
+          r.solve_us.add(us);
+        }
         ++r.statuses[toString(e.status)];
       }
     } catch (const std::exception& e) {
@@ -329,9 +332,16 @@ RunOutput runSuite(const Suite& suite, const RunOptions& options) {
   out.wall_time_s = secondsSince(t0);
   const fs::path dir(options.out_dir);
   fs::create_directories(dir / "cases");
-  // Stale shard files of an earlier run would be merged by mistake: remove them.
+  // Shard files of an earlier run with another shard count would be merged by mistake:
+  // remove them (shards K/N of this N, written by other array jobs, are kept).
+  const std::string suffix = "-of-" + std::to_string(options.shard_n) + ".jsonl";
   for (const auto& entry : fs::directory_iterator(dir / "cases")) {
-    if (entry.path().extension() == ".jsonl" && options.shard_n == 1) fs::remove(entry.path());
+    const std::string name = entry.path().filename().string();
+    if (entry.path().extension() != ".jsonl") continue;
+    if (options.shard_n == 1 || name.size() < suffix.size() ||
+        name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0) {
+      fs::remove(entry.path());
+    }
   }
   out.shard_file = (dir / "cases" / shardFileName(options.shard_k, options.shard_n)).string();
   writeShardFile(out.shard_file, out.info, options.shard_k, options.shard_n, ids, out.results,

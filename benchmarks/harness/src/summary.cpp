@@ -173,7 +173,7 @@ json buildSummary(const RunInfo& info, std::vector<CaseResult> results_in, doubl
     WindowAcc all_steps;
     std::vector<double> rmses, max_errors;
     int rmse_invalid = 0;
-    LogHistogram update_us;
+    LogHistogram update_us, solve_us;
     IntHistogram iterations;
     double sim_s = 0.0, comp_s = 0.0, comp_all = 0.0;
     std::map<std::string, long> statuses;
@@ -234,6 +234,7 @@ json buildSummary(const RunInfo& info, std::vector<CaseResult> results_in, doubl
         }
       }
       update_us.merge(r.update_us);
+      solve_us.merge(r.solve_us);
       iterations.merge(r.iterations);
       sim_s += r.simulated_s;
       comp_s += r.compute_s;
@@ -268,10 +269,15 @@ json buildSummary(const RunInfo& info, std::vector<CaseResult> results_in, doubl
     e["rmse_max"] = optNum(maxOf(rmses));
     e["max_abs_error"] = optNum(maxOf(max_errors));
     e["rmse_invalid_runs"] = rmse_invalid;
-    e["update_us"] = {{"median", update_us.count() ? json(update_us.quantile(0.5)) : json(nullptr)},
-                      {"p99", update_us.count() ? json(update_us.quantile(0.99)) : json(nullptr)},
-                      {"max", update_us.count() ? json(update_us.max()) : json(nullptr)},
-                      {"updates", update_us.count()}};
+    auto quantiles = [](const LogHistogram& h) {
+      return json{{"median", h.count() ? json(h.quantile(0.5)) : json(nullptr)},
+                  {"p99", h.count() ? json(h.quantile(0.99)) : json(nullptr)},
+                  {"max", h.count() ? json(h.max()) : json(nullptr)},
+                  {"updates", h.count()}};
+    };
+    e["update_us"] = quantiles(update_us);
+    // The subset of updates that ran a solver (iterations > 0): the MHE's solves.
+    e["solve_update_us"] = quantiles(solve_us);
     const auto it_med = iterations.median();
     const auto it_max = iterations.max();
     e["iterations"] = {{"median", it_med ? json(*it_med) : json(nullptr)},

@@ -89,6 +89,7 @@ struct CaseResult {
   /// simulation of another case of the same group).
   double simulation_s = 0.0;
   LogHistogram update_us;
+  LogHistogram solve_us;  ///< the updates that report iterations > 0 (solver ran)
   IntHistogram iterations;
   std::map<std::string, long> statuses;     ///< EstimateStatus word -> count
   std::vector<double> achieved_excitation;  ///< per torque segment, from the simulation

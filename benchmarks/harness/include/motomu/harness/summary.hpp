@@ -14,7 +14,8 @@ namespace motomu::harness {
 /// Keys whose values are wall-clock measurements (differ between runs of the same suite).
 /// Everything else in the summary depends only on the suite and its inputs.
 inline const std::vector<std::string> kTimingKeys = {
-    "update_us", "real_time_factor", "compute_s", "wall_time_s", "jobs", "cost_breakdown"};
+    "update_us", "solve_update_us", "real_time_factor", "compute_s", "wall_time_s",
+    "jobs",      "cost_breakdown"};
 
 /// Builds the summary. `results` must hold exactly one result per case id (in any order).
 /// Throws std::invalid_argument when a case is missing or duplicated.
