@@ -5,11 +5,13 @@
 /// paper_sawtooth samples (e = 0.8, replayed with continuing time stamps, so every phase -
 /// drive, brake, coasting, friction steps - is in the mix). The benchmark time is the wall time
 /// of the solving updates only (manual timing); the counters give the distribution over the
-/// run (median, p90, p99, max), Ipopt iterations per solve, the share of a solve spent in
-/// the NLP evaluations (model + AD + Hessian assembly), the cost of the cheap updates between
-/// nodes, and the real-time figure: the sum of update_us over all updates per simulated second.
-/// Goal (issue 4): median <= 2 ms, p99 <= 10 ms at N >= 20; <= 0.2 s per simulated second.
+/// run (median, p90, p99, max of the wall time; median and p99 of the thread CPU time, which
+/// excludes descheduling on a loaded machine), Ipopt iterations per solve, the share of a solve
+/// spent in the NLP evaluations (model + AD + Hessian assembly), the cost of the cheap updates
+/// between nodes, and the real-time figure: the sum of update_us over all updates per simulated
+/// second. Goal (issue 4): median <= 2 ms, p99 <= 10 ms at N >= 20; <= 0.2 s per simulated second.
 #include <benchmark/benchmark.h>
+#include <time.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -50,6 +52,14 @@ std::unique_ptr<motomu::mhe::MheEstimator> shipped(int n) {
   return est;
 }
 
+/// CPU time of this thread, microseconds (excludes the time the scheduler gives to others, so
+/// it separates the estimator's own cost from the load of the machine).
+double threadCpuMicroseconds() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e6 * static_cast<double>(ts.tv_sec) + 1e-3 * static_cast<double>(ts.tv_nsec);
+}
+
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -73,14 +83,16 @@ void BM_MheUpdate(benchmark::State& state) {
   // Warm-up: 1 s, the window is full and in steady state.
   for (int i = 0; i < 1000; ++i) est->update(next());
   const motomu::mhe::MheStatistics before = est->statistics();
-  std::vector<double> solve_us, cheap_us;
+  std::vector<double> solve_us, solve_cpu_us, cheap_us;
   double total_us = 0.0, t_first = -1.0, t_last = 0.0;
   long iterations = 0;
   for (auto _ : state) {
     // Cheap updates up to the next node, then the solving update (the one timed).
     for (;;) {
       const motomu::Sample s = next();
+      const double cpu0 = threadCpuMicroseconds();
       const motomu::Estimate e = est->update(s);
+      const double cpu = threadCpuMicroseconds() - cpu0;
       benchmark::DoNotOptimize(e.mu_max);
       total_us += e.update_us;
       if (t_first < 0.0) t_first = s.t;
@@ -89,6 +101,7 @@ void BM_MheUpdate(benchmark::State& state) {
           est->statistics().solves > before.solves + static_cast<long>(solve_us.size());
       if (solved) {
         solve_us.push_back(e.update_us);
+        solve_cpu_us.push_back(cpu);
         iterations += e.iterations;
         state.SetIterationTime(1e-6 * e.update_us);
         break;
@@ -102,6 +115,8 @@ void BM_MheUpdate(benchmark::State& state) {
   state.counters["p90_us"] = quantile(solve_us, 0.9);
   state.counters["p99_us"] = quantile(solve_us, 0.99);
   state.counters["max_us"] = quantile(solve_us, 1.0);
+  state.counters["cpu_median_us"] = quantile(solve_cpu_us, 0.5);
+  state.counters["cpu_p99_us"] = quantile(solve_cpu_us, 0.99);
   state.counters["iter_mean"] = static_cast<double>(iterations) / std::max(1.0, solves);
   state.counters["eval_share"] =
       (after.eval_us - before.eval_us) / std::max(1e-9, after.solve_us - before.solve_us);
