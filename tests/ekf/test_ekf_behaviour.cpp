@@ -198,8 +198,11 @@ TEST(PaperEkf, HandOverKeepsSpeedAndMuAndStartsOmegaFromItsMeasurement) {
   ekf.update(s);
   s = cruise(t += 1e-3, 20.0, -50.0, 0.0);
   s.omega1 += 0.2;
-  ekf.update(s);
+  const Estimate e = ekf.update(s);
   ASSERT_EQ(ekf.activeWheel(), Wheel::kFront);
+  // switch_hold: mu_max held right after the hand-over.
+  EXPECT_EQ(e.status, EstimateStatus::kHold);
+  EXPECT_EQ(e.detail, "switch");
   EXPECT_NEAR(ekf.filter().ekf.x(wheel::kVx), v, 0.02);
   EXPECT_NEAR(ekf.filter().mu(), mu, 1e-3);
   // omega_1 starts from its measurement (the rear wheel's omega differs by ~1.4 rad/s here;
@@ -207,6 +210,10 @@ TEST(PaperEkf, HandOverKeepsSpeedAndMuAndStartsOmegaFromItsMeasurement) {
   EXPECT_NEAR(ekf.filter().ekf.x(wheel::kOmega), s.omega1, 0.4);
   EXPECT_NEAR(ekf.filter().ekf.P(wheel::kVx, wheel::kMu), p_vmu, 0.5 * std::abs(p_vmu) + 1e-6);
   EXPECT_TRUE(ekf.filter().healthy());
+  // After switch_hold (0.05 s) the brake structure estimates again.
+  Estimate later;
+  for (int k = 0; k < 60; ++k) later = ekf.update(cruise(t += 1e-3, 20.0, -50.0, 0.0));
+  EXPECT_NE(later.status, EstimateStatus::kHold) << later.detail;
 }
 
 TEST(JointEkf, LockedWheelAndStandstillHoldMu) {
