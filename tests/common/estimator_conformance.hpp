@@ -30,7 +30,8 @@
 /// The tests (each on logs simulated here from Scenario::defaults(), deterministic seeds):
 ///  - NeverNanOnCorruptedLog: dropouts of every channel, NaN, +-Inf and +-1e9 spikes in the
 ///    measurements and torques, a repeated time stamp, a NaN time and a 0.2 s gap; every
-///    output finite, mu_max inside [mu_lo, mu_hi], t echoed, spikes reported (status != ok).
+///    output finite, mu_max inside [mu_lo, mu_hi], t echoed, spikes reported (status != ok;
+///    `reports_every_spike = false` for an estimator that decimates the samples).
 ///  - RecoversAfterCorruption: on that corrupted (e = 0.9) log the estimate still ends
 ///    inside the band of the true mu_max.
 ///  - BoundsHoldOnAdversarialLog: random garbage in every channel keeps mu_max in bounds,
@@ -80,6 +81,9 @@ struct ConformanceCase {
   double band = 0.10;                ///< convergence band (relative)
   bool expects_hold_status = true;   ///< reports `hold` at standstill
   double standstill_drift = 0.05;    ///< max |mu change| over a standstill log
+  /// Every measurement spike shows in the status of its sample (status != ok). An estimator
+  /// that decimates (uses only some samples) may set this false; NaN/bounds still apply.
+  bool reports_every_spike = true;
 };
 
 /// Readable parameter in test failure messages.
@@ -223,9 +227,11 @@ TEST_P(EstimatorConformance, NeverNanOnCorruptedLog) {
   const std::vector<Estimate> out = run(*est, samples);
   expectSane(samples, out);
   // Every measurement spike is rejected or reported: the status is never plain ok there.
-  int reported = 0;
-  for (size_t k : spikes) reported += out[k].status != EstimateStatus::kOk;
-  EXPECT_EQ(reported, static_cast<int>(spikes.size()));
+  if (GetParam().reports_every_spike) {
+    int reported = 0;
+    for (size_t k : spikes) reported += out[k].status != EstimateStatus::kOk;
+    EXPECT_EQ(reported, static_cast<int>(spikes.size()));
+  }
 }
 
 TEST_P(EstimatorConformance, RecoversAfterCorruption) {
