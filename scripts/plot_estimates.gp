@@ -1,6 +1,7 @@
 # Estimated vs true friction potential of every estimator in the reference run, with the
 # traction coefficients |mu_1|, |mu_2| and the excitation (the paper's Fig. 2, bottom).
-# Variables: tracedir, outfile, names (space separated), excitation. Written by `motomu run`.
+# Variables: tracedir, outfile, names (space separated), excitation, band. Written by
+# `motomu run`.
 set terminal pngcairo size 1200,600 enhanced font ",11"
 set output outfile
 set datafile separator ","
@@ -11,8 +12,11 @@ set grid
 set key outside right top
 set yrange [0:*]
 first = tracedir."/".word(names, 1).".csv"
-plot first using 1:(abs($5)) with lines lc rgb "#b0b0b0" dt 2 title "|{/Symbol m}_1|", \
+plot first using 1:($2*(1-band)):($2*(1+band)) with filledcurves fc rgb "#e4e4e4" \
+       title sprintf("±%.0f %% band", 100*band), \
+     first using 1:(abs($5)) with lines lc rgb "#b0b0b0" dt 2 title "|{/Symbol m}_1|", \
      first using 1:(abs($6)) with lines lc rgb "#707070" dt 2 title "|{/Symbol m}_2|", \
      first using 1:($10*$2) with lines lc rgb "#404040" dt 4 title "excitation x {/Symbol m}_{max}", \
      first using 1:2 with lines lc rgb "black" lw 2 title "true {/Symbol m}_{max}", \
-     for [n in names] tracedir."/".n.".csv" using 1:3 with lines lw 2 title n
+     for [i=1:words(names)] tracedir."/".word(names, i).".csv" using 1:3 with lines lw 2 \
+       lc i+1 title word(names, i)

@@ -104,11 +104,11 @@ std::vector<std::string> writeFigures(const std::string& dir, const RunInfo& inf
 
   // Fig. 2 (bottom): estimates of every estimator against the truth, from the traces.
   {
-    const std::string vars =
-        "tracedir=" + gpString((fs::path(dir) / "traces").string()) +
-        "; outfile=" + gpString((fig / "estimates.png").string()) +
-        "; names=" + gpString(name_list) +
-        fmt::format("; excitation={:.3f}", info.excitations[info.reference_index]);
+    const std::string vars = "tracedir=" + gpString((fs::path(dir) / "traces").string()) +
+                             "; outfile=" + gpString((fig / "estimates.png").string()) +
+                             "; names=" + gpString(name_list) +
+                             fmt::format("; excitation={:.3f}; band={:.4f}",
+                                         info.excitations[info.reference_index], info.band);
     const std::string w = runGnuplot(vars, script("estimates"), log);
     if (!w.empty()) warnings.push_back(w);
   }

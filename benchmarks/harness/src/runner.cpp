@@ -104,8 +104,12 @@ struct SuiteRunner::Cache {
 };
 
 SuiteRunner::SuiteRunner(const Suite& suite) : suite_(suite), cache_(new Cache) {
+  // Absolute paths: shards started from different directories must describe the same run.
+  auto absolute = [](const std::string& p) {
+    return p.empty() ? p : fs::absolute(p).lexically_normal().string();
+  };
   info_.suite_name = suite.name;
-  info_.suite_file = suite.file;
+  info_.suite_file = absolute(suite.file);
   for (const auto& e : suite.estimators) {
     info_.estimator_names.push_back(e.name);
     info_.estimator_types.push_back(e.type);
@@ -116,6 +120,7 @@ SuiteRunner::SuiteRunner(const Suite& suite) : suite_(suite), cache_(new Cache) 
     sc.validate();
     const long long base = suite.base_seed ? *suite.base_seed : static_cast<long long>(sc.seed);
     info_.scenarios.push_back(scenarioInfo(sc, base));
+    info_.scenarios.back().file = absolute(path);
     scenarios_.push_back(std::move(sc));
   }
   info_.excitations = suite.excitations();
