@@ -120,8 +120,10 @@ class Runner : public MheEstimator::Impl {
       // Solved: the last node. Otherwise the previous solution propagated by the model (the
       // horizon keeps it as its trajectory and warm start).
       setFromNode();
-      if (o_.v_hold > 0.0 && state_(kVx) < o_.v_hold) {
-        horizon_.reset();  // too slow to tell anything about mu_max: hold it
+      // Too slow to tell anything about mu_max: hold it. The same test (measured wheel
+      // speed) as for the restart, so the two cannot alternate.
+      if (o_.v_hold > 0.0 && hasWheelSpeed(s) && measuredSpeed(s) < o_.v_hold) {
+        horizon_.reset();
         hold_since_ = s.t;
       }
     }

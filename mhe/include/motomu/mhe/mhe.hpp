@@ -45,8 +45,8 @@ struct MheOptions {
   bool warm_start_duals = true;  ///< warm start: primal (false) or primal-dual (true)
   double max_gap = 0.05;         ///< s; a longer gap between samples restarts the window
   double torque_limit = 5000.0;  ///< N m; |T_i| beyond it (or non-finite): last valid T_i held
-  /// m/s; below it (measured wheel speed, or the estimated v_x at a node) the window is
-  /// stopped and mu_max held (status hold) until the bike is faster again (0 = never).
+  /// m/s; below it (mean measured wheel speed) the window is stopped and mu_max held (status
+  /// hold) until the bike is faster again (0 = never).
   double v_hold = 2.0;
   double ax_limit = 30.0;      ///< m/s^2; |a_x| beyond it is implausible: gated
   double omega_limit = 500.0;  ///< rad/s; |omega_i| beyond it is implausible: gated
