@@ -25,6 +25,7 @@ struct LinearModel {
     double u = 0.0;
     double y = 0.0;
     bool measured = true;
+    double scale = 1.0;  ///< sensor gain: y = scale C x (1e200 makes the cost overflow)
   };
   Eigen::Matrix2d a{{1.0, 0.05}, {-0.3, 0.9}};
   Eigen::Vector2d b{0.0, 0.05};
@@ -45,7 +46,7 @@ struct LinearModel {
       (*next)(1) += T(a_param) * p(0);
       y_model += T(c_param) * p(0);
     }
-    if (d.measured) res[0] = (T(d.y) - y_model) / T(r);
+    if (d.measured) res[0] = (T(d.y) - T(d.scale) * y_model) / T(r);
   }
   Eigen::Vector2d processSigma(const Interval&) const { return q; }
   Eigen::Matrix<double, NP, 1> parameterSigma(const Interval&) const {
@@ -194,6 +195,38 @@ TEST(LinearOracle, SmoothedArrivalDiffersFromKalmanFilterForLongerHorizons) {
     max_diff = std::max(max_diff, (mhe.lastNode() - kf.x).cwiseAbs().maxCoeff());
   }
   EXPECT_GT(max_diff, 1e-4);
+}
+
+TEST(LinearOracle, FailedArrivalUpdateFallsBackToTheFixedWeightAndIsCounted) {
+  LinearModel<0> model;
+  HorizonOptions o;
+  o.horizon = 1;
+  o.ipopt.tol = 1e-10;
+  o.ipopt.acceptable_tol = 1e-9;
+  using MH = MovingHorizon<LinearModel<0>>;
+  const MH::MatA fixed = MH::MatA::Identity() * 3.0;
+  MH mhe(model, o, MH::VecX(0.5, -0.2), MH::VecP(), MH::MatA::Identity() * 0.5, fixed);
+  LinearModel<0>::Interval d;
+  d.y = 0.3;
+  ASSERT_EQ(mhe.push(d).status, SolveStatus::kSolved);
+  // A sensor gain of 1e200: the cost overflows, the solve fails (the trajectory stays the
+  // prediction) and the linearisation for the next arrival update is not finite.
+  LinearModel<0>::Interval broken = d;
+  broken.scale = 1e200;
+  const HorizonStep failed = mhe.push(broken);
+  EXPECT_NE(failed.status, SolveStatus::kSolved);
+  EXPECT_TRUE(mhe.lastNode().allFinite());
+  // The next shift cannot use the EKF update: fixed weight, counted.
+  const HorizonStep next = mhe.push(d);
+  EXPECT_TRUE(next.arrival_fallback);
+  EXPECT_EQ(mhe.arrivalFallbacks(), 1);
+  EXPECT_TRUE(mhe.arrivalCovariance().isApprox(fixed));
+  EXPECT_EQ(next.status, SolveStatus::kSolved) << next.status_text;
+  // ... and the EKF update resumes afterwards.
+  const HorizonStep after = mhe.push(d);
+  EXPECT_FALSE(after.arrival_fallback);
+  EXPECT_EQ(mhe.arrivalFallbacks(), 1);
+  EXPECT_FALSE(mhe.arrivalCovariance().isApprox(fixed));
 }
 
 TEST(LinearOracle, FixedArrivalWeightIsUsedAsGiven) {
