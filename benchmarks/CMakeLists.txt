@@ -6,13 +6,6 @@ target_include_directories(motomu_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/har
 target_link_libraries(motomu_harness PUBLIC motomu::models motomu::ekf motomu::mhe
                                      nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_definitions(motomu_harness PRIVATE MOTOMU_DATA_DIR="${MOTOMU_DATA_DIR}")
-# Transitional while the estimators are being written: register only what exists.
-foreach(c ekf mhe)
-  if(EXISTS ${PROJECT_SOURCE_DIR}/${c}/src/register.cpp)
-    string(TOUPPER ${c} C)
-    target_compile_definitions(motomu_harness PRIVATE MOTOMU_HAVE_${C}=1)
-  endif()
-endforeach()
 
 # The motomu CLI: one cmd_*.cpp per subcommand.
 file(GLOB MOTOMU_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)

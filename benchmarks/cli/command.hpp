@@ -3,7 +3,6 @@
 /// Subcommands of the `motomu` CLI register themselves (one file per command, cmd_*.cpp).
 
 #include <CLI/CLI.hpp>
-
 #include <functional>
 #include <string>
 #include <vector>

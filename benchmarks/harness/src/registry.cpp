@@ -12,12 +12,8 @@ namespace motomu::harness {
 const EstimatorRegistry& estimatorRegistry() {
   static const EstimatorRegistry registry = [] {
     EstimatorRegistry r;
-#ifdef MOTOMU_HAVE_EKF
     ekf::registerEstimators(r);
-#endif
-#ifdef MOTOMU_HAVE_MHE
     mhe::registerEstimators(r);
-#endif
     return r;
   }();
   return registry;
@@ -37,8 +33,9 @@ std::string estimatorConfigPath(const std::string& name) {
       }
     }
   }
-  throw InputError(file.string(), 0, "", "no estimator named '" + name + "' (available: " +
-                                             (available.empty() ? "none" : available) + ")");
+  throw InputError(file.string(), 0, "",
+                   "no estimator named '" + name +
+                       "' (available: " + (available.empty() ? "none" : available) + ")");
 }
 
 }  // namespace motomu::harness
