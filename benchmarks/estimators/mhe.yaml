@@ -1,7 +1,7 @@
 # The moving-horizon estimator `mhe` (docs/mhe.md): Ipopt 3.11 with MUMPS on a window of the
-# last N MHE intervals (10 ms at 100 Hz, each holding its ten 1 kHz samples). Every value
+# last N MHE intervals (40 ms at 25 Hz, each holding its forty 1 kHz samples). Every value
 # below was chosen by measurement on benchmarks/scenarios/paper_sawtooth.yaml; docs/mhe.md
-# ("Tuning") has the numbers.
+# ("Tuning", "Node rate") has the numbers.
 type: mhe
 name: mhe
 model:
@@ -9,8 +9,10 @@ model:
   # equal tyres (same_tyres: true) the ~6 % stiffer front tyre pulls mu_max up to the bound.
   same_tyres: false
 options:
-  horizon: 20              # N intervals (0.2 s)
-  rate: 100                # Hz, MHE nodes; every 1 kHz sample in between is used
+  horizon: 5               # N intervals (0.2 s)
+  # Hz, MHE nodes = solves; every 1 kHz sample in between is used. 25 Hz gives the delays and
+  # thresholds of 100 Hz (docs/mhe.md, "Node rate") at a quarter of the Ipopt calls.
+  rate: 25
   mu_model: random-walk    # random-walk (node state) | constant (over the window)
   loads: ground-force      # F_z from m a_x + aerodynamic drag | acceleration (paper form)
   # Prior of the first node.
@@ -38,7 +40,7 @@ options:
   huber_delta: 0           # 0: least squares; > 0: Huber threshold (whitened residual)
   hessian: gauss-newton    # gauss-newton | exact
   warm_start: primal-dual  # primal | primal-dual (shifted bound multipliers)
-  budget_ms: 8             # wall-clock budget per solve (checked every Ipopt iteration)
+  budget_ms: 20            # wall-clock budget per solve (checked every Ipopt iteration)
   # Discretisation and plausibility.
   stiffness_limit: 2.0     # max h*lambda of an RK4 sub-step (slip mode)
   max_substeps: 16
@@ -52,7 +54,7 @@ options:
     tol: 1.0e-1            # dual infeasibility; ~1e-3 in mu_max, 1.08 iterations per solve
     acceptable_tol: 1.0e-1
     acceptable_iter: 2
-    max_iter: 30
+    max_iter: 50           # up to 33 needed right after the 0.547 -> 1.369 step at 25 Hz
     mu_init: 1.0e-6
     mu_strategy: monotone
     bound_push: 1.0e-3

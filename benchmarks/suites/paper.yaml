@@ -10,7 +10,7 @@ scenarios: ../scenarios/paper_sawtooth.yaml
 estimators:
   - ekf-paper   # benchmarks/estimators/ekf-paper.yaml
   - ekf
-  # The shipped MHE without its wall-clock budget (budget_ms: 8 in mhe.yaml): a solve stopped
+  # The shipped MHE without its wall-clock budget (budget_ms: 20 in mhe.yaml): a solve stopped
   # by the clock depends on the machine's load, which would make the study differ between
   # runs and job counts. Ipopt's max_iter still bounds every solve; the update-time columns
   # show whether the MHE would meet a real-time budget.

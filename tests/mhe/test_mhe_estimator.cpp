@@ -70,8 +70,9 @@ std::vector<Sample> sawtooth(double duration, std::uint64_t seed = 1) {
 
 TEST(MheOptions, ShippedFileLoadsAndValidates) {
   const MheOptions o = shippedOptions();
-  EXPECT_EQ(o.horizon, 20);
-  EXPECT_DOUBLE_EQ(o.rate, 100.0);
+  EXPECT_EQ(o.horizon, 5);
+  EXPECT_DOUBLE_EQ(o.rate, 25.0);
+  EXPECT_EQ(o.ipopt.max_iter, 50);
   EXPECT_NO_THROW(o.validate());
 }
 
@@ -102,13 +103,16 @@ TEST(MheEstimator, SolvesOnlyAtNodesAndReportsIterations) {
   o.ipopt.budget_ms = 0.0;
   MheEstimator est(testModel(), o);
   const std::vector<Sample> samples = sawtooth(1.0);
+  // 1 kHz samples, nodes at o.rate: every (1000 / rate)-th sample after the first closes an
+  // interval (40 for the shipped 25 Hz).
+  const std::size_t per_node = static_cast<std::size_t>(std::lround(1000.0 / o.rate));
+  ASSERT_GE(per_node, 2u);
   int solves = 0;
   for (std::size_t k = 0; k < samples.size(); ++k) {
     const Estimate e = est.update(samples[k]);
     EXPECT_EQ(e.t, samples[k].t);
     EXPECT_GE(e.update_us, 0.0);
-    // 1 kHz samples, 100 Hz nodes: every tenth sample (after the first) closes an interval.
-    if (k > 0 && k % 10 == 0) {
+    if (k > 0 && k % per_node == 0) {
       EXPECT_GE(e.iterations, 1) << k;
       EXPECT_EQ(e.status, EstimateStatus::kOk) << k << " " << e.detail;
       ++solves;
@@ -131,7 +135,7 @@ TEST(MheEstimator, TimeoutKeepsThePropagatedEstimateAndRecovers) {
     ASSERT_TRUE(std::isfinite(e.mu_max) && std::isfinite(e.vx) && std::isfinite(e.omega1));
     if (k == 0) mu0 = e.mu_max;
     EXPECT_EQ(e.mu_max, mu0);  // never solved: the prior's mu_max, propagated states
-    if (k > 0 && k % 10 == 0) {
+    if (k > 0 && k % static_cast<std::size_t>(std::lround(1000.0 / o.rate)) == 0) {
       EXPECT_EQ(e.status, EstimateStatus::kTimeout);
       EXPECT_EQ(e.detail, "User_Requested_Stop");
     }
@@ -218,7 +222,8 @@ TEST(MheEstimator, ConstantMuModeAndFixedArrivalRun) {
     ASSERT_TRUE(std::isfinite(e.mu_max));
     ASSERT_NE(e.status, EstimateStatus::kFailed) << e.detail;
   }
-  EXPECT_GT(est.statistics().solves, 90);
+  // 1 s at 25 Hz: one solve per node after the first.
+  EXPECT_GE(est.statistics().solves, static_cast<int>(o.rate) - 1);
 }
 
 }  // namespace

@@ -97,9 +97,17 @@ std::string describeEvents(const SimulationResult& sim) {
 
 }  // namespace
 
+/// Per worker process: the noise-free truth of the last (scenario, excitation) and the log of
+/// the last group. Groups are numbered seed-fastest, so a worker's consecutive tasks mostly share
+/// the truth, and every seed costs only the sensor model (resample(), bit-identical to
+/// simulate(), models/simulation.hpp).
 struct SuiteRunner::Cache {
+  int truth_scenario = -1;
+  int truth_excitation = -1;
+  std::shared_ptr<const SimulationResult> truth;
+  std::string truth_error;
   int group = -1;
-  std::shared_ptr<SimulationResult> sim;
+  std::shared_ptr<const SimulationResult> sim;
   std::string error;
 };
 
@@ -151,7 +159,25 @@ std::vector<CaseResult> SuiteRunner::runTask(const std::vector<CaseSpec>& cases)
       Scenario sc = scenarios_[first.scenario];
       sc.setExcitation(first.excitation);
       sc.seed = static_cast<std::uint64_t>(first.seed);
-      cache_->sim = std::make_shared<SimulationResult>(simulate(sc));
+      if (resamplingIsExact(sc)) {
+        if (cache_->truth_scenario != first.scenario ||
+            cache_->truth_excitation != first.excitation_index) {
+          cache_->truth.reset();
+          cache_->truth_error.clear();
+          cache_->truth_scenario = first.scenario;
+          cache_->truth_excitation = first.excitation_index;
+          try {
+            cache_->truth = std::make_shared<const SimulationResult>(simulateTruth(sc));
+          } catch (const std::exception& e) {
+            cache_->truth_error = e.what();
+          }
+        }
+        if (!cache_->truth) throw std::runtime_error(cache_->truth_error);
+        cache_->sim = std::make_shared<const SimulationResult>(
+            resample(sc, *cache_->truth, static_cast<std::uint64_t>(first.seed)));
+      } else {
+        cache_->sim = std::make_shared<const SimulationResult>(simulate(sc));
+      }
       // A wheelie or stoppie (clamped or stopping the run) leaves the planar model the
       // estimators presume: the case fails with the event.
       const std::string lift_off = describeEvents(*cache_->sim);
