@@ -1,5 +1,6 @@
 # Adaption delay per friction step and estimator (median over seeds; missing bar = no seed
-# converged) -- the paper's Fig. 2, top right. Variables: datafile, outfile, nest.
+# converged) -- the paper's Fig. 2, top right. Variables: datafile, outfile, nest. Estimator k
+# (column k+1) has colour k+1 in every motomu figure.
 set terminal pngcairo size 1000,550 enhanced font ",11"
 set output outfile
 set datafile missing "?"
@@ -14,4 +15,4 @@ set grid ytics
 set yrange [0:*]
 set xtics rotate by -30
 set key outside right top autotitle columnhead
-plot for [i=2:nest+1] datafile using i:xtic(1)
+plot for [i=2:nest+1] datafile using i:xtic(1) lc i

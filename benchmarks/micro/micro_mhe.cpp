@@ -1,7 +1,8 @@
 /// @file micro_mhe.cpp
 /// Google-Benchmark micro benchmark of the moving-horizon estimator: one MHE update (the
-/// update that closes an interval and solves the window with Ipopt) for N in {10, 20, 50},
-/// with the shipped benchmarks/estimators/mhe.yaml (budget included) on a stream of
+/// update that closes an interval and solves the window with Ipopt) for N in {5 (shipped), 10,
+/// 20} at the shipped 25 Hz node rate (0.2, 0.4, 0.8 s windows), with the shipped
+/// benchmarks/estimators/mhe.yaml (budget included) on a stream of
 /// paper_sawtooth samples (e = 0.8, replayed with continuing time stamps, so every phase -
 /// drive, brake, coasting, friction steps - is in the mix). The benchmark time is the wall time
 /// of the solving updates only (manual timing); the counters give the distribution over the
@@ -126,11 +127,11 @@ void BM_MheUpdate(benchmark::State& state) {
   state.counters["s_per_sim_s"] = 1e-6 * total_us / std::max(1e-9, t_last - t_first);
 }
 
-// 2400 solves = 24 s of MHE nodes: the whole stream once per run.
+// 2400 solves = 96 s of 25 Hz MHE nodes: the 24 s stream four times per run.
 BENCHMARK(BM_MheUpdate)
+    ->Arg(5)
     ->Arg(10)
     ->Arg(20)
-    ->Arg(50)
     ->UseManualTime()
     ->Iterations(2400)
     ->Unit(benchmark::kMicrosecond);
