@@ -7,12 +7,18 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
+#include "motomu/harness/metrics.hpp"
+#include "motomu/harness/registry.hpp"
 #include "motomu/harness/report.hpp"
 #include "motomu/harness/runner.hpp"
 #include "motomu/harness/summary.hpp"
+#include "motomu/models/config.hpp"
 #include "motomu/models/error.hpp"
+#include "motomu/models/scenario.hpp"
+#include "motomu/models/simulation.hpp"
 
 namespace motomu::harness {
 namespace {
@@ -242,6 +248,50 @@ TEST(Runner, ShardsOfDifferentSuitesDoNotMerge) {
     EXPECT_NE(std::string(e.what()).find("different suite or settings"), std::string::npos);
   }
   for (const auto& d : {da, db, out}) fs::remove_all(d);
+}
+
+TEST(Runner, CachedTruthAndResampledSeedsEqualAFreshSimulation) {
+  // Groups in an order that makes the truth cache switch excitation and come back; every case
+  // must equal a replay on simulate() with the case's excitation and seed.
+  const Suite suite = smokeSuite();
+  SuiteRunner runner(suite);
+  const std::vector<CaseSpec> all = enumerateCases(runner.info());
+  std::map<int, std::vector<CaseSpec>> groups;
+  for (const auto& c : all) groups[c.group].push_back(c);
+  ASSERT_EQ(groups.size(), 4u);  // 2 excitations x 2 seeds
+  int checked = 0;
+  for (int g : {1, 2, 0, 3, 1}) {
+    const std::vector<CaseResult> results = runner.runTask(groups[g]);
+    ASSERT_EQ(results.size(), groups[g].size());
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      const CaseSpec& c = groups[g][i];
+      const CaseResult& r = results[i];
+      ASSERT_TRUE(r.ok) << r.message;
+      Scenario sc = Scenario::fromYamlFile(suite.scenarios[c.scenario]);
+      sc.duration = *suite.duration_s;
+      sc.setExcitation(c.excitation);
+      sc.seed = static_cast<std::uint64_t>(c.seed);
+      const SimulationResult sim = simulate(sc);
+      const EstimatorSpec& spec = suite.estimators[c.estimator];
+      auto est = estimatorRegistry().build(ConfigMap(spec.config, spec.file, spec.prefix));
+      std::vector<double> t, mu_true, mu_hat;
+      for (std::size_t k = 0; k < sim.log.samples.size(); ++k) {
+        t.push_back(sim.log.samples[k].t);
+        mu_true.push_back(sim.log.truth[k].mu_max);
+        mu_hat.push_back(est->update(sim.log.samples[k]).mu_max);
+      }
+      const RunMetrics m = computeRunMetrics(
+          t, mu_true, mu_hat, runner.info().scenarios[c.scenario].step_times, suite.metrics);
+      ASSERT_TRUE(m.rmse && r.metrics.rmse);
+      EXPECT_EQ(*r.metrics.rmse, *m.rmse) << "case " << c.id;  // bit for bit
+      ASSERT_EQ(r.metrics.windows.size(), m.windows.size());
+      for (std::size_t w = 0; w < m.windows.size(); ++w) {
+        EXPECT_EQ(r.metrics.windows[w].delay_s, m.windows[w].delay_s) << "case " << c.id;
+      }
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 10);
 }
 
 TEST(Runner, FailingSimulationIsReportedNotCounted) {

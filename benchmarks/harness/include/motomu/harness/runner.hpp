@@ -58,8 +58,10 @@ class SuiteRunner {
   ~SuiteRunner();
   const RunInfo& info() const { return info_; }
   const Suite& suite() const { return suite_; }
-  /// Runs the cases of one task (the TaskFunction of the real suite). Keeps the last
-  /// simulation so that consecutive tasks of one group simulate once.
+  /// Runs the cases of one task (the TaskFunction of the real suite). Keeps the last group's
+  /// log, so that consecutive tasks of one group simulate once, and the noise-free truth of
+  /// the last (scenario, excitation), so that another seed costs only resample() (bit-identical
+  /// to simulate(); simulate() itself when !resamplingIsExact).
   std::vector<CaseResult> runTask(const std::vector<CaseSpec>& cases);
 
  private:
