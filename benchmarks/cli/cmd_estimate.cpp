@@ -9,6 +9,8 @@
 /// counts, update time mean/p99/max and the real-time factor.
 /// Exit codes: 0 ok, 2 bad input (missing column, bad config: the message names file, line and
 /// key).
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
 #include <array>
 #include <cstdio>
@@ -19,6 +21,7 @@
 
 #include "command.hpp"
 #include "motomu/harness/registry.hpp"
+#include "motomu/models/config.hpp"
 #include "motomu/models/error.hpp"
 #include "motomu/models/estimator.hpp"
 #include "motomu/models/log.hpp"
@@ -43,7 +46,11 @@ int run(const Options& o) {
   const std::string config_path =
       o.config.empty() ? motomu::harness::estimatorConfigPath(o.estimator) : o.config;
   const motomu::MeasurementLog log = motomu::readLogCsv(o.log);
-  auto estimator = motomu::harness::estimatorRegistry().buildFromFile(config_path);
+  const YAML::Node config = motomu::loadYamlFile(config_path);
+  auto estimator =
+      motomu::harness::estimatorRegistry().build(motomu::ConfigMap(config, config_path));
+  const std::string display_name =
+      config["name"] ? config["name"].as<std::string>() : std::string(estimator->name());
 
   std::FILE* out = std::fopen(o.out.c_str(), "w");
   if (!out) throw motomu::InputError(o.out, 0, "--out", "cannot open the output file");
@@ -67,7 +74,8 @@ int run(const Options& o) {
   if (o.quiet) return 0;
 
   const size_t n = update_us.size();
-  std::cout << "estimator  " << estimator->name() << " (" << config_path << ")\n";
+  std::cout << "estimator  " << display_name << " (type " << estimator->name() << ", "
+            << config_path << ")\n";
   std::cout << "log        " << o.log << ": " << n << " samples";
   if (n > 0) {
     std::cout << ", t = " << log.samples.front().t << " .. " << log.samples.back().t << " s";

@@ -214,9 +214,13 @@ TEST(WindowNlp, SparsityIsFixedPerLengthAndCoversTheHessian) {
   const Eigen::VectorXd z = startPoint<false>(4);
   const Eigen::MatrixXd h = nlp.denseHessian(z);
   const HessianPattern p = HessianPattern::window(3, 1, 3);
-  for (Eigen::Index r = 0; r < h.rows(); ++r)
-    for (Eigen::Index c = 0; c <= r; ++c)
-      if (h(r, c) != 0.0) EXPECT_GE(p.at(static_cast<int>(r), static_cast<int>(c)), 0);
+  for (Eigen::Index r = 0; r < h.rows(); ++r) {
+    for (Eigen::Index c = 0; c <= r; ++c) {
+      if (h(r, c) != 0.0) {
+        EXPECT_GE(p.at(static_cast<int>(r), static_cast<int>(c)), 0);
+      }
+    }
+  }
 }
 
 TEST(Jet2, SecondDerivativesOfElementaryFunctions) {

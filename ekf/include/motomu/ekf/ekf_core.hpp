@@ -24,22 +24,8 @@
 #include <cmath>
 #include <unsupported/Eigen/AutoDiff>
 
-// Eigen 3.4's AutoDiffScalar has sin/cos/exp/sqrt/... but no atan, which the Magic Formula
-// needs: d atan(x) = dx / (1 + x^2). Found by ADL from the scalar-templated models. The guard
-// lets a shared header define the same overload without a clash.
-#ifndef MOTOMU_AUTODIFF_ATAN_DEFINED
-#define MOTOMU_AUTODIFF_ATAN_DEFINED
-namespace Eigen {
-template <typename DerType>
-inline AutoDiffScalar<typename internal::remove_all<DerType>::type::PlainObject> atan(
-    const AutoDiffScalar<DerType>& x) {
-  using Plain = typename internal::remove_all<DerType>::type::PlainObject;
-  using std::atan;
-  const auto v = x.value();
-  return AutoDiffScalar<Plain>(atan(v), Plain(x.derivatives() * (1.0 / (1.0 + v * v))));
-}
-}  // namespace Eigen
-#endif
+// atan of Eigen::AutoDiffScalar (missing in Eigen 3.4) comes with the shared models:
+// motomu::detail::mfAtan in models/tyre_impl.hpp.
 
 namespace motomu::ekf {
 

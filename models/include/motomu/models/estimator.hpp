@@ -48,6 +48,8 @@ class Estimator {
  public:
   virtual ~Estimator() = default;
   virtual Estimate update(const Sample& sample) = 0;
+  /// The registered type ("ekf-paper", "ekf", "mhe"). A config's display name (`name:`) is
+  /// the caller's (suites, `motomu estimate`); it does not change the estimator.
   virtual std::string_view name() const = 0;
 };
 
