@@ -7,10 +7,6 @@
 
 namespace motomu::ekf {
 
-namespace {
-bool plausibleOmega(double w) { return std::isfinite(w) && std::abs(w) < 1e3; }
-}  // namespace
-
 JointEkf::JointEkf(const EstimatorModel& model, const EkfOptions& options)
     : options_(options),
       model_(model),
@@ -63,8 +59,7 @@ Estimate JointEkf::finish(const Sample& s, EstimateStatus status, const char* de
   e.omega2 = filter_.ekf.x(joint::kOmega2);
   e.status = status;
   e.detail = detail;
-  e.update_us =
-      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+  e.update_us = microsecondsSince(start);
   last_ = e;
   return e;
 }
@@ -76,61 +71,34 @@ Estimate JointEkf::update(const Sample& s) {
       initialise(s);
       return finish(s, EstimateStatus::kOk, "", start);
     }
-    ++counters_.missing;
-    Estimate e = last_;
-    e.status = EstimateStatus::kMissing;
-    e.detail = "time";
-    e.update_us =
-        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
-    return e;
+    return repeatForMissingTime(last_, &counters_, start);
   }
   double dt = s.t - t_prev_;
   t_prev_ = s.t;
   ++counters_.updates;
 
-  // The torques held over the interval (t_prev, t] are the previous sample's (zero-order
-  // hold, as the plant applies them); this sample's torques act over the next interval.
-  // Invalid torques fall back to the last valid value.
-  const double t1_held = t1_, t2_held = t2_;
-  const int c1 = InputConditioner::conditionTorque(s.T1, options_.torque_limit, &t1_);
-  const int c2 = InputConditioner::conditionTorque(s.T2, options_.torque_limit, &t2_);
-  const bool bad_torque = c1 == 2 || c2 == 2;
-  const bool missing_torque = c1 == 1 || c2 == 1;
-  if (bad_torque) ++counters_.bad_torque;
+  // Zero-order hold: the previous sample's torques act over (t_prev, t] (holdTorques).
+  const HeldTorques torques = holdTorques(s, options_.torque_limit, &t1_, &t2_, &counters_);
 
   if (dt > options_.max_gap) {
-    // No prediction across a long gap: v_x restarts from the wheel speeds (vx_sigma0), the
-    // wheel states from their measurements, uncorrelated; mu_max is kept with its variance
-    // grown by q_mu dt.
-    ++counters_.gaps;
+    // No prediction across a long gap (restartAfterGap); the wheel states restart from their
+    // measurements, uncorrelated.
     auto& x = filter_.ekf.x;
     auto& p = filter_.ekf.P;
-    p(joint::kMu, joint::kMu) += options_.q_mu * dt;
-    if (plausibleOmega(s.omega1) || plausibleOmega(s.omega2)) {
-      x(joint::kVx) = initialSpeed(s, bike_);
-      p.row(joint::kVx).setZero();
-      p.col(joint::kVx).setZero();
-      p(joint::kVx, joint::kVx) = options_.vx_sigma0 * options_.vx_sigma0;
-    } else {
-      p(joint::kVx, joint::kVx) += options_.q_vx * dt;
-    }
+    restartAfterGap(x, p, joint::kVx, joint::kMu, s, bike_, options_, dt, &counters_);
     const double w[2] = {s.omega1, s.omega2};
     const int idx[2] = {joint::kOmega1, joint::kOmega2};
     const int meas[2] = {joint::kOmega1Meas, joint::kOmega2Meas};
     for (int i = 0; i < 2; ++i) {
-      if (!plausibleOmega(w[i])) continue;
-      x(idx[i]) = w[i];
-      p.row(idx[i]).setZero();
-      p.col(idx[i]).setZero();
-      p(idx[i], idx[i]) = filter_.r(meas[i], meas[i]);
+      if (plausibleOmega(w[i])) reinitialiseState(x, p, idx[i], w[i], filter_.r(meas[i], meas[i]));
     }
     dt = 0.0;
   }
 
   ModelInput u;
   u.dt = dt;
-  u.torque_front = t1_held;
-  u.torque_rear = t2_held;
+  u.torque_front = torques.t1;
+  u.torque_rear = torques.t2;
   const WheelLoads<double> loads = inputs_.loads();
   u.fz_front = loads.front;
   u.fz_rear = loads.rear;
@@ -159,25 +127,13 @@ Estimate JointEkf::update(const Sample& s) {
   if (res.report.gated & (1u << joint::kOmega2Meas)) ++counters_.gated_omega2;
   if (res.report.missing) ++counters_.missing;
   if (res.clamped) ++counters_.clamped;
-  if (res.report.gated || bad_torque) ++counters_.gated;
+  const bool gated = res.report.gated || torques.bad;
+  if (gated) ++counters_.gated;
 
-  EstimateStatus status = EstimateStatus::kOk;
   const char* detail = "";
-  if (res.reset) {
-    ++counters_.resets;
-    status = EstimateStatus::kFailed;
-    detail = "reset";
-  } else if (!res.report.ok) {
-    status = EstimateStatus::kFailed;
-    detail = "no-update";
-  } else if (hold) {
-    status = EstimateStatus::kHold;
-    detail = standstill ? "standstill" : "lock";
-  } else if (res.report.gated || bad_torque) {
-    status = EstimateStatus::kGated;
-  } else if (res.report.missing || missing_torque) {
-    status = EstimateStatus::kMissing;
-  }
+  const EstimateStatus status =
+      stepStatus(res, hold, standstill ? "standstill" : "lock", gated,
+                 res.report.missing || torques.missing, &detail, &counters_);
   return finish(s, status, detail, start);
 }
 

@@ -8,11 +8,6 @@
 
 namespace motomu::ekf {
 
-namespace {
-/// A wheel-speed value usable for initialisation / display (not absurd).
-bool plausibleOmega(double w) { return std::isfinite(w) && std::abs(w) < 1e3; }
-}  // namespace
-
 PaperEkf::PaperEkf(const EstimatorModel& model, const EkfOptions& options)
     : options_(options),
       front_(model, Wheel::kFront, options.free_wheel_inertia),
@@ -113,8 +108,7 @@ Estimate PaperEkf::finish(const Sample& s, EstimateStatus status, const char* de
   e.omega2 = active_ == Wheel::kFront ? omega_other_ : w_active;
   e.status = status;
   e.detail = detail;
-  e.update_us =
-      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+  e.update_us = microsecondsSince(start);
   last_ = e;
   return e;
 }
@@ -126,31 +120,17 @@ Estimate PaperEkf::update(const Sample& s) {
       initialise(s);
       return finish(s, EstimateStatus::kOk, "", start);
     }
-    // No usable time: nothing to predict, repeat the last estimate.
-    ++counters_.missing;
-    Estimate e = last_;
-    e.status = EstimateStatus::kMissing;
-    e.detail = "time";
-    e.update_us =
-        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
-    return e;
+    return repeatForMissingTime(last_, &counters_, start);
   }
   double dt = s.t - t_prev_;
   t_prev_ = s.t;
   ++counters_.updates;
 
-  // The torques held over the interval (t_prev, t] are the previous sample's (zero-order
-  // hold, as the plant applies them); this sample's torques act over the next interval.
-  // Invalid torques fall back to the last valid value.
-  const double t1_held = t1_, t2_held = t2_;
-  const int c1 = InputConditioner::conditionTorque(s.T1, options_.torque_limit, &t1_);
-  const int c2 = InputConditioner::conditionTorque(s.T2, options_.torque_limit, &t2_);
-  const bool bad_torque = c1 == 2 || c2 == 2;
-  const bool missing_torque = c1 == 1 || c2 == 1;
-  if (bad_torque) ++counters_.bad_torque;
+  // Zero-order hold: the previous sample's torques act over (t_prev, t] (holdTorques).
+  const HeldTorques torques = holdTorques(s, options_.torque_limit, &t1_, &t2_, &counters_);
 
   // Structure selection and hand-over.
-  const Mode mode = selectMode(t1_held, t2_held);
+  const Mode mode = selectMode(torques.t1, torques.t2);
   const Wheel want =
       mode == Mode::kDrive ? Wheel::kRear : (mode == Mode::kBrake ? Wheel::kFront : active_);
   if (want != active_) handOver(want, s);
@@ -165,35 +145,23 @@ Estimate PaperEkf::update(const Sample& s) {
     ++(active_ == Wheel::kFront ? counters_.gated_omega2 : counters_.gated_omega1);
   }
 
-  // A long gap: no prediction across it. v_x restarts from the wheel speeds (vx_sigma0) and
-  // the wheel state from its measurement, uncorrelated; mu_max is kept with its variance grown
-  // by q_mu dt (random walk over the gap).
+  // A long gap: no prediction across it (restartAfterGap); the wheel state restarts from its
+  // measurement, uncorrelated.
   if (dt > options_.max_gap) {
-    ++counters_.gaps;
     auto& x = filter_.ekf.x;
     auto& p = filter_.ekf.P;
-    p(wheel::kMu, wheel::kMu) += options_.q_mu * dt;
-    if (plausibleOmega(s.omega1) || plausibleOmega(s.omega2)) {
-      x(wheel::kVx) = initialSpeed(s, bike_);
-      p.row(wheel::kVx).setZero();
-      p.col(wheel::kVx).setZero();
-      p(wheel::kVx, wheel::kVx) = options_.vx_sigma0 * options_.vx_sigma0;
-    } else {
-      p(wheel::kVx, wheel::kVx) += options_.q_vx * dt;
-    }
+    restartAfterGap(x, p, wheel::kVx, wheel::kMu, s, bike_, options_, dt, &counters_);
     if (plausibleOmega(w_meas)) {
-      x(wheel::kOmega) = w_meas;
-      p.row(wheel::kOmega).setZero();
-      p.col(wheel::kOmega).setZero();
-      p(wheel::kOmega, wheel::kOmega) = filter_.r(wheel::kOmegaMeas, wheel::kOmegaMeas);
+      reinitialiseState(x, p, wheel::kOmega, w_meas,
+                        filter_.r(wheel::kOmegaMeas, wheel::kOmegaMeas));
     }
     dt = 0.0;
   }
 
   ModelInput u;
   u.dt = dt;
-  u.torque_front = active_ == Wheel::kFront ? t1_held : 0.0;
-  u.torque_rear = active_ == Wheel::kRear ? t2_held : 0.0;
+  u.torque_front = active_ == Wheel::kFront ? torques.t1 : 0.0;
+  u.torque_rear = active_ == Wheel::kRear ? torques.t2 : 0.0;
   const WheelLoads<double> loads = inputs_.loads();
   u.fz_front = loads.front;
   u.fz_rear = loads.rear;
@@ -225,26 +193,13 @@ Estimate PaperEkf::update(const Sample& s) {
   if (missing) ++counters_.missing;
   if (res.clamped) ++counters_.clamped;
 
-  const bool gated = res.report.gated || bad_torque || other_absurd;
+  const bool gated = res.report.gated || torques.bad || other_absurd;
   if (gated) ++counters_.gated;
 
-  EstimateStatus status = EstimateStatus::kOk;
   const char* detail = "";
-  if (res.reset) {
-    ++counters_.resets;
-    status = EstimateStatus::kFailed;
-    detail = "reset";
-  } else if (!res.report.ok) {
-    status = EstimateStatus::kFailed;
-    detail = "no-update";
-  } else if (hold) {
-    status = EstimateStatus::kHold;
-    detail = standstill ? "standstill" : (locked ? "lock" : (settling ? "switch" : "coast"));
-  } else if (gated) {
-    status = EstimateStatus::kGated;
-  } else if (missing || missing_torque) {
-    status = EstimateStatus::kMissing;
-  }
+  const EstimateStatus status = stepStatus(
+      res, hold, standstill ? "standstill" : (locked ? "lock" : (settling ? "switch" : "coast")),
+      gated, missing || torques.missing, &detail, &counters_);
   return finish(s, status, detail, start);
 }
 

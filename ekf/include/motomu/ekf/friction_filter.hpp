@@ -7,6 +7,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -88,6 +89,100 @@ inline double initialSpeed(const Sample& s, const BikeParameters& bike) {
 inline double measuredSlip(double omega, double radius, double vx, double v_min) {
   if (!std::isfinite(omega)) return 0.0;
   return longitudinalSlip(omega, radius, vx, v_min);
+}
+
+/// A wheel speed that can seed a state: finite and |omega| < 1000 rad/s.
+inline bool plausibleOmega(double w) { return std::isfinite(w) && std::abs(w) < 1e3; }
+
+/// Wall time since `start` in microseconds (Estimate::update_us).
+inline double microsecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
+/// A sample without a usable time stamp (NaN, not after the previous one): nothing to predict,
+/// the last estimate is repeated with status `missing`, detail "time".
+inline Estimate repeatForMissingTime(const Estimate& last, FilterCounters* counters,
+                                     std::chrono::steady_clock::time_point start) {
+  ++counters->missing;
+  Estimate e = last;
+  e.status = EstimateStatus::kMissing;
+  e.detail = "time";
+  e.update_us = microsecondsSince(start);
+  return e;
+}
+
+/// The torques acting over the interval (t_prev, t] of one sample.
+struct HeldTorques {
+  double t1 = 0.0, t2 = 0.0;  ///< N m, front brake and rear drive torque held over the interval
+  bool bad = false;           ///< a channel was Inf or beyond the limit (last valid kept)
+  bool missing = false;       ///< a channel was NaN (last valid kept)
+};
+
+/// Zero-order hold, as the plant applies the torques: the interval (t_prev, t] gets the
+/// previous sample's torques (*t1, *t2 on entry); this sample's valid torques replace them for
+/// the next interval, invalid ones keep the last valid value.
+inline HeldTorques holdTorques(const Sample& s, double limit, double* t1, double* t2,
+                               FilterCounters* counters) {
+  HeldTorques h;
+  h.t1 = *t1;
+  h.t2 = *t2;
+  const int c1 = InputConditioner::conditionTorque(s.T1, limit, t1);
+  const int c2 = InputConditioner::conditionTorque(s.T2, limit, t2);
+  h.bad = c1 == 2 || c2 == 2;
+  h.missing = c1 == 1 || c2 == 1;
+  if (h.bad) ++counters->bad_torque;
+  return h;
+}
+
+/// Sets state i to `value` with variance `var`, uncorrelated with the others.
+template <class State, class Cov>
+void reinitialiseState(State& x, Cov& p, int i, double value, double var) {
+  x(i) = value;
+  p.row(i).setZero();
+  p.col(i).setZero();
+  p(i, i) = var;
+}
+
+/// After a sample gap longer than max_gap (no prediction across it): mu_max kept with its
+/// variance grown by q_mu dt (random walk over the gap); v_x restarts from the wheel speeds
+/// with vx_sigma0 if any wheel speed is plausible, else keeps its value with q_vx dt added.
+/// The caller re-initialises its wheel states from their measurements.
+template <class State, class Cov>
+void restartAfterGap(State& x, Cov& p, int vx_index, int mu_index, const Sample& s,
+                     const BikeParameters& bike, const EkfOptions& o, double dt,
+                     FilterCounters* counters) {
+  ++counters->gaps;
+  p(mu_index, mu_index) += o.q_mu * dt;
+  if (plausibleOmega(s.omega1) || plausibleOmega(s.omega2)) {
+    reinitialiseState(x, p, vx_index, initialSpeed(s, bike), o.vx_sigma0 * o.vx_sigma0);
+  } else {
+    p(vx_index, vx_index) += o.q_vx * dt;
+  }
+}
+
+/// The status of a filter step, in this order: failed ("reset": the last good state was
+/// restored; "no-update"), hold (`hold_detail`), gated, missing, ok. Counts resets.
+template <class StepResult>
+EstimateStatus stepStatus(const StepResult& res, bool hold, const char* hold_detail, bool gated,
+                          bool missing, const char** detail, FilterCounters* counters) {
+  *detail = "";
+  if (res.reset) {
+    ++counters->resets;
+    *detail = "reset";
+    return EstimateStatus::kFailed;
+  }
+  if (!res.report.ok) {
+    *detail = "no-update";
+    return EstimateStatus::kFailed;
+  }
+  if (hold) {
+    *detail = hold_detail;
+    return EstimateStatus::kHold;
+  }
+  if (gated) return EstimateStatus::kGated;
+  if (missing) return EstimateStatus::kMissing;
+  return EstimateStatus::kOk;
 }
 
 /// The guarded EKF step of one structure (model type). The mu_max state is the last one.
