@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_runner.hpp"
 #include "motomu/models/log.hpp"
 #include "motomu/models/scenario.hpp"
 #include "motomu/models/simulation.hpp"
@@ -22,23 +23,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CommandResult {
-  int exit_code = -1;
-  std::string output;  ///< stdout and stderr
-};
-
-CommandResult runCli(const std::string& args) {
-  const std::string cmd = std::string(MOTOMU_CLI) + " " + args + " 2>&1";
-  CommandResult r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return r;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) r.output.append(buf, n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using CommandResult = test_support::CliResult;
+using test_support::runCli;
 
 std::vector<std::string> readLines(const std::string& path) {
   std::ifstream in(path);
@@ -73,10 +59,10 @@ TEST_F(EstimateCli, WritesOneRowPerSampleForEachShippedEkf) {
     const std::string out = path("est_" + name + ".csv");
     const CommandResult r =
         runCli("estimate --log " + path("log.csv") + " --estimator " + name + " --out " + out);
-    ASSERT_EQ(r.exit_code, 0) << r.output;
-    EXPECT_NE(r.output.find("final"), std::string::npos) << r.output;
-    EXPECT_NE(r.output.find("update_us"), std::string::npos) << r.output;
-    EXPECT_NE(r.output.find("gated"), std::string::npos) << r.output;
+    ASSERT_EQ(r.exit_code, 0) << r.all();
+    EXPECT_NE(r.all().find("final"), std::string::npos) << r.all();
+    EXPECT_NE(r.all().find("update_us"), std::string::npos) << r.all();
+    EXPECT_NE(r.all().find("gated"), std::string::npos) << r.all();
     const std::vector<std::string> lines = readLines(out);
     ASSERT_EQ(lines.size(), samples_ + 1);
     EXPECT_EQ(lines[0], "t,mu_max,mu_sigma,vx,omega1,omega2,status,update_us");
@@ -132,25 +118,25 @@ TEST_F(EstimateCli, LogMissingAColumnIsAClearError) {
   bad.close();
   const CommandResult r =
       runCli("estimate --log " + path("no_omega2.csv") + " --estimator ekf --out " + path("x.csv"));
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("omega2"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("no_omega2.csv"), std::string::npos) << r.output;
+  EXPECT_EQ(r.exit_code, 2) << r.all();
+  EXPECT_NE(r.all().find("omega2"), std::string::npos) << r.all();
+  EXPECT_NE(r.all().find("no_omega2.csv"), std::string::npos) << r.all();
 }
 
 TEST_F(EstimateCli, BadEstimatorArgumentsAreClearErrors) {
   CommandResult r = runCli("estimate --log " + path("log.csv") +
                            " --estimator no-such-filter --out " + path("x.csv"));
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("no-such-filter"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("ekf-paper"), std::string::npos) << r.output;  // lists the names
+  EXPECT_EQ(r.exit_code, 2) << r.all();
+  EXPECT_NE(r.all().find("no-such-filter"), std::string::npos) << r.all();
+  EXPECT_NE(r.all().find("ekf-paper"), std::string::npos) << r.all();  // lists the names
 
   r = runCli("estimate --log " + path("log.csv") + " --out " + path("x.csv"));
-  EXPECT_NE(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("--estimator"), std::string::npos) << r.output;
+  EXPECT_NE(r.exit_code, 0) << r.all();
+  EXPECT_NE(r.all().find("--estimator"), std::string::npos) << r.all();
 
   r = runCli("estimate --log " + path("log.csv") + " --estimator ekf --config " + MOTOMU_DATA_DIR +
              "/benchmarks/estimators/ekf.yaml --out " + path("x.csv"));
-  EXPECT_NE(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.exit_code, 0) << r.all();
 
   // A config with a bad option: exit 2, the message names the key.
   std::ofstream cfg(path("bad.yaml"));
@@ -158,9 +144,9 @@ TEST_F(EstimateCli, BadEstimatorArgumentsAreClearErrors) {
   cfg.close();
   r = runCli("estimate --log " + path("log.csv") + " --config " + path("bad.yaml") + " --out " +
              path("x.csv"));
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("options.q_mu"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("bad.yaml:4"), std::string::npos) << r.output;
+  EXPECT_EQ(r.exit_code, 2) << r.all();
+  EXPECT_NE(r.all().find("options.q_mu"), std::string::npos) << r.all();
+  EXPECT_NE(r.all().find("bad.yaml:4"), std::string::npos) << r.all();
 }
 
 }  // namespace

@@ -2,8 +2,6 @@
 /// Runs `motomu simulate` (MOTOMU_CLI): the log header and row count, the summary, the
 /// --excitation / --seed overrides, and exit code 2 with a file/line/key message on bad input.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -11,6 +9,7 @@
 #include <sstream>
 #include <string>
 
+#include "cli_runner.hpp"
 #include "motomu/models/log.hpp"
 
 namespace motomu {
@@ -18,33 +17,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int exit_code;
-  std::string out;
-  std::string err;
-};
+using test_support::CliResult;
+using test_support::readTextFile;
 
-fs::path tempDir() {
-  const fs::path d = fs::temp_directory_path() /
-                     ("motomu_test_simulate_cli_" + std::to_string(static_cast<long>(::getpid())));
-  fs::create_directories(d);
-  return d;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-Result run(const std::string& args) {
-  const fs::path d = tempDir();
-  const std::string cmd = std::string("'") + MOTOMU_CLI + "' " + args + " >'" +
-                          (d / "out.txt").string() + "' 2>'" + (d / "err.txt").string() + "'";
-  const int status = std::system(cmd.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(d / "out.txt"), slurp(d / "err.txt")};
-}
+fs::path tempDir() { return test_support::scratchDir("test_simulate_cli"); }
 
 /// A short sawtooth with one friction step, next to the shipped data (default bike/tyres).
 std::string shortScenario() {
@@ -61,7 +37,8 @@ std::string shortScenario() {
 
 TEST(SimulateCli, WritesTheLogAndPrintsTheSummary) {
   const std::string out = (tempDir() / "log.csv").string();
-  const Result r = run("simulate '" + shortScenario() + "' --out '" + out + "'");
+  const CliResult r =
+      test_support::runCli("simulate '" + shortScenario() + "' --out '" + out + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::ifstream in(out);
   std::string header;
@@ -83,11 +60,12 @@ TEST(SimulateCli, WritesTheLogAndPrintsTheSummary) {
 
 TEST(SimulateCli, ExcitationAndSeedOverrides) {
   const std::string a = (tempDir() / "a.csv").string(), b = (tempDir() / "b.csv").string();
-  const Result ra = run("simulate '" + shortScenario() + "' --out '" + a + "' --excitation 0.5");
+  const CliResult ra =
+      test_support::runCli("simulate '" + shortScenario() + "' --out '" + a + "' --excitation 0.5");
   ASSERT_EQ(ra.exit_code, 0) << ra.err;
   EXPECT_NE(ra.out.find("e = 0.500"), std::string::npos) << ra.out;
-  const Result rb = run("simulate '" + shortScenario() + "' --out '" + b +
-                        "' --excitation 0.5 --seed 9 --no-truth");
+  const CliResult rb = test_support::runCli("simulate '" + shortScenario() + "' --out '" + b +
+                                            "' --excitation 0.5 --seed 9 --no-truth");
   ASSERT_EQ(rb.exit_code, 0) << rb.err;
   EXPECT_NE(rb.out.find("seed 9"), std::string::npos) << rb.out;
   const MeasurementLog la = readLogCsv(a), lb = readLogCsv(b);
@@ -100,11 +78,11 @@ TEST(SimulateCli, ExcitationAndSeedOverrides) {
 TEST(SimulateCli, ScaleOverridesThePlantTyresAndIsShown) {
   const std::string a = (tempDir() / "scale_a.csv").string();
   const std::string b = (tempDir() / "scale_b.csv").string();
-  const Result ra = run("simulate '" + shortScenario() + "' --out '" + a + "'");
+  const CliResult ra = test_support::runCli("simulate '" + shortScenario() + "' --out '" + a + "'");
   ASSERT_EQ(ra.exit_code, 0) << ra.err;
   EXPECT_EQ(ra.out.find("scaling"), std::string::npos) << ra.out;  // nothing scaled
-  const Result rb = run("simulate '" + shortScenario() + "' --out '" + b +
-                        "' --scale LKX=0.8 --scale rear:LCX=1.1");
+  const CliResult rb = test_support::runCli("simulate '" + shortScenario() + "' --out '" + b +
+                                            "' --scale LKX=0.8 --scale rear:LCX=1.1");
   ASSERT_EQ(rb.exit_code, 0) << rb.err;
   EXPECT_NE(rb.out.find("LCX 1/1.1 LKX 0.8/0.8 (front/rear)"), std::string::npos) << rb.out;
   const MeasurementLog la = readLogCsv(a), lb = readLogCsv(b);
@@ -113,13 +91,14 @@ TEST(SimulateCli, ScaleOverridesThePlantTyresAndIsShown) {
 
   const std::string out = (tempDir() / "never_scale.csv").string();
   for (const char* bad : {"LMUX=0.5", "LKX", "LKX=abc", "middle:LKX=1", "LQQ=1"}) {
-    const Result r =
-        run("simulate '" + shortScenario() + "' --out '" + out + "' --scale '" + bad + "'");
+    const CliResult r = test_support::runCli("simulate '" + shortScenario() + "' --out '" + out +
+                                             "' --scale '" + bad + "'");
     EXPECT_EQ(r.exit_code, 2) << bad;
     EXPECT_NE(r.err.find("--scale"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(out));
   }
-  const Result mux = run("simulate '" + shortScenario() + "' --out '" + out + "' --scale LMUX=0.5");
+  const CliResult mux = test_support::runCli("simulate '" + shortScenario() + "' --out '" + out +
+                                             "' --scale LMUX=0.5");
   EXPECT_NE(mux.err.find("friction schedule"), std::string::npos) << mux.err;
 }
 
@@ -127,20 +106,22 @@ TEST(SimulateCli, BadInputExitsWithTwoAndNamesFileLineKey) {
   const std::string out = (tempDir() / "never.csv").string();
   const std::string bad =
       std::string(MOTOMU_TEST_DATA_DIR) + "/scenarios_broken/unknown_nested_key.yaml";
-  const Result r = run("simulate '" + bad + "' --out '" + out + "'");
+  const CliResult r = test_support::runCli("simulate '" + bad + "' --out '" + out + "'");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("unknown_nested_key.yaml:5"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("key 'sensors.noise.omgea1'"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
 
-  const Result e = run("simulate '" + shortScenario() + "' --out '" + out + "' --excitation 2");
+  const CliResult e =
+      test_support::runCli("simulate '" + shortScenario() + "' --out '" + out + "' --excitation 2");
   EXPECT_EQ(e.exit_code, 2);
   EXPECT_NE(e.err.find("--excitation"), std::string::npos) << e.err;
 
-  const Result missing = run("simulate '" + shortScenario() + "'");  // no --out
+  const CliResult missing = test_support::runCli("simulate '" + shortScenario() + "'");  // no --out
   EXPECT_NE(missing.exit_code, 0);
 
-  const Result nofile = run("simulate /nonexistent/scenario.yaml --out '" + out + "'");
+  const CliResult nofile =
+      test_support::runCli("simulate /nonexistent/scenario.yaml --out '" + out + "'");
   EXPECT_EQ(nofile.exit_code, 2);
   EXPECT_NE(nofile.err.find("/nonexistent/scenario.yaml"), std::string::npos) << nofile.err;
 }

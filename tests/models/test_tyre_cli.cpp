@@ -3,7 +3,6 @@
 /// matches the library bit for bit; a dry/wet curve; bad input gives exit code 2 and a message
 /// naming file, line and column.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -13,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_runner.hpp"
 #include "motomu/models/tyre.hpp"
 
 namespace motomu {
@@ -20,33 +20,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int exit_code;
-  std::string out;  ///< stdout
-  std::string err;  ///< stderr
-};
+using test_support::CliResult;
+using test_support::readTextFile;
 
-fs::path tempDir() {
-  const fs::path d = fs::temp_directory_path() /
-                     ("motomu_test_tyre_cli_" + std::to_string(static_cast<long>(::getpid())));
-  fs::create_directories(d);
-  return d;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-Result run(const std::string& args) {
-  const fs::path d = tempDir();
-  const std::string cmd = std::string("'") + MOTOMU_CLI + "' " + args + " >'" +
-                          (d / "out.txt").string() + "' 2>'" + (d / "err.txt").string() + "'";
-  const int status = std::system(cmd.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(d / "out.txt"), slurp(d / "err.txt")};
-}
+fs::path tempDir() { return test_support::scratchDir("test_tyre_cli"); }
 
 std::string writeFile(const std::string& name, const std::string& text) {
   const fs::path p = tempDir() / name;
@@ -72,7 +49,8 @@ TEST(TyreCli, PointsMatchTheLibraryExactly) {
                                     "3000,-0.3,0.05,10,200000\r\n"
                                     "\n"
                                     "9000,-1,0,-5,0\n");
-  const Result r = run("tyre --tir '" + kTir + "' --points '" + pts + "' --scale LMUX=0.7");
+  const CliResult r =
+      test_support::runCli("tyre --tir '" + kTir + "' --points '" + pts + "' --scale LMUX=0.7");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto out = lines(r.out);
   ASSERT_EQ(out.size(), 4u) << r.out;
@@ -99,12 +77,12 @@ TEST(TyreCli, PointsMatchTheLibraryExactly) {
 
 TEST(TyreCli, CurveDryVersusWet) {
   const std::string tir = std::string(MOTOMU_DATA_DIR) + "/data/tyres/rear_180_55_ZR17.tir";
-  const Result dry = run("tyre --tir '" + tir +
-                         "' --curve --fz 1600 --kappa-min -0.2 "
-                         "--kappa-max 0.2 --n 5");
-  const Result wet = run("tyre --tir '" + tir +
-                         "' --curve --fz 1600 --kappa-min -0.2 "
-                         "--kappa-max 0.2 --n 5 --scale LMUX=0.4 --simplified");
+  const CliResult dry = test_support::runCli("tyre --tir '" + tir +
+                                             "' --curve --fz 1600 --kappa-min -0.2 "
+                                             "--kappa-max 0.2 --n 5");
+  const CliResult wet = test_support::runCli("tyre --tir '" + tir +
+                                             "' --curve --fz 1600 --kappa-min -0.2 "
+                                             "--kappa-max 0.2 --n 5 --scale LMUX=0.4 --simplified");
   ASSERT_EQ(dry.exit_code, 0) << dry.err;
   ASSERT_EQ(wet.exit_code, 0) << wet.err;
   const auto d = lines(dry.out), w = lines(wet.out);
@@ -131,7 +109,7 @@ TEST(TyreCli, CurveDryVersusWet) {
 TEST(TyreCli, BadPointsFileExitsTwoNamingFileLineAndColumn) {
   const std::string pts =
       writeFile("bad.csv", "Fz,kappa,gamma,Vx,P\n1000,0.1,0,10,0\n1000,abc,0,10,0\n");
-  const Result r = run("tyre --tir '" + kTir + "' --points '" + pts + "'");
+  const CliResult r = test_support::runCli("tyre --tir '" + kTir + "' --points '" + pts + "'");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find(pts + ":3: key 'kappa': expected a finite number in column 2, got 'abc'"),
             std::string::npos)
@@ -139,21 +117,22 @@ TEST(TyreCli, BadPointsFileExitsTwoNamingFileLineAndColumn) {
   EXPECT_EQ(r.out, "") << "no partial output";
 
   const std::string hdr = writeFile("hdr.csv", "Fz,kappa,gamma,Vx\n1000,0.1,0,10\n");
-  const Result h = run("tyre --tir '" + kTir + "' --points '" + hdr + "'");
+  const CliResult h = test_support::runCli("tyre --tir '" + kTir + "' --points '" + hdr + "'");
   EXPECT_EQ(h.exit_code, 2);
   EXPECT_NE(h.err.find(hdr + ":1: expected the header 'Fz,kappa,gamma,Vx,P'"), std::string::npos)
       << h.err;
 
   const std::string cols = writeFile("cols.csv", "Fz,kappa,gamma,Vx,P\n1000,0.1,0,10\n");
-  const Result c = run("tyre --tir '" + kTir + "' --points '" + cols + "'");
+  const CliResult c = test_support::runCli("tyre --tir '" + kTir + "' --points '" + cols + "'");
   EXPECT_EQ(c.exit_code, 2);
   EXPECT_NE(c.err.find(cols + ":2: expected 5 comma-separated values"), std::string::npos) << c.err;
 
-  const Result s = run("tyre --tir '" + kTir + "' --points '" + cols + "' --scale LMUY=0.5");
+  const CliResult s =
+      test_support::runCli("tyre --tir '" + kTir + "' --points '" + cols + "' --scale LMUY=0.5");
   EXPECT_EQ(s.exit_code, 2);
   EXPECT_NE(s.err.find("unknown scaling factor 'LMUY'"), std::string::npos) << s.err;
 
-  const Result t = run("tyre --tir /nonexistent.tir --points '" + cols + "'");
+  const CliResult t = test_support::runCli("tyre --tir /nonexistent.tir --points '" + cols + "'");
   EXPECT_EQ(t.exit_code, 2);
   EXPECT_NE(t.err.find("/nonexistent.tir: cannot open"), std::string::npos) << t.err;
 }
