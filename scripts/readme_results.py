@@ -43,13 +43,20 @@ def main():
         fail(f"{readme}: expected one line `{BEGIN}` followed by one line `{END}`")
     head = text[: text.index(BEGIN) + len(BEGIN)]
     tail = text[text.index(END):]
-    try:
-        commit = subprocess.run(["git", "-C", str(readme.parent), "rev-parse", "--short", "HEAD"],
-                                capture_output=True, text=True, check=True).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        commit = "unknown"
+    # Provenance: the commit and path of the checkout the results were written in.
+    def git(*args):
+        try:
+            return subprocess.run(["git", "-C", str(out.resolve()), *args], capture_output=True,
+                                  text=True, check=True).stdout.strip()
+        except (OSError, subprocess.CalledProcessError):
+            return ""
+    commit = git("rev-parse", "--short", "HEAD") or "unknown"
+    top = git("rev-parse", "--show-toplevel")
+    shown = out.resolve() / "comparison.md"
+    if top:
+        shown = shown.relative_to(pathlib.Path(top).resolve())
     line = (f"Wall time {summary['wall_time_s']:.0f} s with `--jobs {summary['jobs']}` "
-            f"(commit {commit}, `{out / 'comparison.md'}`):")
+            f"(commit {commit}, `{shown}`):")
     block = f"\n{line}\n\n{table}\n"
     readme.write_text(head + block + tail)
     print(f"{readme}: results block replaced from {out}")

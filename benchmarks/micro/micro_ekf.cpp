@@ -15,40 +15,15 @@
 #include "motomu/ekf/register.hpp"
 #include "motomu/harness/registry.hpp"
 #include "motomu/models/estimator_factory.hpp"
-#include "motomu/models/scenario.hpp"
-#include "motomu/models/simulation.hpp"
+#include "sawtooth_stream.hpp"
 
 namespace {
 
-/// 24 s of paper_sawtooth samples (two friction levels, six drive/brake pairs).
-const std::vector<motomu::Sample>& samples() {
-  static const std::vector<motomu::Sample> s = [] {
-    motomu::Scenario sc = motomu::Scenario::fromYamlFile(
-        motomu::dataPath("benchmarks/scenarios/paper_sawtooth.yaml"));
-    sc.duration = 24.0;
-    sc.setExcitation(0.8);
-    return motomu::simulate(sc).log.samples;
-  }();
-  return s;
-}
-
 void estimatorUpdate(benchmark::State& state, const std::string& name) {
-  const std::vector<motomu::Sample>& stream = samples();
   auto estimator = motomu::harness::estimatorRegistry().buildFromFile(
       motomu::harness::estimatorConfigPath(name));
-  // Replays the stream with continuing time stamps so the filter never sees a restart.
-  const double period = stream.back().t - stream.front().t + (stream[1].t - stream[0].t);
-  size_t k = 0;
-  double offset = 0.0;
-  for (auto _ : state) {
-    motomu::Sample s = stream[k];
-    s.t += offset;
-    benchmark::DoNotOptimize(estimator->update(s));
-    if (++k == stream.size()) {
-      k = 0;
-      offset += period;
-    }
-  }
+  motomu::micro::LoopedStream stream;
+  for (auto _ : state) benchmark::DoNotOptimize(estimator->update(stream.next()));
   state.SetItemsProcessed(state.iterations());
 }
 

@@ -22,22 +22,9 @@
 
 #include "motomu/mhe/mhe.hpp"
 #include "motomu/models/estimator_factory.hpp"
-#include "motomu/models/scenario.hpp"
-#include "motomu/models/simulation.hpp"
+#include "sawtooth_stream.hpp"
 
 namespace {
-
-/// 24 s of paper_sawtooth samples (two friction levels, six drive/brake pairs).
-const std::vector<motomu::Sample>& samples() {
-  static const std::vector<motomu::Sample> s = [] {
-    motomu::Scenario sc = motomu::Scenario::fromYamlFile(
-        motomu::dataPath("benchmarks/scenarios/paper_sawtooth.yaml"));
-    sc.duration = 24.0;
-    sc.setExcitation(0.8);
-    return motomu::simulate(sc).log.samples;
-  }();
-  return s;
-}
 
 /// The shipped mhe.yaml with `horizon` = n.
 std::unique_ptr<motomu::mhe::MheEstimator> shipped(int n) {
@@ -70,17 +57,9 @@ double quantile(std::vector<double> v, double q) {
 
 void BM_MheUpdate(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
-  const std::vector<motomu::Sample>& stream = samples();
   auto est = shipped(n);
-  const double period = stream.back().t - stream.front().t + (stream[1].t - stream[0].t);
-  std::size_t k = 0;
-  double offset = 0.0;
-  auto next = [&]() {
-    motomu::Sample s = stream[k];
-    s.t += offset;
-    if (++k == stream.size()) k = 0, offset += period;
-    return s;
-  };
+  motomu::micro::LoopedStream stream;
+  auto next = [&stream]() { return stream.next(); };
   // Warm-up: 1 s, the window is full and in steady state.
   for (int i = 0; i < 1000; ++i) est->update(next());
   const motomu::mhe::MheStatistics before = est->statistics();

@@ -174,7 +174,9 @@ TEST(Suite, ShippedConfigWithOverrides) {
   const YAML::Node shipped = YAML::LoadFile(e.file);
   for (auto it = shipped["options"].begin(); it != shipped["options"].end(); ++it) {
     const std::string k = it->first.Scalar();
-    if (k != "q_mu") EXPECT_TRUE(e.config["options"][k].IsDefined()) << k;
+    if (k != "q_mu") {
+      EXPECT_TRUE(e.config["options"][k].IsDefined()) << k;
+    }
   }
   EXPECT_EQ(e.config["name"].as<std::string>(), "ekf-slow");
   EXPECT_FALSE(s.estimators[0].config["options"]["q_mu"].as<double>() == 0.001);

@@ -138,9 +138,12 @@ void runOracle(int horizon, ArrivalMean mean_mode, int steps, double tol) {
     ASSERT_EQ(st.status, SolveStatus::kSolved) << st.status_text << " at step " << k;
     ASSERT_LE(st.iterations, 3);  // a QP: one Newton step (plus Ipopt's convergence check)
     ASSERT_FALSE(st.arrival_fallback);
-    for (int i = 0; i < 2; ++i)
+    for (int i = 0; i < 2; ++i) {
       ASSERT_NEAR(mhe.lastNode()(i), kf.x(i), tol) << "state " << i << " step " << k;
-    if constexpr (NP > 0) ASSERT_NEAR(mhe.params()(0), kf.x(2), tol) << "param, step " << k;
+    }
+    if constexpr (NP > 0) {
+      ASSERT_NEAR(mhe.params()(0), kf.x(2), tol) << "param, step " << k;
+    }
     // The carried covariance of the last node is the KF covariance (the window keeps p
     // constant, so the KF's last random-walk increment q_p^2 is not in it).
     typename Kalman<NP>::Mat expected = kf.p;
