@@ -81,10 +81,10 @@ const CommandRegistrar kRegistrar(40, [](CLI::App& app) -> std::function<int()> 
       "run", "Run a benchmark suite (default benchmarks/suites/paper.yaml) and write the report");
   sub->add_option("suite", args->suite, "Suite YAML file (default: the paper suite)");
   sub->add_option("--out,-o", args->out, "Output directory (default: results/SUITE_NAME)");
-  sub->add_option("--seeds", args->seeds, "Override the number of Monte-Carlo seeds")
-      ->check(CLI::PositiveNumber);
-  sub->add_option("--jobs,-j", args->jobs, "Worker processes (default: number of CPUs)")
-      ->check(CLI::PositiveNumber);
+  sub->add_option("--seeds", args->seeds, "Override the number of Monte-Carlo seeds (1..100000)")
+      ->check(CLI::Range(1, 100000));
+  sub->add_option("--jobs,-j", args->jobs, "Worker processes, 1..1024 (default: number of CPUs)")
+      ->check(CLI::Range(1, 1024));
   sub->add_flag("--quick", args->quick, "Smoke profile: 2 seeds, sweep {0.4, 0.6, 0.8}");
   sub->add_option("--shard", args->shard,
                   "Run only shard K of N (K/N, 1-based) and write DIR/cases/shard-K-of-N.jsonl");

@@ -130,13 +130,18 @@ TEST_F(EstimateCli, BadEstimatorArgumentsAreClearErrors) {
   EXPECT_NE(r.all().find("no-such-filter"), std::string::npos) << r.all();
   EXPECT_NE(r.all().find("ekf-paper"), std::string::npos) << r.all();  // lists the names
 
+  // Usage errors are bad input too: status 2 (not CLI11's own codes).
   r = runCli("estimate --log " + path("log.csv") + " --out " + path("x.csv"));
-  EXPECT_NE(r.exit_code, 0) << r.all();
+  EXPECT_EQ(r.exit_code, 2) << r.all();
   EXPECT_NE(r.all().find("--estimator"), std::string::npos) << r.all();
 
   r = runCli("estimate --log " + path("log.csv") + " --estimator ekf --config " + MOTOMU_DATA_DIR +
              "/benchmarks/estimators/ekf.yaml --out " + path("x.csv"));
-  EXPECT_NE(r.exit_code, 0) << r.all();
+  EXPECT_EQ(r.exit_code, 2) << r.all();
+  EXPECT_NE(r.all().find("excludes"), std::string::npos) << r.all();
+
+  r = runCli("estimate --help");
+  EXPECT_EQ(r.exit_code, 0) << r.all();
 
   // A config with a bad option: exit 2, the message names the key.
   std::ofstream cfg(path("bad.yaml"));

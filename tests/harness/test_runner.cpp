@@ -10,6 +10,7 @@
 #include <map>
 #include <sstream>
 
+#include "cli_runner.hpp"
 #include "motomu/harness/metrics.hpp"
 #include "motomu/harness/registry.hpp"
 #include "motomu/harness/report.hpp"
@@ -336,6 +337,18 @@ TEST(Cli, RunShardsAndMergeFromTheCommandLine) {
   EXPECT_NE(
       std::system((base + "--shard 3/2 --out " + (d / "c").string() + " 2> /dev/null").c_str()), 0);
   fs::remove_all(d);
+}
+
+TEST(Cli, BadRunArgumentsExitTwoNamingTheOption) {
+  const std::string suite = std::string(MOTOMU_DATA_DIR) + "/benchmarks/suites/smoke.yaml";
+  for (const std::string bad : {"--jobs 0", "--seeds -1", "--seeds 0", "--shard 0/2", "--shard 3/2",
+                                "--shard x", "--no-such-option"}) {
+    const test_support::CliResult r =
+        test_support::runCli("run '" + suite + "' --no-figures --out /nonexistent/never " + bad);
+    EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.all();
+    const std::string option = bad.substr(0, bad.find(' '));
+    EXPECT_NE(r.err.find(option), std::string::npos) << bad << ": " << r.err;
+  }
 }
 
 }  // namespace
