@@ -76,18 +76,14 @@ void PaperEkf::handOver(Wheel to, const Sample& s) {
   const double w = to == Wheel::kFront ? s.omega1 : s.omega2;
   // The wheel that becomes inactive is displayed from its measurement from now on.
   omega_other_ = x(wheel::kOmega);
-  double var;
-  if (plausibleOmega(w)) {
-    x(wheel::kOmega) = w;
-    var = sw * sw;
-  } else {
-    x(wheel::kOmega) = x(wheel::kVx) / r;
-    var = p(wheel::kVx, wheel::kVx) / (r * r) + options_.omega_sigma0 * options_.omega_sigma0;
-  }
   // Keep the (v_x, mu_max) block with its cross covariance; the new omega is uncorrelated.
-  p.row(wheel::kOmega).setZero();
-  p.col(wheel::kOmega).setZero();
-  p(wheel::kOmega, wheel::kOmega) = var;
+  if (plausibleOmega(w)) {
+    reinitialiseState(x, p, wheel::kOmega, w, sw * sw);
+  } else {
+    reinitialiseState(
+        x, p, wheel::kOmega, x(wheel::kVx) / r,
+        p(wheel::kVx, wheel::kVx) / (r * r) + options_.omega_sigma0 * options_.omega_sigma0);
+  }
   filter_.r(wheel::kOmegaMeas, wheel::kOmegaMeas) = sw * sw;
   filter_.markGood();
   filter_.resetGateHistory();

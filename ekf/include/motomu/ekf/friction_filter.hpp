@@ -70,15 +70,18 @@ class InputConditioner {
   double ax_lo_ = -10.0, ax_hi_ = 10.0;
 };
 
-/// Initial v_x from the wheel speeds: the mean of the finite omega_i r_i (>= 0), else 0.
+/// A wheel speed that can seed a state: finite and |omega| < 1000 rad/s.
+inline bool plausibleOmega(double w) { return std::isfinite(w) && std::abs(w) < 1e3; }
+
+/// Initial v_x from the wheel speeds: the mean of the plausible omega_i r_i (>= 0), else 0.
 inline double initialSpeed(const Sample& s, const BikeParameters& bike) {
   double sum = 0.0;
   int n = 0;
-  if (std::isfinite(s.omega1) && std::abs(s.omega1) < 1e3) {
+  if (plausibleOmega(s.omega1)) {
     sum += s.omega1 * bike.radius_front;
     ++n;
   }
-  if (std::isfinite(s.omega2) && std::abs(s.omega2) < 1e3) {
+  if (plausibleOmega(s.omega2)) {
     sum += s.omega2 * bike.radius_rear;
     ++n;
   }
@@ -90,9 +93,6 @@ inline double measuredSlip(double omega, double radius, double vx, double v_min)
   if (!std::isfinite(omega)) return 0.0;
   return longitudinalSlip(omega, radius, vx, v_min);
 }
-
-/// A wheel speed that can seed a state: finite and |omega| < 1000 rad/s.
-inline bool plausibleOmega(double w) { return std::isfinite(w) && std::abs(w) < 1e3; }
 
 /// Wall time since `start` in microseconds (Estimate::update_us).
 inline double microsecondsSince(std::chrono::steady_clock::time_point start) {
