@@ -281,6 +281,24 @@ struct ShootResult {
   bool converged = false;
 };
 
+/// The planned part of a segment's record (the outcome is filled in when the ramp ends).
+SegmentResult plannedSegment(SegmentKind kind, int wheel, double t_start, double t_end,
+                             double requested, double limit_mu, const ShootResult& shot,
+                             double v_start) {
+  SegmentResult rec;
+  rec.kind = kind;
+  rec.wheel = wheel;
+  rec.t_start = t_start;
+  rec.t_end = t_end;
+  rec.requested = requested;
+  rec.limit_mu = limit_mu;
+  rec.peak_torque = shot.peak;
+  rec.iterations = shot.iterations;
+  rec.converged = shot.converged;
+  rec.v_start = v_start;
+  return rec;
+}
+
 /// Chooses the ramp peak P >= 0 so that |mu_i(end)| = min(e mu_peak,i(end), cap) to `tol`.
 /// f(P) = |mu_i(end)| / target(end) - 1 (each f is one simulated ramp on a plant copy) rises
 /// with P up to the tyre's peak and falls beyond it (the wheel spins up or locks), so the
@@ -504,18 +522,8 @@ class SawtoothController : public ManoeuvreController {
     if (s.converged && p_qs > 0 && s.peak > 0) {
       correction_[key] = last_correction_[kind] = s.peak / p_qs;
     }
-    SegmentResult rec;
+    SegmentResult rec = plannedSegment(kind_, wheel, plant.time(), t_end, e_, limit, s, v_start_);
     rec.index = static_cast<int>(seg);
-    rec.kind = kind_;
-    rec.wheel = wheel;
-    rec.t_start = plant.time();
-    rec.t_end = t_end;
-    rec.requested = e_;
-    rec.limit_mu = limit;
-    rec.peak_torque = s.peak;
-    rec.iterations = s.iterations;
-    rec.converged = s.converged;
-    rec.v_start = v_start_;
     records_.push_back(rec);
   }
 
@@ -579,18 +587,8 @@ class BrakingController : public ManoeuvreController {
     const RampLaw ramp_law = [this](std::int64_t j, double peak, double) { return law(j, peak); };
     const ShootResult s = shootPeak(plant, ramp_law, n_, 1, e_, cap, p0, 1e-3, 8);
     peak_ = s.peak;
-    SegmentResult rec;
-    rec.kind = SegmentKind::kBrake;
-    rec.wheel = 1;
-    rec.t_start = plant.time();
-    rec.t_end = t_end;
-    rec.requested = e_;
-    rec.limit_mu = limit;
-    rec.peak_torque = s.peak;
-    rec.iterations = s.iterations;
-    rec.converged = s.converged;
-    rec.v_start = plant.state()(kVx);
-    records_.push_back(rec);
+    records_.push_back(plannedSegment(SegmentKind::kBrake, 1, plant.time(), t_end, e_, limit, s,
+                                      plant.state()(kVx)));
   }
 
   BrakingOptions o_;

@@ -218,21 +218,9 @@ SimulationResult resample(const Scenario& scenario, const SimulationResult& trut
   if (truth.log.samples.size() != truth.log.truth.size()) {
     throw std::invalid_argument("resample: the truth log has samples and truth of unequal length");
   }
-  SimulationResult r;
-  r.log.truth = truth.log.truth;
-  r.events = truth.events;
-  r.friction_steps = truth.friction_steps;
-  r.segments = truth.segments;
-  r.stopped_early = truth.stopped_early;
-  r.t_end = truth.t_end;
-  r.v_min = truth.v_min;
-  r.v_max = truth.v_max;
-  r.mu_reference = truth.mu_reference;
-  r.plant_steps = truth.plant_steps;
-  r.substeps = truth.substeps;
-  r.load_evaluations = truth.load_evaluations;
-  r.decimation = truth.decimation;
-  r.truth_key = truth.truth_key;
+  // Everything but the samples is the truth's (trajectory, events, segments, statistics).
+  SimulationResult r = truth;
+  r.noise_free = false;
   r.log.samples = applySensors(scenario.sensors, truth.log.samples, seed);
   return r;
 }
