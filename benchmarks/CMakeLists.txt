@@ -3,7 +3,7 @@ file(GLOB MOTOMU_HARNESS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/h
 add_library(motomu_harness ${MOTOMU_HARNESS_SOURCES})
 add_library(motomu::harness ALIAS motomu_harness)
 target_include_directories(motomu_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/harness/include)
-target_link_libraries(motomu_harness PUBLIC motomu::models motomu::ekf motomu::mhe
+target_link_libraries(motomu_harness PUBLIC motomu::models motomu::ekf motomu::mhe motomu::fusion
                                      nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_definitions(motomu_harness PRIVATE MOTOMU_DATA_DIR="${MOTOMU_DATA_DIR}")
 

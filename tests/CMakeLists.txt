@@ -1,7 +1,7 @@
 # One test executable per component folder: tests/<component>/*.cpp (+ tests/common/*.cpp).
 include(GoogleTest)
 file(GLOB MOTOMU_TEST_COMMON CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp)
-foreach(component models ekf mhe harness wetness identification)
+foreach(component models ekf mhe harness wetness identification fusion)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/*.cpp)
   if(sources)
     add_executable(test_${component} ${sources} ${MOTOMU_TEST_COMMON})

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "motomu/fusion/fused_estimator.hpp"
 #include "motomu/harness/registry.hpp"
 #include "motomu/models/config.hpp"
 #include "motomu/models/error.hpp"
@@ -90,7 +91,16 @@ int run(const Options& o) {
   std::vector<double> update_us;
   update_us.reserve(log.samples.size());
   motomu::Estimate last;
-  for (const motomu::Sample& s : log.samples) {
+  // A fused estimator replays the log's road-condition columns (docs/fusion.md).
+  auto* fused = dynamic_cast<motomu::fusion::FusedEstimator*>(estimator.get());
+  std::size_t next_condition = 0;
+  for (std::size_t row = 0; row < log.samples.size(); ++row) {
+    const motomu::Sample& s = log.samples[row];
+    for (; next_condition < log.conditions.size() && log.conditions[next_condition].row == row;
+         ++next_condition) {
+      const motomu::ConditionSample& c = log.conditions[next_condition];
+      if (fused) fused->observe(s.t, c.wet_class, c.wet_confidence);
+    }
     last = estimator->update(s);
     std::fprintf(out, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%s,%.3f\n", last.t, last.mu_max,
                  last.mu_sigma, last.vx, last.omega1, last.omega2, motomu::toString(last.status),

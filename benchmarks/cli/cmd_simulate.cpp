@@ -1,6 +1,6 @@
 /// @file cmd_simulate.cpp
 /// `motomu simulate SCENARIO.yaml --out LOG.csv [--excitation E] [--seed N] [--no-truth]
-///  [--scale [front:|rear:]NAME=VALUE]...`: runs the scenario's plant simulation (--scale
+///  [--scale [front:|rear:]NAME=VALUE]... [--wetness MODEL.yaml]`: runs the scenario's plant simulation (--scale
 /// overrides a Magic Formula scaling factor of both or one plant tyre, after the scenario's),
 /// writes the measurement log (columns t,T1,T2,ax,omega1,omega2 then the truth columns, %.17g) and
 /// prints a one-screen summary. Exit codes: 0 ok (also when a wheelie/stoppie stopped the run: it
@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "motomu/fusion/road_signal.hpp"
 #include "motomu/models/error.hpp"
 #include "motomu/models/simulation.hpp"
 #include "motomu/models/tyre.hpp"
@@ -29,6 +30,7 @@ struct Options {
   CLI::Option* seed_option = nullptr;
   bool no_truth = false;
   std::vector<std::string> scales;
+  std::string wetness_model;
 };
 
 const char* kCommandLine = "command line";
@@ -67,6 +69,25 @@ int run(const Options& o) {
   }
   if (o.seed_option->count() > 0) scenario.seed = static_cast<std::uint64_t>(o.seed);
   motomu::SimulationResult result = motomu::simulate(scenario);
+  if (!o.wetness_model.empty()) {
+    // The fender wetness sensor beside the run, classified: wet_class,water_height_mm,
+    // wet_confidence columns (docs/fusion.md).
+    if (scenario.surface.empty()) {
+      throw motomu::InputError(o.scenario, 0, "road.segments",
+                               "--wetness needs a scenario with road segments (water heights)");
+    }
+    if (!result.log.hasTruth()) {
+      throw motomu::InputError(o.scenario, 0, "", "--wetness: the run produced no truth rows");
+    }
+    const auto model = motomu::wetness::WetnessModel::fromYamlFile(o.wetness_model);
+    std::vector<double> t, v;
+    for (std::size_t i = 0; i < result.log.samples.size(); ++i) {
+      t.push_back(result.log.samples[i].t);
+      v.push_back(result.log.truth[i].vx);
+    }
+    result.log.conditions = motomu::fusion::conditionRows(
+        t, motomu::fusion::classifyRun(scenario.surface, t, v, model, scenario.seed * 7919u + 17u));
+  }
   if (o.no_truth) result.log.truth.clear();
   motomu::writeLogCsv(result.log, o.out);
   std::cout << motomu::formatSummary(scenario, result);
@@ -95,6 +116,10 @@ motomu::cli::CommandRegistrar reg(20, [](CLI::App& app) {
   sub->add_option("--scale", opts->scales,
                   "override an MF scaling factor of the plant tyres, [front:|rear:]NAME=VALUE "
                   "(LFZO, LCX, LEX, LKX, LHX, LVX; repeatable; LMUX is the friction schedule)");
+  sub->add_option("--wetness", opts->wetness_model,
+                  "also simulate the fender wetness sensor on the scenario's road segments and "
+                  "write its classes (trained model YAML, e.g. data/wetness/fender.yaml)")
+      ->check(CLI::ExistingFile);
   sub->add_flag("--no-truth", opts->no_truth,
                 "write only t,T1,T2,ax,omega1,omega2 (what a recorded log has)");
   return std::function<int()>([opts] { return run(*opts); });

@@ -64,6 +64,12 @@ Estimate JointEkf::finish(const Sample& s, EstimateStatus status, const char* de
   return e;
 }
 
+void JointEkf::inform(double t, double prior_mean, double prior_sigma) {
+  checkPrior(t, prior_mean, prior_sigma);
+  informFilter(filter_, initialised_, prior_mean, prior_sigma, &options_.mu0, &options_.mu_sigma0,
+               &last_);
+}
+
 Estimate JointEkf::update(const Sample& s) {
   const auto start = std::chrono::steady_clock::now();
   if (!initialised_ || !std::isfinite(s.t) || s.t <= t_prev_) {

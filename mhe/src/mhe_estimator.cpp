@@ -22,6 +22,7 @@ namespace motomu::mhe {
 struct MheEstimator::Impl {
   virtual ~Impl() = default;
   virtual Estimate update(const Sample& s) = 0;
+  virtual void inform(double prior_mean, double prior_sigma) = 0;
   MheStatistics stats;
 };
 
@@ -139,6 +140,15 @@ class Runner : public MheEstimator::Impl {
     Estimate e = estimate(in.t, status, detail);
     e.iterations = iterations;
     return e;
+  }
+
+  /// The prior replaces mu_max and its variance; a running window restarts at the last sample
+  /// with it as the arrival cost of mu_max (v_x, omega from the current estimate, their prior
+  /// sigmas as at a start): the samples before the information belong to the previous road.
+  void inform(double prior_mean, double prior_sigma) override {
+    mu_ = std::clamp(prior_mean, o_.mu_lower, o_.mu_upper);
+    mu_var_ = prior_sigma * prior_sigma;
+    if (horizon_) start(prev_, mu_var_);
   }
 
  private:
@@ -313,6 +323,11 @@ Estimate MheEstimator::update(const Sample& sample) {
   e.update_us =
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   return e;
+}
+
+void MheEstimator::inform(double t, double prior_mean, double prior_sigma) {
+  checkPrior(t, prior_mean, prior_sigma);
+  impl_->inform(prior_mean, prior_sigma);
 }
 
 const MheStatistics& MheEstimator::statistics() const { return impl_->stats; }

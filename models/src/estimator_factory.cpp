@@ -63,7 +63,9 @@ EstimatorModel EstimatorModel::fromConfig(const ConfigMap& map) {
 
 void EstimatorRegistry::add(const std::string& type, Builder builder,
                             std::vector<NumericOption> numeric_options) {
-  if (builders_.count(type)) throw std::logic_error("estimator type registered twice: " + type);
+  if (builders_.count(type) || composites_.count(type)) {
+    throw std::logic_error("estimator type registered twice: " + type);
+  }
   builders_[type] = std::move(builder);
   numeric_options_[type] = std::move(numeric_options);
 }
@@ -76,16 +78,26 @@ const std::vector<NumericOption>& EstimatorRegistry::numericOptions(const std::s
   return it->second;
 }
 
+void EstimatorRegistry::addComposite(const std::string& type, CompositeBuilder builder) {
+  if (builders_.count(type) || composites_.count(type)) {
+    throw std::logic_error("estimator type registered twice: " + type);
+  }
+  composites_[type] = std::move(builder);
+  numeric_options_[type] = {};
+}
+
 std::vector<std::string> EstimatorRegistry::types() const {
   std::vector<std::string> out;
   for (const auto& [k, v] : builders_) out.push_back(k);
+  for (const auto& [k, v] : composites_) out.push_back(k);
   return out;
 }
 
 std::unique_ptr<Estimator> EstimatorRegistry::build(const ConfigMap& config) const {
   std::string known;
-  for (const auto& [k, v] : builders_) known += (known.empty() ? "" : ", ") + k;
+  for (const std::string& k : types()) known += (known.empty() ? "" : ", ") + k;
   const std::string type = config.string("type");
+  if (auto c = composites_.find(type); c != composites_.end()) return c->second(config, *this);
   auto it = builders_.find(type);
   if (it == builders_.end()) {
     config.fail("type", "unknown estimator type '" + type + "' (known: " + known + ")");

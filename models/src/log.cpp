@@ -45,10 +45,19 @@ void writeLogCsv(const MeasurementLog& log, const std::string& path) {
     }
     buf.clear();
   };
+  for (std::size_t k = 0; k < log.conditions.size(); ++k) {
+    const std::size_t row = log.conditions[k].row;
+    if (row >= log.samples.size() || (k > 0 && row <= log.conditions[k - 1].row)) {
+      throw std::invalid_argument("writeLogCsv: condition rows must increase within the log");
+    }
+  }
+  const bool conditions = !log.conditions.empty();
+  std::size_t next_condition = 0;
   std::string header = "t,T1,T2,ax,omega1,omega2";
   if (truth) {
     for (const char* c : kTruthColumns) header += std::string(",") + c;
   }
+  if (conditions) header += ",wet_class,water_height_mm,wet_confidence";
   header += "\n";
   fmt::format_to(std::back_inserter(buf), "{}", header);
   for (std::size_t i = 0; i < log.samples.size(); ++i) {
@@ -59,6 +68,15 @@ void writeLogCsv(const MeasurementLog& log, const std::string& path) {
       TruthSample tr = log.truth[i];
       for (int c = 0; c < kTruthCount; ++c) {
         fmt::format_to(std::back_inserter(buf), ",{:.17g}", *truthField(tr, c));
+      }
+    }
+    if (conditions) {
+      if (next_condition < log.conditions.size() && log.conditions[next_condition].row == i) {
+        const ConditionSample& c = log.conditions[next_condition++];
+        fmt::format_to(std::back_inserter(buf), ",{},{:.17g},{:.17g}", c.wet_class,
+                       c.water_height_mm, c.wet_confidence);
+      } else {
+        fmt::format_to(std::back_inserter(buf), ",,,");
       }
     }
     buf.push_back('\n');
@@ -84,6 +102,9 @@ MeasurementLog readLogCsv(const std::string& path) {
     truth_col[i] = csv.column(kTruthColumns[i]);
     truth = truth && truth_col[i] >= 0;
   }
+  const int wet_col[3] = {csv.column("wet_class"), csv.column("water_height_mm"),
+                          csv.column("wet_confidence")};
+  const bool conditions = wet_col[0] >= 0 && wet_col[1] >= 0 && wet_col[2] >= 0;
   MeasurementLog log;
   log.samples.reserve(csv.rows.size());
   if (truth) log.truth.reserve(csv.rows.size());
@@ -113,6 +134,25 @@ MeasurementLog readLogCsv(const std::string& path) {
       TruthSample tr;
       for (int c = 0; c < kTruthCount; ++c) *truthField(tr, c) = row[truth_col[c]];
       log.truth.push_back(tr);
+    }
+    if (conditions && !std::isnan(row[wet_col[0]])) {
+      ConditionSample c;
+      c.row = r;
+      const double k = row[wet_col[0]];
+      if (!(k >= -1 && k <= 3 && k == std::floor(k))) {
+        throw InputError(path, csv.lines[r], "wet_class",
+                         "expected -1 (no class), 0 dry, 1 damp, 2 wet or 3 ponding");
+      }
+      c.wet_class = static_cast<int>(k);
+      c.water_height_mm = row[wet_col[1]];
+      c.wet_confidence = row[wet_col[2]];
+      if (!(c.water_height_mm >= 0.0)) {
+        throw InputError(path, csv.lines[r], "water_height_mm", "expected a number >= 0");
+      }
+      if (!(c.wet_confidence >= 0.0 && c.wet_confidence <= 1.0)) {
+        throw InputError(path, csv.lines[r], "wet_confidence", "expected a number in [0, 1]");
+      }
+      log.conditions.push_back(c);
     }
   }
   return log;

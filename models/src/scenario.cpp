@@ -17,6 +17,66 @@
 namespace motomu {
 
 namespace {
+
+/// `road.surfaces` (added to / replacing the built-in surfaces) and `road.segments`; the
+/// segments become the friction schedule.
+void readSurfaceRoad(const ConfigMap& road, const std::string& path, Scenario* s) {
+  std::map<std::string, SurfaceFriction> surfaces = builtinSurfaces();
+  if (road.has("surfaces")) {
+    const ConfigMap table = road.map("surfaces");
+    for (const auto& kv : table.yaml()) {
+      const std::string name = kv.first.as<std::string>();
+      const ConfigMap entry = table.map(name);
+      SurfaceFriction f;
+      f.mu_dry = entry.requiredNumber("mu_dry", 1e-3, 3.0);
+      f.mu_wet = entry.number("mu_wet", f.mu_dry, 1e-3, 3.0);
+      f.water_scale_mm = entry.number("water_scale_mm", 0.1, 1e-6, 100.0);
+      entry.finish();
+      if (f.mu_wet > f.mu_dry) entry.fail("mu_wet", "must not exceed mu_dry");
+      surfaces[name] = f;
+    }
+    table.finish();
+  } else {
+    road.allow("surfaces");
+  }
+  if (!road.has("segments")) {
+    road.allow("segments");
+    return;
+  }
+  const YAML::Node list = road.node("segments");
+  if (!list.IsSequence() || list.size() == 0) {
+    road.fail("segments", "expected a non-empty list of {t, surface, water_mm} entries");
+  }
+  std::vector<RoadSegment> segments;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string prefix = road.qualified("segments") + "[" + std::to_string(i) + "]";
+    if (!list[i].IsMap()) {
+      ConfigMap::failAt(list[i], path, prefix, "expected a mapping {t, surface, water_mm}");
+    }
+    const ConfigMap entry(list[i], path, prefix);
+    RoadSegment seg;
+    seg.t = entry.requiredNumber("t", 0.0, s->duration);
+    seg.surface = entry.string("surface", "asphalt");
+    seg.water_mm = entry.number("water_mm", 0.0, 0.0, 100.0);
+    entry.finish();
+    if (i == 0 && seg.t != 0.0) entry.fail("t", "the first road segment must start at t = 0");
+    if (i > 0 && !(seg.t > segments.back().t)) {
+      entry.fail("t", "road segments must be in strictly increasing time order");
+    }
+    if (surfaces.find(seg.surface) == surfaces.end()) {
+      std::string known;
+      for (const auto& kv : surfaces) known += (known.empty() ? "" : ", ") + kv.first;
+      entry.fail("surface", "unknown surface '" + seg.surface + "' (known: " + known + ")");
+    }
+    segments.push_back(seg);
+  }
+  if (!s->friction.empty()) {
+    road.fail("segments", "give either the friction schedule (friction) or road segments");
+  }
+  s->surface = SurfaceRoad(std::move(segments), std::move(surfaces));
+  s->friction = s->surface.frictionSchedule();
+}
+
 constexpr double kMaxDuration = 36000.0;            // s
 constexpr double kMaxSpeed = 150.0;                 // m/s
 constexpr double kMinStep = 1e-5, kMaxStep = 0.01;  // s
@@ -251,7 +311,7 @@ Scenario fromNode(const YAML::Node& root, const std::string& path) {
     if (sensors.has("rate")) sensors.fail("rate", msg.str());
     map.fail("step", msg.str());
   }
-  if (s.estimatedLogBytes() > memoryBudgetBytes()) {
+  if (s.estimatedLogBytes() > Scenario::memoryBudgetBytes()) {
     map.fail(map.has("duration") ? "duration" : "sensors", memoryMessage(s));
   }
   const ConfigMap manoeuvre = map.map("manoeuvre");
@@ -319,6 +379,7 @@ Scenario fromNode(const YAML::Node& root, const std::string& path) {
     } else {
       road.allow("grade");
     }
+    readSurfaceRoad(road, path, &s);
     road.finish();
     s.road = RoadProfile(points);
   } else {

@@ -42,6 +42,11 @@
 ///    moved by more than `standstill_drift`, and (if expects_hold_status) status `hold`.
 ///  - DeterministicAndCausal: two runs give identical estimates, and a run on a prefix of the
 ///    log gives the same estimates as the full run on that prefix.
+///  - InformStartsFromPriorAndRefines: Estimator::inform before the first sample sets the
+///    first estimate; in a run (e = 0.9, lambda_mux 1.0 -> 0.5 at 5 s) a wrong prior (0.3,
+///    sigma 0.3) at the step is the next estimate, its sigma is wider than before, and the
+///    measurements pull the estimate into the band of the truth by the end; a prior outside
+///    the bounds is clamped; bad arguments throw std::invalid_argument; never NaN.
 ///  - BadOptionsNameTheKey: each bad option and an unknown option key throw InputError whose
 ///    message names the key.
 
@@ -54,6 +59,7 @@
 #include <memory>
 #include <ostream>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -84,6 +90,9 @@ struct ConformanceCase {
   /// Every measurement spike shows in the status of its sample (status != ok). An estimator
   /// that decimates (uses only some samples) may set this false; NaN/bounds still apply.
   bool reports_every_spike = true;
+  /// Where the options mapping lives in the config (a wrapper's inner estimator:
+  /// {"inner", "options"}).
+  std::vector<std::string> options_path{"options"};
 };
 
 /// Readable parameter in test failure messages.
@@ -116,7 +125,11 @@ class EstimatorConformance : public ::testing::TestWithParam<ConformanceCase> {
   /// The case's config file with options[key] replaced by `value` (YAML text).
   ConfigMap configWith(const std::string& key = "", const std::string& value = "") const {
     YAML::Node root = loadYamlFile(GetParam().config_file);
-    if (!key.empty()) root["options"][key] = YAML::Load(value);
+    if (!key.empty()) {
+      YAML::Node node = root;
+      for (const std::string& k : GetParam().options_path) node.reset(node[k]);
+      node[key] = YAML::Load(value);
+    }
     return ConfigMap(root, GetParam().config_file);
   }
   std::unique_ptr<Estimator> make() const { return GetParam().build(configWith()); }
@@ -316,6 +329,47 @@ TEST_P(EstimatorConformance, DeterministicAndCausal) {
       ASSERT_EQ(ra[k].mu_max, rc[k].mu_max) << "estimate at " << k << " depends on the future";
     }
   }
+}
+
+TEST_P(EstimatorConformance, InformStartsFromPriorAndRefines) {
+  const ConformanceCase& c = GetParam();
+  const SimulationResult sim = simulateSawtooth(0.9, 12.0, {{5.0, 0.5}}, 21);
+  const std::vector<Sample>& samples = sim.log.samples;
+  // Before the first sample: the prior is the first estimate.
+  {
+    auto est = make();
+    est->inform(0.0, 0.7, 0.2);
+    const Estimate first = est->update(samples.front());
+    EXPECT_NEAR(first.mu_max, 0.7, 1e-9);
+    EXPECT_NEAR(first.mu_sigma, 0.2, 1e-9);
+  }
+  auto est = make();
+  std::vector<Estimate> out;
+  size_t k = 0;
+  for (; k < samples.size() && samples[k].t < 5.0; ++k) out.push_back(est->update(samples[k]));
+  ASSERT_LT(k, samples.size());
+  const double sigma_before = out.back().mu_sigma;
+  est->inform(samples[k].t, 0.3, 0.3);
+  const Estimate next = est->update(samples[k]);
+  out.push_back(next);
+  EXPECT_NEAR(next.mu_max, 0.3, 0.05) << "the next estimate does not start from the prior";
+  EXPECT_GT(next.mu_sigma, sigma_before) << "sigma did not widen";
+  EXPECT_GT(next.mu_sigma, 0.1);
+  for (++k; k < samples.size(); ++k) out.push_back(est->update(samples[k]));
+  expectSane(samples, out);
+  const double mu = sim.log.truth.back().mu_max;
+  EXPECT_NEAR(out.back().mu_max, mu, c.band * mu) << "the measurements did not refine the prior";
+  // Outside the bounds: clamped, never NaN.
+  est->inform(samples.back().t, 10.0, 5.0);
+  Sample after = samples.back();
+  after.t += 1e-3;
+  const Estimate clamped = est->update(after);
+  EXPECT_LE(clamped.mu_max, c.mu_hi + 1e-12);
+  EXPECT_TRUE(std::isfinite(clamped.mu_sigma));
+  EXPECT_THROW(est->inform(kNaN, 0.5, 0.1), std::invalid_argument);
+  EXPECT_THROW(est->inform(1.0, kInf, 0.1), std::invalid_argument);
+  EXPECT_THROW(est->inform(1.0, 0.5, 0.0), std::invalid_argument);
+  EXPECT_THROW(est->inform(1.0, 0.5, kNaN), std::invalid_argument);
 }
 
 TEST_P(EstimatorConformance, BadOptionsNameTheKey) {

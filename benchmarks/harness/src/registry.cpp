@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "motomu/ekf/register.hpp"
+#include "motomu/fusion/fused_estimator.hpp"
 #include "motomu/mhe/register.hpp"
 #include "motomu/models/error.hpp"
 
@@ -14,6 +15,7 @@ const EstimatorRegistry& estimatorRegistry() {
     EstimatorRegistry r;
     ekf::registerEstimators(r);
     mhe::registerEstimators(r);
+    fusion::registerEstimators(r);
     return r;
   }();
   return registry;

@@ -15,6 +15,8 @@
 #include <map>
 #include <set>
 
+#include "motomu/fusion/fused_estimator.hpp"
+#include "motomu/fusion/road_signal.hpp"
 #include "motomu/harness/registry.hpp"
 #include "motomu/harness/report.hpp"
 #include "motomu/harness/summary.hpp"
@@ -143,6 +145,8 @@ struct SuiteRunner::Cache {
   int group = -1;
   std::shared_ptr<const SimulationResult> sim;
   std::string error;
+  /// Wetness classifier windows of the group's run, per classifier model file.
+  std::map<std::string, std::vector<wetness::WetnessEstimate>> windows;
 };
 
 SuiteRunner::SuiteRunner(const Suite& suite) : suite_(suite), cache_(new Cache) {
@@ -228,6 +232,7 @@ std::vector<CaseResult> SuiteRunner::runTask(const std::vector<CaseSpec>& cases)
     const auto sim_t0 = Clock::now();
     cache_->group = first.group;
     cache_->sim.reset();
+    cache_->windows.clear();
     cache_->error.clear();
     try {
       Scenario sc = scenarios_[first.scenario];
@@ -296,8 +301,33 @@ std::vector<CaseResult> SuiteRunner::runTask(const std::vector<CaseSpec>& cases)
       const EstimatorSpec& spec = suite_.estimators[c.estimator];
       std::unique_ptr<Estimator> est =
           estimatorRegistry().build(ConfigMap(spec.config, spec.file, spec.prefix));
+      // A fused estimator on a road with water: the wetness sensor simulated alongside the
+      // run (same speed trace and water heights), its classifier's windows fed in time order.
+      auto* fused = dynamic_cast<fusion::FusedEstimator*>(est.get());
+      const std::vector<wetness::WetnessEstimate>* windows = nullptr;
+      if (fused && !scenarios_[first.scenario].surface.empty()) {
+        auto it = cache_->windows.find(fused->options().classifier);
+        if (it == cache_->windows.end()) {
+          std::vector<double> speed(n);
+          for (std::size_t i = 0; i < n; ++i) speed[i] = log.truth[i].vx;
+          // The sensor's noise seed differs from the vehicle's (same case seed).
+          const std::uint64_t seed = static_cast<std::uint64_t>(first.seed) * 7919u + 17u;
+          it = cache_->windows
+                   .emplace(fused->options().classifier,
+                            fusion::classifyRun(scenarios_[first.scenario].surface, t, speed,
+                                                fused->classifierModel(), seed))
+                   .first;
+        }
+        windows = &it->second;
+      }
+      std::size_t next_window = 0;
       for (std::size_t i = 0; i < n; ++i) {
         const auto t0 = Clock::now();
+        if (windows) {
+          while (next_window < windows->size() && (*windows)[next_window].t <= t[i]) {
+            fused->observe((*windows)[next_window++]);
+          }
+        }
         const Estimate e = est->update(log.samples[i]);
         const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
         mu_hat[i] = e.mu_max;

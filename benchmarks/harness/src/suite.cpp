@@ -159,13 +159,13 @@ std::vector<EstimatorSpec> readEstimators(const ConfigMap& map) {
       spec.file = estimatorConfigPath(e.Scalar());
       spec.config = loadYamlFile(spec.file);
       const ConfigMap cfg(spec.config, spec.file);
-      cfg.allow("model");
-      cfg.allow("options");
+      for (const char* k : {"model", "options", "inner", "fusion"}) cfg.allow(k);
       spec.type = cfg.string("type");
       spec.name = cfg.string("name", e.Scalar());
       cfg.finish();
     } else if (e.IsMap() && e["use"]) {
-      // A shipped config with overrides: {use: NAME, name: ..., model: {...}, options: {...}}.
+      // A shipped config with overrides: {use: NAME, name: ..., model: {...}, options: {...}}
+      // (a fused config: also fusion: {...} merged, inner: replaced).
       const ConfigMap cfg(e, map.file(), key);
       const std::string use = cfg.string("use");
       spec.file = estimatorConfigPath(use);
@@ -174,7 +174,7 @@ std::vector<EstimatorSpec> readEstimators(const ConfigMap& map) {
       const ConfigMap base_cfg(base, spec.file);
       spec.type = base_cfg.string("type");
       spec.name = cfg.string("name", use);
-      for (const char* k : {"model", "options"}) {
+      for (const char* k : {"model", "options", "fusion"}) {
         if (!cfg.has(k)) {
           cfg.allow(k);
           continue;
@@ -183,6 +183,12 @@ std::vector<EstimatorSpec> readEstimators(const ConfigMap& map) {
         if (!o.IsMap()) ConfigMap::failAt(o, map.file(), key + "." + k, "expected a mapping");
         if (!base[k] || !base[k].IsMap()) base[k] = YAML::Node(YAML::NodeType::Map);
         deepMerge(base[k], o);
+      }
+      // A wrapper's inner estimator is replaced as a whole.
+      if (cfg.has("inner")) {
+        base["inner"] = cfg.node("inner");
+      } else {
+        cfg.allow("inner");
       }
       cfg.finish();
       base["name"] = spec.name;
@@ -195,8 +201,7 @@ std::vector<EstimatorSpec> readEstimators(const ConfigMap& map) {
       spec.prefix = key;
       spec.config = e;
       const ConfigMap cfg(e, map.file(), key);
-      cfg.allow("model");
-      cfg.allow("options");
+      for (const char* k : {"model", "options", "inner", "fusion"}) cfg.allow(k);
       spec.type = cfg.string("type");
       spec.name = cfg.string("name", spec.type);
       cfg.finish();

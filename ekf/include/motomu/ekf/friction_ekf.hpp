@@ -38,6 +38,9 @@ class PaperEkf final : public Estimator {
   PaperEkf(const EstimatorModel& model, const EkfOptions& options);
   Estimate update(const Sample& sample) override;
   std::string_view name() const override { return "ekf-paper"; }
+  /// Sets the mu_max state's mean and variance, clearing its cross covariances (v_x, omega
+  /// keep theirs); before the first sample it replaces mu0 / mu_sigma0.
+  void inform(double t, double prior_mean, double prior_sigma) override;
 
   Mode mode() const { return mode_; }
   Wheel activeWheel() const { return active_; }
@@ -79,6 +82,8 @@ class JointEkf final : public Estimator {
   JointEkf(const EstimatorModel& model, const EkfOptions& options);
   Estimate update(const Sample& sample) override;
   std::string_view name() const override { return "ekf"; }
+  /// As PaperEkf::inform.
+  void inform(double t, double prior_mean, double prior_sigma) override;
 
   const FilterCounters& counters() const { return counters_; }
   const EkfOptions& options() const { return options_; }

@@ -153,6 +153,24 @@ void restartAfterGap(State& x, Cov& p, int vx_index, int mu_index, const Sample&
   }
 }
 
+/// Estimator::inform for a friction filter: before the first sample the prior replaces the
+/// initial mu_max / sigma (*mu0, *sigma0, bounded like the state), afterwards the mu_max state
+/// (FrictionFilter::setMu). The last estimate shows the prior (repeated for a missing time).
+template <class Filter>
+void informFilter(Filter& filter, bool initialised, double prior_mean, double prior_sigma,
+                  double* mu0, double* sigma0, Estimate* last) {
+  const double mean = std::clamp(prior_mean, filter.mu_lo, filter.mu_hi);
+  const double var = std::min(prior_sigma * prior_sigma, filter.mu_var_max);
+  if (initialised) {
+    filter.setMu(mean, var);
+  } else {
+    *mu0 = mean;
+    *sigma0 = std::sqrt(var);
+  }
+  last->mu_max = mean;
+  last->mu_sigma = std::sqrt(var);
+}
+
 /// The status of a filter step, in this order: failed ("reset": the last good state was
 /// restored; "no-update"), hold (`hold_detail`), gated, missing, ok. Counts resets.
 template <class StepResult>
@@ -278,6 +296,14 @@ class FrictionFilter {
   bool healthy() const {
     if (!ekf.x.allFinite() || !ekf.P.allFinite()) return false;
     return Eigen::LLT<Cov>(ekf.P).info() == Eigen::Success;
+  }
+
+  /// Replaces the belief about mu_max: mean clamped to [mu_lo, mu_hi], variance capped at
+  /// mu_var_max, uncorrelated with the other states (their block is kept). Also the new last
+  /// good state.
+  void setMu(double mean, double var) {
+    reinitialiseState(ekf.x, ekf.P, kMu, std::clamp(mean, mu_lo, mu_hi), std::min(var, mu_var_max));
+    markGood();
   }
 
   /// Forget the gate history (e.g. after a structure hand-over).

@@ -83,6 +83,10 @@ class MheEstimator : public Estimator {
   ~MheEstimator() override;
   Estimate update(const Sample& sample) override;
   std::string_view name() const override { return "mhe"; }
+  /// The arrival-cost prior of mu_max: mean (clamped to the bounds) and variance replaced; a
+  /// running window restarts at the last sample with this prior (the earlier samples belong
+  /// to the road before the information); before the first sample it replaces mu0/mu_sigma0.
+  void inform(double t, double prior_mean, double prior_sigma) override;
   const MheStatistics& statistics() const;
   const MheOptions& options() const { return options_; }
 

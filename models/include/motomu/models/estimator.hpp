@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 
@@ -51,6 +52,31 @@ class Estimator {
   /// The registered type ("ekf-paper", "ekf", "mhe"). A config's display name (`name:`) is
   /// the caller's (suites, `motomu estimate`); it does not change the estimator.
   virtual std::string_view name() const = 0;
+  /// External information about the friction potential at time `t` (s), e.g. the prior of a
+  /// road condition a wetness sensor has just recognised: mu_max ~ N(prior_mean,
+  /// prior_sigma^2), independent of everything the estimator has learnt so far. An estimator
+  /// with a mu_max state replaces its belief about mu_max by this prior (the mean clamped to
+  /// its bounds, the sigma to its cap) and goes on refining it from the measurements; the next
+  /// estimate starts from the prior. The information applies from the next update on (t is
+  /// the time it refers to; it must not lie after the next sample). Before the first sample it
+  /// replaces the configured initial mu_max and its sigma.
+  /// Default: ignored, for estimators that have no mu_max belief to replace.
+  /// @throws std::invalid_argument if t or prior_mean is not finite or prior_sigma <= 0.
+  virtual void inform(double t, double prior_mean, double prior_sigma) {
+    checkPrior(t, prior_mean, prior_sigma);
+  }
+
+ protected:
+  /// The argument check of inform(); every override calls it first.
+  /// @throws std::invalid_argument as inform().
+  static void checkPrior(double t, double prior_mean, double prior_sigma) {
+    if (!std::isfinite(t) || !std::isfinite(prior_mean) || !std::isfinite(prior_sigma) ||
+        !(prior_sigma > 0.0)) {
+      throw std::invalid_argument(
+          "Estimator::inform: t and prior_mean must be finite and "
+          "prior_sigma finite and > 0");
+    }
+  }
 };
 
 inline bool isFiniteSample(double v) { return std::isfinite(v); }

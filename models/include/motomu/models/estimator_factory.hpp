@@ -37,6 +37,12 @@ class EstimatorRegistry {
   /// table its reader validates with).
   void add(const std::string& type, Builder builder,
            std::vector<NumericOption> numeric_options = {});
+  /// A type built from the whole config node, e.g. a wrapper whose config names another
+  /// estimator config (`type: fused`, `inner: ...`); the builder reads and finishes the node
+  /// itself (type and name included) and may build inner estimators with `registry`.
+  using CompositeBuilder = std::function<std::unique_ptr<Estimator>(
+      const ConfigMap& config, const EstimatorRegistry& registry)>;
+  void addComposite(const std::string& type, CompositeBuilder builder);
   std::vector<std::string> types() const;
   /// The numeric option keys of `type` with their valid ranges and scales (for tuners).
   /// @throws std::invalid_argument for an unregistered type.
@@ -48,6 +54,7 @@ class EstimatorRegistry {
 
  private:
   std::map<std::string, Builder> builders_;
+  std::map<std::string, CompositeBuilder> composites_;
   std::map<std::string, std::vector<NumericOption>> numeric_options_;
 };
 

@@ -2,7 +2,8 @@
 /// @file log.hpp
 /// Measurement logs: what `motomu simulate` writes and `motomu estimate` replays.
 /// CSV columns: t,T1,T2,ax,omega1,omega2 (what an estimator may see), then optional truth
-/// columns vx,omega1_true,omega2_true,mu_max,lambda_mux,kappa1,kappa2,Fx1,Fx2,Fz1,Fz2,mu1,mu2.
+/// columns vx,omega1_true,omega2_true,mu_max,lambda_mux,kappa1,kappa2,Fx1,Fx2,Fz1,Fz2,mu1,mu2,
+/// then optional road-condition columns wet_class,water_height_mm,wet_confidence.
 
 #include <optional>
 #include <string>
@@ -21,16 +22,32 @@ struct TruthSample {
   double mu1 = 0, mu2 = 0;  ///< traction coefficients F_xi / F_zi
 };
 
+/// One road-condition report of a wetness classifier (log columns wet_class,
+/// water_height_mm, wet_confidence), written on the row of the first sample at or after the
+/// end of its analysis window; the other rows leave the three fields empty.
+struct ConditionSample {
+  std::size_t row = 0;           ///< index of that sample
+  int wet_class = -1;            ///< 0 dry, 1 damp, 2 wet, 3 ponding, -1 no class
+  double water_height_mm = 0.0;  ///< estimated water height, mm
+  double wet_confidence = 0.0;   ///< posterior of the class, [0, 1]
+};
+
 struct MeasurementLog {
   std::vector<Sample> samples;
   std::vector<TruthSample> truth;  ///< empty for recorded logs without truth columns
+  /// Classifier reports in row order (empty: the log has no road-condition columns).
+  std::vector<ConditionSample> conditions;
   bool hasTruth() const { return !truth.empty() && truth.size() == samples.size(); }
 };
 
-/// Writes the CSV (header + one row per sample, %.17g). Truth columns when present.
+/// Writes the CSV (header + one row per sample, %.17g). Truth columns when present, then the
+/// road-condition columns when `conditions` is not empty.
+/// @throws std::invalid_argument for a condition row out of range or not increasing.
 void writeLogCsv(const MeasurementLog& log, const std::string& path);
 /// Reads a log CSV. Required columns t,T1,T2,ax,omega1,omega2 (any order, extra columns
-/// ignored); truth columns read when all present. Empty fields and "nan" are NaN (missing).
+/// ignored); truth columns read when all present; road-condition columns read when all three
+/// are present (rows with an empty wet_class carry no report; wet_class must be an integer in
+/// -1..3, wet_confidence in [0, 1]). Empty fields and "nan" are NaN (missing).
 /// Throws InputError naming file, line and column on malformed input (missing column,
 /// non-numeric field, wrong field count, non-increasing t).
 MeasurementLog readLogCsv(const std::string& path);

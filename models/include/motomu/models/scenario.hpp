@@ -13,6 +13,7 @@
 #include "motomu/models/plant.hpp"
 #include "motomu/models/road.hpp"
 #include "motomu/models/sensors.hpp"
+#include "motomu/models/surface.hpp"
 #include "motomu/models/tyre.hpp"
 
 namespace motomu {
@@ -40,6 +41,9 @@ struct Scenario {
   std::vector<FrictionStep> friction;  ///< lambda_mux schedule (1 before the first entry)
   RadiusError radius_error;            ///< plant radii vs the bike file's (0: none)
   RoadProfile road;                    ///< grade the plant feels and a_x sees (flat: none)
+  /// Surfaces and water heights (`road: {segments, surfaces}`); when given, `friction` is its
+  /// frictionSchedule() (the two keys exclude each other). Empty: no surface road.
+  SurfaceRoad surface;
   std::uint64_t seed = 1;
 
   /// Top-level keys: name, description, bike, front_tyre, rear_tyre (paths relative to the
@@ -48,7 +52,8 @@ struct Scenario {
   /// (setTyreScaling, each value in [0, 10]), initial_speed, duration, step, v_min,
   /// lift_off (clamp | stop: PlantOptions::stop_on_lift_off), sensors {...},
   /// manoeuvre {...}, friction [{t, lambda_mux}, ...], radius_error {front, rear},
-  /// road {grade: [{t, percent}, ...]}, seed.
+  /// road {grade: [{t, percent}, ...], segments: [{t, surface, water_mm}, ...],
+  /// surfaces: {NAME: {mu_dry, mu_wet, water_scale_mm}}}, seed.
   static Scenario fromYamlFile(const std::string& path);
   /// The file with `overrides` merged into it first (mappings key by key, recursively; any
   /// other value replaces): a variant of a scenario (suite `scenarios: [{file, name, set}]`).

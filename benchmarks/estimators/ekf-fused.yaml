@@ -1,0 +1,14 @@
+# The joint EKF (ekf.yaml) fused with the fender wetness sensor (docs/fusion.md): on a confident
+# change of the road condition the EKF's mu_max is set to the class's prior with sigma, and the
+# EKF refines it whenever the tyres are excited.
+# Priors are mu_max (not lambda_mux) for the shipped tyres (mu_max = 1.3687 lambda_mux), at the
+# lower part of each class's range (over-estimation is the unsafe side); set them for your tyres.
+type: fused
+name: ekf-fused
+inner: ekf                  # benchmarks/estimators/ekf.yaml (or a path, or an inline mapping)
+fusion:
+  classifier: ../../data/wetness/fender.yaml
+  prior: {dry: 1.3, damp: 1.1, wet: 0.85, ponding: 0.8}
+  min_confidence: 0.9       # posterior a classifier window needs to count
+  sigma: 0.2                # std of the prior
+  confirm_windows: 2        # consecutive counting windows of a new class (25 ms apart)

@@ -1,0 +1,14 @@
+# The MHE (mhe.yaml) fused with the fender wetness sensor (docs/fusion.md): on a confident
+# change of the road condition the MHE restarts its window with the class's prior (mean, sigma)
+# as the arrival cost of mu_max, and refines it whenever the tyres are excited.
+# Priors are mu_max (not lambda_mux) for the shipped tyres (mu_max = 1.3687 lambda_mux), at the
+# lower part of each class's range (over-estimation is the unsafe side); set them for your tyres.
+type: fused
+name: mhe-fused
+inner: mhe                  # benchmarks/estimators/mhe.yaml (or a path, or an inline mapping)
+fusion:
+  classifier: ../../data/wetness/fender.yaml
+  prior: {dry: 1.3, damp: 1.1, wet: 0.85, ponding: 0.8}
+  min_confidence: 0.9       # posterior a classifier window needs to count
+  sigma: 0.2                # std of the prior
+  confirm_windows: 2        # consecutive counting windows of a new class (25 ms apart)

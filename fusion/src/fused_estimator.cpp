@@ -1,0 +1,153 @@
+/// @file fused_estimator.cpp
+/// FusedEstimator (rule in fused_estimator.hpp) and its `type: fused` reader.
+#include "motomu/fusion/fused_estimator.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+#include <utility>
+
+#include "motomu/models/error.hpp"
+
+namespace motomu::fusion {
+
+void FusionOptions::validate() const {
+  for (std::size_t c = 0; c < prior.size(); ++c) {
+    if (!(prior[c] >= 0.01 && prior[c] <= 3.0)) {
+      throw std::invalid_argument(std::string("prior.") +
+                                  wetness::toString(static_cast<wetness::RoadClass>(c)) +
+                                  " must be in [0.01, 3]");
+    }
+  }
+  if (!(min_confidence > 0.0 && min_confidence <= 1.0)) {
+    throw std::invalid_argument("min_confidence must be in (0, 1]");
+  }
+  if (!(sigma > 0.0 && sigma <= 3.0)) throw std::invalid_argument("sigma must be in (0, 3]");
+  if (confirm_windows < 1) throw std::invalid_argument("confirm_windows must be >= 1");
+}
+
+FusedEstimator::FusedEstimator(std::unique_ptr<Estimator> inner, FusionOptions options,
+                               wetness::WetnessModel classifier_model)
+    : inner_(std::move(inner)), options_(std::move(options)), model_(std::move(classifier_model)) {
+  if (!inner_) throw std::invalid_argument("FusedEstimator: no inner estimator");
+  options_.validate();
+}
+
+bool FusedEstimator::observe(const wetness::WetnessEstimate& w) {
+  if (!wetness::hasClass(w.status)) return false;
+  return observe(w.t, static_cast<int>(w.road_class), w.confidence);
+}
+
+bool FusedEstimator::observe(double t, int road_class, double confidence) {
+  if (!std::isfinite(t) || road_class < 0 ||
+      road_class >= static_cast<int>(wetness::kRoadClasses) ||
+      !(confidence >= options_.min_confidence)) {
+    return false;  // no class, or not confident: neither confirms nor breaks a change
+  }
+  const auto c = static_cast<wetness::RoadClass>(road_class);
+  if (c == condition_) {
+    count_ = 0;
+    return false;
+  }
+  if (c != candidate_) {
+    candidate_ = c;
+    count_ = 0;
+  }
+  if (++count_ < options_.confirm_windows) return false;
+  condition_ = c;
+  count_ = 0;
+  inner_->inform(t, options_.prior[static_cast<std::size_t>(road_class)], options_.sigma);
+  ++informs_;
+  return true;
+}
+
+namespace {
+
+/// The inner estimator's config node: a name, a .yaml path or an inline mapping.
+ConfigMap innerConfig(const ConfigMap& config) {
+  if (!config.has("inner")) config.fail("inner", "required: an estimator name, file or mapping");
+  const YAML::Node node = config.node("inner");
+  const std::string where = config.qualified("inner");
+  if (node.IsMap() && node["use"]) {
+    // {use: NAME, model: {...}, options: {...}}: a shipped config with overrides.
+    const ConfigMap use(node, config.file(), where);
+    const std::string name = use.string("use");
+    const std::string path = dataPath("benchmarks/estimators/" + name + ".yaml");
+    if (!std::filesystem::exists(path)) {
+      use.fail("use", "no shipped estimator named '" + name + "' (" + path + ")");
+    }
+    YAML::Node base = YAML::Clone(loadYamlFile(path));
+    for (const char* k : {"model", "options"}) {
+      if (!use.has(k)) {
+        use.allow(k);
+        continue;
+      }
+      const YAML::Node o = use.node(k);
+      if (!o.IsMap()) ConfigMap::failAt(o, config.file(), where + "." + k, "expected a mapping");
+      if (!base[k] || !base[k].IsMap()) base[k] = YAML::Node(YAML::NodeType::Map);
+      for (const auto& kv : o) base[k][kv.first.as<std::string>()] = kv.second;
+    }
+    use.finish();
+    return ConfigMap(base, path);
+  }
+  if (node.IsMap()) return ConfigMap(node, config.file(), where);
+  if (!node.IsScalar()) {
+    ConfigMap::failAt(node, config.file(), where, "expected an estimator name, file or mapping");
+  }
+  const std::string text = node.as<std::string>();
+  std::string path;
+  if (text.size() > 5 && text.substr(text.size() - 5) == ".yaml") {
+    path = resolvePath(text, config.file());
+  } else {
+    path = dataPath("benchmarks/estimators/" + text + ".yaml");
+  }
+  if (!std::filesystem::exists(path)) {
+    ConfigMap::failAt(node, config.file(), where, "estimator file not found: " + path);
+  }
+  return ConfigMap(loadYamlFile(path), path);
+}
+
+}  // namespace
+
+std::unique_ptr<Estimator> buildFused(const ConfigMap& config, const EstimatorRegistry& registry) {
+  config.string("type");
+  config.string("name", "fused");
+  const ConfigMap inner_config = innerConfig(config);
+  if (inner_config.has("type") && inner_config.string("type") == "fused") {
+    config.fail("inner", "the inner estimator of a fused estimator cannot be fused itself");
+  }
+  std::unique_ptr<Estimator> inner = registry.build(inner_config);
+  const ConfigMap f = config.map("fusion");
+  FusionOptions o;
+  o.classifier = f.path("classifier", dataPath("data/wetness/fender.yaml"));
+  if (!std::filesystem::exists(o.classifier)) {
+    f.fail("classifier", "classifier model not found: " + o.classifier);
+  }
+  if (f.has("prior")) {
+    const ConfigMap p = f.map("prior");
+    for (std::size_t c = 0; c < o.prior.size(); ++c) {
+      const char* key = wetness::toString(static_cast<wetness::RoadClass>(c));
+      o.prior[c] = p.number(key, o.prior[c], 0.01, 3.0);
+    }
+    p.finish();
+  } else {
+    f.allow("prior");
+  }
+  o.min_confidence = f.number("min_confidence", o.min_confidence, 1e-6, 1.0);
+  o.sigma = f.number("sigma", o.sigma, 1e-6, 3.0);
+  o.confirm_windows = f.integer("confirm_windows", o.confirm_windows, 1, 1000);
+  f.finish();
+  config.finish();
+  wetness::WetnessModel model = wetness::WetnessModel::fromYamlFile(o.classifier);
+  return std::make_unique<FusedEstimator>(std::move(inner), std::move(o), std::move(model));
+}
+
+void registerEstimators(EstimatorRegistry& registry) {
+  registry.addComposite("fused", [](const ConfigMap& config, const EstimatorRegistry& r) {
+    return buildFused(config, r);
+  });
+}
+
+}  // namespace motomu::fusion
