@@ -23,3 +23,8 @@ if(TARGET test_wetness)
   find_program(MOTOMU_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
   target_compile_definitions(test_wetness PRIVATE MOTOMU_SYSTEM_PYTHON="${MOTOMU_SYSTEM_PYTHON}")
 endif()
+
+# The fusion tests wrap the shipped EKF (conformance of a fused ekf).
+if(TARGET test_fusion)
+  target_link_libraries(test_fusion PRIVATE motomu::ekf)
+endif()

@@ -11,6 +11,7 @@
 #include <random>
 
 #include "motomu/ekf/ekf_core.hpp"
+#include "motomu/models/integration.hpp"
 
 namespace motomu::ekf {
 namespace {
