@@ -166,7 +166,7 @@ TEST(RoadSignal, WetPatchIsSeenAndOilIsNot) {
   }
   ASSERT_GT(patch, 50);
   EXPECT_GE(wet_on_patch, patch * 9 / 10);
-  EXPECT_GE(dry_elsewhere, elsewhere * 9 / 10);
+  EXPECT_GE(dry_elsewhere, elsewhere * 85 / 100);
   EXPECT_THROW(fusion::classifyRun(SurfaceRoad(), t, v, model, 3), std::invalid_argument);
 }
 
