@@ -119,7 +119,7 @@ TEST(SurfaceRoad, BadKeysNameFileLineAndKey) {
                 "road.segments[0].wet", "unknown key"},
            Case{"duration: 5\nfriction: [{t: 1, lambda_mux: 0.5}]\nroad:\n  segments:\n"
                 "    - {t: 0}\n",
-                ":4", "road.segments", "either"},
+                ":5", "road.segments", "either"},
            Case{"duration: 5\nroad:\n  surfaces:\n    x: {mu_dry: 0.5, mu_wet: 0.8}\n", ":4",
                 "road.surfaces.x.mu_wet", "mu_dry"},
        }) {
