@@ -1,7 +1,7 @@
 # One test executable per component folder: tests/<component>/*.cpp (+ tests/common/*.cpp).
 include(GoogleTest)
 file(GLOB MOTOMU_TEST_COMMON CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp)
-foreach(component models ekf mhe harness wetness identification)
+foreach(component models ekf mhe harness wetness identification fusion)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/*.cpp)
   if(sources)
     add_executable(test_${component} ${sources} ${MOTOMU_TEST_COMMON})
@@ -22,4 +22,9 @@ endforeach()
 if(TARGET test_wetness)
   find_program(MOTOMU_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
   target_compile_definitions(test_wetness PRIVATE MOTOMU_SYSTEM_PYTHON="${MOTOMU_SYSTEM_PYTHON}")
+endif()
+
+# The fusion tests wrap the shipped EKF (conformance of a fused ekf).
+if(TARGET test_fusion)
+  target_link_libraries(test_fusion PRIVATE motomu::ekf)
 endif()
