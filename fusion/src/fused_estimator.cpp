@@ -145,9 +145,13 @@ std::unique_ptr<Estimator> buildFused(const ConfigMap& config, const EstimatorRe
 }
 
 void registerEstimators(EstimatorRegistry& registry) {
-  registry.addComposite("fused", [](const ConfigMap& config, const EstimatorRegistry& r) {
-    return buildFused(config, r);
-  });
+  registry.addComposite(
+      "fused",
+      [](const ConfigMap& config, const EstimatorRegistry& r) { return buildFused(config, r); },
+      // A fused estimator costs and runs as its inner one (fusion adds one window per 25 ms).
+      [](const ConfigMap& config, const EstimatorRegistry& r) {
+        return r.traits(innerConfig(config));
+      });
 }
 
 }  // namespace motomu::fusion

@@ -1,9 +1,11 @@
 /// @file register.cpp
-/// Registers the moving-horizon estimator "mhe" with the estimator factory.
+/// Registers the moving-horizon estimator "mhe" and its offline full-information reference
+/// "full-information" with the estimator factory.
 #include "motomu/mhe/register.hpp"
 
 #include <memory>
 
+#include "motomu/mhe/full_information.hpp"
 #include "motomu/mhe/mhe.hpp"
 
 namespace motomu::mhe {
@@ -14,7 +16,14 @@ void registerEstimators(EstimatorRegistry& registry) {
       [](const EstimatorModel& model, const ConfigMap& options) {
         return std::make_unique<MheEstimator>(model, MheOptions::fromConfig(options));
       },
-      MheOptions::numericOptions());
+      MheOptions::numericOptions(), EstimatorTraits{true, 50.0});
+  registry.add(
+      "full-information",
+      [](const EstimatorModel& model, const ConfigMap& options) {
+        return std::make_unique<FullInformationEstimator>(
+            model, FullInformationOptions::fromConfig(options));
+      },
+      FullInformationOptions::numericOptions(), EstimatorTraits{false, 2000.0});
 }
 
 }  // namespace motomu::mhe

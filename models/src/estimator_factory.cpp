@@ -62,12 +62,13 @@ EstimatorModel EstimatorModel::fromConfig(const ConfigMap& map) {
 }
 
 void EstimatorRegistry::add(const std::string& type, Builder builder,
-                            std::vector<NumericOption> numeric_options) {
+                            std::vector<NumericOption> numeric_options, EstimatorTraits traits) {
   if (builders_.count(type) || composites_.count(type)) {
     throw std::logic_error("estimator type registered twice: " + type);
   }
   builders_[type] = std::move(builder);
   numeric_options_[type] = std::move(numeric_options);
+  traits_[type] = traits;
 }
 
 const std::vector<NumericOption>& EstimatorRegistry::numericOptions(const std::string& type) const {
@@ -78,12 +79,25 @@ const std::vector<NumericOption>& EstimatorRegistry::numericOptions(const std::s
   return it->second;
 }
 
-void EstimatorRegistry::addComposite(const std::string& type, CompositeBuilder builder) {
+void EstimatorRegistry::addComposite(const std::string& type, CompositeBuilder builder,
+                                     CompositeTraits traits_of) {
   if (builders_.count(type) || composites_.count(type)) {
     throw std::logic_error("estimator type registered twice: " + type);
   }
   composites_[type] = std::move(builder);
   numeric_options_[type] = {};
+  if (traits_of) composite_traits_[type] = std::move(traits_of);
+}
+
+EstimatorTraits EstimatorRegistry::traits(const ConfigMap& config) const {
+  const std::string type = config.string("type");
+  if (auto c = composite_traits_.find(type); c != composite_traits_.end()) {
+    return c->second(config, *this);
+  }
+  if (composites_.count(type)) return EstimatorTraits{};
+  auto it = traits_.find(type);
+  if (it == traits_.end()) config.fail("type", "unknown estimator type '" + type + "'");
+  return it->second;
 }
 
 std::vector<std::string> EstimatorRegistry::types() const {

@@ -41,8 +41,34 @@ ConformanceCase mheCase() {
   return c;
 }
 
-INSTANTIATE_TEST_SUITE_P(Mhe, EstimatorConformance, ::testing::Values(mheCase()),
-                         conformanceCaseName);
+/// The shipped full-information.yaml with a 0.4 s window and the MHE's solver tolerance: the
+/// contract does not depend on the window length (its own tests are test_full_information.cpp),
+/// and the shipped 12 s window would make the fixture's 24 s logs take minutes.
+ConformanceCase fullInformationCase() {
+  ConformanceCase c;
+  c.name = "full_information";
+  c.config_file = MOTOMU_DATA_DIR "/benchmarks/estimators/full-information.yaml";
+  c.build = [](const ConfigMap& config) {
+    YAML::Node root = config.yaml();
+    root["options"]["window_s"] = 0.4;
+    YAML::Node ipopt = root["options"]["ipopt"];
+    if (ipopt.IsMap() && ipopt["tol"] && ipopt["tol"].as<double>() == 1.0e-3) {
+      ipopt["tol"] = 0.1;  // the shipped tolerance, not one a bad-option test put there
+      ipopt["acceptable_tol"] = 0.1;
+    }
+    EstimatorRegistry registry;
+    mhe::registerEstimators(registry);
+    return registry.build(ConfigMap(root, config.file()));
+  };
+  // (window_s errors: test_full_information.cpp; the build above sets window_s.)
+  c.bad_options = {{"horizon", "20"},      {"rate", "0"},  {"mu_lower", "2.0"},
+                   {"arrival", "magic"},   {"q_mu", "-1"}, {"ipopt", "{tol: -1}"},
+                   {"ipopt", "{bogus: 1}"}};
+  return c;
+}
+
+INSTANTIATE_TEST_SUITE_P(Mhe, EstimatorConformance,
+                         ::testing::Values(mheCase(), fullInformationCase()), conformanceCaseName);
 
 }  // namespace conformance
 

@@ -219,8 +219,9 @@ std::string comparisonMarkdown(const json& s) {
          "update p99 [µs] | failed | delay / information delay | below bound |\n";
   out << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& [name, e] : estimators(s).items()) {
-    out << "| " << name << " | " << e.at("type").get<std::string>() << " | "
-        << fix(e.at("excitation_threshold"), 2, "none") << " | "
+    const bool offline = e.contains("real_time") && !e.at("real_time").get<bool>();
+    out << "| " << name << " | " << e.at("type").get<std::string>() << (offline ? " (offline)" : "")
+        << " | " << fix(e.at("excitation_threshold"), 2, "none") << " | "
         << fix(e.at("delay_s").at("median"), 2) << " | " << fix(e.at("delay_s").at("max"), 2)
         << " | " << percent(e.at("converged_fraction")) << " | "
         << fix(e.at("overestimate_s").at("median"), 2, "-") << " / "

@@ -44,6 +44,8 @@ json RunInfo::toJson() const {
   j["suite_file"] = suite_file;
   j["estimator_names"] = estimator_names;
   j["estimator_types"] = estimator_types;
+  j["estimator_real_time"] = estimator_real_time;
+  j["estimator_costs"] = estimator_costs;
   json sc = json::array();
   for (const auto& s : scenarios) {
     sc.push_back({{"file", s.file},
@@ -82,6 +84,12 @@ RunInfo RunInfo::fromJson(const json& j) {
   r.suite_file = j.at("suite_file").get<std::string>();
   r.estimator_names = j.at("estimator_names").get<std::vector<std::string>>();
   r.estimator_types = j.at("estimator_types").get<std::vector<std::string>>();
+  if (j.contains("estimator_real_time")) {
+    r.estimator_real_time = j.at("estimator_real_time").get<std::vector<bool>>();
+  }
+  if (j.contains("estimator_costs")) {
+    r.estimator_costs = j.at("estimator_costs").get<std::vector<double>>();
+  }
   for (const auto& s : j.at("scenarios")) {
     ScenarioInfo si;
     si.file = s.at("file").get<std::string>();

@@ -15,9 +15,9 @@
 #include <map>
 #include <set>
 
-#include "motomu/harness/information.hpp"
 #include "motomu/fusion/fused_estimator.hpp"
 #include "motomu/fusion/road_signal.hpp"
+#include "motomu/harness/information.hpp"
 #include "motomu/harness/registry.hpp"
 #include "motomu/harness/report.hpp"
 #include "motomu/harness/summary.hpp"
@@ -169,6 +169,10 @@ SuiteRunner::SuiteRunner(const Suite& suite) : suite_(suite), cache_(new Cache) 
   for (const auto& e : suite.estimators) {
     info_.estimator_names.push_back(e.name);
     info_.estimator_types.push_back(e.type);
+    const EstimatorTraits traits =
+        estimatorRegistry().traits(ConfigMap(e.config, e.file, e.prefix));
+    info_.estimator_real_time.push_back(traits.real_time);
+    info_.estimator_costs.push_back(traits.relative_cost);
   }
   const std::vector<double> excitations = suite.excitations();
   for (std::size_t k = 0; k < suite.scenarios.size(); ++k) {
@@ -462,6 +466,13 @@ double estimatorCostWeight(const std::string& type) {
   return type.rfind("mhe", 0) == 0 ? 50.0 : 1.0;
 }
 
+double estimatorCostWeight(const RunInfo& info, int estimator) {
+  if (estimator >= 0 && estimator < static_cast<int>(info.estimator_costs.size())) {
+    return info.estimator_costs[estimator];
+  }
+  return estimatorCostWeight(info.estimator_types[estimator]);
+}
+
 std::vector<Task> makeTasks(const RunInfo& info, const std::vector<CaseSpec>& cases) {
   // Per group: one task per heavy estimator; the light ones join the group's first task (so a
   // group with one MHE is simulated once), or form a task of their own if there is no heavy one.
@@ -471,7 +482,7 @@ std::vector<Task> makeTasks(const RunInfo& info, const std::vector<CaseSpec>& ca
   std::vector<int> order;
   for (const CaseSpec& c : cases) {
     if (!heavy_tasks.count(c.group) && !light.count(c.group)) order.push_back(c.group);
-    const double w = estimatorCostWeight(info.estimator_types[c.estimator]);
+    const double w = estimatorCostWeight(info, c.estimator);
     if (w > 1.0) {
       heavy_tasks[c.group].push_back(tasks.size());
       tasks.push_back({{c.id}, w * info.scenarios[c.scenario].duration_s});
@@ -490,8 +501,8 @@ std::vector<Task> makeTasks(const RunInfo& info, const std::vector<CaseSpec>& ca
     }
     for (const CaseSpec* c : light[g]) {
       target->case_ids.push_back(c->id);
-      target->cost += estimatorCostWeight(info.estimator_types[c->estimator]) *
-                      info.scenarios[c->scenario].duration_s;
+      target->cost +=
+          estimatorCostWeight(info, c->estimator) * info.scenarios[c->scenario].duration_s;
     }
     std::sort(target->case_ids.begin(), target->case_ids.end());
   }

@@ -251,6 +251,10 @@ json buildSummary(const RunInfo& info, std::vector<CaseResult> results_in, doubl
   for (int m = 0; m < m_count; ++m) {
     json e;
     e["type"] = info.estimator_types[m];
+    // False for an offline reference (full-information): not a real-time estimator.
+    e["real_time"] = m < static_cast<int>(info.estimator_real_time.size())
+                         ? static_cast<bool>(info.estimator_real_time[m])
+                         : true;
     e["reference_excitation"] = info.excitations[info.reference_index];
 
     // Per step (and the initial window) at the reference excitation.

@@ -29,6 +29,15 @@ namespace motomu {
 /// dataPath("data/bikes/sport_tourer.yaml").
 std::string dataPath(const std::string& relative);
 
+/// What the harness needs to know about an estimator type besides how to build it.
+struct EstimatorTraits {
+  /// False for an offline reference (e.g. full-information): it is not meant to run on the
+  /// bike; reports mark it and its update times are no real-time figures.
+  bool real_time = true;
+  /// Replay cost relative to an EKF (1), for scheduling the cases of a suite over workers.
+  double relative_cost = 1.0;
+};
+
 class EstimatorRegistry {
  public:
   using Builder =
@@ -36,13 +45,20 @@ class EstimatorRegistry {
   /// Registers `type`; `numeric_options` are its numeric option keys with their ranges (the
   /// table its reader validates with).
   void add(const std::string& type, Builder builder,
-           std::vector<NumericOption> numeric_options = {});
+           std::vector<NumericOption> numeric_options = {}, EstimatorTraits traits = {});
   /// A type built from the whole config node, e.g. a wrapper whose config names another
   /// estimator config (`type: fused`, `inner: ...`); the builder reads and finishes the node
   /// itself (type and name included) and may build inner estimators with `registry`.
   using CompositeBuilder = std::function<std::unique_ptr<Estimator>(
       const ConfigMap& config, const EstimatorRegistry& registry)>;
-  void addComposite(const std::string& type, CompositeBuilder builder);
+  /// `traits_of` gives the traits of a composite config (e.g. those of its inner estimator).
+  using CompositeTraits =
+      std::function<EstimatorTraits(const ConfigMap& config, const EstimatorRegistry& registry)>;
+  void addComposite(const std::string& type, CompositeBuilder builder,
+                    CompositeTraits traits_of = nullptr);
+  /// The traits of the estimator a whole config node describes (type, or a composite's).
+  /// Throws InputError as build() for an unknown type.
+  EstimatorTraits traits(const ConfigMap& config) const;
   std::vector<std::string> types() const;
   /// The numeric option keys of `type` with their valid ranges and scales (for tuners).
   /// @throws std::invalid_argument for an unregistered type.
@@ -56,6 +72,8 @@ class EstimatorRegistry {
   std::map<std::string, Builder> builders_;
   std::map<std::string, CompositeBuilder> composites_;
   std::map<std::string, std::vector<NumericOption>> numeric_options_;
+  std::map<std::string, EstimatorTraits> traits_;
+  std::map<std::string, CompositeTraits> composite_traits_;
 };
 
 }  // namespace motomu

@@ -38,6 +38,10 @@ struct TyreCurve {
 struct RunInfo {
   std::string suite_name, suite_file;
   std::vector<std::string> estimator_names, estimator_types;
+  /// Per estimator (EstimatorTraits): false for an offline reference such as full-information.
+  std::vector<bool> estimator_real_time;
+  /// Per estimator: replay cost relative to an EKF (for the task order only).
+  std::vector<double> estimator_costs;
   std::vector<ScenarioInfo> scenarios;
   std::vector<double> excitations;  ///< the sweep grid, then the reference if not on it
   int sweep_size = 0;               ///< excitations[0 .. sweep_size) is the grid

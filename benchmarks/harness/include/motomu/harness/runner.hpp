@@ -45,6 +45,9 @@ std::vector<CaseResult> runTasks(const std::vector<CaseSpec>& cases, std::vector
 /// tasks first, so the cheap ones fill the gaps at the end): types starting with "mhe" 50,
 /// everything else 1. Measured costs are in the summary (compute_s).
 double estimatorCostWeight(const std::string& type);
+/// The cost of estimator `estimator` of the run: its EstimatorTraits::relative_cost when the
+/// run recorded it (mhe 50, full-information 2000, a fused one its inner's), else by type.
+double estimatorCostWeight(const RunInfo& info, int estimator);
 
 /// Splits the cases into tasks: per simulation group one task per heavy estimator (weight > 1);
 /// the light estimators join the group's first heavy task (one simulation per group in the
