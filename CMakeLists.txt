@@ -42,9 +42,16 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
 
-# Where the shipped data (bikes, tyres, estimator and suite configs) lives; compiled into the
-# CLI as the default search location for `--estimator NAME` and relative defaults.
-set(MOTOMU_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}" CACHE PATH "motomu source/data root")
+include(GNUInstallDirs)
+# Shipped data (bikes, tyres, estimator configs, suites, scenarios, wetness models, plot
+# scripts) is found at run time (models/data_dir.hpp): share/motomu below a parent of the
+# binary, else the install location. The build tree gets build/share/motomu -> the source tree.
+set(MOTOMU_DATA_SUBDIR "${CMAKE_INSTALL_DATADIR}/motomu")
+set(MOTOMU_INSTALL_DATA_DIR "${CMAKE_INSTALL_FULL_DATADIR}/motomu")
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/${CMAKE_INSTALL_DATADIR})
+file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/${MOTOMU_DATA_SUBDIR} SYMBOLIC)
+# The tests read their inputs from the source tree.
+set(MOTOMU_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 
 if(MOTOMU_BUILD_TESTS)
   enable_testing()
@@ -72,3 +79,4 @@ endif()
 if(MOTOMU_FUZZ)
   add_subdirectory(fuzz)
 endif()
+include(cmake/MotomuInstall.cmake)

@@ -2,19 +2,20 @@
 file(GLOB MOTOMU_HARNESS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/harness/src/*.cpp)
 add_library(motomu_harness ${MOTOMU_HARNESS_SOURCES})
 add_library(motomu::harness ALIAS motomu_harness)
-target_include_directories(motomu_harness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/harness/include)
+target_include_directories(motomu_harness
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/harness/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# The harness is the config layer: its headers take YAML nodes (suite, tuning) and JSON results.
 target_link_libraries(motomu_harness PUBLIC motomu::models motomu::ekf motomu::mhe motomu::fusion
-                                     nlohmann_json::nlohmann_json fmt::fmt)
+                                     motomu::config nlohmann_json::nlohmann_json PRIVATE fmt::fmt)
 # NLopt (the tuner's search) stays private: no harness header includes it.
 pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt_cxx)
 target_link_libraries(motomu_harness PRIVATE PkgConfig::NLOPT)
-target_compile_definitions(motomu_harness PRIVATE MOTOMU_DATA_DIR="${MOTOMU_DATA_DIR}")
 
 # The motomu CLI: one cmd_*.cpp per subcommand.
 file(GLOB MOTOMU_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(motomu ${MOTOMU_CLI_SOURCES})
-target_link_libraries(motomu PRIVATE motomu::harness motomu::wetness motomu::identification CLI11::CLI11)
-target_compile_definitions(motomu PRIVATE MOTOMU_DATA_DIR="${MOTOMU_DATA_DIR}")
+target_link_libraries(motomu PRIVATE motomu::harness motomu::wetness motomu::identification CLI11::CLI11
+                                     fmt::fmt)
 
 if(MOTOMU_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -4,6 +4,6 @@
 file(GLOB MOTOMU_FUSION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(motomu_fusion ${MOTOMU_FUSION_SOURCES})
 add_library(motomu::fusion ALIAS motomu_fusion)
-target_include_directories(motomu_fusion PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(motomu_fusion PUBLIC motomu::models motomu::wetness PRIVATE yaml-cpp)
-target_compile_definitions(motomu_fusion PRIVATE MOTOMU_DATA_DIR="${MOTOMU_DATA_DIR}")
+target_include_directories(motomu_fusion
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(motomu_fusion PUBLIC motomu::models motomu::wetness PRIVATE motomu::config)

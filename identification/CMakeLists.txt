@@ -5,5 +5,6 @@ pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt_cxx)
 file(GLOB MOTOMU_IDENTIFICATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(motomu_identification ${MOTOMU_IDENTIFICATION_SOURCES})
 add_library(motomu::identification ALIAS motomu_identification)
-target_include_directories(motomu_identification PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(motomu_identification
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(motomu_identification PUBLIC motomu::models PRIVATE PkgConfig::NLOPT)

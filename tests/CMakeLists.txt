@@ -6,7 +6,8 @@ foreach(component models ekf mhe harness wetness identification fusion)
   if(sources)
     add_executable(test_${component} ${sources} ${MOTOMU_TEST_COMMON})
     target_include_directories(test_${component} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)
-    target_link_libraries(test_${component} PRIVATE motomu::${component} GTest::gtest GTest::gtest_main)
+    target_link_libraries(test_${component} PRIVATE motomu::${component} motomu::config fmt::fmt
+                                                    GTest::gtest GTest::gtest_main)
     target_compile_definitions(test_${component} PRIVATE
       MOTOMU_DATA_DIR="${MOTOMU_DATA_DIR}"
       MOTOMU_SHARED_TYRES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/tyres"
@@ -28,3 +29,13 @@ endif()
 if(TARGET test_fusion)
   target_link_libraries(test_fusion PRIVATE motomu::ekf)
 endif()
+
+# `cmake --install` into a scratch prefix, then a program outside the tree built against the
+# installed package and the installed CLI (tests/package_test.cmake; label `package`).
+add_test(NAME package_consumer
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
+                 -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/package-test/prefix
+                 -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                 -DCXX=${CMAKE_CXX_COMPILER} -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/package_test.cmake)
+set_tests_properties(package_consumer PROPERTIES LABELS package TIMEOUT 600)

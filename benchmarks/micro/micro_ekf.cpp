@@ -14,6 +14,7 @@
 #include "motomu/ekf/models.hpp"
 #include "motomu/ekf/register.hpp"
 #include "motomu/harness/registry.hpp"
+#include "motomu/models/config.hpp"
 #include "motomu/models/estimator_factory.hpp"
 #include "sawtooth_stream.hpp"
 

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "motomu/mhe/mhe.hpp"
+#include "motomu/models/config.hpp"
 #include "motomu/models/estimator_factory.hpp"
 #include "sawtooth_stream.hpp"
 

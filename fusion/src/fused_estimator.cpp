@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "motomu/models/config.hpp"
 #include "motomu/models/error.hpp"
 
 namespace motomu::fusion {

@@ -4,11 +4,9 @@
 #include <filesystem>
 #include <stdexcept>
 
-namespace motomu {
+#include "motomu/models/config.hpp"
 
-std::string dataPath(const std::string& relative) {
-  return (std::filesystem::path(MOTOMU_DATA_DIR) / relative).lexically_normal().string();
-}
+namespace motomu {
 
 namespace {
 SlipStiffnessLaw parseLaw(const std::string& s) {

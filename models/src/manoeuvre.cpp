@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "csv_reader.hpp"
+#include "motomu/models/config.hpp"
 
 namespace motomu {
 

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "motomu/models/config.hpp"
+
 namespace motomu {
 
 namespace {

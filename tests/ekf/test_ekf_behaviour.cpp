@@ -12,6 +12,7 @@
 #include "motomu/ekf/friction_ekf.hpp"
 #include "motomu/ekf/friction_filter.hpp"
 #include "motomu/ekf/options.hpp"
+#include "motomu/models/config.hpp"
 #include "motomu/models/estimator_factory.hpp"
 
 namespace motomu::ekf {

@@ -10,6 +10,7 @@
 #include <limits>
 #include <random>
 
+#include "derivative_check.hpp"
 #include "motomu/ekf/ekf_core.hpp"
 #include "motomu/models/integration.hpp"
 
@@ -250,14 +251,10 @@ TEST(EkfCoreOracle, AutoDiffJacobianOfRk4MatchesFiniteDifferences) {
   Eigen::Matrix2d j;
   valueAndJacobian<2, 2>(step, x, &v, &j);
   EXPECT_LT((v - step(x)).norm(), 1e-15);
-  for (int c = 0; c < 2; ++c) {
-    const double eps = 1e-6;
-    Eigen::Vector2d xp = x, xm = x;
-    xp(c) += eps;
-    xm(c) -= eps;
-    const Eigen::Vector2d fd = (step(xp) - step(xm)) / (2 * eps);
-    EXPECT_LT((fd - j.col(c)).norm(), 1e-8);
-  }
+  const auto step_dynamic = [&](const Eigen::VectorXd& v) {
+    return Eigen::VectorXd(step(Eigen::Vector2d(v)));
+  };
+  test::expectJacobianMatchesDifferences(j, step_dynamic, x, "rk4 step", 1e-8);
 }
 
 }  // namespace

@@ -10,8 +10,10 @@
 #include <cmath>
 #include <string>
 
+#include "derivative_check.hpp"
 #include "motomu/ekf/ekf_core.hpp"
 #include "motomu/ekf/models.hpp"
+#include "motomu/models/config.hpp"
 #include "motomu/models/estimator_factory.hpp"
 
 namespace motomu::ekf {
@@ -59,20 +61,6 @@ double omegaFor(double vx, double kappa, double r, double v_min) {
   return (vx + kappa * std::max(std::abs(vx), v_min)) / r;
 }
 
-/// Central differences of g at x, column by column, step h_i = 1e-6 max(1, |x_i|).
-template <int N, int M, class Fn>
-Eigen::Matrix<double, M, N> centralDifferences(const Fn& g, const Eigen::Matrix<double, N, 1>& x) {
-  Eigen::Matrix<double, M, N> j;
-  for (int c = 0; c < N; ++c) {
-    const double h = 1e-6 * std::max(1.0, std::abs(x(c)));
-    Eigen::Matrix<double, N, 1> xp = x, xm = x;
-    xp(c) += h;
-    xm(c) -= h;
-    j.col(c) = (g(xp) - g(xm)) / (2.0 * h);
-  }
-  return j;
-}
-
 template <int N, int M, class Fn>
 void expectJacobianMatches(const Fn& g, const Eigen::Matrix<double, N, 1>& x,
                            const std::string& what) {
@@ -82,13 +70,11 @@ void expectJacobianMatches(const Fn& g, const Eigen::Matrix<double, N, 1>& x,
   const Eigen::Matrix<double, M, 1> direct = g(x);
   EXPECT_LT((value - direct).cwiseAbs().maxCoeff(), 1e-12 * (1.0 + direct.cwiseAbs().maxCoeff()))
       << what;
-  const Eigen::Matrix<double, M, N> fd = centralDifferences<N, M>(g, x);
-  for (int r = 0; r < M; ++r) {
-    for (int c = 0; c < N; ++c) {
-      const double scale = 1.0 + std::abs(jac(r, c)) + jac.row(r).cwiseAbs().maxCoeff() * 1e-3;
-      EXPECT_NEAR(jac(r, c), fd(r, c), 2e-6 * scale) << what << " d[" << r << "]/dx[" << c << "]";
-    }
-  }
+  const auto g_dynamic = [&](const Eigen::VectorXd& v) {
+    const Eigen::Matrix<double, N, 1> xv = v;
+    return Eigen::VectorXd(g(xv));
+  };
+  test::expectJacobianMatchesDifferences(jac, g_dynamic, Eigen::VectorXd(x), what);
 }
 
 TEST(EkfModels, JointJacobiansMatchFiniteDifferences) {

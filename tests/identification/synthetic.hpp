@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "derivative_check.hpp"
 #include "motomu/identification/fit_data.hpp"
 #include "motomu/identification/least_squares.hpp"
 #include "motomu/models/tyre.hpp"
@@ -49,18 +50,12 @@ inline std::vector<double> slipGrid(double lo, double hi, int n) {
 /// Central differences of the residuals, step h_j = rel * max(|x_j|, 1).
 inline Eigen::MatrixXd finiteDifferenceJacobian(const identification::LeastSquaresProblem& p,
                                                 const Eigen::VectorXd& x, double rel = 1e-6) {
-  Eigen::MatrixXd j(p.residualCount(), p.parameterCount());
-  Eigen::VectorXd rp, rm;
-  for (int k = 0; k < p.parameterCount(); ++k) {
-    const double h = rel * std::max(std::abs(x(k)), 1.0);
-    Eigen::VectorXd xp = x, xm = x;
-    xp(k) += h;
-    xm(k) -= h;
-    p.evaluate(xp, rp, nullptr);
-    p.evaluate(xm, rm, nullptr);
-    j.col(k) = (rp - rm) / (2 * h);
-  }
-  return j;
+  const auto residuals = [&](const Eigen::VectorXd& v) {
+    Eigen::VectorXd r;
+    p.evaluate(v, r, nullptr);
+    return r;
+  };
+  return test::centralDifferences(residuals, x, rel);
 }
 
 }  // namespace motomu::test_support

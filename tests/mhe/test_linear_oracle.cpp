@@ -240,13 +240,29 @@ TEST(LinearOracle, FixedArrivalWeightIsUsedAsGiven) {
   o.ipopt.tol = 1e-10;
   o.ipopt.acceptable_tol = 1e-9;
   using MH = MovingHorizon<LinearModel<0>>;
-  const MH::MatA fixed = MH::MatA::Identity() * 2.0;
+  // Correlated and unlike both the initial covariance and what the EKF update would give.
+  MH::MatA fixed;
+  fixed << 2.0, 0.6, 0.6, 0.8;
   MH mhe(model, o, MH::VecX(0.0, 0.0), MH::VecP(), MH::MatA::Identity() * 0.5, fixed);
-  for (int k = 0; k < 5; ++k) {
+  // Hand solution. Horizon 1: the window is node x0 (arrival cost, mean a, covariance P) and
+  // x1 = A x0 + B u + w. w is free, so w = 0 and the cost 1/2 |x0 - a|^2_{P^-1} +
+  // 1/2 ((y - C x0)/r)^2 is minimised by the Kalman update
+  //   x0* = a + P C^T (C P C^T + r^2)^-1 (y - C a),  last node x1* = A x0* + B u;
+  // the shift moves the arrival mean to x1* and keeps P = fixed.
+  Eigen::Vector2d mean(0.0, 0.0);
+  for (int k = 0; k < 6; ++k) {
     LinearModel<0>::Interval d;
-    d.y = 1.0;
-    mhe.push(d);
+    d.y = 1.0 + 0.2 * k;
+    d.u = std::sin(0.7 * k);
+    const HorizonStep st = mhe.push(d);
+    ASSERT_EQ(st.status, SolveStatus::kSolved) << st.status_text;
+    const double s = (model.c * fixed * model.c.transpose())(0, 0) + model.r * model.r;
+    const Eigen::Vector2d gain = fixed * model.c.transpose() / s;
+    const Eigen::Vector2d x0 = mean + gain * (d.y - (model.c * mean)(0, 0));
+    const Eigen::Vector2d x1 = model.a * x0 + model.b * d.u;
+    for (int i = 0; i < 2; ++i) EXPECT_NEAR(mhe.lastNode()(i), x1(i), 1e-7) << i << " step " << k;
     EXPECT_TRUE(mhe.arrivalCovariance().isApprox(fixed));
+    mean = x1;
   }
   EXPECT_EQ(mhe.arrivalFallbacks(), 0);
 }

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <chrono>
 #include <cmath>
 #include <random>
 #include <string>
@@ -111,9 +112,18 @@ TEST(MheEstimator, SolvesOnlyAtNodesAndReportsIterations) {
   ASSERT_GE(per_node, 2u);
   int solves = 0;
   for (std::size_t k = 0; k < samples.size(); ++k) {
+    const auto before = std::chrono::steady_clock::now();
     const Estimate e = est.update(samples[k]);
+    const double outside_us =
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - before)
+            .count();
     EXPECT_EQ(e.t, samples[k].t);
-    EXPECT_GE(e.update_us, 0.0);
+    // update_us is this update's own duration in microseconds: inside the interval measured
+    // around the call (not a running total, not another unit), and not left at zero by a solve.
+    EXPECT_LE(e.update_us, outside_us + 1.0) << k;
+    if (e.iterations > 0) {
+      EXPECT_GT(e.update_us, 0.0) << k;
+    }
     if (k > 0 && k % per_node == 0) {
       EXPECT_GE(e.iterations, 1) << k;
       EXPECT_EQ(e.status, EstimateStatus::kOk) << k << " " << e.detail;

@@ -14,6 +14,7 @@
 
 #include "motomu/mhe/mhe.hpp"
 #include "motomu/mhe/register.hpp"
+#include "motomu/models/config.hpp"
 #include "motomu/models/scenario.hpp"
 #include "motomu/models/simulation.hpp"
 

@@ -8,8 +8,10 @@
 #include <random>
 #include <vector>
 
+#include "derivative_check.hpp"
 #include "motomu/mhe/motorcycle_model.hpp"
 #include "motomu/mhe/window_nlp.hpp"
+#include "motomu/models/config.hpp"
 #include "motomu/models/estimator_factory.hpp"
 
 namespace motomu::mhe {
@@ -83,17 +85,12 @@ struct Fixture {
 };
 
 Eigen::VectorXd fdGradient(Nlp& nlp, const Eigen::VectorXd& z) {
-  Eigen::VectorXd g(z.size());
-  for (Eigen::Index i = 0; i < z.size(); ++i) {
-    const double h = 1e-6 * std::max(1.0, std::abs(z(i)));
-    Eigen::VectorXd zp = z, zm = z;
-    zp(i) += h, zm(i) -= h;
-    double fp, fm;
-    nlp.objective(zp.data(), true, &fp);
-    nlp.objective(zm.data(), true, &fm);
-    g(i) = (fp - fm) / (2 * h);
-  }
-  return g;
+  const auto objective = [&](const Eigen::VectorXd& v) {
+    double f = 0.0;
+    nlp.objective(v.data(), true, &f);
+    return Eigen::VectorXd::Constant(1, f);
+  };
+  return test::centralDifferences(objective, z).row(0).transpose();
 }
 
 template <class N>

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -116,6 +117,17 @@ TEST(PlantFuzz, SawtoothFromStandstillStaysFinite) {
   s.initial_speed = 0.0;
   s.duration = 4.0;
   const SimulationResult r = simulate(s);
+  // The whole run is logged (one row per sensor sample, t = 0 .. duration) ...
+  const std::size_t rows = static_cast<std::size_t>(std::lround(s.duration * s.sensors.rate)) + 1;
+  ASSERT_EQ(r.log.samples.size(), rows);
+  ASSERT_EQ(r.log.truth.size(), rows);
+  EXPECT_DOUBLE_EQ(r.log.samples.front().t, 0.0);
+  EXPECT_NEAR(r.log.samples.back().t, s.duration, 1e-9);
+  // ... from rest, and the manoeuvre's drive torque gets the bike moving.
+  EXPECT_EQ(r.log.truth.front().vx, 0.0);
+  double v_max = 0.0;
+  for (const TruthSample& t : r.log.truth) v_max = std::max(v_max, t.vx);
+  EXPECT_GT(v_max, 1.0);
   for (std::size_t i = 0; i < r.log.samples.size(); ++i) {
     const Sample& m = r.log.samples[i];
     const TruthSample& t = r.log.truth[i];

@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "cli_runner.hpp"
+#include "motomu/models/config.hpp"
+#include "motomu/models/error.hpp"
 #include "motomu/models/simulation.hpp"
 
 namespace motomu {

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <string>
 
+#include "motomu/models/error.hpp"
 #include "motomu/models/scenario.hpp"
 
 namespace motomu {

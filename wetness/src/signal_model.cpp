@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "motomu/models/config.hpp"
+#include "motomu/models/data_dir.hpp"
 #include "motomu/models/error.hpp"
 #include "motomu/models/motorcycle.hpp"
 
@@ -146,10 +147,7 @@ void Track::validate(const Powertrain& p) const {
           "a value in (0, sample_rate_hz]", truth_rate_hz);
 }
 
-std::string shippedDataDir() {
-  if (const char* env = std::getenv("MOTOMU_DATA_DIR"); env && *env) return env;
-  return MOTOMU_DATA_DIR;
-}
+std::string shippedDataDir() { return dataDir(); }
 
 namespace {
 template <class Fn>

@@ -18,10 +18,13 @@
 #include <string>
 #include <string_view>
 
-#include "motomu/models/config.hpp"
 #include "motomu/models/estimator.hpp"
 #include "motomu/models/estimator_factory.hpp"
 #include "motomu/wetness/classifier.hpp"
+
+namespace motomu {
+class ConfigMap;
+}  // namespace motomu
 
 namespace motomu::fusion {
 

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "motomu/models/config.hpp"
+#include "motomu/models/data_dir.hpp"
 #include "motomu/models/estimator.hpp"
 #include "motomu/models/estimator_model.hpp"
 #include "motomu/models/estimator_options.hpp"
@@ -25,9 +25,7 @@
 
 namespace motomu {
 
-/// Absolute path of a shipped file relative to the repository root, e.g.
-/// dataPath("data/bikes/sport_tourer.yaml").
-std::string dataPath(const std::string& relative);
+class ConfigMap;
 
 class EstimatorRegistry {
  public:

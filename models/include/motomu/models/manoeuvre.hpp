@@ -14,10 +14,11 @@
 #include <string>
 #include <vector>
 
-#include "motomu/models/config.hpp"
 #include "motomu/models/plant.hpp"
 
 namespace motomu {
+
+class ConfigMap;
 
 enum class ManoeuvreType { kSawtooth, kConstantSpeed, kCoastDown, kBraking, kTorqueCsv };
 const char* toString(ManoeuvreType type);  ///< the YAML name ("sawtooth", ...)

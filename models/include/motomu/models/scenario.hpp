@@ -16,6 +16,10 @@
 #include "motomu/models/surface.hpp"
 #include "motomu/models/tyre.hpp"
 
+namespace YAML {
+class Node;  // overrides of fromYamlFile (parsing code includes yaml-cpp)
+}  // namespace YAML
+
 namespace motomu {
 
 /// Effective rolling radii of the plant relative to the bike file's (which the estimators

@@ -18,11 +18,12 @@
 #include <random>
 #include <vector>
 
-#include "motomu/models/config.hpp"
 #include "motomu/models/estimator.hpp"
 #include "motomu/models/road.hpp"
 
 namespace motomu {
+
+class ConfigMap;
 
 /// Per-channel values of the measured signals.
 struct SensorChannels {
