@@ -176,6 +176,61 @@ PlantEvaluation Plant::evaluate(const PlantState<double>& x, double torque_front
 ///   F_z1 = (m g cos(theta) b - S h)/p,  F_z2 = (m g cos(theta) a + S h)/p,
 ///   F_roll = f_r m g cos(theta),  dv_x/dt = (F_x1 + F_x2 - F_res)/m - g sin(theta).
 /// A flat road takes the code path without these factors (bit-identical to no road).
+namespace {
+/// The last two iterates of solveFixedPoint and their residuals r = S - g(S).
+struct FixedPoint {
+  double s = 0.0, r = 0.0;                    ///< the answer and its residual
+  double s_previous = 0.0, r_previous = 0.0;  ///< the iterate before (for the next slope)
+};
+
+/// Solves S = g(S) (the ground force of the load balance) for r(S) = S - g(S) = 0, converged
+/// when |r| <= tolerance(S): from `guess` S_0 one Newton step with the known slope g'
+/// (S_1 = S_0 - r_0 / (1 - slope); slope 0 = a plain fixed-point step), then secant steps
+///   S_{k+1} = S_k - r_k (S_k - S_{k-1}) / (r_k - r_{k-1})   (S_k - r_k if that is not finite)
+/// up to `max_iterations`, then bisection on [-bracket, bracket] (r continuous, r(-bracket) < 0 <
+/// r(bracket) since |g| is bounded by the tyres' peak forces), at most 200 halvings.
+template <class G, class Tolerance>
+FixedPoint solveFixedPoint(G& g, const Tolerance& tolerance, double guess, double slope,
+                           int max_iterations, double bracket) {
+  double s0 = guess;
+  double r0 = s0 - g(s0);
+  double s = s0, r = r0;
+  bool converged = std::abs(r0) <= tolerance(s0);
+  if (!converged) {
+    s = s0 - r0 / (1.0 - slope);
+    r = s - g(s);
+    for (int it = 0; it < max_iterations; ++it) {
+      if (std::abs(r) <= tolerance(s)) {
+        converged = true;
+        break;
+      }
+      const double denom = r - r0;
+      double next = (denom != 0.0 && std::isfinite(denom)) ? s - r * (s - s0) / denom : s - r;
+      if (!std::isfinite(next)) next = s - r;
+      s0 = s;
+      r0 = r;
+      s = next;
+      r = s - g(s);
+    }
+  }
+  if (!converged) {
+    double lo = -bracket, hi = bracket;
+    for (int it = 0; it < 200; ++it) {
+      s = 0.5 * (lo + hi);
+      r = s - g(s);
+      if (std::abs(r) <= tolerance(s)) break;
+      if (r > 0) {
+        hi = s;
+      } else {
+        lo = s;
+      }
+    }
+  }
+  return {s, r, s0, r0};
+}
+
+}  // namespace
+
 PlantEvaluation Plant::evaluateWithGuess(const PlantState<double>& x, double t1, double t2,
                                          double guess) const {
   const double v_min = options_.v_min;
@@ -220,50 +275,14 @@ PlantEvaluation Plant::evaluateWithGuess(const PlantState<double>& x, double t1,
   };
   auto tolerance = [&](double s) { return options_.load_tolerance * (mg + std::abs(s)); };
 
-  if (!std::isfinite(guess)) guess = 0.0;
-  double s0 = guess;
-  double r0 = s0 - g(s0);
-  double s = s0, r = r0;
-  bool converged = std::abs(r0) <= tolerance(s0);
-  if (!converged) {
-    // First step: Newton with the slope g'(S) of the previous solve (a plain fixed-point step
-    // S1 = g(S0) when it is unknown); usually converged after this second evaluation.
-    const double slope = std::isfinite(s_slope_) && s_slope_ < 0.95 ? s_slope_ : 0.0;
-    s = s0 - r0 / (1.0 - slope);
-    r = s - g(s);
-    for (int it = 0; it < options_.max_load_iterations; ++it) {
-      if (std::abs(r) <= tolerance(s)) {
-        converged = true;
-        break;
-      }
-      const double denom = r - r0;
-      double next = (denom != 0.0 && std::isfinite(denom)) ? s - r * (s - s0) / denom : s - r;
-      if (!std::isfinite(next)) next = s - r;
-      s0 = s;
-      r0 = r;
-      s = next;
-      r = s - g(s);
-    }
-  }
-  if (!converged) {
-    // Bisection fallback: r(S) = S - g(S) is continuous, |g| <= the tyres' peak forces, so
-    // r(-10 m g) < 0 < r(10 m g).
-    double lo = -10.0 * mg, hi = 10.0 * mg;
-    for (int it = 0; it < 200; ++it) {
-      s = 0.5 * (lo + hi);
-      r = s - g(s);
-      if (std::abs(r) <= tolerance(s)) break;
-      if (r > 0) {
-        hi = s;
-      } else {
-        lo = s;
-      }
-    }
-  }
+  const double slope = std::isfinite(s_slope_) && s_slope_ < 0.95 ? s_slope_ : 0.0;
+  const FixedPoint root = solveFixedPoint(g, tolerance, std::isfinite(guess) ? guess : 0.0, slope,
+                                          options_.max_load_iterations, 10.0 * mg);
+  const double s = root.s;
   s_guess_ = s;
   // Secant slope of r between the last two iterates: r' = 1 - g'.
-  if (evaluations >= 2 && s != s0 && std::isfinite(r - r0)) {
-    const double dr = (r - r0) / (s - s0);
+  if (evaluations >= 2 && s != root.s_previous && std::isfinite(root.r - root.r_previous)) {
+    const double dr = (root.r - root.r_previous) / (s - root.s_previous);
     if (std::isfinite(dr)) s_slope_ = 1.0 - dr;
   }
 

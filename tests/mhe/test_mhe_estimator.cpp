@@ -132,6 +132,9 @@ TEST(MheEstimator, SolvesOnlyAtNodesAndReportsIterations) {
       EXPECT_EQ(e.iterations, 0) << k;
     }
   }
+  // One solve per node of the 1 s log (not a pass on an empty log).
+  EXPECT_EQ(solves, static_cast<int>((samples.size() - 1) / per_node));
+  EXPECT_GE(solves, 20);
   EXPECT_EQ(est.statistics().solves, solves);
   EXPECT_EQ(est.statistics().failures + est.statistics().timeouts, 0);
 }

@@ -15,9 +15,9 @@
 #include <map>
 #include <set>
 
-#include "motomu/harness/information.hpp"
 #include "motomu/fusion/fused_estimator.hpp"
 #include "motomu/fusion/road_signal.hpp"
+#include "motomu/harness/information.hpp"
 #include "motomu/harness/registry.hpp"
 #include "motomu/harness/report.hpp"
 #include "motomu/harness/summary.hpp"
@@ -130,6 +130,41 @@ std::string describeEvents(const SimulationResult& sim) {
     s += fmt::format("{} at t = {:.3f} s", toString(e.type), e.t);
   }
   return s;
+}
+
+/// The replay's trace, decimated to `rate_hz`: a sample is kept when it reaches the next
+/// output time.
+std::vector<TraceRow> decimatedTrace(const SimulationResult& sim, const std::vector<double>& t,
+                                     const std::vector<double>& mu_true,
+                                     const std::vector<double>& mu_hat,
+                                     const std::vector<double>& sigma, double rate_hz) {
+  const MeasurementLog& log = sim.log;
+  const std::size_t n = t.size();
+  std::vector<TraceRow> trace;
+  // Decimated to trace_rate_hz: a sample is kept when it reaches the next output time.
+  const double dt = 1.0 / rate_hz;
+  double next_t = t.front();
+  std::size_t seg = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (t[i] + 1e-9 < next_t) continue;
+    next_t += dt * std::max(1.0, std::floor((t[i] + 1e-9 - next_t) / dt) + 1.0);
+    while (seg + 1 < sim.segments.size() && sim.segments[seg + 1].t_start <= t[i]) ++seg;
+    TraceRow row;
+    row.t = t[i];
+    row.mu_true = mu_true[i];
+    row.mu_hat = mu_hat[i];
+    row.mu_sigma = sigma[i];
+    row.mu1 = log.truth[i].mu1;
+    row.mu2 = log.truth[i].mu2;
+    row.T1 = log.samples[i].T1;
+    row.T2 = log.samples[i].T2;
+    row.lambda_mux = log.truth[i].lambda_mux;
+    row.excitation = sim.segments.empty() || sim.segments[seg].t_start > t[i]
+                         ? 0.0
+                         : sim.segments[seg].excitation_log;
+    trace.push_back(row);
+  }
+  return trace;
 }
 
 }  // namespace
@@ -258,96 +293,188 @@ void SuiteRunner::setEstimatorConfig(int index, const YAML::Node& config) {
   cache_->group = -1;  // the logs stay valid; only the replays change
 }
 
+/// The group's log: resampled from the kept truth of its (scenario, excitation) when that is
+/// exact, else simulated; a lift-off, an early stop or an empty log is the group's error.
+/// Returns the wall time.
+double SuiteRunner::simulateGroup(const CaseSpec& first) {
+  const auto sim_t0 = Clock::now();
+  cache_->group = first.group;
+  cache_->sim.reset();
+  cache_->windows.clear();
+  cache_->error.clear();
+  try {
+    Scenario sc = scenarios_[first.scenario];
+    sc.setExcitation(first.excitation);
+    sc.seed = static_cast<std::uint64_t>(first.seed);
+    const std::pair<int, int> key(first.scenario, first.excitation_index);
+    if (resamplingIsExact(sc) && (cache_->truths.count(key) || cache_->truth_errors.count(key))) {
+      if (!cache_->truths.count(key)) throw std::runtime_error(cache_->truth_errors.at(key));
+      cache_->sim = std::make_shared<const SimulationResult>(
+          resample(sc, *cache_->truths.at(key), static_cast<std::uint64_t>(first.seed)));
+    } else if (resamplingIsExact(sc)) {
+      if (cache_->truth_scenario != first.scenario ||
+          cache_->truth_excitation != first.excitation_index) {
+        cache_->truth.reset();
+        cache_->truth_error.clear();
+        cache_->truth_scenario = first.scenario;
+        cache_->truth_excitation = first.excitation_index;
+        try {
+          cache_->truth = std::make_shared<const SimulationResult>(simulateTruth(sc));
+        } catch (const std::exception& e) {
+          cache_->truth_error = e.what();
+        }
+      }
+      if (!cache_->truth) throw std::runtime_error(cache_->truth_error);
+      cache_->sim = std::make_shared<const SimulationResult>(
+          resample(sc, *cache_->truth, static_cast<std::uint64_t>(first.seed)));
+    } else {
+      cache_->sim = std::make_shared<const SimulationResult>(simulate(sc));
+    }
+    // A wheelie or stoppie (clamped or stopping the run) leaves the planar model the
+    // estimators presume: the case fails with the event.
+    const std::string lift_off = describeEvents(*cache_->sim);
+    if (!lift_off.empty()) {
+      cache_->error = "simulation: " + lift_off;
+    } else if (cache_->sim->stopped_early) {
+      cache_->error = "simulation stopped early";
+    } else if (!cache_->sim->log.hasTruth() || cache_->sim->log.samples.empty()) {
+      cache_->error = "simulation produced no samples with truth";
+    }
+  } catch (const std::exception& e) {
+    cache_->error = std::string("simulation failed: ") + e.what();
+  }
+  return secondsSince(sim_t0);
+}
+
+/// The information bound: once per (scenario, excitation) on the noise-free truth, or per
+/// group when the seed changes the truth. Returns the wall time (0 when kept).
+double SuiteRunner::updateInformationBound(const CaseSpec& first) {
+  const std::pair<int, int> truth_key(first.scenario, first.excitation_index);
+  const SimulationResult* truth = cache_->truths.count(truth_key)
+                                      ? cache_->truths.at(truth_key).get()
+                                  : cache_->truth && cache_->truth_scenario == first.scenario &&
+                                          cache_->truth_excitation == first.excitation_index
+                                      ? cache_->truth.get()
+                                      : nullptr;
+  const bool by_truth = truth != nullptr;
+  const bool fresh =
+      by_truth ? (cache_->info_scenario == first.scenario &&
+                  cache_->info_excitation == first.excitation_index && cache_->info_group == -1)
+               : cache_->info_group == first.group;
+  if (!fresh) {
+    const auto info_t0 = Clock::now();
+    const Scenario& sc = scenarios_[first.scenario];
+    InformationOptions iopt;
+    iopt.band = suite_.metrics.band;
+    try {
+      cache_->info_delays =
+          informationDelays(informationModel(sc), by_truth ? truth->log : cache_->sim->log,
+                            info_.scenarios[first.scenario].step_times, informationNoise(sc), iopt);
+    } catch (const std::exception&) {
+      cache_->info_delays.assign(info_.scenarios[first.scenario].step_times.size(), std::nullopt);
+    }
+    cache_->info_scenario = first.scenario;
+    cache_->info_excitation = first.excitation_index;
+    cache_->info_group = by_truth ? -1 : first.group;
+    return secondsSince(info_t0);
+  }
+  return 0.0;
+}
+
+/// A fused estimator on a road with water: the wetness sensor simulated alongside the run
+/// (same speed trace and water heights), its classifier's windows (kept per classifier file for
+/// the group).
+const std::vector<wetness::WetnessEstimate>* SuiteRunner::wetnessWindows(
+    const fusion::FusedEstimator& fused, const CaseSpec& first, const std::vector<double>& t) {
+  auto it = cache_->windows.find(fused.options().classifier);
+  if (it == cache_->windows.end()) {
+    const MeasurementLog& log = cache_->sim->log;
+    const std::size_t n = log.samples.size();
+    std::vector<double> speed(n);
+    for (std::size_t i = 0; i < n; ++i) speed[i] = log.truth[i].vx;
+    // The sensor's noise seed differs from the vehicle's (same case seed).
+    const std::uint64_t seed = static_cast<std::uint64_t>(first.seed) * 7919u + 17u;
+    it = cache_->windows
+             .emplace(fused.options().classifier,
+                      fusion::classifyRun(scenarios_[first.scenario].surface, t, speed,
+                                          fused.classifierModel(), seed))
+             .first;
+  }
+  return &it->second;
+}
+
+/// One case on the group's log: the estimator built from its config, every sample replayed
+/// (update timing, iterations, statuses), the run metrics with the information delays, and the
+/// trace when asked for. An estimator that throws leaves `r` not ok with the message.
+void SuiteRunner::replayCase(const CaseSpec& c, const CaseSpec& first, CaseResult& r) {
+  const ScenarioInfo& si = info_.scenarios[first.scenario];
+  MetricOptions mopt = suite_.metrics;
+  const SimulationResult& sim = *cache_->sim;
+  const MeasurementLog& log = sim.log;
+  const std::size_t n = log.samples.size();
+  std::vector<double> t(n), mu_true(n), mu_hat(n), sigma(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    t[i] = log.samples[i].t;
+    mu_true[i] = log.truth[i].mu_max;
+  }
+  for (const auto& seg : sim.segments) {
+    if (seg.complete) r.achieved_excitation.push_back(seg.excitation_log);
+  }
+  try {
+    const EstimatorSpec& spec = suite_.estimators[c.estimator];
+    std::unique_ptr<Estimator> est =
+        estimatorRegistry().build(ConfigMap(spec.config, spec.file, spec.prefix));
+    // A fused estimator on a road with water: the classifier's windows fed in time order.
+    auto* fused = dynamic_cast<fusion::FusedEstimator*>(est.get());
+    const std::vector<wetness::WetnessEstimate>* windows = nullptr;
+    if (fused && !scenarios_[first.scenario].surface.empty()) {
+      windows = wetnessWindows(*fused, first, t);
+    }
+    std::size_t next_window = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto t0 = Clock::now();
+      if (windows) {
+        while (next_window < windows->size() && (*windows)[next_window].t <= t[i]) {
+          fused->observe((*windows)[next_window++]);
+        }
+      }
+      const Estimate e = est->update(log.samples[i]);
+      const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+      mu_hat[i] = e.mu_max;
+      sigma[i] = e.mu_sigma;
+      r.update_us.add(us);
+      r.compute_s += us * 1e-6;
+      if (e.iterations > 0) {
+        r.iterations.add(e.iterations);
+        r.solve_us.add(us);
+      }
+      ++r.statuses[toString(e.status)];
+    }
+  } catch (const std::exception& e) {
+    r.message = std::string("estimator failed: ") + e.what();
+    return;
+  }
+  r.ok = true;
+  r.simulated_s = n > 1 ? t.back() - t.front() : 0.0;
+  r.metrics = computeRunMetrics(t, mu_true, mu_hat, si.step_times, mopt);
+  for (WindowMetrics& w : r.metrics.windows) {
+    if (w.index >= 1 && w.index <= static_cast<int>(cache_->info_delays.size())) {
+      w.info_delay_s = cache_->info_delays[w.index - 1];
+    }
+  }
+  if (c.trace) {
+    r.trace = decimatedTrace(sim, t, mu_true, mu_hat, sigma, info_.trace_rate_hz);
+  }
+}
+
 std::vector<CaseResult> SuiteRunner::runTask(const std::vector<CaseSpec>& cases) {
   std::vector<CaseResult> out;
   if (cases.empty()) return out;
   const CaseSpec& first = cases.front();
   // One simulation per group, kept for the next task of the same group.
   double simulation_s = 0.0;
-  if (cache_->group != first.group) {
-    const auto sim_t0 = Clock::now();
-    cache_->group = first.group;
-    cache_->sim.reset();
-    cache_->windows.clear();
-    cache_->error.clear();
-    try {
-      Scenario sc = scenarios_[first.scenario];
-      sc.setExcitation(first.excitation);
-      sc.seed = static_cast<std::uint64_t>(first.seed);
-      const std::pair<int, int> key(first.scenario, first.excitation_index);
-      if (resamplingIsExact(sc) && (cache_->truths.count(key) || cache_->truth_errors.count(key))) {
-        if (!cache_->truths.count(key)) throw std::runtime_error(cache_->truth_errors.at(key));
-        cache_->sim = std::make_shared<const SimulationResult>(
-            resample(sc, *cache_->truths.at(key), static_cast<std::uint64_t>(first.seed)));
-      } else if (resamplingIsExact(sc)) {
-        if (cache_->truth_scenario != first.scenario ||
-            cache_->truth_excitation != first.excitation_index) {
-          cache_->truth.reset();
-          cache_->truth_error.clear();
-          cache_->truth_scenario = first.scenario;
-          cache_->truth_excitation = first.excitation_index;
-          try {
-            cache_->truth = std::make_shared<const SimulationResult>(simulateTruth(sc));
-          } catch (const std::exception& e) {
-            cache_->truth_error = e.what();
-          }
-        }
-        if (!cache_->truth) throw std::runtime_error(cache_->truth_error);
-        cache_->sim = std::make_shared<const SimulationResult>(
-            resample(sc, *cache_->truth, static_cast<std::uint64_t>(first.seed)));
-      } else {
-        cache_->sim = std::make_shared<const SimulationResult>(simulate(sc));
-      }
-      // A wheelie or stoppie (clamped or stopping the run) leaves the planar model the
-      // estimators presume: the case fails with the event.
-      const std::string lift_off = describeEvents(*cache_->sim);
-      if (!lift_off.empty()) {
-        cache_->error = "simulation: " + lift_off;
-      } else if (cache_->sim->stopped_early) {
-        cache_->error = "simulation stopped early";
-      } else if (!cache_->sim->log.hasTruth() || cache_->sim->log.samples.empty()) {
-        cache_->error = "simulation produced no samples with truth";
-      }
-    } catch (const std::exception& e) {
-      cache_->error = std::string("simulation failed: ") + e.what();
-    }
-    simulation_s = secondsSince(sim_t0);
-  }
-  // The information bound: once per (scenario, excitation) on the noise-free truth, or per
-  // group when the seed changes the truth.
-  if (cache_->error.empty() && cache_->sim) {
-    const std::pair<int, int> truth_key(first.scenario, first.excitation_index);
-    const SimulationResult* truth = cache_->truths.count(truth_key)
-                                        ? cache_->truths.at(truth_key).get()
-                                    : cache_->truth && cache_->truth_scenario == first.scenario &&
-                                            cache_->truth_excitation == first.excitation_index
-                                        ? cache_->truth.get()
-                                        : nullptr;
-    const bool by_truth = truth != nullptr;
-    const bool fresh =
-        by_truth ? (cache_->info_scenario == first.scenario &&
-                    cache_->info_excitation == first.excitation_index && cache_->info_group == -1)
-                 : cache_->info_group == first.group;
-    if (!fresh) {
-      const auto info_t0 = Clock::now();
-      const Scenario& sc = scenarios_[first.scenario];
-      InformationOptions iopt;
-      iopt.band = suite_.metrics.band;
-      try {
-        cache_->info_delays = informationDelays(
-            informationModel(sc), by_truth ? truth->log : cache_->sim->log,
-            info_.scenarios[first.scenario].step_times, informationNoise(sc), iopt);
-      } catch (const std::exception&) {
-        cache_->info_delays.assign(info_.scenarios[first.scenario].step_times.size(), std::nullopt);
-      }
-      cache_->info_scenario = first.scenario;
-      cache_->info_excitation = first.excitation_index;
-      cache_->info_group = by_truth ? -1 : first.group;
-      simulation_s += secondsSince(info_t0);
-    }
-  }
-  const ScenarioInfo& si = info_.scenarios[first.scenario];
-  MetricOptions mopt = suite_.metrics;
+  if (cache_->group != first.group) simulation_s = simulateGroup(first);
+  if (cache_->error.empty() && cache_->sim) simulation_s += updateInformationBound(first);
   for (const CaseSpec& c : cases) {
     const auto replay_t0 = Clock::now();
     CaseResult r;
@@ -360,99 +487,8 @@ std::vector<CaseResult> SuiteRunner::runTask(const std::vector<CaseSpec>& cases)
       out.push_back(std::move(r));
       continue;
     }
-    const SimulationResult& sim = *cache_->sim;
-    const MeasurementLog& log = sim.log;
-    const std::size_t n = log.samples.size();
-    std::vector<double> t(n), mu_true(n), mu_hat(n), sigma(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      t[i] = log.samples[i].t;
-      mu_true[i] = log.truth[i].mu_max;
-    }
-    for (const auto& seg : sim.segments) {
-      if (seg.complete) r.achieved_excitation.push_back(seg.excitation_log);
-    }
-    try {
-      const EstimatorSpec& spec = suite_.estimators[c.estimator];
-      std::unique_ptr<Estimator> est =
-          estimatorRegistry().build(ConfigMap(spec.config, spec.file, spec.prefix));
-      // A fused estimator on a road with water: the wetness sensor simulated alongside the
-      // run (same speed trace and water heights), its classifier's windows fed in time order.
-      auto* fused = dynamic_cast<fusion::FusedEstimator*>(est.get());
-      const std::vector<wetness::WetnessEstimate>* windows = nullptr;
-      if (fused && !scenarios_[first.scenario].surface.empty()) {
-        auto it = cache_->windows.find(fused->options().classifier);
-        if (it == cache_->windows.end()) {
-          std::vector<double> speed(n);
-          for (std::size_t i = 0; i < n; ++i) speed[i] = log.truth[i].vx;
-          // The sensor's noise seed differs from the vehicle's (same case seed).
-          const std::uint64_t seed = static_cast<std::uint64_t>(first.seed) * 7919u + 17u;
-          it = cache_->windows
-                   .emplace(fused->options().classifier,
-                            fusion::classifyRun(scenarios_[first.scenario].surface, t, speed,
-                                                fused->classifierModel(), seed))
-                   .first;
-        }
-        windows = &it->second;
-      }
-      std::size_t next_window = 0;
-      for (std::size_t i = 0; i < n; ++i) {
-        const auto t0 = Clock::now();
-        if (windows) {
-          while (next_window < windows->size() && (*windows)[next_window].t <= t[i]) {
-            fused->observe((*windows)[next_window++]);
-          }
-        }
-        const Estimate e = est->update(log.samples[i]);
-        const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
-        mu_hat[i] = e.mu_max;
-        sigma[i] = e.mu_sigma;
-        r.update_us.add(us);
-        r.compute_s += us * 1e-6;
-        if (e.iterations > 0) {
-          r.iterations.add(e.iterations);
-          r.solve_us.add(us);
-        }
-        ++r.statuses[toString(e.status)];
-      }
-    } catch (const std::exception& e) {
-      r.message = std::string("estimator failed: ") + e.what();
-      out.push_back(std::move(r));
-      continue;
-    }
-    r.ok = true;
-    r.simulated_s = n > 1 ? t.back() - t.front() : 0.0;
-    r.metrics = computeRunMetrics(t, mu_true, mu_hat, si.step_times, mopt);
-    for (WindowMetrics& w : r.metrics.windows) {
-      if (w.index >= 1 && w.index <= static_cast<int>(cache_->info_delays.size())) {
-        w.info_delay_s = cache_->info_delays[w.index - 1];
-      }
-    }
-    if (c.trace) {
-      // Decimated to trace_rate_hz: a sample is kept when it reaches the next output time.
-      const double dt = 1.0 / info_.trace_rate_hz;
-      double next_t = t.front();
-      std::size_t seg = 0;
-      for (std::size_t i = 0; i < n; ++i) {
-        if (t[i] + 1e-9 < next_t) continue;
-        next_t += dt * std::max(1.0, std::floor((t[i] + 1e-9 - next_t) / dt) + 1.0);
-        while (seg + 1 < sim.segments.size() && sim.segments[seg + 1].t_start <= t[i]) ++seg;
-        TraceRow row;
-        row.t = t[i];
-        row.mu_true = mu_true[i];
-        row.mu_hat = mu_hat[i];
-        row.mu_sigma = sigma[i];
-        row.mu1 = log.truth[i].mu1;
-        row.mu2 = log.truth[i].mu2;
-        row.T1 = log.samples[i].T1;
-        row.T2 = log.samples[i].T2;
-        row.lambda_mux = log.truth[i].lambda_mux;
-        row.excitation = sim.segments.empty() || sim.segments[seg].t_start > t[i]
-                             ? 0.0
-                             : sim.segments[seg].excitation_log;
-        r.trace.push_back(row);
-      }
-    }
-    r.replay_s = secondsSince(replay_t0);
+    replayCase(c, first, r);
+    if (r.ok) r.replay_s = secondsSince(replay_t0);
     out.push_back(std::move(r));
   }
   return out;

@@ -17,6 +17,12 @@
 namespace motomu {
 struct Scenario;
 }
+namespace motomu::fusion {
+class FusedEstimator;
+}
+namespace motomu::wetness {
+struct WetnessEstimate;
+}
 
 namespace motomu::harness {
 
@@ -73,6 +79,13 @@ class SuiteRunner {
 
  private:
   struct Cache;
+  // runTask's steps (runner.cpp).
+  double simulateGroup(const CaseSpec& first);
+  double updateInformationBound(const CaseSpec& first);
+  const std::vector<wetness::WetnessEstimate>* wetnessWindows(const fusion::FusedEstimator& fused,
+                                                              const CaseSpec& first,
+                                                              const std::vector<double>& t);
+  void replayCase(const CaseSpec& c, const CaseSpec& first, CaseResult& r);
   Suite suite_;
   RunInfo info_;
   std::vector<Scenario> scenarios_;
