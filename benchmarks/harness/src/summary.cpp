@@ -199,16 +199,10 @@ std::vector<CaseResult> orderResults(const RunInfo& info, std::vector<CaseResult
   return results;
 }
 
-json buildSummary(const RunInfo& info, std::vector<CaseResult> results_in, double wall_time_s,
-                  int jobs) {
-  const std::vector<CaseResult> results = orderResults(info, std::move(results_in));
-  const std::vector<CaseSpec> cases = enumerateCases(info);
-  const int m_count = static_cast<int>(info.estimator_names.size());
-  const int n_exc = static_cast<int>(info.excitations.size());
+namespace {
 
-  json summary;
-  summary["suite"] = info.suite_name;
-  summary["suite_file"] = info.suite_file;
+/// The run's settings: seeds, band, metric settings, the excitation grid and the scenarios.
+json settingsJson(const RunInfo& info) {
   json scen = json::array();
   for (const auto& s : info.scenarios) {
     scen.push_back({{"name", s.name},
@@ -217,225 +211,283 @@ json buildSummary(const RunInfo& info, std::vector<CaseResult> results_in, doubl
                     {"duration_s", s.duration_s},
                     {"step_times", s.step_times}});
   }
-  summary["settings"] = {{"seeds", info.seeds},
-                         {"band", info.band},
-                         {"rmse_skip_s", info.rmse_skip_s},
-                         {"required_fraction", info.required_fraction},
-                         {"reference_excitation", info.excitations[info.reference_index]},
-                         {"sweep", std::vector<double>(info.excitations.begin(),
-                                                       info.excitations.begin() + info.sweep_size)},
-                         {"scenarios", scen}};
-  int failed_total = 0;
-  for (const auto& r : results) failed_total += r.ok ? 0 : 1;
-  summary["cases"] = {{"total", static_cast<int>(results.size())}, {"failed", failed_total}};
-  summary["wall_time_s"] = wall_time_s;
-  summary["jobs"] = jobs;
-  // Where the time goes (worker seconds, summed over all cases).
-  {
-    double sim = 0.0;
-    json replay = json::object(), update = json::object();
-    for (const auto& n : info.estimator_names) {
-      replay[n] = 0.0;
-      update[n] = 0.0;
+  return {{"seeds", info.seeds},
+          {"band", info.band},
+          {"rmse_skip_s", info.rmse_skip_s},
+          {"required_fraction", info.required_fraction},
+          {"reference_excitation", info.excitations[info.reference_index]},
+          {"sweep", std::vector<double>(info.excitations.begin(),
+                                        info.excitations.begin() + info.sweep_size)},
+          {"scenarios", scen}};
+}
+
+/// Where the time goes (worker seconds, summed over all cases).
+json costBreakdown(const RunInfo& info, const std::vector<CaseResult>& results,
+                   const std::vector<CaseSpec>& cases) {
+  double sim = 0.0;
+  json replay = json::object(), update = json::object();
+  for (const auto& n : info.estimator_names) {
+    replay[n] = 0.0;
+    update[n] = 0.0;
+  }
+  for (const auto& r : results) {
+    sim += r.simulation_s;
+    const std::string& n = info.estimator_names[cases[r.id].estimator];
+    replay[n] = replay[n].get<double>() + r.replay_s;
+    update[n] = update[n].get<double>() + r.compute_s;
+  }
+  return {{"simulation_s", sim}, {"replay_s", replay}, {"update_s", update}};
+}
+
+json quantiles(const LogHistogram& h) {
+  return json{{"median", h.count() ? json(h.quantile(0.5)) : json(nullptr)},
+              {"p99", h.count() ? json(h.quantile(0.99)) : json(nullptr)},
+              {"max", h.count() ? json(h.max()) : json(nullptr)},
+              {"updates", h.count()}};
+}
+
+/// One estimator's summary: fed its cases one by one (add), written by toJson.
+class EstimatorSummary {
+ public:
+  EstimatorSummary(const RunInfo& info, int estimator)
+      : info_(info),
+        estimator_(estimator),
+        acc_(info.scenarios.size()),
+        counts_(info.excitations.size()),
+        sweep_delays_(info.excitations.size()),
+        sweep_first_(info.excitations.size()),
+        achieved_(info.excitations.size()),
+        sweep_over_(info.excitations.size()),
+        sweep_info_(info.excitations.size()),
+        resolution_(1.0 / info.trace_rate_hz) {
+    for (std::size_t s = 0; s < info.scenarios.size(); ++s) {
+      acc_[s].resize(info.scenarios[s].step_times.size() + 1);
     }
-    for (const auto& r : results) {
-      sim += r.simulation_s;
-      const std::string& n = info.estimator_names[cases[r.id].estimator];
-      replay[n] = replay[n].get<double>() + r.replay_s;
-      update[n] = update[n].get<double>() + r.compute_s;
-    }
-    summary["cost_breakdown"] = {{"simulation_s", sim}, {"replay_s", replay}, {"update_s", update}};
+    for (std::size_t x = 0; x < counts_.size(); ++x) counts_[x].excitation = info.excitations[x];
   }
 
-  json estimators = json::object();
-  for (int m = 0; m < m_count; ++m) {
+  void add(const CaseSpec& c, const CaseResult& r) {
+    comp_all_ += r.compute_s;
+    const int n_steps = static_cast<int>(info_.scenarios[c.scenario].step_times.size());
+    if (!r.ok) {
+      failed_.push_back({{"id", c.id},
+                         {"scenario", info_.scenarios[c.scenario].name},
+                         {"seed", c.seed},
+                         {"excitation", c.excitation},
+                         {"message", r.message}});
+    }
+    addToSweep(c, r, n_steps);
+    if (c.excitation_index == info_.reference_index) addAtReference(c, r, n_steps);
+  }
+
+  json toJson() const {
     json e;
-    e["type"] = info.estimator_types[m];
-    e["reference_excitation"] = info.excitations[info.reference_index];
+    e["type"] = info_.estimator_types[estimator_];
+    e["reference_excitation"] = info_.excitations[info_.reference_index];
+    writeSteps(e);
+    writeReferenceStatistics(e);
+    writeSweep(e);
+    writeInformation(e);
+    e["failed_cases"] = failed_;
+    return e;
+  }
 
-    // Per step (and the initial window) at the reference excitation.
-    std::vector<std::vector<WindowAcc>> acc(info.scenarios.size());
-    for (std::size_t s = 0; s < info.scenarios.size(); ++s) {
-      acc[s].resize(info.scenarios[s].step_times.size() + 1);
-    }
-    WindowAcc all_steps;
-    std::vector<double> rmses, max_errors;
-    int rmse_invalid = 0;
-    LogHistogram update_us, solve_us;
-    IntHistogram iterations;
-    double sim_s = 0.0, comp_s = 0.0, comp_all = 0.0;
-    std::map<std::string, long> statuses;
-    json failed = json::array();
-    // Sweep counts per excitation index.
-    std::vector<SweepCount> counts(n_exc);
-    std::vector<std::vector<double>> sweep_delays(n_exc), sweep_first(n_exc), achieved(n_exc),
-        sweep_over(n_exc), sweep_info(n_exc);
-    std::vector<double> downward_over;
-    // The bound check over all converged steps: delay below the information delay by more
-    // than the trace resolution (or converged where the bound has no delay).
-    const double resolution = 1.0 / info.trace_rate_hz;
-    int compared = 0, below = 0, below_at_step = 0;
-    std::vector<double> ref_delays_informed,
-        ref_info_delays;  // over-estimation times of the downward steps
-    for (int x = 0; x < n_exc; ++x) counts[x].excitation = info.excitations[x];
-
-    for (const CaseSpec& c : cases) {
-      if (c.estimator != m) continue;
-      const CaseResult& r = results[c.id];
-      comp_all += r.compute_s;
-      const int n_steps = static_cast<int>(info.scenarios[c.scenario].step_times.size());
-      if (!r.ok) {
-        failed.push_back({{"id", c.id},
-                          {"scenario", info.scenarios[c.scenario].name},
-                          {"seed", c.seed},
-                          {"excitation", c.excitation},
-                          {"message", r.message}});
+ private:
+  /// Sweep counts at every excitation, and the bound check over all converged steps: delay
+  /// below the information delay by more than the trace resolution (or converged where the
+  /// bound has no delay).
+  void addToSweep(const CaseSpec& c, const CaseResult& r, int n_steps) {
+    const int x = c.excitation_index;
+    counts_[x].total += n_steps;
+    if (!r.ok) return;
+    for (const auto& w : r.metrics.windows) {
+      if (w.index < 1) continue;
+      if (w.converged) {
+        ++counts_[x].converged;
+        sweep_delays_[x].push_back(*w.delay_s);
       }
-      // Sweep.
-      counts[c.excitation_index].total += n_steps;
-      if (r.ok) {
-        for (const auto& w : r.metrics.windows) {
-          if (w.index < 1) continue;
-          if (w.converged) {
-            ++counts[c.excitation_index].converged;
-            sweep_delays[c.excitation_index].push_back(*w.delay_s);
-          }
-          if (w.first_entry_s) sweep_first[c.excitation_index].push_back(*w.first_entry_s);
-          if (w.downward()) sweep_over[c.excitation_index].push_back(w.overestimate_s);
-          if (w.info_delay_s) sweep_info[c.excitation_index].push_back(*w.info_delay_s);
-          if (w.converged) {
-            ++compared;
-            if (!w.info_delay_s || *w.delay_s < *w.info_delay_s - resolution) {
-              ++below;
-              if (*w.delay_s <= resolution) ++below_at_step;
-            }
-          }
-          if (c.excitation_index == info.reference_index && w.info_delay_s) {
-            ref_info_delays.push_back(*w.info_delay_s);
-            if (w.converged) ref_delays_informed.push_back(*w.delay_s);
-          }
+      if (w.first_entry_s) sweep_first_[x].push_back(*w.first_entry_s);
+      if (w.downward()) sweep_over_[x].push_back(w.overestimate_s);
+      if (w.info_delay_s) sweep_info_[x].push_back(*w.info_delay_s);
+      if (w.converged) {
+        ++compared_;
+        if (!w.info_delay_s || *w.delay_s < *w.info_delay_s - resolution_) {
+          ++below_;
+          if (*w.delay_s <= resolution_) ++below_at_step_;
         }
-        for (double a : r.achieved_excitation) achieved[c.excitation_index].push_back(a);
       }
-      if (c.excitation_index != info.reference_index) continue;
-      // Reference excitation.
-      for (int j = 0; j <= n_steps; ++j) {
-        const WindowMetrics* w = r.ok ? findWindow(r, j) : nullptr;
+      if (x == info_.reference_index && w.info_delay_s) {
+        ref_info_delays_.push_back(*w.info_delay_s);
+        if (w.converged) ref_delays_informed_.push_back(*w.delay_s);
+      }
+    }
+    for (double a : r.achieved_excitation) achieved_[x].push_back(a);
+  }
+
+  /// Per step (and the initial window), errors, timing and statuses at the reference excitation.
+  void addAtReference(const CaseSpec& c, const CaseResult& r, int n_steps) {
+    for (int j = 0; j <= n_steps; ++j) {
+      const WindowMetrics* w = r.ok ? findWindow(r, j) : nullptr;
+      if (r.ok) {
+        acc_[c.scenario][j].add(w);
+      } else {
+        acc_[c.scenario][j].addFailed();
+      }
+      if (j >= 1) {
+        if (r.ok && w && w->downward()) downward_over_.push_back(w->overestimate_s);
         if (r.ok) {
-          acc[c.scenario][j].add(w);
+          all_steps_.add(w);
         } else {
-          acc[c.scenario][j].addFailed();
-        }
-        if (j >= 1) {
-          if (r.ok && w && w->downward()) downward_over.push_back(w->overestimate_s);
-          if (r.ok) {
-            all_steps.add(w);
-          } else {
-            all_steps.addFailed();
-          }
+          all_steps_.addFailed();
         }
       }
-      if (r.ok) {
-        if (r.metrics.rmse) {
-          rmses.push_back(*r.metrics.rmse);
-          max_errors.push_back(r.metrics.max_abs_error.value_or(NAN));
-        } else {
-          ++rmse_invalid;
-        }
-      }
-      update_us.merge(r.update_us);
-      solve_us.merge(r.solve_us);
-      iterations.merge(r.iterations);
-      sim_s += r.simulated_s;
-      comp_s += r.compute_s;
-      for (const auto& [k, v] : r.statuses) statuses[k] += v;
     }
+    if (r.ok) {
+      if (r.metrics.rmse) {
+        rmses_.push_back(*r.metrics.rmse);
+        max_errors_.push_back(r.metrics.max_abs_error.value_or(NAN));
+      } else {
+        ++rmse_invalid_;
+      }
+    }
+    update_us_.merge(r.update_us);
+    solve_us_.merge(r.solve_us);
+    iterations_.merge(r.iterations);
+    sim_s_ += r.simulated_s;
+    comp_s_ += r.compute_s;
+    for (const auto& [k, v] : r.statuses) statuses_[k] += v;
+  }
 
+  void writeSteps(json& e) const {
     json steps = json::array();
     json initial = json::array();
-    for (std::size_t s = 0; s < info.scenarios.size(); ++s) {
-      const ScenarioInfo& si = info.scenarios[s];
-      for (std::size_t j = 0; j < acc[s].size(); ++j) {
+    for (std::size_t s = 0; s < info_.scenarios.size(); ++s) {
+      const ScenarioInfo& si = info_.scenarios[s];
+      for (std::size_t j = 0; j < acc_[s].size(); ++j) {
         json st;
         st["scenario"] = si.name;
         st["index"] = static_cast<int>(j);
         st["t"] = j == 0 ? 0.0 : si.step_times[j - 1];
         st["lambda_before"] = j <= 1 ? si.initial_lambda : si.step_lambda[j - 2];
         st["lambda_after"] = j == 0 ? si.initial_lambda : si.step_lambda[j - 1];
-        st.update(acc[s][j].toJson());
+        st.update(acc_[s][j].toJson());
         (j == 0 ? initial : steps).push_back(st);
       }
     }
     e["steps"] = steps;
     e["initial"] = initial;
-    e["runs"] = all_steps.runs;
-    e["converged_steps"] = all_steps.converged;
-    e["converged_fraction"] = all_steps.runs > 0
-                                  ? json(static_cast<double>(all_steps.converged) / all_steps.runs)
-                                  : json(nullptr);
-    e["delay_s"] = stats(all_steps.delays);
-    e["first_entry_s"] = stats(all_steps.first_entries);
-    e["overestimate_s"] = {{"downward_steps", static_cast<int>(downward_over.size())},
-                           {"median", optNum(median(downward_over))},
-                           {"mean", optNum(mean(downward_over))},
-                           {"max", optNum(maxOf(downward_over))}};
-    e["rmse"] = optNum(median(rmses));
-    e["rmse_max"] = optNum(maxOf(rmses));
-    e["max_abs_error"] = optNum(maxOf(max_errors));
-    e["rmse_invalid_runs"] = rmse_invalid;
-    auto quantiles = [](const LogHistogram& h) {
-      return json{{"median", h.count() ? json(h.quantile(0.5)) : json(nullptr)},
-                  {"p99", h.count() ? json(h.quantile(0.99)) : json(nullptr)},
-                  {"max", h.count() ? json(h.max()) : json(nullptr)},
-                  {"updates", h.count()}};
-    };
-    e["update_us"] = quantiles(update_us);
+  }
+
+  void writeReferenceStatistics(json& e) const {
+    e["runs"] = all_steps_.runs;
+    e["converged_steps"] = all_steps_.converged;
+    e["converged_fraction"] =
+        all_steps_.runs > 0 ? json(static_cast<double>(all_steps_.converged) / all_steps_.runs)
+                            : json(nullptr);
+    e["delay_s"] = stats(all_steps_.delays);
+    e["first_entry_s"] = stats(all_steps_.first_entries);
+    e["overestimate_s"] = {{"downward_steps", static_cast<int>(downward_over_.size())},
+                           {"median", optNum(median(downward_over_))},
+                           {"mean", optNum(mean(downward_over_))},
+                           {"max", optNum(maxOf(downward_over_))}};
+    e["rmse"] = optNum(median(rmses_));
+    e["rmse_max"] = optNum(maxOf(rmses_));
+    e["max_abs_error"] = optNum(maxOf(max_errors_));
+    e["rmse_invalid_runs"] = rmse_invalid_;
+    e["update_us"] = quantiles(update_us_);
     // The subset of updates that ran a solver (iterations > 0): the MHE's solves.
-    e["solve_update_us"] = quantiles(solve_us);
-    const auto it_med = iterations.median();
-    const auto it_max = iterations.max();
+    e["solve_update_us"] = quantiles(solve_us_);
+    const auto it_med = iterations_.median();
+    const auto it_max = iterations_.max();
     e["iterations"] = {{"median", it_med ? json(*it_med) : json(nullptr)},
                        {"max", it_max ? json(*it_max) : json(nullptr)}};
-    e["real_time_factor"] = comp_s > 0 ? json(sim_s / comp_s) : json(nullptr);
-    e["compute_s"] = comp_all;
-    e["statuses"] = statuses;
+    e["real_time_factor"] = comp_s_ > 0 ? json(sim_s_ / comp_s_) : json(nullptr);
+    e["compute_s"] = comp_all_;
+    e["statuses"] = statuses_;
+  }
 
+  void writeSweep(json& e) const {
     json sweep = json::array();
-    for (int x = 0; x < info.sweep_size; ++x) {
+    for (int x = 0; x < info_.sweep_size; ++x) {
+      const SweepCount& n = counts_[x];
       sweep.push_back(
-          {{"excitation", info.excitations[x]},
-           {"converged", counts[x].converged},
-           {"steps", counts[x].total},
+          {{"excitation", info_.excitations[x]},
+           {"converged", n.converged},
+           {"steps", n.total},
            {"converged_fraction",
-            counts[x].total > 0 ? json(static_cast<double>(counts[x].converged) / counts[x].total)
-                                : json(nullptr)},
-           {"delay_median_s", optNum(median(sweep_delays[x]))},
-           {"first_entry_median_s", optNum(median(sweep_first[x]))},
-           {"overestimate_median_s", optNum(median(sweep_over[x]))},
-           {"overestimate_max_s", optNum(maxOf(sweep_over[x]))},
-           {"info_delay_steps", static_cast<int>(sweep_info[x].size())},
-           {"info_delay_median_s", optNum(median(sweep_info[x]))},
-           {"achieved_excitation_median", optNum(median(achieved[x]))}});
+            n.total > 0 ? json(static_cast<double>(n.converged) / n.total) : json(nullptr)},
+           {"delay_median_s", optNum(median(sweep_delays_[x]))},
+           {"first_entry_median_s", optNum(median(sweep_first_[x]))},
+           {"overestimate_median_s", optNum(median(sweep_over_[x]))},
+           {"overestimate_max_s", optNum(maxOf(sweep_over_[x]))},
+           {"info_delay_steps", static_cast<int>(sweep_info_[x].size())},
+           {"info_delay_median_s", optNum(median(sweep_info_[x]))},
+           {"achieved_excitation_median", optNum(median(achieved_[x]))}});
     }
     e["sweep"] = sweep;
-    const std::vector<SweepCount> grid(counts.begin(), counts.begin() + info.sweep_size);
-    e["excitation_threshold"] = optNum(excitationThreshold(grid, info.required_fraction));
-    {
-      const auto md = median(ref_delays_informed);
-      const auto mi = median(ref_info_delays);
-      e["information"] = {
-          {"converged_steps", compared},
-          {"below_bound", below},
-          {"below_bound_at_step", below_at_step},
-          {"below_bound_fraction",
-           compared > 0 ? json(static_cast<double>(below) / compared) : json(nullptr)},
-          {"below_bound_fraction_after_step",
-           compared > 0 ? json(static_cast<double>(below - below_at_step) / compared)
-                        : json(nullptr)},
-          {"delay_ratio", md && mi && *mi > 0.0 ? json(*md / *mi) : json(nullptr)}};
+    const std::vector<SweepCount> grid(counts_.begin(), counts_.begin() + info_.sweep_size);
+    e["excitation_threshold"] = optNum(excitationThreshold(grid, info_.required_fraction));
+  }
+
+  void writeInformation(json& e) const {
+    const auto md = median(ref_delays_informed_);
+    const auto mi = median(ref_info_delays_);
+    e["information"] = {
+        {"converged_steps", compared_},
+        {"below_bound", below_},
+        {"below_bound_at_step", below_at_step_},
+        {"below_bound_fraction",
+         compared_ > 0 ? json(static_cast<double>(below_) / compared_) : json(nullptr)},
+        {"below_bound_fraction_after_step",
+         compared_ > 0 ? json(static_cast<double>(below_ - below_at_step_) / compared_)
+                       : json(nullptr)},
+        {"delay_ratio", md && mi && *mi > 0.0 ? json(*md / *mi) : json(nullptr)}};
+  }
+
+  const RunInfo& info_;
+  int estimator_;
+  // At the reference excitation: per scenario and window, over all steps, errors, timing.
+  std::vector<std::vector<WindowAcc>> acc_;
+  WindowAcc all_steps_;
+  std::vector<double> rmses_, max_errors_, downward_over_;
+  int rmse_invalid_ = 0;
+  LogHistogram update_us_, solve_us_;
+  IntHistogram iterations_;
+  double sim_s_ = 0.0, comp_s_ = 0.0, comp_all_ = 0.0;
+  std::map<std::string, long> statuses_;
+  json failed_ = json::array();
+  // Per excitation index.
+  std::vector<SweepCount> counts_;
+  std::vector<std::vector<double>> sweep_delays_, sweep_first_, achieved_, sweep_over_, sweep_info_;
+  // The information-bound check.
+  double resolution_;
+  int compared_ = 0, below_ = 0, below_at_step_ = 0;
+  std::vector<double> ref_delays_informed_, ref_info_delays_;
+};
+
+}  // namespace
+
+json buildSummary(const RunInfo& info, std::vector<CaseResult> results_in, double wall_time_s,
+                  int jobs) {
+  const std::vector<CaseResult> results = orderResults(info, std::move(results_in));
+  const std::vector<CaseSpec> cases = enumerateCases(info);
+  json summary;
+  summary["suite"] = info.suite_name;
+  summary["suite_file"] = info.suite_file;
+  summary["settings"] = settingsJson(info);
+  int failed_total = 0;
+  for (const auto& r : results) failed_total += r.ok ? 0 : 1;
+  summary["cases"] = {{"total", static_cast<int>(results.size())}, {"failed", failed_total}};
+  summary["wall_time_s"] = wall_time_s;
+  summary["jobs"] = jobs;
+  summary["cost_breakdown"] = costBreakdown(info, results, cases);
+  json estimators = json::object();
+  for (int m = 0; m < static_cast<int>(info.estimator_names.size()); ++m) {
+    EstimatorSummary e(info, m);
+    for (const CaseSpec& c : cases) {
+      if (c.estimator == m) e.add(c, results[c.id]);
     }
-    e["failed_cases"] = failed;
-    estimators[info.estimator_names[m]] = e;
+    estimators[info.estimator_names[m]] = e.toJson();
   }
   summary["estimators"] = estimators;
   summary["information"] = informationSummary(info, results, cases);
