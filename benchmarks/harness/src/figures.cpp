@@ -64,138 +64,151 @@ std::string gpString(const std::string& s) { return "'" + s + "'"; }
 
 }  // namespace
 
+namespace {
+
+/// The output places and the estimator names every figure uses.
+struct FigureContext {
+  fs::path dir, fig, data, log;
+  std::vector<std::string> names;
+  std::string name_list;  ///< the names, space-separated (for gnuplot)
+  std::string script(const std::string& name) const {
+    return dataPath("scripts/plot_" + name + ".gp");
+  }
+};
+
+/// Fig. 1: mu-kappa curves, one column per (tyre, lambda_mux).
+std::string plotTyreCurves(const FigureContext& f, const RunInfo& info, const json& /*summary*/) {
+  if (info.tyre_curves.empty()) return "";
+  std::ostringstream out;
+  out << "kappa";
+  for (const auto& c : info.tyre_curves) {
+    out << " \"" << c.tyre << fmt::format(", λμx = {:.2f}", c.lambda_mux) << "\"";
+  }
+  out << "\n";
+  for (std::size_t i = 0; i < info.tyre_curves.front().kappa.size(); ++i) {
+    out << fmt::format("{:.6g}", info.tyre_curves.front().kappa[i]);
+    for (const auto& c : info.tyre_curves) out << fmt::format(" {:.8g}", c.mu[i]);
+    out << "\n";
+  }
+  writeText(f.data / "tyre_curves.dat", out.str());
+  const std::string vars = "datafile=" + gpString((f.data / "tyre_curves.dat").string()) +
+                           "; outfile=" + gpString((f.fig / "tyre_curves.png").string()) +
+                           fmt::format("; ncurves={}", info.tyre_curves.size());
+  return runGnuplot(vars, f.script("tyre_curves"), f.log);
+}
+
+/// Fig. 2 (bottom): estimates of every estimator against the truth, from the traces.
+std::string plotEstimates(const FigureContext& f, const RunInfo& info, const json& /*summary*/) {
+  const std::string vars = "tracedir=" + gpString((f.dir / "traces").string()) +
+                           "; outfile=" + gpString((f.fig / "estimates.png").string()) +
+                           "; names=" + gpString(f.name_list) +
+                           fmt::format("; excitation={:.3f}; band={:.4f}",
+                                       info.excitations[info.reference_index], info.band);
+  return runGnuplot(vars, f.script("estimates"), f.log);
+}
+
+/// Fig. 2 (top right): adaption delay per step (median over seeds) per estimator.
+std::string plotDelays(const FigureContext& f, const RunInfo& /*info*/, const json& summary) {
+  std::ostringstream out;
+  out << "step";
+  for (const auto& n : f.names) out << " \"" << n << "\"";
+  out << " \"information delay\"\n";
+  const json& first = summary.at("estimators").begin().value();
+  for (std::size_t j = 0; j < first.at("steps").size(); ++j) {
+    const json& st = first.at("steps")[j];
+    out << fmt::format("\"{:g}s:{:.1f}→{:.1f}\"", st.at("t").get<double>(),
+                       st.at("lambda_before").get<double>(), st.at("lambda_after").get<double>());
+    for (const auto& [name, e] : summary.at("estimators").items()) {
+      out << " " << num(e.at("steps")[j].at("delay_s").at("median"));
+    }
+    // The information delay (median over seeds; "?" = none), drawn as a marker.
+    out << " " << num(st.contains("info_delay_s") ? st.at("info_delay_s").at("median") : json());
+    out << "\n";
+  }
+  writeText(f.data / "delays.dat", out.str());
+  const std::string vars = "datafile=" + gpString((f.data / "delays.dat").string()) +
+                           "; outfile=" + gpString((f.fig / "delays.png").string()) +
+                           fmt::format("; nest={}", f.names.size());
+  return runGnuplot(vars, f.script("delays"), f.log);
+}
+
+/// Safety: over-estimation time after each downward step (median over seeds); no figure
+/// without a downward step.
+std::string plotOverestimation(const FigureContext& f, const RunInfo& info, const json& summary) {
+  std::ostringstream out;
+  out << "step";
+  for (const auto& n : f.names) out << " \"" << n << "\"";
+  out << "\n";
+  const json& first = summary.at("estimators").begin().value();
+  int rows = 0;
+  for (std::size_t j = 0; j < first.at("steps").size(); ++j) {
+    const json& st = first.at("steps")[j];
+    if (!(st.at("lambda_after").get<double>() < st.at("lambda_before").get<double>())) continue;
+    ++rows;
+    out << fmt::format("\"{:g}s:{:.1f}→{:.1f}\"", st.at("t").get<double>(),
+                       st.at("lambda_before").get<double>(), st.at("lambda_after").get<double>());
+    for (const auto& [name, e] : summary.at("estimators").items()) {
+      out << " " << num(e.at("steps")[j].at("overestimate_s").at("median"));
+    }
+    out << "\n";
+  }
+  if (rows == 0) return "";
+  writeText(f.data / "overestimation.dat", out.str());
+  const std::string vars = "datafile=" + gpString((f.data / "overestimation.dat").string()) +
+                           "; outfile=" + gpString((f.fig / "overestimation.png").string()) +
+                           fmt::format("; nest={}; band={:.4f}", f.names.size(), info.band);
+  return runGnuplot(vars, f.script("overestimation"), f.log);
+}
+
+/// Converged fraction against excitation, with the information bound.
+std::string plotSweep(const FigureContext& f, const RunInfo& info, const json& summary) {
+  std::ostringstream out;
+  out << "excitation";
+  for (const auto& n : f.names) out << " \"" << n << "\"";
+  out << " \"information\"\n";
+  const json& first = summary.at("estimators").begin().value();
+  const json info_block = summary.contains("information") ? summary.at("information") : json();
+  for (std::size_t x = 0; x < first.at("sweep").size(); ++x) {
+    out << num(first.at("sweep")[x].at("excitation"));
+    for (const auto& [name, e] : summary.at("estimators").items()) {
+      out << " " << num(e.at("sweep")[x].at("converged_fraction"));
+    }
+    // Fraction of the steps with an information delay.
+    out << " "
+        << num(info_block.is_object() && x < info_block.at("sweep").size()
+                   ? info_block.at("sweep")[x].at("info_delay_fraction")
+                   : json());
+    out << "\n";
+  }
+  writeText(f.data / "sweep.dat", out.str());
+  const json threshold = info_block.is_object() ? info_block.at("information_threshold") : json();
+  const std::string vars =
+      "datafile=" + gpString((f.data / "sweep.dat").string()) +
+      "; outfile=" + gpString((f.fig / "sweep.png").string()) +
+      fmt::format("; nest={}; required={:.4f}; info_threshold={:.4f}", f.names.size(),
+                  info.required_fraction, threshold.is_number() ? threshold.get<double>() : -1.0);
+  return runGnuplot(vars, f.script("sweep"), f.log);
+}
+
+}  // namespace
+
 std::vector<std::string> writeFigures(const std::string& dir, const RunInfo& info,
                                       const json& summary) {
-  std::vector<std::string> warnings;
-  const fs::path fig = fs::path(dir) / "figures";
-  const fs::path data = fig / "data";
-  fs::create_directories(data);
-  const fs::path log = fig / "gnuplot.log";
-  fs::remove(log);
+  FigureContext f;
+  f.dir = dir;
+  f.fig = fs::path(dir) / "figures";
+  f.data = f.fig / "data";
+  fs::create_directories(f.data);
+  f.log = f.fig / "gnuplot.log";
+  fs::remove(f.log);
   if (fs::absolute(dir).string().find('\'') != std::string::npos) {
     return {"output path contains a quote: no figures"};
   }
-  auto script = [](const std::string& name) { return dataPath("scripts/plot_" + name + ".gp"); };
-  std::vector<std::string> names;
-  for (const auto& [name, e] : summary.at("estimators").items()) names.push_back(name);
-  std::string name_list;
-  for (const auto& n : names) name_list += (name_list.empty() ? "" : " ") + n;
-
-  // Fig. 1: mu-kappa curves, one column per (tyre, lambda_mux).
-  if (!info.tyre_curves.empty()) {
-    std::ostringstream out;
-    out << "kappa";
-    for (const auto& c : info.tyre_curves) {
-      out << " \"" << c.tyre << fmt::format(", λμx = {:.2f}", c.lambda_mux) << "\"";
-    }
-    out << "\n";
-    for (std::size_t i = 0; i < info.tyre_curves.front().kappa.size(); ++i) {
-      out << fmt::format("{:.6g}", info.tyre_curves.front().kappa[i]);
-      for (const auto& c : info.tyre_curves) out << fmt::format(" {:.8g}", c.mu[i]);
-      out << "\n";
-    }
-    writeText(data / "tyre_curves.dat", out.str());
-    const std::string vars = "datafile=" + gpString((data / "tyre_curves.dat").string()) +
-                             "; outfile=" + gpString((fig / "tyre_curves.png").string()) +
-                             fmt::format("; ncurves={}", info.tyre_curves.size());
-    const std::string w = runGnuplot(vars, script("tyre_curves"), log);
-    if (!w.empty()) warnings.push_back(w);
-  }
-
-  // Fig. 2 (bottom): estimates of every estimator against the truth, from the traces.
-  {
-    const std::string vars = "tracedir=" + gpString((fs::path(dir) / "traces").string()) +
-                             "; outfile=" + gpString((fig / "estimates.png").string()) +
-                             "; names=" + gpString(name_list) +
-                             fmt::format("; excitation={:.3f}; band={:.4f}",
-                                         info.excitations[info.reference_index], info.band);
-    const std::string w = runGnuplot(vars, script("estimates"), log);
-    if (!w.empty()) warnings.push_back(w);
-  }
-
-  // Fig. 2 (top right): adaption delay per step (median over seeds) per estimator.
-  {
-    std::ostringstream out;
-    out << "step";
-    for (const auto& n : names) out << " \"" << n << "\"";
-    out << " \"information delay\"\n";
-    const json& first = summary.at("estimators").begin().value();
-    for (std::size_t j = 0; j < first.at("steps").size(); ++j) {
-      const json& st = first.at("steps")[j];
-      out << fmt::format("\"{:g}s:{:.1f}→{:.1f}\"", st.at("t").get<double>(),
-                         st.at("lambda_before").get<double>(), st.at("lambda_after").get<double>());
-      for (const auto& [name, e] : summary.at("estimators").items()) {
-        out << " " << num(e.at("steps")[j].at("delay_s").at("median"));
-      }
-      // The information delay (median over seeds; "?" = none), drawn as a marker.
-      out << " " << num(st.contains("info_delay_s") ? st.at("info_delay_s").at("median") : json());
-      out << "\n";
-    }
-    writeText(data / "delays.dat", out.str());
-    const std::string vars = "datafile=" + gpString((data / "delays.dat").string()) +
-                             "; outfile=" + gpString((fig / "delays.png").string()) +
-                             fmt::format("; nest={}", names.size());
-    const std::string w = runGnuplot(vars, script("delays"), log);
-    if (!w.empty()) warnings.push_back(w);
-  }
-
-  // Safety: over-estimation time after each downward step (median over seeds).
-  {
-    std::ostringstream out;
-    out << "step";
-    for (const auto& n : names) out << " \"" << n << "\"";
-    out << "\n";
-    const json& first = summary.at("estimators").begin().value();
-    int rows = 0;
-    for (std::size_t j = 0; j < first.at("steps").size(); ++j) {
-      const json& st = first.at("steps")[j];
-      if (!(st.at("lambda_after").get<double>() < st.at("lambda_before").get<double>())) continue;
-      ++rows;
-      out << fmt::format("\"{:g}s:{:.1f}→{:.1f}\"", st.at("t").get<double>(),
-                         st.at("lambda_before").get<double>(), st.at("lambda_after").get<double>());
-      for (const auto& [name, e] : summary.at("estimators").items()) {
-        out << " " << num(e.at("steps")[j].at("overestimate_s").at("median"));
-      }
-      out << "\n";
-    }
-    if (rows > 0) {
-      writeText(data / "overestimation.dat", out.str());
-      const std::string vars = "datafile=" + gpString((data / "overestimation.dat").string()) +
-                               "; outfile=" + gpString((fig / "overestimation.png").string()) +
-                               fmt::format("; nest={}; band={:.4f}", names.size(), info.band);
-      const std::string w = runGnuplot(vars, script("overestimation"), log);
-      if (!w.empty()) warnings.push_back(w);
-    }
-  }
-
-  // Converged fraction against excitation.
-  {
-    std::ostringstream out;
-    out << "excitation";
-    for (const auto& n : names) out << " \"" << n << "\"";
-    out << " \"information\"\n";
-    const json& first = summary.at("estimators").begin().value();
-    const json info_block = summary.contains("information") ? summary.at("information") : json();
-    for (std::size_t x = 0; x < first.at("sweep").size(); ++x) {
-      out << num(first.at("sweep")[x].at("excitation"));
-      for (const auto& [name, e] : summary.at("estimators").items()) {
-        out << " " << num(e.at("sweep")[x].at("converged_fraction"));
-      }
-      // Fraction of the steps with an information delay.
-      out << " "
-          << num(info_block.is_object() && x < info_block.at("sweep").size()
-                     ? info_block.at("sweep")[x].at("info_delay_fraction")
-                     : json());
-      out << "\n";
-    }
-    writeText(data / "sweep.dat", out.str());
-    const json threshold = info_block.is_object() ? info_block.at("information_threshold") : json();
-    const std::string vars =
-        "datafile=" + gpString((data / "sweep.dat").string()) +
-        "; outfile=" + gpString((fig / "sweep.png").string()) +
-        fmt::format("; nest={}; required={:.4f}; info_threshold={:.4f}", names.size(),
-                    info.required_fraction, threshold.is_number() ? threshold.get<double>() : -1.0);
-    const std::string w = runGnuplot(vars, script("sweep"), log);
+  for (const auto& [name, e] : summary.at("estimators").items()) f.names.push_back(name);
+  for (const auto& n : f.names) f.name_list += (f.name_list.empty() ? "" : " ") + n;
+  std::vector<std::string> warnings;
+  for (auto* plot : {plotTyreCurves, plotEstimates, plotDelays, plotOverestimation, plotSweep}) {
+    const std::string w = plot(f, info, summary);
     if (!w.empty()) warnings.push_back(w);
   }
   return warnings;
