@@ -31,11 +31,14 @@ if(TARGET test_fusion)
 endif()
 
 # `cmake --install` into a scratch prefix, then a program outside the tree built against the
-# installed package and the installed CLI (tests/package_test.cmake; label `package`).
-add_test(NAME package_consumer
-         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
-                 -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/package-test/prefix
-                 -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
-                 -DCXX=${CMAKE_CXX_COMPILER} -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/package_test.cmake)
-set_tests_properties(package_consumer PROPERTIES LABELS package TIMEOUT 600)
+# installed package and the installed CLI (tests/package_test.cmake; label `package`). Not in
+# sanitizer/fuzz builds: their instrumented libraries need the sanitizer flags on the consumer.
+if(NOT MOTOMU_SANITIZE AND NOT MOTOMU_FUZZ)
+  add_test(NAME package_consumer
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
+                   -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/package-test/prefix
+                   -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                   -DCXX=${CMAKE_CXX_COMPILER} -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/package_test.cmake)
+  set_tests_properties(package_consumer PROPERTIES LABELS package TIMEOUT 600)
+endif()
