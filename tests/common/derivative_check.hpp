@@ -12,19 +12,29 @@
 
 namespace motomu::test {
 
-/// Central differences of g: R^N -> R^M at x, column by column, step h_c = step max(1, |x_c|).
+/// Central differences of g: R^N -> R^M at x with one step per component:
+/// column c = (g(x + h_c e_c) - g(x - h_c e_c)) / 2 h_c.
 template <class Fn>
-Eigen::MatrixXd centralDifferences(const Fn& g, const Eigen::VectorXd& x, double step = 1e-6) {
+Eigen::MatrixXd centralDifferences(const Fn& g, const Eigen::VectorXd& x,
+                                   const Eigen::VectorXd& steps) {
   const Eigen::VectorXd g0 = g(x);
   Eigen::MatrixXd j(g0.size(), x.size());
   for (int c = 0; c < x.size(); ++c) {
-    const double h = step * std::max(1.0, std::abs(x(c)));
+    const double h = steps(c);
     Eigen::VectorXd xp = x, xm = x;
     xp(c) += h;
     xm(c) -= h;
     j.col(c) = (g(xp) - g(xm)) / (2.0 * h);
   }
   return j;
+}
+
+/// Central differences of g: R^N -> R^M at x, column by column, step h_c = step max(1, |x_c|).
+template <class Fn>
+Eigen::MatrixXd centralDifferences(const Fn& g, const Eigen::VectorXd& x, double step = 1e-6) {
+  Eigen::VectorXd steps(x.size());
+  for (int c = 0; c < x.size(); ++c) steps(c) = step * std::max(1.0, std::abs(x(c)));
+  return centralDifferences(g, x, steps);
 }
 
 /// EXPECTs |J_rc - FD_rc| <= tol (1 + |J_rc| + 1e-3 max_c |J_rc|) for every entry.

@@ -95,30 +95,19 @@ Eigen::VectorXd fdGradient(Nlp& nlp, const Eigen::VectorXd& z) {
 
 template <class N>
 Eigen::MatrixXd fdHessian(N& nlp, const Eigen::VectorXd& z) {
-  const Eigen::Index n = z.size();
-  Eigen::MatrixXd h(n, n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const double d = 1e-5 * std::max(1.0, std::abs(z(i)));
-    Eigen::VectorXd zp = z, zm = z, gp(n), gm(n);
-    zp(i) += d, zm(i) -= d;
-    nlp.gradient(zp.data(), true, gp.data());
-    nlp.gradient(zm.data(), true, gm.data());
-    h.col(i) = (gp - gm) / (2 * d);
-  }
+  const auto gradient = [&](const Eigen::VectorXd& v) {
+    Eigen::VectorXd g(v.size());
+    nlp.gradient(v.data(), true, g.data());
+    return g;
+  };
+  const Eigen::MatrixXd h = test::centralDifferences(gradient, z, 1e-5);
   return 0.5 * (h + h.transpose());
 }
 
 template <class N>
 Eigen::MatrixXd fdResidualJacobian(N& nlp, const Eigen::VectorXd& z) {
-  const Eigen::VectorXd r0 = nlp.residualVector(z);
-  Eigen::MatrixXd j(r0.size(), z.size());
-  for (Eigen::Index i = 0; i < z.size(); ++i) {
-    const double d = 1e-6 * std::max(1.0, std::abs(z(i)));
-    Eigen::VectorXd zp = z, zm = z;
-    zp(i) += d, zm(i) -= d;
-    j.col(i) = (nlp.residualVector(zp) - nlp.residualVector(zm)) / (2 * d);
-  }
-  return j;
+  return test::centralDifferences([&](const Eigen::VectorXd& v) { return nlp.residualVector(v); },
+                                  z);
 }
 
 double relErr(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
@@ -237,23 +226,26 @@ TEST(Jet2, SecondDerivativesOfElementaryFunctions) {
   // f(x, y) = atan(x y) + sin(x) / y + sqrt(x) exp(y) - |y|, at (0.7, -1.3)
   const double x = 0.7, y = -1.3;
   using J = Jet2<2>;
-  const J jx = J::variable(x, 0), jy = J::variable(y, 1);
-  const J f = atan(jx * jy) + sin(jx) / jy + sqrt(jx) * exp(jy) - abs(jy);
+  const auto jet = [](double a, double b) {
+    const J ja = J::variable(a, 0), jb = J::variable(b, 1);
+    return atan(ja * jb) + sin(ja) / jb + sqrt(ja) * exp(jb) - abs(jb);
+  };
   auto fv = [](double a, double b) {
     return std::atan(a * b) + std::sin(a) / b + std::sqrt(a) * std::exp(b) - std::abs(b);
   };
+  const J f = jet(x, y);
   EXPECT_NEAR(f.v, fv(x, y), 1e-14);
-  const double h = 1e-4;
-  const double fxx = (fv(x + h, y) - 2 * fv(x, y) + fv(x - h, y)) / (h * h);
-  const double fyy = (fv(x, y + h) - 2 * fv(x, y) + fv(x, y - h)) / (h * h);
-  const double fxy =
-      (fv(x + h, y + h) - fv(x + h, y - h) - fv(x - h, y + h) + fv(x - h, y - h)) / (4 * h * h);
-  EXPECT_NEAR(f.g(0), (fv(x + h, y) - fv(x - h, y)) / (2 * h), 1e-7);
-  EXPECT_NEAR(f.g(1), (fv(x, y + h) - fv(x, y - h)) / (2 * h), 1e-7);
-  EXPECT_NEAR(f.H(0, 0), fxx, 1e-5);
-  EXPECT_NEAR(f.H(1, 1), fyy, 1e-5);
-  EXPECT_NEAR(f.H(0, 1), fxy, 1e-5);
-  EXPECT_NEAR(f.H(1, 0), fxy, 1e-5);
+  const Eigen::Vector2d at(x, y);
+  // The gradient against differences of f, the Hessian against differences of the gradient.
+  test::expectJacobianMatchesDifferences(
+      Eigen::RowVector2d(f.g(0), f.g(1)),
+      [&](const Eigen::VectorXd& v) { return Eigen::VectorXd::Constant(1, fv(v(0), v(1))); }, at,
+      "gradient", 1e-7, 1e-5);
+  test::expectJacobianMatchesDifferences(
+      Eigen::MatrixXd(f.H),
+      [&](const Eigen::VectorXd& v) { return Eigen::VectorXd(jet(v(0), v(1)).g); }, at, "Hessian",
+      1e-7, 1e-5);
+  EXPECT_EQ(f.H(0, 1), f.H(1, 0));
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <string>
 #include <unsupported/Eigen/AutoDiff>
 
+#include "derivative_check.hpp"
 #include "motomu/models/tyre.hpp"
 
 namespace motomu {
@@ -47,10 +48,13 @@ TEST(TyreDerivatives, SimplifiedMfAgainstCentralDifferences) {
                                       " Fz=" + std::to_string(fz) + " mu=" + std::to_string(mu) +
                                       " kappa=" + std::to_string(kappa);
             EXPECT_DOUBLE_EQ(fx.value(), s.fx(fz, kappa, mu)) << where;
-            const double hk = 1e-7, hf = 1e-4 * fz, hm = 1e-6;
-            const double dk = (s.fx(fz, kappa + hk, mu) - s.fx(fz, kappa - hk, mu)) / (2 * hk);
-            const double df = (s.fx(fz + hf, kappa, mu) - s.fx(fz - hf, kappa, mu)) / (2 * hf);
-            const double dm = (s.fx(fz, kappa, mu + hm) - s.fx(fz, kappa, mu - hm)) / (2 * hm);
+            // Differences in (kappa, F_z, mu), steps 1e-7, 1e-4 F_z, 1e-6.
+            const Eigen::MatrixXd fd = test::centralDifferences(
+                [&](const Eigen::VectorXd& v) {
+                  return Eigen::VectorXd::Constant(1, s.fx(v(1), v(0), v(2)));
+                },
+                Eigen::Vector3d(kappa, fz, mu), Eigen::Vector3d(1e-7, 1e-4 * fz, 1e-6));
+            const double dk = fd(0, 0), df = fd(0, 1), dm = fd(0, 2);
             expectClose(fx.derivatives()(0), dk, 1e-5, 10.0, "dFx/dkappa " + where);
             expectClose(fx.derivatives()(1), df, 1e-5, 1e-2, "dFx/dFz " + where);
             expectClose(fx.derivatives()(2), dm, 1e-5, 1.0, "dFx/dmu " + where);
@@ -59,10 +63,12 @@ TEST(TyreDerivatives, SimplifiedMfAgainstCentralDifferences) {
       }
       // slipStiffness(F_z) derivative.
       const Ad2 f(1400.0, 2, 0);
-      const double h = 0.1;
-      expectClose(s.slipStiffness(f).derivatives()(0),
-                  (s.slipStiffness(1400.0 + h) - s.slipStiffness(1400.0 - h)) / (2 * h), 1e-7, 1.0,
-                  "dKx/dFz");
+      const Eigen::MatrixXd fd = test::centralDifferences(
+          [&](const Eigen::VectorXd& v) {
+            return Eigen::VectorXd::Constant(1, s.slipStiffness(v(0)));
+          },
+          Eigen::VectorXd::Constant(1, 1400.0), Eigen::VectorXd::Constant(1, 0.1));
+      expectClose(s.slipStiffness(f).derivatives()(0), fd(0, 0), 1e-7, 1.0, "dKx/dFz");
     }
   }
 }
@@ -89,16 +95,20 @@ TEST(TyreDerivatives, FullMfAgainstCentralDifferences) {
                 path + " Fz=" + std::to_string(fz) + " gamma=" + std::to_string(gamma) +
                 " vx=" + std::to_string(vx) + " kappa=" + std::to_string(kappa);
             EXPECT_DOUBLE_EQ(r.fx.value(), f(fz, kappa, gamma, vx).fx) << where;
-            const double hk = 1e-7, hf = 1e-4 * fz;
-            const double dk =
-                (f(fz, kappa + hk, gamma, vx).fx - f(fz, kappa - hk, gamma, vx).fx) / (2 * hk);
-            const double df =
-                (f(fz + hf, kappa, gamma, vx).fx - f(fz - hf, kappa, gamma, vx).fx) / (2 * hf);
+            // Differences in (kappa, F_z), steps 1e-7 and 1e-4 F_z; rows F_x, mu_x.
+            const auto fx_mux = [&](const Eigen::VectorXd& v) {
+              const LongitudinalForce<double> lf = f(v(1), v(0), gamma, vx);
+              return Eigen::Vector2d(lf.fx, lf.mux).eval();
+            };
+            const Eigen::Vector2d steps(1e-7, 1e-4 * fz);
+            const Eigen::MatrixXd fd =
+                test::centralDifferences(fx_mux, Eigen::Vector2d(kappa, fz), steps);
+            const double dk = fd(0, 0), df = fd(0, 1);
             expectClose(r.fx.derivatives()(0), dk, 1e-5, 10.0, "dFx/dkappa " + where);
             expectClose(r.fx.derivatives()(1), df, 1e-5, 1e-2, "dFx/dFz " + where);
             // mu_x and K_xk depend on F_z only.
             const double dmu =
-                (f(fz + hf, 0.0, gamma, vx).mux - f(fz - hf, 0.0, gamma, vx).mux) / (2 * hf);
+                test::centralDifferences(fx_mux, Eigen::Vector2d(0.0, fz), steps)(1, 1);
             expectClose(r.mux.derivatives()(1), dmu, 1e-6, 1e-7, "dmux/dFz " + where);
             EXPECT_EQ(r.mux.derivatives()(0), 0.0);
           }
