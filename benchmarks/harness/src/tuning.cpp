@@ -509,8 +509,16 @@ std::string tunedConfigYaml(const TuningResult& r, const std::string& command) {
       "held-out test {:.4f} -> {:.4f} ({} cases)\n",
       r.train_default.value, r.train_tuned.value, r.train_cases, r.test_default.value,
       r.test_tuned.value, r.test_cases);
+  // Named NAME-tuned, so that a suite can list it beside the shipped NAME.
+  YAML::Node config = YAML::Clone(r.tuned_config);
+  if (config["name"] && config["name"].IsScalar()) {
+    const std::string name = config["name"].as<std::string>();
+    if (name.size() < 6 || name.compare(name.size() - 6, 6, "-tuned") != 0) {
+      config["name"] = name + "-tuned";
+    }
+  }
   YAML::Emitter em;
-  em << r.tuned_config;
+  em << config;
   out << em.c_str() << "\n";
   return out.str();
 }
