@@ -12,6 +12,7 @@
 
 #include "motomu/mhe/full_information.hpp"
 #include "motomu/mhe/register.hpp"
+#include "motomu/models/config.hpp"
 #include "motomu/models/error.hpp"
 #include "motomu/models/scenario.hpp"
 #include "motomu/models/simulation.hpp"
