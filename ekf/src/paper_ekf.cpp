@@ -9,36 +9,21 @@
 namespace motomu::ekf {
 
 PaperEkf::PaperEkf(const EstimatorModel& model, const EkfOptions& options)
-    : options_(options),
+    : FrictionEkfBase(model, options, EkfVariant::kSwitching),
       front_(FrictionModel(model, options.modelSettings()), Wheel::kFront,
              options.free_wheel_inertia),
       rear_(FrictionModel(model, options.modelSettings()), Wheel::kRear,
-            options.free_wheel_inertia),
-      bike_(model.bike),
-      v_min_(model.v_min),
-      inputs_() {
-  options_.validate(EkfVariant::kSwitching);
+            options.free_wheel_inertia) {
   filter_.q_density << options_.q_vx, options_.q_omega, options_.q_mu;
   filter_.r.setZero();
   filter_.r(wheel::kAx, wheel::kAx) = options_.sigma_ax * options_.sigma_ax;
   filter_.r(wheel::kOmegaMeas, wheel::kOmegaMeas) = options_.sigma_omega2 * options_.sigma_omega2;
-  filter_.mu_lo = options_.mu_lower;
-  filter_.mu_hi = options_.mu_upper;
-  filter_.mu_var_max = options_.mu_sigma_max * options_.mu_sigma_max;
-  filter_.gate_chi2 = options_.gate_chi2;
-  filter_.gate_reset = options_.gate_reset;
   filter_.plausible << options_.ax_limit, options_.omega_limit;
-  filter_.hold_random_walk = options_.hold_random_walk;
-  last_.mu_max = options_.mu0;
-  last_.mu_sigma = options_.mu_sigma0;
-  last_.status = EstimateStatus::kMissing;
 }
 
 void PaperEkf::initialise(const Sample& s) {
   const double v0 = initialSpeed(s, bike_);
-  torque_age_ = TorqueAge();
-  torque_age_.observe(s.t, conditionTorque(s.T1, options_.torque_limit, &t1_),
-                      conditionTorque(s.T2, options_.torque_limit, &t2_));
+  initialiseTorques(s);
   mode_ = Mode::kCoast;
   mode_ = selectMode(t1_, t2_);
   active_ = mode_ == Mode::kBrake ? Wheel::kFront : Wheel::kRear;
@@ -54,10 +39,7 @@ void PaperEkf::initialise(const Sample& s) {
       options_.omega_sigma0 * options_.omega_sigma0, options_.mu_sigma0 * options_.mu_sigma0;
   const double sw = active_ == Wheel::kFront ? options_.sigma_omega1 : options_.sigma_omega2;
   filter_.r(wheel::kOmegaMeas, wheel::kOmegaMeas) = sw * sw;
-  filter_.initialise(x, p);
-  inputs_.reset();
-  t_prev_ = s.t;
-  initialised_ = true;
+  startFilter(s, x, p);
 }
 
 PaperEkf::Mode PaperEkf::selectMode(double t1, double t2) const {
@@ -95,47 +77,20 @@ void PaperEkf::handOver(Wheel to, const Sample& s) {
   ++counters_.switches;
 }
 
-Estimate PaperEkf::finish(const Sample& s, EstimateStatus status, const char* detail,
-                          std::chrono::steady_clock::time_point start) {
-  Estimate e;
-  e.t = s.t;
-  e.mu_max = filter_.mu();
-  e.mu_sigma = filter_.muSigma();
-  e.vx = filter_.ekf.x(wheel::kVx);
+void PaperEkf::wheelSpeeds(Estimate* e) const {
+  e->vx = filter_.ekf.x(wheel::kVx);
   const double w_active = filter_.ekf.x(wheel::kOmega);
-  e.omega1 = active_ == Wheel::kFront ? w_active : omega_other_;
-  e.omega2 = active_ == Wheel::kFront ? omega_other_ : w_active;
-  e.status = status;
-  e.detail = detail;
-  e.update_us = microsecondsSince(start);
-  last_ = e;
-  return e;
-}
-
-void PaperEkf::inform(double t, double prior_mean, double prior_sigma) {
-  checkPrior(t, prior_mean, prior_sigma);
-  informFilter(filter_, initialised_, prior_mean, prior_sigma, &options_.mu0, &options_.mu_sigma0,
-               &last_);
+  e->omega1 = active_ == Wheel::kFront ? w_active : omega_other_;
+  e->omega2 = active_ == Wheel::kFront ? omega_other_ : w_active;
 }
 
 Estimate PaperEkf::update(const Sample& s) {
   const auto start = std::chrono::steady_clock::now();
-  if (!initialised_ || !std::isfinite(s.t) || s.t <= t_prev_) {
-    if (!initialised_ && std::isfinite(s.t)) {
-      initialise(s);
-      return finish(s, EstimateStatus::kOk, "", start);
-    }
-    return repeatForMissingTime(last_, &counters_, start);
-  }
-  double dt = s.t - t_prev_;
-  t_prev_ = s.t;
-  ++counters_.updates;
-
-  // Zero-order hold: the previous sample's torques act over (t_prev, t] (holdTorques).
-  const HeldTorques torques = holdTorques(s, options_.torque_limit, &t1_, &t2_, &counters_);
-  torque_age_.observe(s.t, torques.front, torques.rear);
-  // A torque held longer than max_gap is an unknown input: mu_max is held (status hold).
-  const bool torque_unknown = !torque_age_.known(s.t, options_.max_gap);
+  Interval iv;
+  if (auto early = begin(s, start, &iv)) return *early;
+  double dt = iv.dt;
+  const HeldTorques& torques = iv.torques;
+  const bool torque_unknown = iv.torque_unknown;
 
   // Structure selection and hand-over.
   const Mode mode = selectMode(torques.t1, torques.t2);
@@ -188,18 +143,12 @@ Estimate PaperEkf::update(const Sample& s) {
   y(wheel::kOmegaMeas) = w_meas;
   const auto res = filter_.step(m, u, y, hold);
   const unsigned ax_bit = 1u << wheel::kAx, w_bit = 1u << wheel::kOmegaMeas;
-  // The next step's loads use this sample's measured a_x (the paper's rule) whenever it is
-  // plausible, also when the gate rejected it for the state update: the gate fires exactly at
-  // torque steps, where stale loads would bias mu_max (a spike is bounded by ax_limit and the
-  // load clamp).
-  if (std::isfinite(s.ax) && std::abs(s.ax) <= options_.ax_limit) inputs_.accept(s.ax);
-  if (res.report.gated & ax_bit) ++counters_.gated_ax;
+  afterStep(s, res, ax_bit);
   if (res.report.gated & w_bit) {
     ++(active_ == Wheel::kFront ? counters_.gated_omega1 : counters_.gated_omega2);
   }
   const unsigned missing = res.report.missing & ~(settling ? ax_bit : 0u);  // not the dropped a_x
   if (missing) ++counters_.missing;
-  if (res.clamped) ++counters_.clamped;
 
   const bool gated = res.report.gated || torques.bad || other_absurd;
   if (gated) ++counters_.gated;
