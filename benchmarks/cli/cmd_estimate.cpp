@@ -3,6 +3,10 @@
 /// measurement log (columns t,T1,T2,ax,omega1,omega2; truth and extra columns ignored) through
 /// one estimator and writes one row per sample:
 ///   t,mu_max,mu_sigma,vx,omega1,omega2,status,update_us
+/// and, for an estimator that estimates the slip stiffness scale(s) (slip_stiffness: {mode:
+/// estimate}), the trailing columns k,k_sigma,k_learned (one scale for both tyres) or
+/// k1,k2,k1_sigma,k2_sigma,k_learned (per tyre; k_learned 1 when every k's std is at or below
+/// the option learned_sigma).
 /// (%.17g, status a short word: ok, gated, hold, missing, failed, timeout; update_us the wall
 /// time of that update in microseconds). `--estimator NAME` loads
 /// benchmarks/estimators/NAME.yaml. Prints a short summary: samples, final mu_max, status
@@ -85,7 +89,15 @@ int run(const Options& o) {
   const std::string tmp = o.out + ".tmp" + std::to_string(::getpid());
   std::FILE* out = std::fopen(tmp.c_str(), "w");
   if (!out) throw motomu::InputError(o.out, 0, "--out", "cannot open the output file");
-  std::fprintf(out, "t,mu_max,mu_sigma,vx,omega1,omega2,status,update_us\n");
+  // The header follows the first estimate: it tells whether stiffness columns follow.
+  int stiffness_columns = -1;
+  const auto header = [&](int count) {
+    stiffness_columns = count;
+    std::fprintf(out, "t,mu_max,mu_sigma,vx,omega1,omega2,status,update_us%s\n",
+                 count == 1   ? ",k,k_sigma,k_learned"
+                 : count == 2 ? ",k1,k2,k1_sigma,k2_sigma,k_learned"
+                              : "");
+  };
 
   std::array<long, kStatusCount> counts{};
   std::vector<double> update_us;
@@ -102,12 +114,23 @@ int run(const Options& o) {
       if (fused) fused->observe(s.t, c.wet_class, c.wet_confidence);
     }
     last = estimator->update(s);
-    std::fprintf(out, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%s,%.3f\n", last.t, last.mu_max,
+    if (stiffness_columns < 0) header(last.stiffness_count);
+    std::fprintf(out, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%s,%.3f", last.t, last.mu_max,
                  last.mu_sigma, last.vx, last.omega1, last.omega2, motomu::toString(last.status),
                  last.update_us);
+    if (stiffness_columns == 1) {
+      std::fprintf(out, ",%.17g,%.17g,%d", last.stiffness[0], last.stiffness_sigma[0],
+                   last.stiffness_learned ? 1 : 0);
+    } else if (stiffness_columns == 2) {
+      std::fprintf(out, ",%.17g,%.17g,%.17g,%.17g,%d", last.stiffness[0], last.stiffness[1],
+                   last.stiffness_sigma[0], last.stiffness_sigma[1],
+                   last.stiffness_learned ? 1 : 0);
+    }
+    std::fputc('\n', out);
     for (int i = 0; i < kStatusCount; ++i) counts[i] += last.status == kStatuses[i];
     update_us.push_back(last.update_us);
   }
+  if (stiffness_columns < 0) header(0);
   if (std::fclose(out) != 0 || std::rename(tmp.c_str(), o.out.c_str()) != 0) {
     std::remove(tmp.c_str());
     throw motomu::InputError(o.out, 0, "--out", "error while writing the output file");
@@ -130,6 +153,17 @@ int run(const Options& o) {
   std::snprintf(line, sizeof line, "final      mu_max = %.4f +- %.4f (%s)\n", last.mu_max,
                 last.mu_sigma, motomu::toString(last.status));
   std::cout << line;
+  for (int i = 0; i < last.stiffness_count; ++i) {
+    std::snprintf(line, sizeof line, "final      k%s = %.4f +- %.4f%s\n",
+                  last.stiffness_count == 1 ? "" : (i == 0 ? "1" : "2"), last.stiffness[i],
+                  last.stiffness_sigma[i],
+                  i + 1 == last.stiffness_count
+                      ? (last.stiffness_learned ? " (learned)"
+                                                : " (not learned: the slip did not "
+                                                  "visit the linear region enough)")
+                      : "");
+    std::cout << line;
+  }
   std::cout << "status    ";
   for (int i = 0; i < kStatusCount; ++i) {
     std::cout << " " << motomu::toString(kStatuses[i]) << " " << counts[i];

@@ -2,48 +2,102 @@
 /// The joint four-state friction EKF ("ekf"); rules in friction_ekf.hpp / docs/ekf.md.
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "motomu/ekf/friction_ekf.hpp"
 
 namespace motomu::ekf {
 
-JointEkf::JointEkf(const EstimatorModel& model, const EkfOptions& options)
-    : FrictionEkfBase(model, options, EkfVariant::kJoint),
-      model_(FrictionModel(model, options.modelSettings())) {
-  filter_.q_density << options_.q_vx, options_.q_omega, options_.q_omega, options_.q_mu;
-  filter_.r.setZero();
-  filter_.r(joint::kAx, joint::kAx) = options_.sigma_ax * options_.sigma_ax;
-  filter_.r(joint::kOmega1Meas, joint::kOmega1Meas) = options_.sigma_omega1 * options_.sigma_omega1;
-  filter_.r(joint::kOmega2Meas, joint::kOmega2Meas) = options_.sigma_omega2 * options_.sigma_omega2;
-  filter_.plausible << options_.ax_limit, options_.omega_limit, options_.omega_limit;
+template <int NK>
+JointEkfT<NK>::JointEkfT(const EstimatorModel& model, const EkfOptions& options)
+    : Base(model, options, EkfVariant::kJoint),
+      model_(FrictionModel(model, options.modelSettings()), options.slip_stiffness.bounds()) {
+  if (options.slip_stiffness.count() != NK) {
+    throw std::invalid_argument("JointEkfT: slip_stiffness options ask for " +
+                                std::to_string(options.slip_stiffness.count()) +
+                                " stiffness states, this filter has " + std::to_string(NK));
+  }
+  auto& f = this->filter_;
+  const EkfOptions& o = this->options_;
+  f.q_density.setZero();
+  f.q_density.template head<joint::kN>() << o.q_vx, o.q_omega, o.q_omega, o.q_mu;
+  f.r.setZero();
+  f.r(joint::kAx, joint::kAx) = o.sigma_ax * o.sigma_ax;
+  f.r(joint::kOmega1Meas, joint::kOmega1Meas) = o.sigma_omega1 * o.sigma_omega1;
+  f.r(joint::kOmega2Meas, joint::kOmega2Meas) = o.sigma_omega2 * o.sigma_omega2;
+  f.plausible << o.ax_limit, o.omega_limit, o.omega_limit;
 }
 
-void JointEkf::initialise(const Sample& s) {
-  const double v0 = initialSpeed(s, bike_);
-  initialiseTorques(s);
-  JointModel::StateT<double> x;
-  x << v0, plausibleOmega(s.omega1) ? s.omega1 : v0 / bike_.radius_front,
-      plausibleOmega(s.omega2) ? s.omega2 : v0 / bike_.radius_rear, options_.mu0;
-  Eigen::Matrix4d p = Eigen::Matrix4d::Zero();
-  const double sw = options_.omega_sigma0 * options_.omega_sigma0;
-  p.diagonal() << options_.vx_sigma0 * options_.vx_sigma0, sw, sw,
-      options_.mu_sigma0 * options_.mu_sigma0;
-  startFilter(s, x, p);
+template <int NK>
+void JointEkfT<NK>::initialise(const Sample& s) {
+  const EkfOptions& o = this->options_;
+  const BikeParameters& bike = this->bike_;
+  const double v0 = initialSpeed(s, bike);
+  this->initialiseTorques(s);
+  typename JointModelT<NK>::template StateT<double> x;
+  x.template head<joint::kN>() << v0, plausibleOmega(s.omega1) ? s.omega1 : v0 / bike.radius_front,
+      plausibleOmega(s.omega2) ? s.omega2 : v0 / bike.radius_rear, o.mu0;
+  typename FrictionFilter<JointModelT<NK>>::Cov p;
+  p.setZero();
+  const double sw = o.omega_sigma0 * o.omega_sigma0;
+  p.diagonal().template head<joint::kN>() << o.vx_sigma0 * o.vx_sigma0, sw, sw,
+      o.mu_sigma0 * o.mu_sigma0;
+  const BoundedScale& kb = model_.stiffnessBounds();
+  for (int i = 0; i < NK; ++i) {
+    // Prior k = 1 with std sigma0: s = s(1), var(s) = (sigma0 / (dk/ds))^2.
+    const double s0 = kb.coordinate(1.0);
+    const double sd = o.slip_stiffness.sigma0 / kb.slope(s0);
+    x(joint::kStiffness + i) = s0;
+    p(joint::kStiffness + i, joint::kStiffness + i) = sd * sd;
+  }
+  this->startFilter(s, x, p);
 }
 
-void JointEkf::wheelSpeeds(Estimate* e) const {
-  e->vx = filter_.ekf.x(joint::kVx);
-  e->omega1 = filter_.ekf.x(joint::kOmega1);
-  e->omega2 = filter_.ekf.x(joint::kOmega2);
+template <int NK>
+double JointEkfT<NK>::stiffness(int i) const {
+  if (NK == 0) return 1.0;
+  return model_.stiffnessBounds().scale(
+      this->filter_.ekf.x(joint::kStiffness + std::min(i, NK - 1)));
 }
 
-Estimate JointEkf::update(const Sample& s) {
+template <int NK>
+double JointEkfT<NK>::stiffnessSigma(int i) const {
+  if (NK == 0) return 0.0;
+  const int j = joint::kStiffness + std::min(i, NK - 1);
+  const double var = std::max(this->filter_.ekf.P(j, j), 0.0);
+  return model_.stiffnessBounds().slope(this->filter_.ekf.x(j)) * std::sqrt(var);
+}
+
+template <int NK>
+void JointEkfT<NK>::wheelSpeeds(Estimate* e) const {
+  const auto& x = this->filter_.ekf.x;
+  e->vx = x(joint::kVx);
+  e->omega1 = x(joint::kOmega1);
+  e->omega2 = x(joint::kOmega2);
+  e->stiffness_count = NK;
+  bool learned = NK > 0;
+  for (int i = 0; i < NK; ++i) {
+    e->stiffness[i] = stiffness(i);
+    e->stiffness_sigma[i] = stiffnessSigma(i);
+    learned = learned && e->stiffness_sigma[i] <= this->options_.slip_stiffness.learned_sigma;
+  }
+  e->stiffness_learned = learned;
+}
+
+template <int NK>
+Estimate JointEkfT<NK>::update(const Sample& s) {
   const auto start = std::chrono::steady_clock::now();
-  Interval iv;
-  if (auto early = begin(s, start, &iv)) return *early;
+  typename Base::Interval iv;
+  if (auto early = this->begin(s, start, &iv)) return *early;
   double dt = iv.dt;
   const HeldTorques& torques = iv.torques;
   const bool torque_unknown = iv.torque_unknown;
+  auto& filter_ = this->filter_;
+  auto& counters_ = this->counters_;
+  const EkfOptions& options_ = this->options_;
+  const BikeParameters& bike_ = this->bike_;
+  const double v_min_ = this->v_min_;
 
   TimeStep time = TimeStep::kContinuous;
   if (dt > options_.max_gap) {
@@ -53,6 +107,10 @@ Estimate JointEkf::update(const Sample& s) {
     auto& x = filter_.ekf.x;
     auto& p = filter_.ekf.P;
     restartAfterGap(x, p, joint::kVx, joint::kMu, s, bike_, options_, dt, &counters_);
+    for (int i = 0; i < NK; ++i) {  // the stiffness keeps its value, its random walk over the gap
+      p(joint::kStiffness + i, joint::kStiffness + i) +=
+          filter_.q_density(joint::kStiffness + i) * dt;
+    }
     const double w[2] = {s.omega1, s.omega2};
     const int idx[2] = {joint::kOmega1, joint::kOmega2};
     const int meas[2] = {joint::kOmega1Meas, joint::kOmega2Meas};
@@ -66,8 +124,16 @@ Estimate JointEkf::update(const Sample& s) {
   u.dt = dt;
   u.torques = {torques.t1, torques.t2};
   const double vx = filter_.ekf.x(joint::kVx);
-  u.op = model_.model().operatingPoint(inputs_.ax(), vx);
-  u.substeps = model_.model().substeps(dt, model_.slipRate(u, vx));
+  u.op = model_.model().operatingPoint(this->inputs_.ax(), vx);
+  u.substeps = model_.model().substeps(dt, model_.slipRate(u, filter_.ekf.x, vx));
+  // The stiffness coordinates' random walk: k's own density q mapped to s (dk/ds floored at
+  // 2 % of the range, so the density stays finite close to a bound).
+  const BoundedScale& kb = model_.stiffnessBounds();
+  for (int i = 0; i < NK; ++i) {
+    const double slope =
+        std::max(kb.slope(filter_.ekf.x(joint::kStiffness + i)), 0.02 * (kb.max - kb.min));
+    filter_.q_density(joint::kStiffness + i) = options_.slip_stiffness.q / (slope * slope);
+  }
 
   const bool standstill = vx < options_.v_hold;
   const bool locked =
@@ -76,10 +142,10 @@ Estimate JointEkf::update(const Sample& s) {
   const bool hold = standstill || locked || torque_unknown;
   if (hold) ++counters_.hold;
 
-  JointModel::MeasT<double> y;
+  typename JointModelT<NK>::template MeasT<double> y;
   y << s.ax, s.omega1, s.omega2;
   const auto res = filter_.step(model_, u, y, hold);
-  afterStep(s, res, 1u << joint::kAx);
+  this->afterStep(s, res, 1u << joint::kAx);
   if (res.report.gated & (1u << joint::kOmega1Meas)) ++counters_.gated_omega1;
   if (res.report.gated & (1u << joint::kOmega2Meas)) ++counters_.gated_omega2;
   if (res.report.missing) ++counters_.missing;
@@ -90,7 +156,22 @@ Estimate JointEkf::update(const Sample& s) {
   const EstimateStatus status =
       stepStatus(res, time, hold, torque_unknown ? "torque" : (standstill ? "standstill" : "lock"),
                  gated, res.report.missing || torques.missing, &detail, &counters_);
-  return finish(s, status, detail, start);
+  return this->finish(s, status, detail, start);
+}
+
+template class JointEkfT<0>;
+template class JointEkfT<1>;
+template class JointEkfT<2>;
+
+std::unique_ptr<Estimator> makeJointEkf(const EstimatorModel& model, const EkfOptions& options) {
+  switch (options.slip_stiffness.count()) {
+    case 1:
+      return std::make_unique<JointEkfT<1>>(model, options);
+    case 2:
+      return std::make_unique<JointEkfT<2>>(model, options);
+    default:
+      return std::make_unique<JointEkfT<0>>(model, options);
+  }
 }
 
 }  // namespace motomu::ekf

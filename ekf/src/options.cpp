@@ -38,6 +38,12 @@ const OptionTable<EkfOptions>& EkfOptions::table(EkfVariant variant) {
 std::vector<NumericOption> EkfOptions::numericOptions(EkfVariant variant) {
   std::vector<NumericOption> all = motomu::numericOptions(estimatorOptionTable());
   for (const NumericOption& o : motomu::numericOptions(table(variant))) all.push_back(o);
+  if (variant == EkfVariant::kJoint) {
+    for (const NumericOption& o :
+         motomu::numericOptions(slipStiffnessOptionTable(), "slip_stiffness.")) {
+      all.push_back(o);
+    }
+  }
   return all;
 }
 
@@ -49,6 +55,11 @@ std::optional<OptionViolation> EkfOptions::firstViolation(EkfVariant variant) co
                            "must be 0 (off) or >= 1 (a gate below 1 sigma rejects good data)"};
   }
   if (torque_off > torque_on) return OptionViolation{"torque_off", "must not exceed torque_on"};
+  if (variant == EkfVariant::kSwitching && slip_stiffness.mode != StiffnessMode::kFixed) {
+    return OptionViolation{"slip_stiffness.mode",
+                           "ekf-paper is the paper's filter and presumes the tyres' stiffness: "
+                           "only 'fixed' (estimate it with ekf or mhe)"};
+  }
   return std::nullopt;
 }
 

@@ -20,8 +20,7 @@ void registerEstimators(EstimatorRegistry& registry) {
   registry.add(
       "ekf",
       [](const EstimatorModel& model, const ConfigMap& options) {
-        return std::make_unique<JointEkf>(model,
-                                          EkfOptions::fromConfig(options, EkfVariant::kJoint));
+        return makeJointEkf(model, EkfOptions::fromConfig(options, EkfVariant::kJoint));
       },
       EkfOptions::numericOptions(EkfVariant::kJoint));
 }

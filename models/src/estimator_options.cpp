@@ -43,8 +43,25 @@ const OptionTable<EstimatorOptions>& estimatorOptionTable() {
   return table;
 }
 
+const OptionTable<SlipStiffnessOptions>& slipStiffnessOptionTable() {
+  using O = SlipStiffnessOptions;
+  constexpr OptionScale kLin = OptionScale::kLinear, kLog = OptionScale::kLog;
+  static const OptionTable<O> table = {
+      realOption<O>("sigma0", &O::sigma0, 1e-4, 1.0, kLog),
+      realOption<O>("q", &O::q, 1e-12, 1.0, kLog),
+      realOption<O>("min", &O::min, 0.05, 0.999, kLin),
+      realOption<O>("max", &O::max, 1.001, 10.0, kLin),
+      realOption<O>("learned_sigma", &O::learned_sigma, 1e-6, 1.0, kLog),
+  };
+  return table;
+}
+
 std::optional<OptionViolation> checkEstimatorOptions(const EstimatorOptions& o) {
   if (auto v = checkRanges(estimatorOptionTable(), o)) return v;
+  if (auto v = checkRanges(slipStiffnessOptionTable(), o.slip_stiffness)) {
+    v->key = "slip_stiffness." + v->key;
+    return v;
+  }
   if (!(o.mu_upper > o.mu_lower))
     return OptionViolation{"mu_upper", "must be greater than mu_lower"};
   if (!(o.mu0 >= o.mu_lower && o.mu0 <= o.mu_upper)) {
@@ -66,6 +83,19 @@ void readEstimatorOptions(const ConfigMap& map, EstimatorOptions* o) {
                  {"acceleration", "ground-force"}) == "ground-force"
           ? LoadLaw::kGroundForce
           : LoadLaw::kAcceleration;
+  if (map.has("slip_stiffness")) {
+    const ConfigMap k = map.map("slip_stiffness");
+    SlipStiffnessOptions& so = o->slip_stiffness;
+    so.mode = k.choice("mode", so.mode == StiffnessMode::kEstimate ? "estimate" : "fixed",
+                       {"fixed", "estimate"}) == "estimate"
+                  ? StiffnessMode::kEstimate
+                  : StiffnessMode::kFixed;
+    so.per_tyre = k.boolean("per_tyre", so.per_tyre);
+    readOptions(k, slipStiffnessOptionTable(), &so);
+    k.finish();
+  } else {
+    map.allow("slip_stiffness");
+  }
 }
 
 void failOption(const ConfigMap& map, const OptionViolation& v) { map.fail(v.key, v.what); }

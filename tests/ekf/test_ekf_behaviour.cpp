@@ -23,6 +23,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 struct FakeModel {
   static constexpr int kStates = 2;
   static constexpr int kMeasurements = 2;
+  static constexpr int kMuIndex = 1;  // the last state
   using Input = ModelInput;
   template <class T>
   Eigen::Matrix<T, 2, 1> transition(const Eigen::Matrix<T, 2, 1>& x, const Input& u) const {

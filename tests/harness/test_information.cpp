@@ -71,13 +71,13 @@ TEST(InformationJacobians, MatchFiniteDifferences) {
     Eigen::VectorXd z(4);
     z << x, p.mu;
     const auto step = [&](const Eigen::VectorXd& zz) {
-      ModelParameters<double> th(zz(3));
+      const ModelParameters<double> th = modelParameters(zz(3));
       Eigen::VectorXd out(4);
       out << m.step<double>(zz.head<3>(), th, u, op, dt, n), zz(3);
       return out;
     };
     const auto meas = [&](const Eigen::VectorXd& zz) {
-      ModelParameters<double> th(zz(3));
+      const ModelParameters<double> th = modelParameters(zz(3));
       return Eigen::VectorXd(m.measurement<double>(zz.head<3>(), th, u, op));
     };
     const std::string what = "vx " + std::to_string(p.vx) + " kappa1 " + std::to_string(p.kappa1);

@@ -34,13 +34,12 @@ void lineariseFrictionModel(const FrictionModel& model, const PlantState<double>
   for (int i = 0; i < kPlantStates; ++i) {
     xa(i) = Ad(x(i), kInformationStates, i);
   }
-  ModelParameters<Ad> th;
-  th(theta::kMu) = Ad(mu, kInformationStates, kPlantStates + theta::kMu);
+  const ModelParameters<Ad> th = modelParameters<Ad>(Ad(mu, kInformationStates, kPlantStates));
   const PlantState<Ad> next = model.step<Ad>(xa, th, u, op, dt, substeps);
   const ModelMeasurement<Ad> y = model.measurement<Ad>(xa, th, u, op);
   f->setZero();
   for (int i = 0; i < kPlantStates; ++i) f->row(i) = next(i).derivatives().transpose();
-  (*f)(kPlantStates + theta::kMu, kPlantStates + theta::kMu) = 1.0;
+  (*f)(kPlantStates, kPlantStates) = 1.0;
   for (int i = 0; i < measurement::kN; ++i) h->row(i) = y(i).derivatives().transpose();
 }
 

@@ -7,6 +7,7 @@
 /// docs/ekf.md describes the models, the rules and the measured limits.
 
 #include <chrono>
+#include <memory>
 #include <optional>
 #include <string_view>
 
@@ -187,20 +188,38 @@ class PaperEkf final : public FrictionEkfBase<SingleWheelModel> {
   double switch_time_ = -1e300;  ///< time of the last hand-over
 };
 
-/// The joint four-state EKF: states [v_x, omega_1, omega_2, mu_max], inputs T_1, T_2,
-/// measurements [a_x, omega_1, omega_2], running through every phase. mu_max is held (status
-/// hold) below v_hold and while a wheel is locked or spinning (|kappa_meas| > lock_slip).
-class JointEkf final : public FrictionEkfBase<JointModel> {
+/// The joint EKF: states [v_x, omega_1, omega_2, mu_max] and NK slip stiffness coordinates
+/// (JointModelT; NK = options.slip_stiffness.count()), inputs T_1, T_2, measurements
+/// [a_x, omega_1, omega_2], running through every phase. mu_max (and the stiffness) is held
+/// (status hold) below v_hold and while a wheel is locked or spinning (|kappa_meas| >
+/// lock_slip). The stiffness coordinate s has the random walk q / (dk/ds)^2 (k's own random
+/// walk is q); its prior is k = 1 with std sigma0.
+template <int NK>
+class JointEkfT final : public FrictionEkfBase<JointModelT<NK>> {
  public:
-  JointEkf(const EstimatorModel& model, const EkfOptions& options);
+  /// @throws InputError for invalid options; std::invalid_argument if
+  /// options.slip_stiffness.count() != NK (makeJointEkf picks the right one).
+  JointEkfT(const EstimatorModel& model, const EkfOptions& options);
   Estimate update(const Sample& sample) override;
   std::string_view name() const override { return "ekf"; }
 
+  /// Stiffness scale i (0: front or shared, 1: rear) and its std (delta method), or 1 and 0
+  /// when not estimated.
+  double stiffness(int i) const;
+  double stiffnessSigma(int i) const;
+
  private:
+  using Base = FrictionEkfBase<JointModelT<NK>>;
   void initialise(const Sample& s) override;
   void wheelSpeeds(Estimate* e) const override;
 
-  JointModel model_;
+  JointModelT<NK> model_;
 };
+
+/// The joint EKF with the presumed slip stiffness (four states).
+using JointEkf = JointEkfT<0>;
+
+/// The joint EKF for options.slip_stiffness (fixed, one shared k, or k per tyre).
+std::unique_ptr<Estimator> makeJointEkf(const EstimatorModel& model, const EkfOptions& options);
 
 }  // namespace motomu::ekf

@@ -230,7 +230,8 @@ EstimateStatus stepStatus(const StepResult& res, TimeStep time, bool hold, const
   return EstimateStatus::kOk;
 }
 
-/// The guarded EKF step of one structure (model type). The mu_max state is the last one.
+/// The guarded EKF step of one structure (model type). The model parameters (mu_max at
+/// Model::kMuIndex and the stiffness coordinates after it, if any) are the last states.
 template <class Model>
 class FrictionFilter {
  public:
@@ -240,7 +241,7 @@ class FrictionFilter {
   using Meas = typename Ekf::Meas;
   using MeasCov = typename Ekf::MeasCov;
   static constexpr int kN = Model::kStates;
-  static constexpr int kMu = kN - 1;
+  static constexpr int kMu = Model::kMuIndex;  ///< mu_max; kMu..kN-1 are the parameters
 
   struct StepResult {
     UpdateReport report;
@@ -268,9 +269,9 @@ class FrictionFilter {
     good_p_ = ekf.P;
   }
 
-  /// Predict over u.dt (Q = diag(q_density) dt, the mu_max random walk paused when `hold` and
-  /// !hold_random_walk), then update with y; `hold` zeroes the mu_max row of the gain so the
-  /// update cannot move mu_max (its covariance stays exact: Joseph form).
+  /// Predict over u.dt (Q = diag(q_density) dt, the parameters' random walks paused when
+  /// `hold` and !hold_random_walk), then update with y; `hold` zeroes the parameter rows of the
+  /// gain so the update cannot move mu_max nor the stiffness (covariance exact: Joseph form).
   /// Afterwards: mu_max mean clamped to [mu_lo, mu_hi] with P kept (a projection of the mean
   /// onto the feasible set; the covariance is left as the unconstrained filter's, which keeps
   /// it PD and lets the filter leave the bound at once when the data say so); the std of
@@ -281,10 +282,14 @@ class FrictionFilter {
     StepResult res;
     Cov q = Cov::Zero();
     q.diagonal() = q_density * u.dt;
-    if (hold && !hold_random_walk) q(kMu, kMu) = 0.0;
+    if (hold && !hold_random_walk) {
+      for (int i = kMu; i < kN; ++i) q(i, i) = 0.0;
+    }
     ekf.predict(model, u, q);
     State mask = State::Ones();
-    if (hold) mask(kMu) = 0.0;
+    if (hold) {
+      for (int i = kMu; i < kN; ++i) mask(i) = 0.0;
+    }
     // Physically implausible values are outliers whatever the filter thinks: +Inf -> gated.
     // A channel the chi-square gate has rejected gate_reset times in a row is not an outlier
     // but a filter that has lost the track: its next plausible value bypasses the gate.

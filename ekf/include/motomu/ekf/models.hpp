@@ -33,15 +33,17 @@ enum State : int { kVx = 0, kOmega = 1, kMu = 2, kN = 3 };
 enum Measurement : int { kAx = 0, kOmegaMeas = 1, kM = 2 };
 }  // namespace wheel
 
-/// Named indices of the joint EKF: state and measurement vectors.
-/// The joint EKF: state = the augmented state of the shared model, measurements its y.
+/// Named indices of the joint EKF: state and measurement vectors (the augmented state of
+/// the shared model: [v_x, omega_1, omega_2, mu_max] and, when the slip stiffness is
+/// estimated, its bounded coordinate(s) s from kStiffness on).
 namespace joint {
 enum State : int {
   kVx = augmented::kVx,
   kOmega1 = augmented::kOmega1,
   kOmega2 = augmented::kOmega2,
-  kMu = augmented::kTheta + theta::kMu,
-  kN = augmented::kN
+  kMu = augmented::kMu,
+  kStiffness = augmented::kStiffness,  ///< first stiffness coordinate (if estimated)
+  kN = augmented::kStiffness           ///< states without stiffness coordinates
 };
 enum Measurement : int {
   kAx = measurement::kAx,
@@ -70,6 +72,7 @@ class SingleWheelModel {
  public:
   static constexpr int kStates = wheel::kN;
   static constexpr int kMeasurements = wheel::kM;
+  static constexpr int kMuIndex = wheel::kMu;
   using Input = ModelInput;
   template <class T>
   using StateT = Eigen::Matrix<T, kStates, 1>;
@@ -103,8 +106,7 @@ class SingleWheelModel {
     p(kVx) = x(wheel::kVx);
     p(kOmega1) = front ? x(wheel::kOmega) : x(wheel::kVx) / T(b.radius_front);
     p(kOmega2) = front ? x(wheel::kVx) / T(b.radius_rear) : x(wheel::kOmega);
-    ModelParameters<T> theta;
-    theta(theta::kMu) = x(wheel::kMu);
+    const ModelParameters<T> theta = modelParameters<T>(x(wheel::kMu));
     const WheelTorques torques{front ? u.torques.front : 0.0, front ? 0.0 : u.torques.rear};
     const PlantState<T> dp = model_.derivative<T>(
         p, theta, torques, u.op, front ? ActiveTyres::kFrontOnly : ActiveTyres::kRearOnly);
@@ -140,35 +142,63 @@ class SingleWheelModel {
   double mass_ratio_ = 1.0;  ///< m / m_eff, m_eff = m + I_o / r_o^2 (or 1: F_xo = 0)
 };
 
-/// The joint structure: states [v_x, omega_1, omega_2, mu_max], inputs T_1, T_2, measurements
-/// [a_x, omega_1, omega_2], one mu_max for both tyres.
-class JointModel {
+/// The joint structure: states [v_x, omega_1, omega_2, mu_max, s_1 .. s_NK], inputs T_1, T_2,
+/// measurements [a_x, omega_1, omega_2], one mu_max for both tyres. NK stiffness coordinates:
+/// 0 (the presumed K_x, k_1 = k_2 = 1), 1 (one scale for both tyres, k_1 = k_2 = k(s_1)) or 2
+/// (k_i = k(s_i) per tyre), k(s) the BoundedScale of the shared model; ds/dt = 0 (+ random
+/// walk in the filter's Q).
+template <int NK>
+class JointModelT {
  public:
-  static constexpr int kStates = joint::kN;
+  static_assert(NK >= 0 && NK <= 2, "0, 1 or 2 stiffness coordinates");
+  static constexpr int kStiffnessStates = NK;
+  static constexpr int kStates = joint::kN + NK;
   static constexpr int kMeasurements = joint::kM;
+  static constexpr int kMuIndex = joint::kMu;
   using Input = ModelInput;
   template <class T>
   using StateT = Eigen::Matrix<T, kStates, 1>;
   template <class T>
   using MeasT = Eigen::Matrix<T, kMeasurements, 1>;
 
-  explicit JointModel(const FrictionModel& model) : model_(model) {}
+  explicit JointModelT(const FrictionModel& model, BoundedScale bounds = {})
+      : model_(model), bounds_(bounds) {}
 
   const FrictionModel& model() const { return model_; }
   const BikeParameters& bike() const { return model_.bike(); }
+  const BoundedScale& stiffnessBounds() const { return bounds_; }
   double vMin() const { return model_.vMin(); }
 
-  /// The faster of the two wheels' slip modes at speed vx.
-  double slipRate(const Input& u, double vx) const { return model_.slipRate(u.op, vx); }
+  /// theta = [mu_max, k_1, k_2] of the state x.
+  template <class T>
+  ModelParameters<T> parameters(const StateT<T>& x) const {
+    if constexpr (NK == 0) {
+      return modelParameters<T>(x(joint::kMu));
+    } else if constexpr (NK == 1) {
+      const T k = bounds_.scale<T>(x(joint::kStiffness));
+      return modelParameters<T>(x(joint::kMu), k, k);
+    } else {
+      return modelParameters<T>(x(joint::kMu), bounds_.scale<T>(x(joint::kStiffness)),
+                                bounds_.scale<T>(x(joint::kStiffness + 1)));
+    }
+  }
 
-  /// The shared model's right-hand side on [v_x, omega_1, omega_2], dmu_max/dt = 0.
+  /// The faster of the two wheels' slip modes at speed vx, presumed stiffness (k = 1).
+  double slipRate(const Input& u, double vx) const { return model_.slipRate(u.op, vx); }
+  /// The faster of the two wheels' slip modes at speed vx with the stiffness of state x.
+  double slipRate(const Input& u, const StateT<double>& x, double vx) const {
+    const ModelParameters<double> th = parameters<double>(x);
+    return model_.slipRate(u.op, vx, th(theta::kStiffnessFront), th(theta::kStiffnessRear));
+  }
+
+  /// The shared model's right-hand side on [v_x, omega_1, omega_2], dmu_max/dt = ds/dt = 0.
   template <class T>
   StateT<T> derivative(const StateT<T>& x, const Input& u, T* ax = nullptr) const {
-    const PlantState<T> dp = model_.derivative<T>(
-        x.template head<kPlantStates>(), x.template tail<theta::kCount>(), u.torques, u.op);
+    const PlantState<T> dp =
+        model_.derivative<T>(x.template head<kPlantStates>(), parameters<T>(x), u.torques, u.op);
     StateT<T> dx;
     dx.template head<kPlantStates>() = dp;
-    dx.template tail<theta::kCount>().setConstant(T(0.0));
+    dx.template tail<kStates - kPlantStates>().setConstant(T(0.0));
     if (ax) *ax = dp(kVx);
     return dx;
   }
@@ -181,12 +211,16 @@ class JointModel {
 
   template <class T>
   MeasT<T> measurement(const StateT<T>& x, const Input& u) const {
-    return model_.measurement<T>(x.template head<kPlantStates>(), x.template tail<theta::kCount>(),
-                                 u.torques, u.op);
+    return model_.measurement<T>(x.template head<kPlantStates>(), parameters<T>(x), u.torques,
+                                 u.op);
   }
 
  private:
   FrictionModel model_;
+  BoundedScale bounds_;
 };
+
+/// The joint structure with the presumed slip stiffness (four states).
+using JointModel = JointModelT<0>;
 
 }  // namespace motomu::ekf

@@ -124,8 +124,7 @@ class MotorcycleMheModel {
       mu = p(0);
     }
     PlantState<T> s = x.template head<3>();
-    ModelParameters<T> theta;
-    theta(theta::kMu) = mu;
+    const ModelParameters<T> theta = modelParameters<T>(mu);
     const EstimatorOptions& o = s_.shared;
     const T inv_ax(1.0 / o.sigma_ax), inv_w1(1.0 / o.sigma_omega1), inv_w2(1.0 / o.sigma_omega2);
     int r = 0;

@@ -42,6 +42,16 @@ struct Estimate {
   std::string detail;      ///< optional: solver status text etc. (empty when ok)
   double update_us = 0.0;  ///< wall time of this update, microseconds
   int iterations = 0;      ///< solver iterations (0 for filters)
+  /// Estimated slip stiffness scales k (K_x -> k K_x of the presumed tyre): 0 = not estimated
+  /// (the presumed stiffness), 1 = one k for both tyres (stiffness[0]), 2 = k_1, k_2.
+  int stiffness_count = 0;
+  double stiffness[2] = {std::numeric_limits<double>::quiet_NaN(),
+                         std::numeric_limits<double>::quiet_NaN()};
+  double stiffness_sigma[2] = {std::numeric_limits<double>::quiet_NaN(),
+                               std::numeric_limits<double>::quiet_NaN()};
+  /// Every estimated k has its std at or below the option learned_sigma: the data have
+  /// taught it (false while the slip stayed where it cannot be told from mu_max).
+  bool stiffness_learned = false;
 };
 
 /// One instance per run; not shared between threads. `update` is causal.

@@ -118,6 +118,29 @@ std::vector<NumericOption> numericOptions(const OptionTable<O>& table,
   return out;
 }
 
+/// Slip stiffness of the estimators' tyres (config key `slip_stiffness:`): the presumed K_x of
+/// the .tir files as it is, or a scale k (K_x -> k K_x, one for both tyres or one per tyre)
+/// estimated with mu_max as a slow random walk inside [min, max] (docs/ekf.md, "Slip
+/// stiffness").
+struct SlipStiffnessOptions {
+  StiffnessMode mode = StiffnessMode::kFixed;  ///< `mode`: fixed | estimate
+  bool per_tyre = false;  ///< `per_tyre`: k_1, k_2 (true) or one k for both tyres
+  double sigma0 = 0.15;   ///< initial std of k (prior mean 1: the tyre as presumed)
+  double q = 1e-4;        ///< 1/s, random walk of k (its std grows by sqrt(q t))
+  double min = 0.5;       ///< lower bound of k (a true bound)
+  double max = 1.6;       ///< upper bound of k
+  /// std of k at or below which the stiffness counts as learned (Estimate::stiffness_learned)
+  double learned_sigma = 0.03;
+
+  /// Number of estimated scales: 0 (fixed), 1 (shared) or 2 (per tyre).
+  int count() const { return mode == StiffnessMode::kFixed ? 0 : (per_tyre ? 2 : 1); }
+  BoundedScale bounds() const { return {min, max}; }
+};
+
+/// The numeric keys of SlipStiffnessOptions with their ranges (keys relative to
+/// `slip_stiffness:`).
+const OptionTable<SlipStiffnessOptions>& slipStiffnessOptionTable();
+
 /// The options the EKFs and the MHE share (same keys, same meaning, same ranges). Each
 /// estimator's options struct derives from it and sets its own defaults (docs/ekf.md,
 /// docs/mhe.md); the values here are the common ones.
@@ -157,6 +180,9 @@ struct EstimatorOptions {
   double stiffness_limit = 2.0;            ///< max h lambda per RK4 sub-step (limit 2.785)
   int max_substeps = 16;                   ///< cap of the RK4 sub-steps per interval
 
+  // --- Slip stiffness ----------------------------------------------------------------------
+  SlipStiffnessOptions slip_stiffness;  ///< `slip_stiffness: {mode, per_tyre, sigma0, q, ...}`
+
   /// The friction model's load policy and discretisation from these options.
   FrictionModelSettings modelSettings() const {
     FrictionModelSettings s;
@@ -172,7 +198,8 @@ struct EstimatorOptions {
 const OptionTable<EstimatorOptions>& estimatorOptionTable();
 
 /// The first violated rule of the shared options: a value outside its range, then
-/// mu_lower < mu_upper and mu0 in [mu_lower, mu_upper].
+/// mu_lower < mu_upper, mu0 in [mu_lower, mu_upper], and for the slip stiffness
+/// min < 1 < max (the prior k = 1 strictly inside the bounds).
 std::optional<OptionViolation> checkEstimatorOptions(const EstimatorOptions& o);
 
 /// Throws InputError for a violation found by an estimator's checks (key as "options.KEY";

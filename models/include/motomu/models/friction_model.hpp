@@ -7,8 +7,10 @@
 ///
 /// Continuous model (Klinger et al., Fig. 2; planarDynamics of motorcycle.hpp):
 ///   m dv_x/dt       = F_x1 + F_x2 - F_res(v_x),     I_i domega_i/dt = T_i - r_i F_xi,
-///   F_xi = F_x(F_zi, kappa_i, mu_max)   (simplified MF, one mu_max for both tyres),
-///   dtheta/dt = 0                        (theta = [mu_max]; random walks are the estimators').
+///   F_xi = F_x(F_zi, kappa_i, mu_max, k_i)   (simplified MF, one mu_max for both tyres, the
+///                                            presumed slip stiffness scaled: K_x -> k_i K_x),
+///   dtheta/dt = 0                        (theta = [mu_max, k_1, k_2]; random walks and bounds
+///                                         are the estimators').
 /// Measurements y = [a_x, omega_1, omega_2] with a_x = dv_x/dt of the model.
 /// Loads F_zi are inputs held over an interval (load policy below), the torques T_i too.
 /// Discrete model: classic RK4 over the interval in n sub-steps, n from the fast slip mode
@@ -31,24 +33,68 @@ namespace motomu {
 namespace theta {
 enum Index : int {
   kMu = 0,  ///< mu_max, the friction potential of both tyres
-  kCount = 1
+  kStiffnessFront =
+      1,  ///< k_1, scale of the front tyre's presumed slip stiffness K_x (1: as presumed)
+  kStiffnessRear = 2,  ///< k_2, scale of the rear tyre's presumed slip stiffness
+  kCount = 3
 };
 }  // namespace theta
 
 template <class T>
 using ModelParameters = Eigen::Matrix<T, theta::kCount, 1>;
 
-/// Layout of the augmented state [v_x, omega_1, omega_2, theta] of an estimator that carries
-/// theta in its state (joint EKF, MHE with a random walk).
+/// theta = [mu_max, k_1, k_2] (the stiffness scales default to 1: the tyre as presumed).
+template <class T>
+ModelParameters<T> modelParameters(const T& mu, const T& k_front = T(1.0),
+                                   const T& k_rear = T(1.0)) {
+  ModelParameters<T> th;
+  th(theta::kMu) = mu;
+  th(theta::kStiffnessFront) = k_front;
+  th(theta::kStiffnessRear) = k_rear;
+  return th;
+}
+
+/// Layout of the augmented state [v_x, omega_1, omega_2, mu_max, (stiffness coordinates)] of
+/// an estimator that carries mu_max (and the stiffness scales) in its state (joint EKF).
 namespace augmented {
 enum Index : int {
   kVx = motomu::kVx,
   kOmega1 = motomu::kOmega1,
   kOmega2 = motomu::kOmega2,
-  kTheta = kPlantStates,  ///< first theta entry (theta::kMu)
-  kN = kPlantStates + theta::kCount
+  kMu = kPlantStates,             ///< mu_max
+  kStiffness = kPlantStates + 1,  ///< first stiffness coordinate (none, one shared, or k_1, k_2)
 };
 }  // namespace augmented
+
+/// Whether the presumed slip stiffness is taken as it is or estimated.
+enum class StiffnessMode {
+  kFixed,    ///< k_1 = k_2 = 1: the .tir files' K_x as presumed (the paper's assumption)
+  kEstimate  ///< the scale(s) k estimated with mu_max (a slow random walk, bounded)
+};
+
+/// A stiffness scale k inside true bounds through an unbounded coordinate s (the joint EKF's
+/// state; an EKF update of s can never leave the bounds, so nothing is clamped afterwards):
+///   k(s) = k_min + (k_max - k_min) / (1 + exp(-s)),   dk/ds = (k - k_min)(k_max - k) / (k_max - k_min).
+struct BoundedScale {
+  double min = 0.5;  ///< k_min
+  double max = 1.6;  ///< k_max (> k_min)
+
+  template <class T>
+  T scale(const T& s) const {
+    using std::exp;
+    return T(min) + T(max - min) / (T(1.0) + exp(T(-s)));
+  }
+  /// s(k) for k strictly inside (k_min, k_max).
+  double coordinate(double k) const {
+    const double u = (k - min) / (max - min);
+    return std::log(u / (1.0 - u));
+  }
+  /// dk/ds at the coordinate s.
+  double slope(double s) const {
+    const double k = scale(s);
+    return (k - min) * (max - k) / (max - min);
+  }
+};
 
 /// Layout of the measurement vector y.
 namespace measurement {
@@ -150,17 +196,21 @@ class FrictionModel {
     return operatingPoint(loads(ax, vx));
   }
 
-  /// Slip-mode rate lambda_i (integration.hpp) of wheel w at speed vx.
-  double slipRate(Wheel w, const OperatingPoint& op, double vx) const {
+  /// Slip-mode rate lambda_i (integration.hpp) of wheel w at speed vx, its slip stiffness
+  /// scaled by `stiffness_scale` (k_i).
+  double slipRate(Wheel w, const OperatingPoint& op, double vx,
+                  double stiffness_scale = 1.0) const {
     const bool front = w == Wheel::kFront;
     const SimplifiedMf& tyre = front ? op.front : op.rear;
     const double fz = front ? op.fz.front : op.fz.rear;
-    return slipModeRate(tyre.slipStiffness(std::max(fz, 0.0)), radius(w), inertia(w), vx,
-                        model_.v_min);
+    return slipModeRate(stiffness_scale * tyre.slipStiffness(std::max(fz, 0.0)), radius(w),
+                        inertia(w), vx, model_.v_min);
   }
-  /// The faster of the two wheels' slip modes.
-  double slipRate(const OperatingPoint& op, double vx) const {
-    return std::max(slipRate(Wheel::kFront, op, vx), slipRate(Wheel::kRear, op, vx));
+  /// The faster of the two wheels' slip modes (stiffness scales k_1, k_2).
+  double slipRate(const OperatingPoint& op, double vx, double k_front = 1.0,
+                  double k_rear = 1.0) const {
+    return std::max(slipRate(Wheel::kFront, op, vx, k_front),
+                    slipRate(Wheel::kRear, op, vx, k_rear));
   }
   /// RK4 sub-steps over dt for the slip-mode rate lambda (rk4Substeps with this model's
   /// stiffness_limit and max_substeps).
@@ -179,11 +229,13 @@ class FrictionModel {
                            const WheelTorques& u, const OperatingPoint& op,
                            ActiveTyres active = ActiveTyres::kBoth) const {
     const T& mu = theta(theta::kMu);
+    const T& k1 = theta(theta::kStiffnessFront);
+    const T& k2 = theta(theta::kStiffnessRear);
     const auto fx1 = [&](const T& fz, const T& kappa) {
-      return active == ActiveTyres::kRearOnly ? T(0.0) : op.front.fx(fz, kappa, mu);
+      return active == ActiveTyres::kRearOnly ? T(0.0) : op.front.fx(fz, kappa, mu, k1);
     };
     const auto fx2 = [&](const T& fz, const T& kappa) {
-      return active == ActiveTyres::kFrontOnly ? T(0.0) : op.rear.fx(fz, kappa, mu);
+      return active == ActiveTyres::kFrontOnly ? T(0.0) : op.rear.fx(fz, kappa, mu, k2);
     };
     return planarDynamics<T>(model_.bike, x, T(u.front), T(u.rear), T(op.fz.front), T(op.fz.rear),
                              fx1, fx2, model_.v_min);

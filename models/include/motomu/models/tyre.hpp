@@ -205,6 +205,10 @@ struct SimplifiedMf {
   /// F_x(F_z, kappa, mu_max).
   template <class T>
   T fx(const T& fz, const T& kappa, const T& mu_max) const;
+  /// F_x(F_z, kappa, mu_max) with the slip stiffness scaled, K_x -> k K_x (B -> k B): the
+  /// slope at small slip is k K_x, the peak mu_max F_z is unchanged. k = 1 is fx().
+  template <class T>
+  T fx(const T& fz, const T& kappa, const T& mu_max, const T& stiffness_scale) const;
 };
 
 /// SimplifiedMf::fx with the shape coefficients taken from `coefficients`: any struct with
@@ -214,6 +218,10 @@ struct SimplifiedMf {
 /// fields: one implementation.
 template <class T, class Coefficients>
 T simplifiedMfForce(const Coefficients& coefficients, const T& fz, const T& kappa, const T& mu_max);
+/// simplifiedMfForce with K_x scaled by `stiffness_scale` (B = k K_x / (C mu_max F_z + eps)).
+template <class T, class Coefficients>
+T simplifiedMfForce(const Coefficients& coefficients, const T& fz, const T& kappa, const T& mu_max,
+                    const T& stiffness_scale);
 
 }  // namespace motomu
 

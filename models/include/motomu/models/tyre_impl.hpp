@@ -108,23 +108,47 @@ T SimplifiedMf::slipStiffness(const T& fz) const {
   return detail::simplifiedSlipStiffness(*this, fz);
 }
 
+namespace detail {
+/// F_x of the simplified MF from its coefficient B (shared by both simplifiedMfForce forms).
 template <class T, class Coefficients>
-T simplifiedMfForce(const Coefficients& s, const T& fz, const T& kappa, const T& mu_max) {
+T simplifiedMfFromB(const Coefficients& s, const T& d, const T& b, const T& kappa) {
   using std::sin;
-  const T d = mu_max * fz;  // peak force
-  const double sgn_d = d >= 0.0 ? 1.0 : -1.0;
-  // B = K_x / (C mu_max F_z + eps sgn(mu_max F_z)), eps as in (4.E16)
-  const T b = detail::simplifiedSlipStiffness(s, fz) / (s.c * d + kMfEpsilonX * sgn_d);
   const bool drive = kappa >= 0.0;
   const T bk = b * kappa;
   // F_x = mu_max F_z sin(C atan(B kappa - E (B kappa - atan(B kappa))))
   if (drive) return d * sin(T(s.c * detail::mfAtan(T(bk - s.e_drive * (bk - detail::mfAtan(bk))))));
   return d * sin(T(s.c * detail::mfAtan(T(bk - s.e_brake * (bk - detail::mfAtan(bk))))));
 }
+}  // namespace detail
+
+template <class T, class Coefficients>
+T simplifiedMfForce(const Coefficients& s, const T& fz, const T& kappa, const T& mu_max) {
+  const T d = mu_max * fz;  // peak force
+  const double sgn_d = d >= 0.0 ? 1.0 : -1.0;
+  // B = K_x / (C mu_max F_z + eps sgn(mu_max F_z)), eps as in (4.E16)
+  const T b = detail::simplifiedSlipStiffness(s, fz) / (s.c * d + kMfEpsilonX * sgn_d);
+  return detail::simplifiedMfFromB(s, d, b, kappa);
+}
+
+template <class T, class Coefficients>
+T simplifiedMfForce(const Coefficients& s, const T& fz, const T& kappa, const T& mu_max,
+                    const T& stiffness_scale) {
+  const T d = mu_max * fz;  // peak force
+  const double sgn_d = d >= 0.0 ? 1.0 : -1.0;
+  // B = k K_x / (C mu_max F_z + eps sgn(mu_max F_z))
+  const T b =
+      stiffness_scale * detail::simplifiedSlipStiffness(s, fz) / (s.c * d + kMfEpsilonX * sgn_d);
+  return detail::simplifiedMfFromB(s, d, b, kappa);
+}
 
 template <class T>
 T SimplifiedMf::fx(const T& fz, const T& kappa, const T& mu_max) const {
   return simplifiedMfForce(*this, fz, kappa, mu_max);
+}
+
+template <class T>
+T SimplifiedMf::fx(const T& fz, const T& kappa, const T& mu_max, const T& stiffness_scale) const {
+  return simplifiedMfForce(*this, fz, kappa, mu_max, stiffness_scale);
 }
 
 }  // namespace motomu

@@ -72,7 +72,7 @@ class CrbRecursion {
 };
 
 /// Extended state of the bound: z = [v_x, omega_1, omega_2, mu_max].
-constexpr int kInformationStates = kPlantStates + theta::kCount;
+constexpr int kInformationStates = kPlantStates + 1;
 using InformationMatrix = Eigen::Matrix<double, kInformationStates, kInformationStates>;
 using InformationJacobian = Eigen::Matrix<double, measurement::kN, kInformationStates>;
 
