@@ -1,12 +1,18 @@
 # Estimated vs true friction potential of every estimator in the reference run, with the
-# traction coefficients |mu_1|, |mu_2| and the excitation (the paper's Fig. 2, bottom).
+# traction coefficients |mu_1|, |mu_2| and the excitation (the paper's Fig. 2, bottom); below,
+# the slip stiffness panel: the estimated scales k_1, k_2 of the estimators that estimate them
+# (trace columns 11, 12) against the plant tyres' LKX (column 15).
 # Variables: tracedir, outfile, names (space separated), excitation, band. Written by
 # `motomu run`.
-set terminal pngcairo size 1200,600 enhanced font ",11"
+set terminal pngcairo size 1200,850 enhanced font ",11"
 set output outfile
+set multiplot
+set lmargin at screen 0.07
+set rmargin at screen 0.80
+set origin 0,0.32
+set size 1,0.68
 set datafile separator ","
 set title sprintf("Friction potential estimates, reference run (excitation %.2f)", excitation)
-set xlabel "t [s]"
 set ylabel "{/Symbol m} [-]"
 set grid
 set key outside right top
@@ -20,3 +26,16 @@ plot first using 1:($2*(1-band)):($2*(1+band)) with filledcurves fc rgb "#e4e4e4
      first using 1:2 with lines lc rgb "black" lw 2 title "true {/Symbol m}_{max}", \
      for [i=1:words(names)] tracedir."/".word(names, i).".csv" using 1:3 with lines lw 2 \
        lc i+1 title word(names, i)
+set origin 0,0
+set size 1,0.32
+unset title
+set xlabel "t [s]"
+set ylabel "k, LKX [-]"
+set xrange [GPVAL_X_MIN:GPVAL_X_MAX]
+set yrange [0.4:1.7]
+plot first using 1:15 with lines lc rgb "black" lw 2 title "plant LKX", \
+     for [i=1:words(names)] tracedir."/".word(names, i).".csv" using 1:11 with lines lw 2 \
+       lc i+1 title word(names, i)." k_1", \
+     for [i=1:words(names)] tracedir."/".word(names, i).".csv" using 1:12 with lines lw 1 \
+       dt 2 lc i+1 notitle
+unset multiplot

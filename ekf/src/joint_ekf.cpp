@@ -144,7 +144,14 @@ Estimate JointEkfT<NK>::update(const Sample& s) {
 
   typename JointModelT<NK>::template MeasT<double> y;
   y << s.ax, s.omega1, s.omega2;
-  const auto res = filter_.step(model_, u, y, hold);
+  // The stiffness learns in the linear region only (linear_utilisation); nearer the peak the
+  // slip carries mu_max, and k is a consider state.
+  const double utilisation =
+      std::isfinite(s.ax) ? std::abs(s.ax) / (bike_.gravity * std::max(filter_.mu(), 1e-3)) : 1.0;
+  const int frozen_from = NK > 0 && utilisation > options_.slip_stiffness.linear_utilisation
+                              ? static_cast<int>(joint::kStiffness)
+                              : JointModelT<NK>::kStates;
+  const auto res = filter_.step(model_, u, y, hold, frozen_from);
   this->afterStep(s, res, 1u << joint::kAx);
   if (res.report.gated & (1u << joint::kOmega1Meas)) ++counters_.gated_omega1;
   if (res.report.gated & (1u << joint::kOmega2Meas)) ++counters_.gated_omega2;

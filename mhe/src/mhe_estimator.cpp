@@ -35,14 +35,15 @@ MotorcycleModelSettings modelSettings(const MheOptions& o) {
   return m;
 }
 
-template <bool RW>
+template <bool RW, int NK>
 class Runner : public MheEstimator::Impl {
  public:
-  using Model = MotorcycleMheModel<RW>;
+  using Model = MotorcycleMheModel<RW, NK>;
   using Horizon = MovingHorizon<Model>;
   static constexpr int NX = Model::kStates;
   static constexpr int NA = Horizon::NA;
-  static constexpr int kMu = 3;  ///< index of mu in [x; p]
+  static constexpr int kMu = 3;                      ///< index of mu in [x; p]
+  static constexpr int kK = Model::kStiffnessParam;  ///< first k in p
 
   Runner(const EstimatorModel& model, const MheOptions& o)
       : o_(o), model_(model, modelSettings(o)), node_period_(1.0 / o.rate) {
@@ -56,6 +57,10 @@ class Runner : public MheEstimator::Impl {
     hopt_.ipopt.warm_start_init_point = o.warm_start_duals;
     mu_ = o.mu0;
     mu_var_ = o.mu_sigma0 * o.mu_sigma0;
+    for (int i = 0; i < NK; ++i) {
+      k_[i] = 1.0;
+      k_var_[i] = o.slip_stiffness.sigma0 * o.slip_stiffness.sigma0;
+    }
   }
 
   Estimate update(const Sample& in) override {
@@ -119,7 +124,8 @@ class Runner : public MheEstimator::Impl {
     std::string detail;
     int iterations = 0;
     if (s.t - t_node_ >= node_period_ - 0.5 * h) {
-      MheInterval d = model_.makeInterval(std::move(pending_), state_(kVx), last_ax_);
+      MheInterval d =
+          model_.makeInterval(std::move(pending_), state_(kVx), last_ax_, kFront(), kRear());
       pending_.clear();
       t_node_ = s.t;
       const HorizonStep step = horizon_->push(d);
@@ -255,11 +261,17 @@ class Runner : public MheEstimator::Impl {
       p0(0) = mu_;
     }
     typename Horizon::MatA p_init = Horizon::MatA::Zero(), p_fixed = Horizon::MatA::Zero();
-    p_init.diagonal() << o_.vx_sigma0 * o_.vx_sigma0, o_.omega_sigma0 * o_.omega_sigma0,
-        o_.omega_sigma0 * o_.omega_sigma0, mu_var;
-    p_fixed.diagonal() << o_.fixed_vx_sigma * o_.fixed_vx_sigma,
+    p_init.diagonal().template head<4>() << o_.vx_sigma0 * o_.vx_sigma0,
+        o_.omega_sigma0 * o_.omega_sigma0, o_.omega_sigma0 * o_.omega_sigma0, mu_var;
+    p_fixed.diagonal().template head<4>() << o_.fixed_vx_sigma * o_.fixed_vx_sigma,
         o_.fixed_omega_sigma * o_.fixed_omega_sigma, o_.fixed_omega_sigma * o_.fixed_omega_sigma,
         o_.fixed_mu_sigma * o_.fixed_mu_sigma;
+    // The stiffness scales keep what earlier windows learned (mean and variance).
+    for (int i = 0; i < NK; ++i) {
+      p0(kK + i) = k_[i];
+      p_init(NX + kK + i, NX + kK + i) = k_var_[i];
+      p_fixed(NX + kK + i, NX + kK + i) = o_.slip_stiffness.sigma0 * o_.slip_stiffness.sigma0;
+    }
     horizon_ = std::make_unique<Horizon>(model_, hopt_, x0, p0, p_init, p_fixed);
     pending_.clear();
     t_node_ = s.t;
@@ -268,7 +280,7 @@ class Runner : public MheEstimator::Impl {
 
   /// One sample step of the reported estimate (RK4 with the sample's torques).
   void propagate(const MheSample& m) {
-    MheInterval d = model_.makeInterval({m}, state_(kVx), last_ax_);
+    MheInterval d = model_.makeInterval({m}, state_(kVx), last_ax_, kFront(), kRear());
     typename Horizon::VecX x, next;
     x.template head<3>() = state_;
     typename Horizon::VecP p;
@@ -277,6 +289,7 @@ class Runner : public MheEstimator::Impl {
     } else {
       p(0) = mu_;
     }
+    for (int i = 0; i < NK; ++i) p(kK + i) = k_[i];
     double res[3];
     model_.evaluate(x, p, d, &next, res);
     if (next.allFinite()) {
@@ -294,7 +307,15 @@ class Runner : public MheEstimator::Impl {
     }
     const double var = horizon_->lastCovariance()(kMu, kMu);
     if (std::isfinite(var) && var >= 0.0) mu_var_ = var;
+    for (int i = 0; i < NK; ++i) {
+      k_[i] = horizon_->params()(kK + i);
+      const double kv = horizon_->lastCovariance()(NX + kK + i, NX + kK + i);
+      if (std::isfinite(kv) && kv >= 0.0) k_var_[i] = kv;
+    }
   }
+
+  double kFront() const { return NK > 0 ? k_[0] : 1.0; }
+  double kRear() const { return NK > 1 ? k_[1] : kFront(); }
 
   Estimate estimate(double t, EstimateStatus status, const std::string& detail) const {
     Estimate e;
@@ -307,6 +328,14 @@ class Runner : public MheEstimator::Impl {
     e.status = status;
     if (status == EstimateStatus::kOk && !horizon_) e.status = EstimateStatus::kHold;
     e.detail = detail;
+    e.stiffness_count = NK;
+    bool learned = NK > 0;
+    for (int i = 0; i < NK; ++i) {
+      e.stiffness[i] = k_[i];
+      e.stiffness_sigma[i] = std::sqrt(k_var_[i]);
+      learned = learned && e.stiffness_sigma[i] <= o_.slip_stiffness.learned_sigma;
+    }
+    e.stiffness_learned = learned;
     return e;
   }
 
@@ -328,7 +357,21 @@ class Runner : public MheEstimator::Impl {
   double last_t2_time_ = -std::numeric_limits<double>::infinity();
   PlantState<double> state_ = PlantState<double>::Zero();
   double mu_ = 1.0, mu_var_ = 0.16;
+  double k_[2] = {1.0, 1.0};      ///< stiffness scales (NK of them used)
+  double k_var_[2] = {0.0, 0.0};  ///< their variances
 };
+
+template <bool RW>
+std::unique_ptr<MheEstimator::Impl> makeRunner(const EstimatorModel& model, const MheOptions& o) {
+  switch (o.slip_stiffness.count()) {
+    case 1:
+      return std::make_unique<Runner<RW, 1>>(model, o);
+    case 2:
+      return std::make_unique<Runner<RW, 2>>(model, o);
+    default:
+      return std::make_unique<Runner<RW, 0>>(model, o);
+  }
+}
 
 }  // namespace
 
@@ -336,9 +379,9 @@ MheEstimator::MheEstimator(const EstimatorModel& model, const MheOptions& option
     : options_(options) {
   options_.validate();
   if (options_.mu_model == MuModel::kRandomWalk) {
-    impl_ = std::make_unique<Runner<true>>(model, options_);
+    impl_ = makeRunner<true>(model, options_);
   } else {
-    impl_ = std::make_unique<Runner<false>>(model, options_);
+    impl_ = makeRunner<false>(model, options_);
   }
 }
 

@@ -68,6 +68,10 @@ std::vector<NumericOption> MheOptions::numericOptions() {
   std::vector<NumericOption> all = motomu::numericOptions(estimatorOptionTable());
   for (const NumericOption& o : motomu::numericOptions(table())) all.push_back(o);
   for (const NumericOption& o : motomu::numericOptions(ipoptTable(), "ipopt.")) all.push_back(o);
+  for (const NumericOption& o :
+       motomu::numericOptions(slipStiffnessOptionTable(), "slip_stiffness.")) {
+    all.push_back(o);
+  }
   return all;
 }
 

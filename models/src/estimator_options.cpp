@@ -52,6 +52,7 @@ const OptionTable<SlipStiffnessOptions>& slipStiffnessOptionTable() {
       realOption<O>("min", &O::min, 0.05, 0.999, kLin),
       realOption<O>("max", &O::max, 1.001, 10.0, kLin),
       realOption<O>("learned_sigma", &O::learned_sigma, 1e-6, 1.0, kLog),
+      realOption<O>("linear_utilisation", &O::linear_utilisation, 0.01, 1.0, kLin),
   };
   return table;
 }

@@ -61,6 +61,74 @@ double FrictionSchedule::at(double t) const {
   return lambda;
 }
 
+TyreScalingSchedule::TyreScalingSchedule(std::vector<TyreScalingPoint> points)
+    : points_(std::move(points)) {
+  for (std::size_t i = 0; i < points_.size(); ++i) {
+    TyreScalingPoint& p = points_[i];
+    const std::string where = "tyre_schedule[" + std::to_string(i) + "]";
+    for (char& c : p.factor) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    if (p.tyre != "front" && p.tyre != "rear" && p.tyre != "both") {
+      throw std::invalid_argument(where + ".tyre: expected front, rear or both, got '" + p.tyre +
+                                  "'");
+    }
+    static const char* const kFactors[] = {"LKX", "LCX", "LEX", "LHX", "LVX", "LFZO"};
+    if (std::find(std::begin(kFactors), std::end(kFactors), p.factor) == std::end(kFactors)) {
+      throw std::invalid_argument(where + ": factor '" + p.factor +
+                                  "' cannot be scheduled (LKX, LCX, LEX, LHX, LVX, LFZO; LMUX "
+                                  "is the road: friction)");
+    }
+    require(std::isfinite(p.t) && p.t >= 0.0, where + ".t", "t >= 0", p.t);
+    require(std::isfinite(p.value) && p.value >= 0.0 && p.value <= 10.0, where + "." + p.factor,
+            "0 <= value <= 10", p.value);
+    for (std::size_t j = 0; j < i; ++j) {
+      const TyreScalingPoint& q = points_[j];
+      if (q.factor == p.factor && (q.tyre == p.tyre || q.tyre == "both" || p.tyre == "both") &&
+          !(p.t > q.t)) {
+        throw std::invalid_argument(where + ".t: the points of " + p.tyre + " " + p.factor +
+                                    " must be in strictly increasing time order");
+      }
+    }
+  }
+}
+
+double TyreScalingSchedule::at(double t, const std::string& tyre, const std::string& factor) const {
+  const TyreScalingPoint* prev = nullptr;
+  for (const TyreScalingPoint& p : points_) {
+    if (p.factor != factor || (p.tyre != tyre && p.tyre != "both")) continue;
+    if (p.t >= t) {
+      if (!prev) return p.value;
+      const double w = (t - prev->t) / (p.t - prev->t);
+      return prev->value + w * (p.value - prev->value);
+    }
+    prev = &p;
+  }
+  return prev ? prev->value : std::numeric_limits<double>::quiet_NaN();
+}
+
+void TyreScalingSchedule::apply(double t, MfTyre* front, MfTyre* rear) const {
+  // setScaling checks the MF for finiteness: only a changed value is set.
+  applied_.resize(2 * points_.size(), std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t i = 0; i < points_.size(); ++i) {
+    const TyreScalingPoint& p = points_[i];
+    for (int w = 0; w < 2; ++w) {
+      if (p.tyre == (w == 0 ? "rear" : "front")) continue;
+      const double v = at(t, w == 0 ? "front" : "rear", p.factor);
+      if (v == applied_[2 * i + w]) continue;
+      (w == 0 ? front : rear)->setScaling(p.factor, v);
+      applied_[2 * i + w] = v;
+    }
+  }
+}
+
+void Plant::setTyreSchedule(TyreScalingSchedule schedule) {
+  tyre_schedule_ = std::move(schedule);
+  syncTyres();
+}
+
+void Plant::syncTyres() {
+  if (!tyre_schedule_.empty()) tyre_schedule_.apply(time(), &front_, &rear_);
+}
+
 Plant::Plant(const BikeParameters& bike, const MfTyre& front, const MfTyre& rear,
              const PlantOptions& options, FrictionSchedule friction, RoadProfile road)
     : bike_(bike),
@@ -113,6 +181,7 @@ void Plant::reset(double speed) {
   lambda_ = std::numeric_limits<double>::quiet_NaN();  // force the LMUX update
   syncFriction();
   syncRoad();
+  syncTyres();
   s_guess_ = 0.0;
   s_slope_ = 0.0;
 }
@@ -343,6 +412,7 @@ StepOutcome Plant::advance(double torque_front, double torque_rear, const PlantE
   ++k_;
   syncFriction();
   syncRoad();
+  syncTyres();
   return out;
 }
 

@@ -171,6 +171,7 @@ void Scenario::validate() const {
   (void)decimation();
   if (estimatedLogBytes() > memoryBudgetBytes()) throw std::invalid_argument(memoryMessage(*this));
   FrictionSchedule check(friction);  // validates the schedule
+  TyreScalingSchedule tyre_check(tyre_schedule);
   for (const auto& [e, field] : {std::make_pair(radius_error.front, "radius_error.front"),
                                  std::make_pair(radius_error.rear, "radius_error.rear")}) {
     if (!(std::isfinite(e) && std::abs(e) <= kMaxRadiusError)) {
@@ -345,6 +346,40 @@ Scenario fromNode(const YAML::Node& root, const std::string& path) {
     }
   } else {
     map.allow("friction");
+  }
+  if (map.has("tyre_schedule")) {
+    const YAML::Node list = map.node("tyre_schedule");
+    if (!list.IsSequence() || list.size() == 0) {
+      map.fail("tyre_schedule", "expected a non-empty list of {t, tyre, FACTOR: value} entries");
+    }
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string prefix = "tyre_schedule[" + std::to_string(i) + "]";
+      if (!list[i].IsMap()) {
+        ConfigMap::failAt(list[i], path, prefix, "expected a mapping {t, tyre, FACTOR: value}");
+      }
+      const ConfigMap entry(list[i], path, prefix);
+      TyreScalingPoint p;
+      p.t = entry.requiredNumber("t", 0.0, s.duration);
+      p.tyre = entry.choice("tyre", "both", {"front", "rear", "both"});
+      int factors = 0;
+      for (const char* f : {"LKX", "LCX", "LEX", "LHX", "LVX", "LFZO"}) {
+        if (!entry.has(f)) continue;
+        p.factor = f;
+        p.value = entry.requiredNumber(f, 0.0, 10.0);
+        s.tyre_schedule.push_back(p);
+        ++factors;
+      }
+      entry.finish();
+      if (factors == 0)
+        entry.fail("t", "the entry sets no scaling factor (LKX, LCX, LEX, LHX, LVX, LFZO)");
+    }
+    try {
+      TyreScalingSchedule check(s.tyre_schedule);
+    } catch (const std::invalid_argument& e) {
+      map.fail("tyre_schedule", e.what());
+    }
+  } else {
+    map.allow("tyre_schedule");
   }
   if (map.has("radius_error")) {
     const ConfigMap r = map.map("radius_error");

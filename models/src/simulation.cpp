@@ -53,6 +53,9 @@ SimulationResult run(const Scenario& scenario, SensorModel* sensors) {
   scenario.validate();
   Plant plant(scenario.plantBike(), scenario.front_tyre, scenario.rear_tyre, scenario.plant,
               FrictionSchedule(scenario.friction), scenario.road);
+  if (!scenario.tyre_schedule.empty()) {
+    plant.setTyreSchedule(TyreScalingSchedule(scenario.tyre_schedule));
+  }
   plant.reset(scenario.initial_speed);
   const std::unique_ptr<ManoeuvreController> controller =
       makeController(scenario.manoeuvre, scenario.initial_speed, scenario.duration);
@@ -172,6 +175,9 @@ std::string truthKey(const Scenario& s) {
                      t->lmux, t->lex, t->lkx, t->lhx, t->lvx);
   }
   for (const FrictionStep& f : s.friction) k += fmt::format("|{:.17g}:{:.17g}", f.t, f.lambda_mux);
+  for (const TyreScalingPoint& p : s.tyre_schedule) {
+    k += fmt::format("|tyre {:.17g}:{}:{}:{:.17g}", p.t, p.tyre, p.factor, p.value);
+  }
   const SawtoothOptions& w = s.manoeuvre.sawtooth;
   k += fmt::format("|saw {:.17g},{:.17g},{},{:.17g},{:.17g},{:.17g},{:.17g},{}", w.segment,
                    w.wheelie_margin, w.drag_compensation, w.drag_factor, w.speed_gain,

@@ -305,7 +305,9 @@ TEST(Exporters, SummaryRoundTripAndTables) {
   std::ifstream trace(dir / "traces" / "fast.csv");
   std::string th;
   std::getline(trace, th);
-  EXPECT_EQ(th, "t,mu_max,mu_hat,mu_sigma,mu1,mu2,T1,T2,lambda_mux,excitation");
+  EXPECT_EQ(th,
+            "t,mu_max,mu_hat,mu_sigma,mu1,mu2,T1,T2,lambda_mux,excitation,k1,k2,k1_sigma,k2_sigma,"
+            "lkx1,lkx2");
   int rows = 0;
   for (std::string l; std::getline(trace, l);) ++rows;
   EXPECT_EQ(rows, 31);

@@ -413,10 +413,16 @@ std::string comparisonLatex(const json& s) {
 
 void writeTraceCsv(const std::string& path, const std::vector<TraceRow>& trace) {
   std::ostringstream out;
-  out << "t,mu_max,mu_hat,mu_sigma,mu1,mu2,T1,T2,lambda_mux,excitation\n";
+  // k1..k2_sigma: the estimated slip stiffness scales (empty when not estimated); lkx1, lkx2:
+  // the plant tyres' LKX (the truth of k for .tir files with LKX = 1).
+  out << "t,mu_max,mu_hat,mu_sigma,mu1,mu2,T1,T2,lambda_mux,excitation,k1,k2,k1_sigma,k2_sigma,"
+         "lkx1,lkx2\n";
+  const auto opt = [](double v) { return std::isfinite(v) ? fmt::format("{}", v) : std::string(); };
   for (const auto& r : trace) {
-    out << fmt::format("{},{},{},{},{},{},{},{},{},{}\n", r.t, r.mu_true, r.mu_hat, r.mu_sigma,
-                       r.mu1, r.mu2, r.T1, r.T2, r.lambda_mux, r.excitation);
+    out << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", r.t, r.mu_true,
+                       r.mu_hat, r.mu_sigma, r.mu1, r.mu2, r.T1, r.T2, r.lambda_mux, r.excitation,
+                       opt(r.k1), opt(r.k2), opt(r.k1_sigma), opt(r.k2_sigma), opt(r.lkx1),
+                       opt(r.lkx2));
   }
   writeText(path, out.str());
 }

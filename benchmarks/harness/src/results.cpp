@@ -179,11 +179,26 @@ json toJson(const CaseResult& r) {
   j["iterations"] = it;
   j["statuses"] = r.statuses;
   j["achieved_excitation"] = r.achieved_excitation;
+  if (r.stiffness.count > 0 || std::isfinite(r.stiffness.plant_lkx[0])) {
+    const StiffnessResult& k = r.stiffness;
+    const auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+    j["stiffness"] = {{"count", k.count},
+                      {"k", {num(k.k[0]), num(k.k[1])}},
+                      {"sigma", {num(k.sigma[0]), num(k.sigma[1])}},
+                      {"learned", k.learned},
+                      {"plant_lkx", {num(k.plant_lkx[0]), num(k.plant_lkx[1])}}};
+  }
   if (!r.trace.empty()) {
     json t = json::array();
     for (const auto& x : r.trace) {
-      t.push_back({x.t, x.mu_true, x.mu_hat, x.mu_sigma, x.mu1, x.mu2, x.T1, x.T2, x.lambda_mux,
-                   x.excitation});
+      json row = {x.t,   x.mu_true, x.mu_hat, x.mu_sigma,   x.mu1,
+                  x.mu2, x.T1,      x.T2,     x.lambda_mux, x.excitation};
+      if (std::isfinite(x.k1) || std::isfinite(x.lkx1)) {
+        for (double v : {x.k1, x.k2, x.k1_sigma, x.k2_sigma, x.lkx1, x.lkx2}) {
+          row.push_back(std::isfinite(v) ? json(v) : json(nullptr));
+        }
+      }
+      t.push_back(row);
     }
     j["trace"] = t;
   }
@@ -214,6 +229,17 @@ CaseResult caseResultFromJson(const json& j) {
   r.metrics.max_abs_error = numOpt(j.at("max_abs_error"));
   r.metrics.steps = j.at("steps").get<int>();
   r.metrics.converged_steps = j.at("converged_steps").get<int>();
+  if (j.contains("stiffness")) {
+    const json& k = j.at("stiffness");
+    const auto num = [](const json& v) { return v.is_null() ? NAN : v.get<double>(); };
+    r.stiffness.count = k.at("count").get<int>();
+    r.stiffness.learned = k.at("learned").get<bool>();
+    for (int i = 0; i < 2; ++i) {
+      r.stiffness.k[i] = num(k.at("k")[i]);
+      r.stiffness.sigma[i] = num(k.at("sigma")[i]);
+      r.stiffness.plant_lkx[i] = num(k.at("plant_lkx")[i]);
+    }
+  }
   r.simulated_s = j.at("simulated_s").get<double>();
   r.compute_s = j.at("compute_s").get<double>();
   r.replay_s = j.at("replay_s").get<double>();
@@ -237,6 +263,10 @@ CaseResult caseResultFromJson(const json& j) {
       t.T2 = x[7].get<double>();
       t.lambda_mux = x[8].get<double>();
       t.excitation = x[9].get<double>();
+      if (x.size() >= 16) {
+        double* dst[6] = {&t.k1, &t.k2, &t.k1_sigma, &t.k2_sigma, &t.lkx1, &t.lkx2};
+        for (int i = 0; i < 6; ++i) *dst[i] = x[10 + i].is_null() ? NAN : x[10 + i].get<double>();
+      }
       r.trace.push_back(t);
     }
   }

@@ -15,9 +15,9 @@
 #include <map>
 #include <set>
 
-#include "motomu/harness/information.hpp"
 #include "motomu/fusion/fused_estimator.hpp"
 #include "motomu/fusion/road_signal.hpp"
+#include "motomu/harness/information.hpp"
 #include "motomu/harness/registry.hpp"
 #include "motomu/harness/report.hpp"
 #include "motomu/harness/summary.hpp"
@@ -364,6 +364,8 @@ std::vector<CaseResult> SuiteRunner::runTask(const std::vector<CaseSpec>& cases)
     const MeasurementLog& log = sim.log;
     const std::size_t n = log.samples.size();
     std::vector<double> t(n), mu_true(n), mu_hat(n), sigma(n);
+    std::vector<Estimate> stiffness_trace;  // k columns of the trace (traced cases only)
+    Estimate last_estimate;
     for (std::size_t i = 0; i < n; ++i) {
       t[i] = log.samples[i].t;
       mu_true[i] = log.truth[i].mu_max;
@@ -406,6 +408,11 @@ std::vector<CaseResult> SuiteRunner::runTask(const std::vector<CaseSpec>& cases)
         const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
         mu_hat[i] = e.mu_max;
         sigma[i] = e.mu_sigma;
+        if (c.trace && e.stiffness_count > 0) {
+          if (stiffness_trace.empty()) stiffness_trace.resize(n);
+          stiffness_trace[i] = e;
+        }
+        if (i + 1 == n) last_estimate = e;
         r.update_us.add(us);
         r.compute_s += us * 1e-6;
         if (e.iterations > 0) {
@@ -420,6 +427,23 @@ std::vector<CaseResult> SuiteRunner::runTask(const std::vector<CaseSpec>& cases)
       continue;
     }
     r.ok = true;
+    // The plant tyres' LKX at the end of the run (constant scaling, or the schedule's value).
+    const Scenario& scn = scenarios_[first.scenario];
+    const auto plantLkx = [&](int w, double time) {
+      const TyreScalingSchedule sched(scn.tyre_schedule);
+      const double v = sched.at(time, w == 0 ? "front" : "rear", "LKX");
+      return std::isfinite(v) ? v : (w == 0 ? scn.front_tyre.lkx : scn.rear_tyre.lkx);
+    };
+    r.stiffness.count = last_estimate.stiffness_count;
+    r.stiffness.learned = last_estimate.stiffness_learned;
+    for (int w = 0; w < 2; ++w) {
+      const int src = last_estimate.stiffness_count == 2 ? w : 0;
+      if (last_estimate.stiffness_count > 0) {
+        r.stiffness.k[w] = last_estimate.stiffness[src];
+        r.stiffness.sigma[w] = last_estimate.stiffness_sigma[src];
+      }
+      r.stiffness.plant_lkx[w] = plantLkx(w, n > 0 ? t.back() : 0.0);
+    }
     r.simulated_s = n > 1 ? t.back() - t.front() : 0.0;
     r.metrics = computeRunMetrics(t, mu_true, mu_hat, si.step_times, mopt);
     for (WindowMetrics& w : r.metrics.windows) {
@@ -446,6 +470,16 @@ std::vector<CaseResult> SuiteRunner::runTask(const std::vector<CaseSpec>& cases)
         row.T1 = log.samples[i].T1;
         row.T2 = log.samples[i].T2;
         row.lambda_mux = log.truth[i].lambda_mux;
+        if (!stiffness_trace.empty()) {
+          const Estimate& e = stiffness_trace[i];
+          const int b = e.stiffness_count == 2 ? 1 : 0;
+          row.k1 = e.stiffness[0];
+          row.k2 = e.stiffness[b];
+          row.k1_sigma = e.stiffness_sigma[0];
+          row.k2_sigma = e.stiffness_sigma[b];
+        }
+        row.lkx1 = plantLkx(0, t[i]);
+        row.lkx2 = plantLkx(1, t[i]);
         row.excitation = sim.segments.empty() || sim.segments[seg].t_start > t[i]
                              ? 0.0
                              : sim.segments[seg].excitation_log;

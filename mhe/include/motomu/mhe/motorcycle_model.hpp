@@ -18,7 +18,10 @@
 ///
 /// mu_max is either a node state with a random walk (RandomWalk = true: x = [v_x, w1, w2, mu])
 /// or one window-constant parameter (x = [v_x, w1, w2], p = [mu]) whose random walk acts only
-/// between windows (through the arrival cost).
+/// between windows (through the arrival cost). NK slip stiffness scales (0: the presumed K_x;
+/// 1: one k for both tyres; 2: k_1, k_2; K_x -> k K_x in the shared model) follow as
+/// window-constant parameters p = [(mu), k...] with true NLP bounds [min, max] and the random
+/// walk q between windows (arrival cost).
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -74,12 +77,15 @@ struct MheInterval {
   int residual_count = 0;  ///< finite measurements in the interval
 };
 
-template <bool RandomWalk>
+template <bool RandomWalk, int NK = 0>
 class MotorcycleMheModel {
  public:
+  static_assert(NK >= 0 && NK <= 2, "0, 1 or 2 stiffness scales");
   static constexpr int kStates = RandomWalk ? 4 : 3;
-  static constexpr int kParams = RandomWalk ? 0 : 1;
+  static constexpr int kStiffnessScales = NK;
+  static constexpr int kParams = (RandomWalk ? 0 : 1) + NK;
   static constexpr int kMuIndex = 3;  ///< in x (random walk) or index 0 of p (constant)
+  static constexpr int kStiffnessParam = RandomWalk ? 0 : 1;  ///< first k in p
   using Interval = MheInterval;
   template <class T>
   using VecX = Eigen::Matrix<T, kStates, 1>;
@@ -94,9 +100,10 @@ class MotorcycleMheModel {
   const MotorcycleModelSettings& settings() const { return s_; }
 
   /// Builds an interval from its samples: loads from the mean finite a_x (or `ax_fallback`),
-  /// sub-steps from the slip-mode rate at speed `vx_guess`.
-  MheInterval makeInterval(std::vector<MheSample> samples, double vx_guess,
-                           double ax_fallback) const {
+  /// sub-steps from the slip-mode rate at speed `vx_guess` with the stiffness scales k_1, k_2
+  /// (the current estimate).
+  MheInterval makeInterval(std::vector<MheSample> samples, double vx_guess, double ax_fallback,
+                           double k_front = 1.0, double k_rear = 1.0) const {
     MheInterval d;
     double sum = 0.0;
     int n = 0;
@@ -106,7 +113,8 @@ class MotorcycleMheModel {
       d.duration += s.h;
     }
     d.op = friction_.operatingPoint(n > 0 ? sum / n : ax_fallback, vx_guess);
-    for (MheSample& s : samples) s.substeps = friction_.substeps(s.h, d.op, vx_guess);
+    const double lambda = friction_.slipRate(d.op, vx_guess, k_front, k_rear);
+    for (MheSample& s : samples) s.substeps = friction_.substeps(s.h, lambda);
     d.samples = std::move(samples);
     return d;
   }
@@ -124,7 +132,14 @@ class MotorcycleMheModel {
       mu = p(0);
     }
     PlantState<T> s = x.template head<3>();
-    const ModelParameters<T> theta = modelParameters<T>(mu);
+    ModelParameters<T> theta;
+    if constexpr (NK == 0) {
+      theta = modelParameters<T>(mu);
+    } else if constexpr (NK == 1) {
+      theta = modelParameters<T>(mu, p(kStiffnessParam), p(kStiffnessParam));
+    } else {
+      theta = modelParameters<T>(mu, p(kStiffnessParam), p(kStiffnessParam + 1));
+    }
     const EstimatorOptions& o = s_.shared;
     const T inv_ax(1.0 / o.sigma_ax), inv_w1(1.0 / o.sigma_omega1), inv_w2(1.0 / o.sigma_omega2);
     int r = 0;
@@ -149,10 +164,14 @@ class MotorcycleMheModel {
     if constexpr (RandomWalk) s(kMuIndex) = std::sqrt(s_.shared.q_mu * dt);
     return s;
   }
-  /// Random walk of the window-constant mu between windows: sqrt(q_mu dt).
+  /// Random walk of the window-constant parameters between windows: sqrt(q_mu dt) for mu,
+  /// sqrt(q dt) for each k.
   Eigen::Matrix<double, kParams, 1> parameterSigma(const Interval& d) const {
     Eigen::Matrix<double, kParams, 1> s;
-    if constexpr (!RandomWalk) s(0) = std::sqrt(s_.shared.q_mu * std::max(d.duration, 1e-6));
+    const double dt = std::max(d.duration, 1e-6);
+    if constexpr (!RandomWalk) s(0) = std::sqrt(s_.shared.q_mu * dt);
+    for (int i = 0; i < NK; ++i)
+      s(kStiffnessParam + i) = std::sqrt(s_.shared.slip_stiffness.q * dt);
     return s;
   }
   Eigen::Matrix<double, kStates, 1> stateLower() const {
@@ -168,10 +187,16 @@ class MotorcycleMheModel {
     return hi;
   }
   Eigen::Matrix<double, kParams, 1> paramLower() const {
-    return Eigen::Matrix<double, kParams, 1>::Constant(s_.shared.mu_lower);
+    Eigen::Matrix<double, kParams, 1> lo;
+    if constexpr (!RandomWalk) lo(0) = s_.shared.mu_lower;
+    for (int i = 0; i < NK; ++i) lo(kStiffnessParam + i) = s_.shared.slip_stiffness.min;
+    return lo;
   }
   Eigen::Matrix<double, kParams, 1> paramUpper() const {
-    return Eigen::Matrix<double, kParams, 1>::Constant(s_.shared.mu_upper);
+    Eigen::Matrix<double, kParams, 1> hi;
+    if constexpr (!RandomWalk) hi(0) = s_.shared.mu_upper;
+    for (int i = 0; i < NK; ++i) hi(kStiffnessParam + i) = s_.shared.slip_stiffness.max;
+    return hi;
   }
 
  private:

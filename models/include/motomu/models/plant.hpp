@@ -7,6 +7,7 @@
 /// integration. See docs/plant.md.
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "motomu/models/motorcycle.hpp"
@@ -57,6 +58,37 @@ class FrictionSchedule {
   std::vector<FrictionStep> steps_;
 };
 
+/// One point of a plant tyre's Magic Formula scaling factor over time (tyre warm-up, pressure
+/// loss): `factor` (LKX, LCX, LEX, LHX, LVX, LFZO; not LMUX, the road) of `tyre` (front, rear
+/// or both) is `value` at time t.
+struct TyreScalingPoint {
+  double t = 0.0;             ///< s
+  std::string tyre = "both";  ///< front | rear | both
+  std::string factor = "LKX";
+  double value = 1.0;
+};
+
+/// Scaling factors of the plant's tyres as functions of time: for each (tyre, factor) the
+/// points of that series, linear between them, the first value before the first point and the
+/// last after the last one. Applied at the start of every plant step (held over the step).
+class TyreScalingSchedule {
+ public:
+  TyreScalingSchedule() = default;
+  /// Throws std::invalid_argument naming the point for an unknown tyre or factor, LMUX, a
+  /// value outside [0, 10], or times of one series not strictly increasing.
+  explicit TyreScalingSchedule(std::vector<TyreScalingPoint> points);
+  bool empty() const { return points_.empty(); }
+  const std::vector<TyreScalingPoint>& points() const { return points_; }
+  /// Value of `factor` of `tyre` ("front" or "rear") at t, or NaN if no series sets it.
+  double at(double t, const std::string& tyre, const std::string& factor) const;
+  /// Sets every scheduled factor of the two tyres to its value at t.
+  void apply(double t, MfTyre* front, MfTyre* rear) const;
+
+ private:
+  std::vector<TyreScalingPoint> points_;
+  mutable std::vector<double> applied_;  ///< last value set per point and tyre (front, rear)
+};
+
 /// Everything the plant computes at one state and input.
 struct PlantEvaluation {
   PlanarForces<double> forces;  ///< kappa_i, F_xi, F_res, a_x = dv_x/dt
@@ -104,6 +136,10 @@ class Plant {
   const BikeParameters& bike() const { return bike_; }
   const PlantOptions& options() const { return options_; }
   const FrictionSchedule& friction() const { return friction_; }
+  /// Time-varying tyre scaling factors (empty: the tyres as constructed). Applied from the
+  /// current step on.
+  void setTyreSchedule(TyreScalingSchedule schedule);
+  const TyreScalingSchedule& tyreSchedule() const { return tyre_schedule_; }
   const RoadProfile& road() const { return road_; }
   /// Grade angle theta in effect now (held over the step that starts at time(), like the
   /// torques), rad; 0 on a flat road.
@@ -142,12 +178,14 @@ class Plant {
   double fxRear(double fz, double kappa, double vx, double* kx) const;
   void syncFriction();
   void syncRoad();
+  void syncTyres();
   int substepsFor(const PlantEvaluation& e) const;
 
   BikeParameters bike_;
   MfTyre front_, rear_;
   PlantOptions options_;
   FrictionSchedule friction_;
+  TyreScalingSchedule tyre_schedule_;
   RoadProfile road_;
   double grade_ = 0.0, sin_grade_ = 0.0, cos_grade_ = 1.0;  ///< theta of the current step
   PlantState<double> x_ = PlantState<double>::Zero();

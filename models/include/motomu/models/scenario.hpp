@@ -39,8 +39,11 @@ struct Scenario {
   SensorOptions sensors;
   ManoeuvreOptions manoeuvre;
   std::vector<FrictionStep> friction;  ///< lambda_mux schedule (1 before the first entry)
-  RadiusError radius_error;            ///< plant radii vs the bike file's (0: none)
-  RoadProfile road;                    ///< grade the plant feels and a_x sees (flat: none)
+  /// Time-varying plant tyre scaling factors (`tyre_schedule: [{t, tyre, LKX: ...}]`, e.g. a
+  /// warm-up; applied over the constant front/rear_tyre_scaling). Empty: none.
+  std::vector<TyreScalingPoint> tyre_schedule;
+  RadiusError radius_error;  ///< plant radii vs the bike file's (0: none)
+  RoadProfile road;          ///< grade the plant feels and a_x sees (flat: none)
   /// Surfaces and water heights (`road: {segments, surfaces}`); when given, `friction` is its
   /// frictionSchedule() (the two keys exclude each other). Empty: no surface road.
   SurfaceRoad surface;
@@ -51,7 +54,8 @@ struct Scenario {
   /// data/tyres/rear_180_55_ZR17.tir), front_tyre_scaling / rear_tyre_scaling {NAME: value}
   /// (setTyreScaling, each value in [0, 10]), initial_speed, duration, step, v_min,
   /// lift_off (clamp | stop: PlantOptions::stop_on_lift_off), sensors {...},
-  /// manoeuvre {...}, friction [{t, lambda_mux}, ...], radius_error {front, rear},
+  /// manoeuvre {...}, friction [{t, lambda_mux}, ...], tyre_schedule [{t, tyre: front|rear|
+  /// both, FACTOR: value, ...}, ...] (TyreScalingSchedule), radius_error {front, rear},
   /// road {grade: [{t, percent}, ...], segments: [{t, surface, water_mm}, ...],
   /// surfaces: {NAME: {mu_dry, mu_wet, water_scale_mm}}}, seed.
   static Scenario fromYamlFile(const std::string& path);

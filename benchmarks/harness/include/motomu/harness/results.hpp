@@ -4,6 +4,7 @@
 /// which cases it has (CaseSpec), and what each case produced (CaseResult), with a lossless
 /// JSON form (doubles round-trip exactly) used by worker pipes, shard files and `motomu merge`.
 
+#include <cmath>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -76,6 +77,19 @@ std::vector<CaseSpec> enumerateCases(const RunInfo& info);
 struct TraceRow {
   double t = 0, mu_true = 0, mu_hat = 0, mu_sigma = 0, mu1 = 0, mu2 = 0, T1 = 0, T2 = 0;
   double lambda_mux = 0, excitation = 0;  ///< excitation achieved in the current segment
+  /// Estimated slip stiffness scales k_1, k_2 and their stds (NaN when not estimated; one
+  /// shared k is written to both) and the plant's LKX of both tyres (the truth of k when the
+  /// estimators' .tir files carry LKX = 1).
+  double k1 = NAN, k2 = NAN, k1_sigma = NAN, k2_sigma = NAN, lkx1 = NAN, lkx2 = NAN;
+};
+
+/// The slip stiffness an estimator ended a run with (count 0: not estimated).
+struct StiffnessResult {
+  int count = 0;                     ///< 0, 1 (shared k) or 2 (k_1, k_2)
+  double k[2] = {NAN, NAN};          ///< final k_1, k_2 (shared: both)
+  double sigma[2] = {NAN, NAN};      ///< their final stds
+  bool learned = false;              ///< Estimate::stiffness_learned at the end
+  double plant_lkx[2] = {NAN, NAN};  ///< the plant tyres' LKX at the end of the run
 };
 
 /// What a case produced. A failed case (simulation error such as a wheelie, estimator
@@ -86,9 +100,10 @@ struct CaseResult {
   bool ok = false;
   std::string message;  ///< failure reason (empty when ok)
   RunMetrics metrics;
-  double simulated_s = 0.0;  ///< simulated seconds replayed
-  double compute_s = 0.0;    ///< sum of the update wall times
-  double replay_s = 0.0;     ///< wall time of the whole replay (build + updates + metrics)
+  StiffnessResult stiffness;  ///< final slip stiffness estimate (count 0: not estimated)
+  double simulated_s = 0.0;   ///< simulated seconds replayed
+  double compute_s = 0.0;     ///< sum of the update wall times
+  double replay_s = 0.0;      ///< wall time of the whole replay (build + updates + metrics)
   /// Wall time of the simulation this case's worker ran for it (0 when it reused the
   /// simulation of another case of the same group).
   double simulation_s = 0.0;
