@@ -3,8 +3,9 @@
 /// shipped configs, on a recorded stream of paper_sawtooth samples (e = 0.8, replayed in a loop
 /// so every phase - drive, brake, coasting, hand-over - is in the mix). Also the two halves of
 /// an update (predict, measurement update) of the joint filter's core. Goal: <= 1 us per
-/// update.
+/// update; with the slip stiffness estimated (one shared k, or k_1, k_2) <= 1.5 us.
 #include <benchmark/benchmark.h>
+#include <yaml-cpp/yaml.h>
 
 #include <memory>
 #include <string>
@@ -29,6 +30,22 @@ void estimatorUpdate(benchmark::State& state, const std::string& name) {
 
 void BM_EkfPaperUpdate(benchmark::State& state) { estimatorUpdate(state, "ekf-paper"); }
 void BM_EkfJointUpdate(benchmark::State& state) { estimatorUpdate(state, "ekf"); }
+
+/// The shipped joint EKF with slip_stiffness {mode: estimate, per_tyre: PER_TYRE}.
+void jointStiffnessUpdate(benchmark::State& state, bool per_tyre) {
+  YAML::Node cfg = YAML::LoadFile(motomu::harness::estimatorConfigPath("ekf"));
+  cfg["options"]["slip_stiffness"]["mode"] = "estimate";
+  cfg["options"]["slip_stiffness"]["per_tyre"] = per_tyre;
+  auto estimator = motomu::harness::estimatorRegistry().build(
+      motomu::ConfigMap(cfg, motomu::harness::estimatorConfigPath("ekf")));
+  motomu::micro::LoopedStream stream;
+  for (auto _ : state) benchmark::DoNotOptimize(estimator->update(stream.next()));
+  state.SetItemsProcessed(state.iterations());
+}
+void BM_EkfJointStiffnessUpdate(benchmark::State& state) { jointStiffnessUpdate(state, false); }
+void BM_EkfJointStiffnessPerTyreUpdate(benchmark::State& state) {
+  jointStiffnessUpdate(state, true);
+}
 
 /// The joint core alone at a driving point: predict (RK4 + AD Jacobian) and update (AD
 /// measurement Jacobian, 3-row Joseph update).
@@ -79,6 +96,8 @@ void BM_EkfJointCoreUpdate(benchmark::State& state) {
 
 BENCHMARK(BM_EkfPaperUpdate);
 BENCHMARK(BM_EkfJointUpdate);
+BENCHMARK(BM_EkfJointStiffnessUpdate);
+BENCHMARK(BM_EkfJointStiffnessPerTyreUpdate);
 BENCHMARK(BM_EkfJointCorePredict);
 BENCHMARK(BM_EkfJointCoreUpdate);
 

@@ -3,8 +3,10 @@
 # presumed stiffness (`fixed`) and with the stiffness scale estimated (`slip_stiffness: {mode:
 # estimate}`), for the joint EKF and the MHE; the paper's EKF (fixed by definition) as the
 # reference. The matched tyres (paper_sawtooth) are the baseline of the delay goal.
-# The estimate options are the shipped defaults (sigma0 0.15, q 1e-4 /s, bounds [0.5, 1.6]),
-# chosen before any of these runs and not tuned on them. docs/ekf.md, "Slip stiffness".
+# The estimate options are the defaults (sigma0 0.15, q 1e-5 /s, bounds [0.5, 1.6], EKF
+# linear_utilisation 0.5); q was chosen on seed 1 of matched, lkx_085 and lkx_115 (train);
+# lkx_070, lkx_130, lkx_warmup and seeds 2-3 are held out. mhe-k runs q 1e-4 (as measured).
+# docs/ekf.md, "Slip stiffness".
 name: tyre_mismatch
 description: >-
   Slip stiffness mismatch: plant LKX 0.7, 0.85, 1.15, 1.3 and a 0.8 -> 1.0 warm-up, fixed vs
@@ -21,7 +23,7 @@ estimators:
   - {use: ekf, name: ekf}
   - {use: ekf, name: ekf-k, options: {slip_stiffness: {mode: estimate}}}
   - {use: mhe, name: mhe, options: {budget_ms: 0}}
-  - {use: mhe, name: mhe-k, options: {budget_ms: 0, slip_stiffness: {mode: estimate}}}
+  - {use: mhe, name: mhe-k, options: {budget_ms: 0, slip_stiffness: {mode: estimate, q: 1.0e-4}}}
 reference_excitation: 0.8
 sweep: [0.4, 0.5, 0.6, 0.8]
 seeds: 3

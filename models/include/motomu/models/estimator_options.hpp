@@ -126,7 +126,7 @@ struct SlipStiffnessOptions {
   StiffnessMode mode = StiffnessMode::kFixed;  ///< `mode`: fixed | estimate
   bool per_tyre = false;  ///< `per_tyre`: k_1, k_2 (true) or one k for both tyres
   double sigma0 = 0.15;   ///< initial std of k (prior mean 1: the tyre as presumed)
-  double q = 1e-4;        ///< 1/s, random walk of k (its std grows by sqrt(q t))
+  double q = 1e-5;        ///< 1/s, random walk of k (its std grows by sqrt(q t))
   double min = 0.5;       ///< lower bound of k (a true bound)
   double max = 1.6;       ///< upper bound of k
   /// std of k at or below which the stiffness counts as learned (Estimate::stiffness_learned)
