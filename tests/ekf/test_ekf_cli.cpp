@@ -156,3 +156,36 @@ TEST_F(EstimateCli, BadEstimatorArgumentsAreClearErrors) {
 
 }  // namespace
 }  // namespace motomu
+
+namespace motomu {
+namespace {
+
+TEST_F(EstimateCli, StiffnessColumnsFollowTheEstimatedScales) {
+  for (const bool per_tyre : {false, true}) {
+    const std::string cfg = path(per_tyre ? "ekf_k2.yaml" : "ekf_k.yaml");
+    std::ofstream(cfg) << "type: ekf\noptions: {slip_stiffness: {mode: estimate, per_tyre: "
+                       << (per_tyre ? "true" : "false") << "}}\n";
+    const std::string out = path(per_tyre ? "est_k2.csv" : "est_k.csv");
+    const CommandResult r =
+        runCli("estimate --log " + path("log.csv") + " --config " + cfg + " --out " + out);
+    ASSERT_EQ(r.exit_code, 0) << r.all();
+    EXPECT_NE(r.all().find(per_tyre ? "final      k2 =" : "final      k ="), std::string::npos)
+        << r.all();
+    const std::vector<std::string> lines = readLines(out);
+    ASSERT_EQ(lines.size(), samples_ + 1);
+    EXPECT_EQ(lines[0], per_tyre ? "t,mu_max,mu_sigma,vx,omega1,omega2,status,update_us,k1,k2,"
+                                   "k1_sigma,k2_sigma,k_learned"
+                                 : "t,mu_max,mu_sigma,vx,omega1,omega2,status,update_us,k,"
+                                   "k_sigma,k_learned");
+    std::stringstream ss(lines.back());
+    std::vector<std::string> f;
+    for (std::string field; std::getline(ss, field, ',');) f.push_back(field);
+    ASSERT_EQ(f.size(), per_tyre ? 13u : 11u) << lines.back();
+    const double k = std::strtod(f[8].c_str(), nullptr);
+    EXPECT_GE(k, 0.5);
+    EXPECT_LE(k, 1.6);
+  }
+}
+
+}  // namespace
+}  // namespace motomu
