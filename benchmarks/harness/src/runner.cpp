@@ -134,10 +134,22 @@ std::string describeEvents(const SimulationResult& sim) {
 
 /// The replay's trace, decimated to `rate_hz`: a sample is kept when it reaches the next
 /// output time.
-std::vector<TraceRow> decimatedTrace(const SimulationResult& sim, const std::vector<double>& t,
+/// The plant tyre's LKX of wheel w (0 front, 1 rear) at `time`: the constant scaling or the
+/// scenario's tyre schedule.
+double plantLkx(const Scenario& scn, int w, double time) {
+  const TyreScalingSchedule sched(scn.tyre_schedule);
+  const double v = sched.at(time, w == 0 ? "front" : "rear", "LKX");
+  return std::isfinite(v) ? v : (w == 0 ? scn.front_tyre.lkx : scn.rear_tyre.lkx);
+}
+
+/// The trace of one case, decimated to rate_hz; `stiffness` (empty, or one estimate per sample)
+/// gives the k columns.
+std::vector<TraceRow> decimatedTrace(const SimulationResult& sim, const Scenario& scn,
+                                     const std::vector<double>& t,
                                      const std::vector<double>& mu_true,
                                      const std::vector<double>& mu_hat,
-                                     const std::vector<double>& sigma, double rate_hz) {
+                                     const std::vector<double>& sigma,
+                                     const std::vector<Estimate>& stiffness, double rate_hz) {
   const MeasurementLog& log = sim.log;
   const std::size_t n = t.size();
   std::vector<TraceRow> trace;
@@ -159,6 +171,16 @@ std::vector<TraceRow> decimatedTrace(const SimulationResult& sim, const std::vec
     row.T1 = log.samples[i].T1;
     row.T2 = log.samples[i].T2;
     row.lambda_mux = log.truth[i].lambda_mux;
+    if (!stiffness.empty()) {
+      const Estimate& e = stiffness[i];
+      const int b = e.stiffness_count == 2 ? 1 : 0;
+      row.k1 = e.stiffness[0];
+      row.k2 = e.stiffness[b];
+      row.k1_sigma = e.stiffness_sigma[0];
+      row.k2_sigma = e.stiffness_sigma[b];
+    }
+    row.lkx1 = plantLkx(scn, 0, t[i]);
+    row.lkx2 = plantLkx(scn, 1, t[i]);
     row.excitation = sim.segments.empty() || sim.segments[seg].t_start > t[i]
                          ? 0.0
                          : sim.segments[seg].excitation_log;
@@ -417,6 +439,8 @@ void SuiteRunner::replayCase(const CaseSpec& c, const CaseSpec& first, CaseResul
   const MeasurementLog& log = sim.log;
   const std::size_t n = log.samples.size();
   std::vector<double> t(n), mu_true(n), mu_hat(n), sigma(n);
+  std::vector<Estimate> stiffness_trace;  // k columns of the trace (traced cases only)
+  Estimate last_estimate;
   for (std::size_t i = 0; i < n; ++i) {
     t[i] = log.samples[i].t;
     mu_true[i] = log.truth[i].mu_max;
@@ -446,6 +470,11 @@ void SuiteRunner::replayCase(const CaseSpec& c, const CaseSpec& first, CaseResul
       const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
       mu_hat[i] = e.mu_max;
       sigma[i] = e.mu_sigma;
+      if (c.trace && e.stiffness_count > 0) {
+        if (stiffness_trace.empty()) stiffness_trace.resize(n);
+        stiffness_trace[i] = e;
+      }
+      if (i + 1 == n) last_estimate = e;
       r.update_us.add(us);
       r.compute_s += us * 1e-6;
       if (e.iterations > 0) {
@@ -459,6 +488,18 @@ void SuiteRunner::replayCase(const CaseSpec& c, const CaseSpec& first, CaseResul
     return;
   }
   r.ok = true;
+  // The stiffness estimate at the end of the run against the plant tyres' LKX.
+  const Scenario& scn = scenarios_[first.scenario];
+  r.stiffness.count = last_estimate.stiffness_count;
+  r.stiffness.learned = last_estimate.stiffness_learned;
+  for (int w = 0; w < 2; ++w) {
+    const int src = last_estimate.stiffness_count == 2 ? w : 0;
+    if (last_estimate.stiffness_count > 0) {
+      r.stiffness.k[w] = last_estimate.stiffness[src];
+      r.stiffness.sigma[w] = last_estimate.stiffness_sigma[src];
+    }
+    r.stiffness.plant_lkx[w] = plantLkx(scn, w, n > 0 ? t.back() : 0.0);
+  }
   r.simulated_s = n > 1 ? t.back() - t.front() : 0.0;
   r.metrics = computeRunMetrics(t, mu_true, mu_hat, si.step_times, mopt);
   for (WindowMetrics& w : r.metrics.windows) {
@@ -467,7 +508,8 @@ void SuiteRunner::replayCase(const CaseSpec& c, const CaseSpec& first, CaseResul
     }
   }
   if (c.trace) {
-    r.trace = decimatedTrace(sim, t, mu_true, mu_hat, sigma, info_.trace_rate_hz);
+    r.trace = decimatedTrace(sim, scn, t, mu_true, mu_hat, sigma, stiffness_trace,
+                             info_.trace_rate_hz);
   }
 }
 
