@@ -1,10 +1,10 @@
-# The shipped configs against their tuned versions (so far ekf-paper-tuned) (docs/tuning.md): tuned by
+# The shipped configs against their tuned versions  (docs/tuning.md): tuned by
 # `motomu tune benchmarks/suites/tuning.yaml` on the training scenarios and seeds only; this
 # suite scores them with `--part test` on the held-out scenarios and seeds (4 of each, more
 # than the tuning suite's 2), and with `--part all` on everything.
 name: tuned
 description: >-
-  ekf-paper, shipped vs tuned on the training scenarios, scored on held-out robustness
+  ekf-paper and ekf, shipped vs tuned on the training scenarios, scored on held-out robustness
   scenarios and seeds.
 scenarios:
   - {file: ../scenarios/robustness/train_touring.yaml, role: train}
@@ -18,6 +18,8 @@ scenarios:
 estimators:
   - ekf-paper
   - ekf-paper-tuned
+  - ekf
+  - ekf-tuned
 reference_excitation: 0.8
 sweep: [0.4, 0.5, 0.6, 0.7, 0.8, 0.9]
 seeds: 4            # training seeds k = 0..3

@@ -1,12 +1,14 @@
-# The shipped configs against their tuned versions (so far ekf-paper-tuned) on the paper study (docs/tuning.md):
+# The shipped configs against their tuned versions  on the paper study (docs/tuning.md):
 # paper_sawtooth was not part of the tuning data, so this is held out too.
 name: tuned_paper
 description: >-
-  ekf-paper, shipped vs tuned (tuning suite), on paper_sawtooth, e = 0.30 ... 0.95.
+  ekf-paper and ekf, shipped vs tuned (tuning suite), on paper_sawtooth, e = 0.30 ... 0.95.
 scenarios: ../scenarios/paper_sawtooth.yaml
 estimators:
   - ekf-paper
   - ekf-paper-tuned
+  - ekf
+  - ekf-tuned
 reference_excitation: 0.8
 sweep: {from: 0.30, to: 0.95, step: 0.05}
 seeds: 20
