@@ -508,8 +508,8 @@ void SuiteRunner::replayCase(const CaseSpec& c, const CaseSpec& first, CaseResul
     }
   }
   if (c.trace) {
-    r.trace = decimatedTrace(sim, scn, t, mu_true, mu_hat, sigma, stiffness_trace,
-                             info_.trace_rate_hz);
+    r.trace =
+        decimatedTrace(sim, scn, t, mu_true, mu_hat, sigma, stiffness_trace, info_.trace_rate_hz);
   }
 }
 
