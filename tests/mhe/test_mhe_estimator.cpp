@@ -165,6 +165,32 @@ TEST(MheEstimator, SolvesOnlyAtNodesAndReportsIterations) {
   EXPECT_EQ(est.statistics().failures + est.statistics().timeouts, 0);
 }
 
+TEST(MheEstimator, EstimateDoesNotDependOnWhereTheNodeGridFalls) {
+  // The shipped sawtooth (e = 0.8, 2 s segments from t = 0) puts the 25 Hz nodes on the torque
+  // reversals; the same log without its first 26 samples puts them 14 ms off. Both runs must
+  // tell the same mu_max: with one operating point per interval (from the interval's mean
+  // a_x) the shifted run reached the upper bound at every ramp end (differences up to 0.48;
+  // per-sample operating points: <= 0.07).
+  Scenario sc = Scenario::defaults();
+  sc.duration = 10.0;
+  sc.friction = {{5.0, 0.6}};
+  sc.seed = 1;
+  sc.setExcitation(0.8);
+  const std::vector<Sample> aligned = simulate(sc).log.samples;
+  const std::vector<Sample> shifted(aligned.begin() + 26, aligned.end());
+  MheOptions o = shippedOptions();
+  o.ipopt.budget_ms = 0.0;
+  MheEstimator a(testModel(), o), b(testModel(), o);
+  std::vector<double> mu_a;
+  for (const Sample& x : aligned) mu_a.push_back(a.update(x).mu_max);
+  double worst = 0.0;
+  for (std::size_t k = 0; k < shifted.size(); ++k) {
+    const double mu_b = b.update(shifted[k]).mu_max;
+    if (shifted[k].t > 3.0) worst = std::max(worst, std::abs(mu_b - mu_a[k + 26]));
+  }
+  EXPECT_LT(worst, 0.1);
+}
+
 TEST(MheEstimator, TimeoutKeepsThePropagatedEstimateAndRecovers) {
   MheOptions o = shippedOptions();
   o.ipopt.budget_ms = 1e-6;  // every solve stops at its first intermediate callback

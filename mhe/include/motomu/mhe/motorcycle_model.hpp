@@ -65,14 +65,16 @@ struct MheSample {
   double omega1 = std::numeric_limits<double>::quiet_NaN();
   double omega2 = std::numeric_limits<double>::quiet_NaN();
   int substeps = 1;  ///< RK4 sub-steps over h (fixed when the interval is built)
+  /// Loads over [t_j, t_j + h) and the tyres with K_x frozen at them (frozenAtLoad), from this
+  /// sample's a_x (the last finite one before it when missing), fixed when the interval is
+  /// built. Per sample, as in the EKF: an interval that holds a torque reversal would otherwise
+  /// run both halves at the loads of its mean a_x.
+  OperatingPoint op;
 };
 
 /// One interval between two window nodes.
 struct MheInterval {
-  std::vector<MheSample> samples;
-  /// Loads of the interval and the tyres with K_x frozen at them (frozenAtLoad): the same
-  /// force as the full law at this load, without exp() in every right-hand side.
-  OperatingPoint op;
+  std::vector<MheSample> samples;  ///< each with its own operating point (MheSample::op)
   double duration = 0.0;   ///< s, sum of h
   int residual_count = 0;  ///< finite measurements in the interval
 };
@@ -99,22 +101,20 @@ class MotorcycleMheModel {
   const FrictionModel& friction() const { return friction_; }
   const MotorcycleModelSettings& settings() const { return s_; }
 
-  /// Builds an interval from its samples: loads from the mean finite a_x (or `ax_fallback`),
-  /// sub-steps from the slip-mode rate at speed `vx_guess` with the stiffness scales k_1, k_2
-  /// (the current estimate).
+  /// Builds an interval from its samples: each sample's loads from its a_x (the last finite
+  /// one before it, `ax_fallback` before the first), and its sub-steps from the slip-mode rate
+  /// at those loads, speed `vx_guess` and the stiffness scales k_1, k_2 (the current estimate).
   MheInterval makeInterval(std::vector<MheSample> samples, double vx_guess, double ax_fallback,
                            double k_front = 1.0, double k_rear = 1.0) const {
     MheInterval d;
-    double sum = 0.0;
-    int n = 0;
-    for (const MheSample& s : samples) {
-      if (std::isfinite(s.ax)) sum += s.ax, ++n;
+    double ax = ax_fallback;
+    for (MheSample& s : samples) {
+      if (std::isfinite(s.ax)) ax = s.ax;
       d.residual_count += std::isfinite(s.ax) + std::isfinite(s.omega1) + std::isfinite(s.omega2);
       d.duration += s.h;
+      s.op = friction_.operatingPoint(ax, vx_guess);
+      s.substeps = friction_.substeps(s.h, friction_.slipRate(s.op, vx_guess, k_front, k_rear));
     }
-    d.op = friction_.operatingPoint(n > 0 ? sum / n : ax_fallback, vx_guess);
-    const double lambda = friction_.slipRate(d.op, vx_guess, k_front, k_rear);
-    for (MheSample& s : samples) s.substeps = friction_.substeps(s.h, lambda);
     d.samples = std::move(samples);
     return d;
   }
@@ -145,11 +145,11 @@ class MotorcycleMheModel {
     int r = 0;
     for (const MheSample& m : d.samples) {
       const WheelTorques u{m.t1, m.t2};
-      const PlantState<T> k1 = friction_.derivative<T>(s, theta, u, d.op);
+      const PlantState<T> k1 = friction_.derivative<T>(s, theta, u, m.op);
       if (std::isfinite(m.ax)) res[r++] = (T(m.ax) - k1(kVx)) * inv_ax;
       if (std::isfinite(m.omega1)) res[r++] = (T(m.omega1) - s(kOmega1)) * inv_w1;
       if (std::isfinite(m.omega2)) res[r++] = (T(m.omega2) - s(kOmega2)) * inv_w2;
-      s = friction_.step<T>(s, theta, u, d.op, m.h, m.substeps, &k1);
+      s = friction_.step<T>(s, theta, u, m.op, m.h, m.substeps, &k1);
     }
     next->template head<3>() = s;
     if constexpr (RandomWalk) (*next)(kMuIndex) = mu;
