@@ -75,8 +75,8 @@ struct MheSample {
 /// One interval between two window nodes.
 struct MheInterval {
   std::vector<MheSample> samples;  ///< each with its own operating point (MheSample::op)
-  double duration = 0.0;   ///< s, sum of h
-  int residual_count = 0;  ///< finite measurements in the interval
+  double duration = 0.0;           ///< s, sum of h
+  int residual_count = 0;          ///< finite measurements in the interval
 };
 
 template <bool RandomWalk, int NK = 0>
