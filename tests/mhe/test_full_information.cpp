@@ -10,29 +10,16 @@
 #include <string>
 #include <vector>
 
+#include "estimator_conformance.hpp"  // simulateSawtooth
 #include "motomu/mhe/full_information.hpp"
 #include "motomu/mhe/register.hpp"
 #include "motomu/models/config.hpp"
 #include "motomu/models/error.hpp"
-#include "motomu/models/scenario.hpp"
-#include "motomu/models/simulation.hpp"
 
 namespace motomu {
 
 namespace mhe {
 namespace {
-
-/// A sawtooth log from the shipped defaults: e, duration, friction steps, seed.
-SimulationResult simulateSawtooth(double e, double duration,
-                                  const std::vector<FrictionStep>& friction, std::uint64_t seed) {
-  Scenario s = Scenario::defaults();
-  s.duration = duration;
-  s.friction = friction;
-  s.seed = seed;
-  s.setExcitation(e);
-  s.validate();
-  return simulate(s);
-}
 
 EstimatorModel testModel() {
   return EstimatorModel::fromConfig(ConfigMap(YAML::Load("{same_tyres: false}"), "<test>"));
@@ -94,7 +81,9 @@ TEST(FullInformation, RegistryMarksItOfflineAndHeavy) {
 }
 
 /// A 3 s sawtooth at e = 0.9 with a friction step at 1.5 s.
-std::vector<Sample> shortLog() { return simulateSawtooth(0.9, 3.0, {{1.5, 0.6}}, 5).log.samples; }
+std::vector<Sample> shortLog() {
+  return conformance::simulateSawtooth(0.9, 3.0, {{1.5, 0.6}}, 5).log.samples;
+}
 
 std::vector<Estimate> runWith(const std::string& yaml, const std::vector<Sample>& samples) {
   FullInformationEstimator est(testModel(), readOptions(yaml));
@@ -129,7 +118,8 @@ TEST(FullInformation, InsideItsWindowTheArrivalCostDoesNotMatter) {
 TEST(FullInformation, FollowsTheStepAtLeastAsWellAsTheShortWindow) {
   // After the step (1.37 -> 0.82 at 1.5 s) at e = 0.9 the reference is in the +-10 % band by
   // the end, and its error at the end is no larger than the 0.2 s window's.
-  const std::vector<Sample> samples = simulateSawtooth(0.9, 6.0, {{2.0, 0.6}}, 9).log.samples;
+  const std::vector<Sample> samples =
+      conformance::simulateSawtooth(0.9, 6.0, {{2.0, 0.6}}, 9).log.samples;
   const double truth = 0.6 * 1.3686683197831964;
   const auto full = runWith("{window_s: 8, rate: 25}", samples);
   const auto shortw = runWith("{window_s: 0.2, rate: 25}", samples);
