@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
-# libFuzzer runs of the input readers (docs/reliability.md): configures a clang build with
-# -DMOTOMU_FUZZ=ON in ${MOTOMU_FUZZ_BUILD_DIR:-build-fuzz}, builds the fuzz targets and runs each
-# for SECONDS (default 30) or, with --runs N, for N executions. Seeds: the shipped and the broken
-# test files; the growing corpus and any crash input stay in the build directory.
-#   bash scripts/fuzz.sh [SECONDS] [--runs N] [--jobs J] [TARGET...]
+# libFuzzer runs of the input readers (docs/reliability.md): builds the fuzz targets in the
+# sanitizer build ${MOTOMU_SANITIZE_BUILD_DIR:-build-asan} (scripts/sanitize_build.sh: clang,
+# -DMOTOMU_FUZZ=ON) and runs each for SECONDS (default 30) or, with --runs N, for N executions.
+# Seeds: the shipped and the broken test files; the growing corpus and any crash input stay in
+# the build directory (corpus/, artifacts/).
+#   bash scripts/fuzz.sh [SECONDS] [--runs N] [TARGET...]
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-build_dir="${MOTOMU_FUZZ_BUILD_DIR:-$root/build-fuzz}"
+build_dir="${MOTOMU_SANITIZE_BUILD_DIR:-$root/build-asan}"
 seconds=30
 runs=""
 targets=()
@@ -19,11 +20,7 @@ while [ $# -gt 0 ]; do
 done
 [ ${#targets[@]} -eq 0 ] && targets=(fuzz_tir fuzz_mf fuzz_yaml_config fuzz_log_csv)
 
-launcher=()
-command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ \
-  -DMOTOMU_FUZZ=ON -DMOTOMU_BUILD_TESTS=OFF -DMOTOMU_BUILD_BENCHMARKS=OFF "${launcher[@]}" >/dev/null
-cmake --build "$build_dir" -j"$(nproc)" --target "${targets[@]}"
+MOTOMU_SANITIZE_BUILD_DIR="$build_dir" bash "$root/scripts/sanitize_build.sh" "${targets[@]}"
 
 seeds_for() {
   case "$1" in
@@ -46,7 +43,8 @@ for t in "${targets[@]}"; do
   limit=(-max_total_time="$seconds")
   [ -n "$runs" ] && limit=(-runs="$runs")
   # shellcheck disable=SC2046
-  if ! "$build_dir/fuzz/$t" "${limit[@]}" -timeout=10 -rss_limit_mb=4096 -print_final_stats=1 \
+  # A fixed seed (MOTOMU_FUZZ_SEED, default 1): the same mutations on every machine.
+  if ! "$build_dir/fuzz/$t" "${limit[@]}" -seed="${MOTOMU_FUZZ_SEED:-1}" -timeout=10 -rss_limit_mb=4096 -print_final_stats=1 \
       -artifact_prefix="$artifacts" "$corpus" $(seeds_for "$t") 2>"$build_dir/$t.log"; then
     echo "fuzz: $t FOUND A PROBLEM (inputs in $artifacts, log $build_dir/$t.log)" >&2
     tail -40 "$build_dir/$t.log" >&2

@@ -12,3 +12,7 @@ fusion:
   min_confidence: 0.9       # posterior a classifier window needs to count
   sigma: 0.2                # std of the prior
   confirm_windows: 2        # consecutive counting windows of a new class (25 ms apart)
+  # While the tyres are unexcited the class prior is the answer (restated at every confirming
+  # window, status hold), until the filtered |a_x| / (g prior) reaches `below`; dry is not held
+  # (a road that looks dry can be oily or sandy). below: 0 switches the hold off.
+  hold: {below: 0.5, tau_s: 0.2, classes: {dry: false, damp: true, wet: true, ponding: true}}

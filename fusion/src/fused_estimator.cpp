@@ -4,6 +4,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <stdexcept>
@@ -27,6 +28,15 @@ void FusionOptions::validate() const {
   }
   if (!(sigma > 0.0 && sigma <= 3.0)) throw std::invalid_argument("sigma must be in (0, 3]");
   if (confirm_windows < 1) throw std::invalid_argument("confirm_windows must be >= 1");
+  if (!(hold.below >= 0.0 && hold.below <= 1.0)) {
+    throw std::invalid_argument("hold.below must be in [0, 1]");
+  }
+  if (!(hold.tau_s > 0.0 && hold.tau_s <= 10.0)) {
+    throw std::invalid_argument("hold.tau_s must be in (0, 10]");
+  }
+  if (!(hold.gravity > 0.0 && hold.gravity < 100.0)) {
+    throw std::invalid_argument("hold.gravity must be in (0, 100)");
+  }
 }
 
 FusedEstimator::FusedEstimator(std::unique_ptr<Estimator> inner, FusionOptions options,
@@ -34,6 +44,46 @@ FusedEstimator::FusedEstimator(std::unique_ptr<Estimator> inner, FusionOptions o
     : inner_(std::move(inner)), options_(std::move(options)), model_(std::move(classifier_model)) {
   if (!inner_) throw std::invalid_argument("FusedEstimator: no inner estimator");
   options_.validate();
+}
+
+Estimate FusedEstimator::update(const Sample& sample) {
+  // Excitation of the hold: first-order low-pass of |a_x| (clipped at 2 g so that a spike
+  // cannot open the hold), sample-time aware; missing a_x or time leaves it.
+  if (std::isfinite(sample.ax) && std::isfinite(sample.t)) {
+    const double a = std::min(std::abs(sample.ax), 2.0 * options_.hold.gravity);
+    if (!have_sample_) {
+      ax_filtered_ = a;
+    } else {
+      const double dt = std::clamp(sample.t - last_t_, 0.0, options_.hold.tau_s);
+      ax_filtered_ += dt / options_.hold.tau_s * (a - ax_filtered_);
+    }
+    have_sample_ = true;
+    last_t_ = sample.t;
+    if (condition_ != wetness::RoadClass::kUnknown && excitation() >= options_.hold.below) {
+      excited_ = true;
+    }
+  }
+  Estimate e = inner_->update(sample);
+  if (holding()) {
+    // The inner estimator runs on (restated at every confirming window); the answer is the
+    // class's prior until the tyres are excited.
+    e.mu_max = options_.prior[static_cast<std::size_t>(condition_)];
+    e.mu_sigma = options_.sigma;
+    if (e.status == EstimateStatus::kOk) e.status = EstimateStatus::kHold;
+  }
+  return e;
+}
+
+bool FusedEstimator::holding() const {
+  return condition_ != wetness::RoadClass::kUnknown &&
+         options_.hold.classes[static_cast<std::size_t>(condition_)] && !excited_ &&
+         options_.hold.below > 0.0;
+}
+
+double FusedEstimator::excitation() const {
+  if (condition_ == wetness::RoadClass::kUnknown) return 0.0;
+  return ax_filtered_ /
+         (options_.hold.gravity * options_.prior[static_cast<std::size_t>(condition_)]);
 }
 
 bool FusedEstimator::observe(const wetness::WetnessEstimate& w) {
@@ -50,7 +100,11 @@ bool FusedEstimator::observe(double t, int road_class, double confidence) {
   const auto c = static_cast<wetness::RoadClass>(road_class);
   if (c == condition_) {
     count_ = 0;
-    return false;
+    // Still the same road and the tyres not yet excited: the prior is the better knowledge.
+    if (!holding()) return false;
+    inner_->inform(t, options_.prior[static_cast<std::size_t>(road_class)], options_.sigma);
+    ++restates_;
+    return true;
   }
   if (c != candidate_) {
     candidate_ = c;
@@ -59,6 +113,7 @@ bool FusedEstimator::observe(double t, int road_class, double confidence) {
   if (++count_ < options_.confirm_windows) return false;
   condition_ = c;
   count_ = 0;
+  excited_ = false;
   inner_->inform(t, options_.prior[static_cast<std::size_t>(road_class)], options_.sigma);
   ++informs_;
   return true;
@@ -139,6 +194,24 @@ std::unique_ptr<Estimator> buildFused(const ConfigMap& config, const EstimatorRe
   o.min_confidence = f.number("min_confidence", o.min_confidence, 1e-6, 1.0);
   o.sigma = f.number("sigma", o.sigma, 1e-6, 3.0);
   o.confirm_windows = f.integer("confirm_windows", o.confirm_windows, 1, 1000);
+  if (f.has("hold")) {
+    const ConfigMap h = f.map("hold");
+    o.hold.below = h.number("below", o.hold.below, 0.0, 1.0);
+    o.hold.tau_s = h.number("tau_s", o.hold.tau_s, 1e-3, 10.0);
+    if (h.has("classes")) {
+      const ConfigMap cl = h.map("classes");
+      for (std::size_t c = 0; c < o.hold.classes.size(); ++c) {
+        const char* key = wetness::toString(static_cast<wetness::RoadClass>(c));
+        o.hold.classes[c] = cl.boolean(key, o.hold.classes[c]);
+      }
+      cl.finish();
+    } else {
+      h.allow("classes");
+    }
+    h.finish();
+  } else {
+    f.allow("hold");
+  }
   f.finish();
   config.finish();
   wetness::WetnessModel model = wetness::WetnessModel::fromYamlFile(o.classifier);

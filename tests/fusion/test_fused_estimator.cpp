@@ -104,11 +104,121 @@ TEST(FusedEstimator, ConfidentConfirmedChangeInformsWithTheClassPrior) {
   EXPECT_EQ(f.condition(), RoadClass::kWet);
 }
 
+/// n samples at 1 kHz from t0 with acceleration ax; returns the time after the last.
+double feed(fusion::FusedEstimator& f, double t0, int n, double ax) {
+  for (int k = 0; k < n; ++k) {
+    Sample s;
+    s.t = t0 + 1e-3 * k;
+    s.ax = ax;
+    f.update(s);
+  }
+  return t0 + 1e-3 * n;
+}
+
+TEST(FusedEstimator, HoldRestatesThePriorUntilTheTyresAreExcited) {
+  Recorder* rec = nullptr;
+  fusion::FusedEstimator f = makeFused(&rec);  // prior wet 0.6, hold below 0.5, tau 0.2 s
+  const int dry = static_cast<int>(RoadClass::kDry), wet = static_cast<int>(RoadClass::kWet),
+            ponding = static_cast<int>(RoadClass::kPonding);
+  const double g = f.options().hold.gravity;
+  double t = feed(f, 0.0, 100, 0.0);
+  EXPECT_FALSE(f.observe(t, wet, 0.99));
+  EXPECT_TRUE(f.observe(t, wet, 0.99));  // confirmed: informs
+  EXPECT_EQ(f.informs(), 1);
+  // Unexcited (u = 0.2 of the prior): the estimate the inner drifted to is replaced by the prior.
+  t = feed(f, t, 1000, 0.2 * g * 0.6);
+  EXPECT_NEAR(f.excitation(), 0.2, 2e-3);  // 1 s = 5 tau of the low-pass
+  EXPECT_FALSE(f.excited());
+  rec->mu = 0.3;
+  EXPECT_TRUE(f.observe(t, wet, 0.99));
+  EXPECT_DOUBLE_EQ(rec->mu, 0.6);
+  EXPECT_DOUBLE_EQ(rec->times.back(), t);
+  EXPECT_EQ(f.restates(), 1);
+  EXPECT_EQ(f.informs(), 1);
+  // While held the answer is the prior, whatever the inner estimate, flagged as hold.
+  rec->mu = 0.3;
+  EXPECT_TRUE(f.holding());
+  const Estimate held = f.update(Sample{t});
+  EXPECT_DOUBLE_EQ(held.mu_max, 0.6);
+  EXPECT_DOUBLE_EQ(held.mu_sigma, 0.2);
+  EXPECT_EQ(held.status, EstimateStatus::kHold);
+  // A not confident window of the same class does not restate.
+  rec->mu = 0.3;
+  EXPECT_FALSE(f.observe(t, wet, 0.5));
+  EXPECT_DOUBLE_EQ(rec->mu, 0.3);
+  // One spike of 500 m/s^2 is clipped at 2 g and low-passed: it does not open the hold.
+  t = feed(f, t, 1, 500.0);
+  t = feed(f, t, 10, 0.2 * g * 0.6);
+  EXPECT_FALSE(f.excited());
+  EXPECT_TRUE(f.observe(t, wet, 0.99));
+  // Excited (u -> 0.8): from now on the data own the estimate, also when unexcited again.
+  t = feed(f, t, 1000, 0.8 * g * 0.6);
+  EXPECT_TRUE(f.excited());
+  rec->mu = 0.45;
+  EXPECT_FALSE(f.holding());
+  EXPECT_DOUBLE_EQ(f.update(Sample{t}).mu_max, 0.45);
+  EXPECT_FALSE(f.observe(t, wet, 0.99));
+  t = feed(f, t, 2000, 0.0);
+  EXPECT_LT(f.excitation(), 0.01);
+  EXPECT_TRUE(f.excited());
+  EXPECT_FALSE(f.observe(t, wet, 0.99));
+  EXPECT_DOUBLE_EQ(rec->mu, 0.45);
+  // A new condition starts unexcited again and its prior is held.
+  EXPECT_FALSE(f.observe(t, ponding, 0.99));
+  EXPECT_TRUE(f.observe(t, ponding, 0.99));
+  EXPECT_FALSE(f.excited());
+  rec->mu = 0.2;
+  t = feed(f, t, 100, 0.0);
+  EXPECT_TRUE(f.observe(t, ponding, 0.99));
+  EXPECT_DOUBLE_EQ(rec->mu, 0.5);
+  // Dry is not held by default (a dry-looking road can be oily): no restating.
+  EXPECT_FALSE(f.observe(t, dry, 0.99));
+  EXPECT_TRUE(f.observe(t, dry, 0.99));
+  rec->mu = 0.4;
+  t = feed(f, t, 100, 0.0);
+  EXPECT_FALSE(f.observe(t, dry, 0.99));
+  EXPECT_DOUBLE_EQ(rec->mu, 0.4);
+  EXPECT_EQ(f.informs(), 3);
+}
+
+TEST(FusedEstimator, HoldCanBeSwitchedOffAndPerClass) {
+  const int dry = static_cast<int>(RoadClass::kDry), wet = static_cast<int>(RoadClass::kWet);
+  for (const bool off_by_threshold : {true, false}) {
+    auto inner = std::make_unique<Recorder>();
+    Recorder* rec = inner.get();
+    fusion::FusionOptions o;
+    o.prior = {1.0, 0.8, 0.6, 0.5};
+    if (off_by_threshold) {
+      o.hold.below = 0.0;
+    } else {
+      o.hold.classes = {true, false, false, false};
+    }
+    fusion::FusedEstimator f(std::move(inner), o,
+                             wetness::WetnessModel::fromYamlFile(std::string(MOTOMU_DATA_DIR) +
+                                                                 "/data/wetness/fender.yaml"));
+    f.observe(0.0, wet, 0.99);
+    EXPECT_TRUE(f.observe(0.0, wet, 0.99));
+    rec->mu = 0.3;
+    feed(f, 0.0, 100, 0.0);
+    EXPECT_FALSE(f.observe(0.1, wet, 0.99));
+    EXPECT_DOUBLE_EQ(rec->mu, 0.3);
+    if (!off_by_threshold) {  // dry held instead
+      f.observe(0.1, dry, 0.99);
+      EXPECT_TRUE(f.observe(0.1, dry, 0.99));
+      rec->mu = 0.3;
+      EXPECT_TRUE(f.observe(0.2, dry, 0.99));
+      EXPECT_DOUBLE_EQ(rec->mu, 1.0);
+    }
+  }
+}
+
 TEST(FusedEstimator, ConfigReaderIsStrictAndNamesTheKey) {
   const EstimatorRegistry r = registry();
   const std::string good = tempPath("fused.yaml");
-  std::ofstream(good) << "type: fused\nname: ekf+wet\ninner: ekf\n"
-                         "fusion: {prior: {dry: 1.1, wet: 0.6}, min_confidence: 0.8, sigma: 0.1}\n";
+  std::ofstream(good)
+      << "type: fused\nname: ekf+wet\ninner: ekf\n"
+         "fusion: {prior: {dry: 1.1, wet: 0.6}, min_confidence: 0.8, sigma: 0.1,\n"
+         "  hold: {below: 0.4, tau_s: 0.5, classes: {dry: true, ponding: false}}}\n";
   auto est = r.buildFromFile(good);
   auto* f = dynamic_cast<fusion::FusedEstimator*>(est.get());
   ASSERT_NE(f, nullptr);
@@ -116,6 +226,11 @@ TEST(FusedEstimator, ConfigReaderIsStrictAndNamesTheKey) {
   EXPECT_DOUBLE_EQ(f->options().prior[2], 0.6);
   EXPECT_DOUBLE_EQ(f->options().prior[1], fusion::FusionOptions{}.prior[1]);
   EXPECT_EQ(f->inner().name(), "ekf");
+  EXPECT_DOUBLE_EQ(f->options().hold.below, 0.4);
+  EXPECT_DOUBLE_EQ(f->options().hold.tau_s, 0.5);
+  EXPECT_TRUE(f->options().hold.classes[0]);
+  EXPECT_TRUE(f->options().hold.classes[2]);  // default kept
+  EXPECT_FALSE(f->options().hold.classes[3]);
   struct Case {
     const char* yaml;
     const char* key;
@@ -128,6 +243,13 @@ TEST(FusedEstimator, ConfigReaderIsStrictAndNamesTheKey) {
         Case{"type: fused\nfusion: {}\n", "inner"},
         Case{"type: fused\ninner: {type: fused, inner: ekf}\n", "inner"},
         Case{"type: fused\ninner: ekf\nfusoin: {}\n", "fusoin"},
+        Case{"type: fused\ninner: ekf\nfusion: {hold: {below: 1.5}}\n", "fusion.hold.below"},
+        Case{"type: fused\ninner: ekf\nfusion: {hold: {tau_s: 0}}\n", "fusion.hold.tau_s"},
+        Case{"type: fused\ninner: ekf\nfusion: {hold: {classes: {slush: true}}}\n",
+             "fusion.hold.classes.slush"},
+        Case{"type: fused\ninner: ekf\nfusion: {hold: {classes: {wet: 3}}}\n",
+             "fusion.hold.classes.wet"},
+        Case{"type: fused\ninner: ekf\nfusion: {hold: {bellow: 0.3}}\n", "fusion.hold.bellow"},
         Case{"type: fused\ninner: {type: ekf, options: {q_mu: -1}}\n", "inner.options.q_mu"}}) {
     const std::string path = tempPath("bad_fused.yaml");
     std::ofstream(path) << c.yaml;

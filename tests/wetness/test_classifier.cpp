@@ -12,6 +12,7 @@
 #include "motomu/wetness/classifier.hpp"
 #include "motomu/wetness/evaluation.hpp"
 #include "motomu/wetness/signal_model.hpp"
+#include "sanitizers.hpp"
 
 namespace mw = motomu::wetness;
 
@@ -177,6 +178,9 @@ TEST(WetnessClassifier, StreamingClassifierRejectsLowRatesAndFlagsLowSpeed) {
 }
 
 TEST(WetnessClassifier, MemoryStaysFlatOverALongSignal) {
+  if (motomu::test_support::kAddressSanitizer) {
+    GTEST_SKIP() << "resident memory under AddressSanitizer includes its quarantine";
+  }
   mw::WetnessModel m;
   m.classes[0] = {-80, 20, 2, 100};
   m.classes[2] = {-40, 30, 2, 100};

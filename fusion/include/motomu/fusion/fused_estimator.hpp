@@ -11,7 +11,19 @@
 /// (mu_max ~ N(prior[c], sigma^2), its old belief replaced), after which the effect-based
 /// estimator refines mu_max whenever the tyres are excited. A counting window of the current
 /// condition resets the count; non-counting windows leave it. The first confirmed class of a
-/// run also informs. Everything else (samples, estimates, statuses) is the inner estimator's.
+/// run also informs.
+///
+/// Hold: at low excitation the effect-based estimators cannot tell mu_max (their estimate
+/// drifts with the measurement noise), so while the tyres stay unexcited the sensor's
+/// condition is the better knowledge. For a held class (FusionHold::classes) every further
+/// counting window of the current condition restates the prior,
+///   inner.inform(t, prior[c], sigma),
+/// as long as the excitation since the condition was confirmed has stayed below `below`:
+///   u(t) = LP_tau(min(|a_x|, 2 g)) / (g prior[c]) < below   (first-order low-pass, time constant tau_s)
+/// (whole-bike utilisation of the prior; |a_x| <= g mu_max always), and the estimate is the
+/// prior itself (mu_max = prior[c], mu_sigma = sigma, status kHold where the inner said kOk).
+/// Once u reaches `below` the data own the estimate until the condition changes.
+/// Everything else (samples, states, other statuses) is the inner estimator's.
 
 #include <array>
 #include <memory>
@@ -28,6 +40,18 @@ class ConfigMap;
 
 namespace motomu::fusion {
 
+/// Holding a class's prior while the tyres are unexcited (YAML `fusion.hold`).
+struct FusionHold {
+  /// Excitation u (filtered |a_x| / (g prior)) below which a confirming window restates the
+  /// prior, in [0, 1]; 0 = never restate.
+  double below = 0.5;
+  double tau_s = 0.2;  ///< time constant of the |a_x| low-pass, s, in (0, 10]
+  /// The classes held (dry, damp, wet, ponding). Dry is not held by default: a road the sensor
+  /// sees as dry can still be oily or sandy, and the dry prior is the highest.
+  std::array<bool, wetness::kRoadClasses> classes{false, true, true, true};
+  double gravity = 9.81;  ///< m/s^2
+};
+
 /// Options of the fusion (YAML `fusion:` of a `type: fused` estimator file).
 struct FusionOptions {
   std::string classifier;  ///< trained wetness model file (resolved path; `classifier:`)
@@ -36,6 +60,7 @@ struct FusionOptions {
   double min_confidence = 0.9;  ///< a window counts from this posterior on, in (0, 1]
   double sigma = 0.15;          ///< std of the prior, > 0
   int confirm_windows = 2;      ///< consecutive counting windows of a new class, >= 1
+  FusionHold hold;              ///< restating the prior while unexcited
   /// @throws std::invalid_argument naming the field for a value out of range (prior in
   /// [0.01, 3], finite).
   void validate() const;
@@ -47,14 +72,16 @@ class FusedEstimator final : public Estimator {
   /// @throws std::invalid_argument if inner is null or the options are invalid.
   FusedEstimator(std::unique_ptr<Estimator> inner, FusionOptions options,
                  wetness::WetnessModel classifier_model);
-  Estimate update(const Sample& sample) override { return inner_->update(sample); }
+  /// The inner estimator's update; also follows the excitation for the hold.
+  Estimate update(const Sample& sample) override;
   std::string_view name() const override { return "fused"; }
   /// Passed on to the inner estimator.
   void inform(double t, double prior_mean, double prior_sigma) override {
     inner_->inform(t, prior_mean, prior_sigma);
   }
   /// One classifier window (wetness::StreamingClassifier output), in time order, before the
-  /// samples after w.t. Returns true when it informed the inner estimator.
+  /// samples after w.t. Returns true when it informed the inner estimator (a change or a
+  /// restated prior).
   bool observe(const wetness::WetnessEstimate& w);
   /// Same from the log columns: class (wetness::RoadClass as int, -1 or NaN = none) and
   /// confidence at time t.
@@ -66,7 +93,15 @@ class FusedEstimator final : public Estimator {
   const Estimator& inner() const { return *inner_; }
   /// The confirmed road condition (kUnknown before the first).
   wetness::RoadClass condition() const { return condition_; }
-  long informs() const { return informs_; }  ///< priors passed on so far
+  long informs() const { return informs_; }    ///< condition changes passed on so far
+  long restates() const { return restates_; }  ///< priors restated while unexcited so far
+  /// The excitation u of the hold (filtered |a_x| / (g prior of the condition)); 0 before a
+  /// condition is confirmed.
+  double excitation() const;
+  /// Whether u has reached hold.below since the condition was confirmed.
+  bool excited() const { return excited_; }
+  /// Whether the estimate is the held prior (a held class, not yet excited, hold on).
+  bool holding() const;
 
  private:
   std::unique_ptr<Estimator> inner_;
@@ -76,13 +111,19 @@ class FusedEstimator final : public Estimator {
   wetness::RoadClass candidate_ = wetness::RoadClass::kUnknown;
   int count_ = 0;
   long informs_ = 0;
+  long restates_ = 0;
+  double ax_filtered_ = 0.0;  ///< LP_tau(min(|a_x|, 2 g)), m/s^2
+  double last_t_ = 0.0;
+  bool have_sample_ = false;
+  bool excited_ = false;
 };
 
 /// Reads a `type: fused` config: `name`, `inner` (an estimator name -> the shipped
 /// benchmarks/estimators/NAME.yaml, a path ending in .yaml relative to the file,
 /// {use: NAME, model: {...}, options: {...}} (the shipped file, those keys replaced), or an
 /// inline estimator config mapping; not itself fused) and `fusion: {classifier, prior: {dry, damp,
-/// wet, ponding}, min_confidence, sigma, confirm_windows}`. Strict; errors name file, line,
+/// wet, ponding}, min_confidence, sigma, confirm_windows, hold: {below, tau_s, classes: {dry, damp,
+/// wet, ponding}}}`. Strict; errors name file, line,
 /// key. @throws InputError.
 std::unique_ptr<Estimator> buildFused(const ConfigMap& config, const EstimatorRegistry& registry);
 
