@@ -59,7 +59,8 @@ Estimate FusedEstimator::update(const Sample& sample) {
     }
     have_sample_ = true;
     last_t_ = sample.t;
-    if (condition_ != wetness::RoadClass::kUnknown && excitation() >= options_.hold.below) {
+    if (!excited_ && condition_ != wetness::RoadClass::kUnknown &&
+        excitation() >= options_.hold.below) {
       excited_ = true;
     }
   }
