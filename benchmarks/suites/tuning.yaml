@@ -32,3 +32,6 @@ tuning:
     ekf-paper: [q_mu, q_omega, sigma_ax, sigma_omega1, sigma_omega2]
     ekf: [q_mu, q_omega, sigma_ax, sigma_omega1, sigma_omega2]
     mhe: [q_mu, q_omega, sigma_ax, sigma_omega1, sigma_omega2]
+# The results of docs/tuning.md were measured with every estimator modelling the sport tourer
+# (its config's bike) on the touring-bike scenarios too: kept so they reproduce.
+estimator_bike: estimator

@@ -168,14 +168,15 @@ ConfigMap innerConfig(const ConfigMap& config) {
 
 }  // namespace
 
-std::unique_ptr<Estimator> buildFused(const ConfigMap& config, const EstimatorRegistry& registry) {
+std::unique_ptr<Estimator> buildFused(const ConfigMap& config, const EstimatorRegistry& registry,
+                                      const BuildContext& context) {
   config.string("type");
   config.string("name", "fused");
   const ConfigMap inner_config = innerConfig(config);
   if (inner_config.has("type") && inner_config.string("type") == "fused") {
     config.fail("inner", "the inner estimator of a fused estimator cannot be fused itself");
   }
-  std::unique_ptr<Estimator> inner = registry.build(inner_config);
+  std::unique_ptr<Estimator> inner = registry.build(inner_config, context);
   const ConfigMap f = config.map("fusion");
   FusionOptions o;
   o.classifier = f.path("classifier", dataPath("data/wetness/fender.yaml"));
@@ -222,7 +223,9 @@ std::unique_ptr<Estimator> buildFused(const ConfigMap& config, const EstimatorRe
 void registerEstimators(EstimatorRegistry& registry) {
   registry.addComposite(
       "fused",
-      [](const ConfigMap& config, const EstimatorRegistry& r) { return buildFused(config, r); },
+      [](const ConfigMap& config, const EstimatorRegistry& r, const BuildContext& context) {
+        return buildFused(config, r, context);
+      },
       // A fused estimator costs and runs as its inner one (fusion adds one window per 25 ms).
       [](const ConfigMap& config, const EstimatorRegistry& r) {
         return r.traits(innerConfig(config));

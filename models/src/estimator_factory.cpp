@@ -30,9 +30,10 @@ EstimatorModel EstimatorModel::defaults() {
   return fromConfig(ConfigMap(YAML::Node(), "<defaults>"));
 }
 
-EstimatorModel EstimatorModel::fromConfig(const ConfigMap& map) {
+EstimatorModel EstimatorModel::fromConfig(const ConfigMap& map, const std::string& default_bike) {
   EstimatorModel model;
-  const std::string bike_path = map.path("bike", dataPath("data/bikes/sport_tourer.yaml"));
+  const std::string bike_path = map.path(
+      "bike", default_bike.empty() ? dataPath("data/bikes/sport_tourer.yaml") : default_bike);
   model.bike = BikeParameters::fromYamlFile(bike_path);
   const std::string front_path =
       map.path("front_tyre", dataPath("data/tyres/front_120_70_ZR17.tir"));
@@ -105,17 +106,20 @@ std::vector<std::string> EstimatorRegistry::types() const {
   return out;
 }
 
-std::unique_ptr<Estimator> EstimatorRegistry::build(const ConfigMap& config) const {
+std::unique_ptr<Estimator> EstimatorRegistry::build(const ConfigMap& config,
+                                                    const BuildContext& context) const {
   std::string known;
   for (const std::string& k : types()) known += (known.empty() ? "" : ", ") + k;
   const std::string type = config.string("type");
-  if (auto c = composites_.find(type); c != composites_.end()) return c->second(config, *this);
+  if (auto c = composites_.find(type); c != composites_.end()) {
+    return c->second(config, *this, context);
+  }
   auto it = builders_.find(type);
   if (it == builders_.end()) {
     config.fail("type", "unknown estimator type '" + type + "' (known: " + known + ")");
   }
   config.string("name", type);
-  const EstimatorModel model = EstimatorModel::fromConfig(config.map("model"));
+  const EstimatorModel model = EstimatorModel::fromConfig(config.map("model"), context.bike_file);
   const ConfigMap options = config.map("options");
   config.finish();
   auto estimator = it->second(model, options);

@@ -15,6 +15,7 @@
 #include "motomu/ekf/register.hpp"
 #include "motomu/fusion/fused_estimator.hpp"
 #include "motomu/fusion/road_signal.hpp"
+#include "motomu/models/config.hpp"
 #include "motomu/models/error.hpp"
 #include "motomu/models/surface.hpp"
 
@@ -260,6 +261,47 @@ TEST(FusedEstimator, ConfigReaderIsStrictAndNamesTheKey) {
       EXPECT_NE(std::string(e.what()).find(c.key), std::string::npos) << e.what();
     }
   }
+}
+
+/// The same samples through two estimators: every mu_max equal, or not.
+bool sameEstimates(Estimator& a, Estimator& b) {
+  bool same = true;
+  for (int i = 0; i < 2000; ++i) {
+    Sample s;
+    s.t = 0.001 * i;
+    s.ax = -4.0;
+    s.omega1 = (20.0 - 4.0 * s.t) / 0.30;
+    s.omega2 = (20.0 - 4.0 * s.t) / 0.31;
+    s.T1 = 400.0;
+    s.T2 = 0.0;
+    const double ma = a.update(s).mu_max, mb = b.update(s).mu_max;
+    EXPECT_TRUE(std::isfinite(ma) && std::isfinite(mb));
+    if (ma != mb) same = false;
+  }
+  return same;
+}
+
+TEST(FusedEstimator, BuildContextBikeReachesTheInnerEstimator) {
+  const EstimatorRegistry r = registry();
+  const std::string touring = std::string(MOTOMU_DATA_DIR) + "/data/bikes/touring.yaml";
+  const std::string sport = std::string(MOTOMU_DATA_DIR) + "/data/bikes/sport_tourer.yaml";
+  auto config = [](const std::string& inner) {
+    return ConfigMap(YAML::Load("{type: fused, inner: " + inner + "}"), "<test>");
+  };
+  BuildContext on_touring;
+  on_touring.bike_file = touring;
+  // The context's bike is the inner estimator's model bike ...
+  auto by_context = r.build(config("ekf"), on_touring);
+  auto by_config = r.build(config("{use: ekf, model: {bike: " + touring + "}}"));
+  EXPECT_TRUE(sameEstimates(*by_context, *by_config));
+  // ... which is not the default one ...
+  auto by_default = r.build(config("ekf"));
+  auto by_context2 = r.build(config("ekf"), on_touring);
+  EXPECT_FALSE(sameEstimates(*by_default, *by_context2));
+  // ... unless the config names a bike: that wins.
+  auto named = r.build(config("{use: ekf, model: {bike: " + sport + "}}"), on_touring);
+  auto by_default2 = r.build(config("ekf"));
+  EXPECT_TRUE(sameEstimates(*named, *by_default2));
 }
 
 TEST(RoadSignal, WetPatchIsSeenAndOilIsNot) {

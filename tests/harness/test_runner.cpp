@@ -185,6 +185,42 @@ TEST(Runner, JobsOneAndTwoGiveIdenticalResults) {
   fs::remove_all(d2);
 }
 
+TEST(Runner, EstimatorsModelTheScenariosBikeUnlessToldOtherwise) {
+  const std::string data = MOTOMU_DATA_DIR;
+  const fs::path dir = tempDir("bike");
+  fs::create_directories(dir);
+  auto run = [&](const std::string& name, const std::string& bike_key,
+                 const std::string& estimator) {
+    const fs::path file = dir / (name + ".yaml");
+    std::ofstream(file) << "name: " << name << "\nscenarios: " << data
+                        << "/benchmarks/scenarios/paper_sawtooth_touring.yaml\n"
+                        << "estimators: [" << estimator << "]\n"
+                        << "sweep: [0.8]\nreference_excitation: 0.8\nseeds: 1\n"
+                        << "duration_s: 14\ntrace_rate_hz: 50\n"
+                        << bike_key;
+    RunOptions o;
+    o.figures = false;
+    o.jobs = 1;
+    o.out_dir = (dir / name).string();
+    const RunOutput r = runSuite(Suite::fromFile(file.string()), o);
+    for (const auto& c : r.results) EXPECT_TRUE(c.ok) << c.message;
+    return std::make_pair(r.summary, readFile(dir / name / "traces/ekf.csv"));
+  };
+  const auto by_scenario = run("scenario", "", "ekf");
+  const auto by_config = run("config", "estimator_bike: estimator\n", "ekf");
+  const auto named =
+      run("named", "estimator_bike: estimator\n",
+          "{use: ekf, name: ekf, model: {bike: " + data + "/data/bikes/touring.yaml}}");
+  EXPECT_EQ(by_scenario.first["settings"]["estimator_bike"], "scenario");
+  EXPECT_EQ(by_config.first["settings"]["estimator_bike"], "estimator");
+  ASSERT_GT(by_scenario.second.size(), 1000u);
+  // The touring scenario's bike is the estimator's, as if its config named it ...
+  EXPECT_EQ(by_scenario.second, named.second);
+  // ... and not the config's default bike (the sport tourer).
+  EXPECT_NE(by_scenario.second, by_config.second);
+  fs::remove_all(dir);
+}
+
 TEST(Runner, ShardsMergeToTheSameOutputs) {
   const Suite suite = smokeSuite();
   const fs::path whole = tempDir("whole"), s1 = tempDir("shard1"), s2 = tempDir("shard2"),

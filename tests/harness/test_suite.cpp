@@ -60,7 +60,12 @@ TEST(Suite, ShippedPaperSuite) {
   EXPECT_DOUBLE_EQ(s.metrics.band, 0.10);
   ASSERT_EQ(s.scenarios.size(), 1u);
   EXPECT_NE(s.scenarios[0].find("paper_sawtooth.yaml"), std::string::npos);
+  EXPECT_EQ(s.estimator_bike, EstimatorBike::kScenario);  // the default
   s.validateEstimators();
+  // The suites whose documented results modelled the sport tourer on every bike say so.
+  const Suite tuning =
+      Suite::fromFile(std::string(MOTOMU_DATA_DIR) + "/benchmarks/suites/tuning.yaml");
+  EXPECT_EQ(tuning.estimator_bike, EstimatorBike::kEstimator);
 }
 
 TEST(Suite, InlineEstimatorsAndRangeSweep) {
@@ -130,6 +135,11 @@ TEST(Suite, BadFilesNameFileLineAndKey) {
                 "empty_estimators.yaml:3: key 'estimators': expected a non-empty list of "
                 "estimator names or inline configs");
   EXPECT_NE(errorOf("no_such_file.yaml").find("cannot open file"), std::string::npos);
+  EXPECT_EQ(errorOf("bad_estimator_bike.yaml")
+                .rfind(kBroken + "bad_estimator_bike.yaml:5: key 'estimator_bike': ", 0),
+            0u)
+      << errorOf("bad_estimator_bike.yaml");
+  EXPECT_NE(errorOf("bad_estimator_bike.yaml").find("scenario"), std::string::npos);
 }
 
 TEST(Suite, BadEstimatorOptionsFailBeforeAnyCase) {

@@ -65,6 +65,7 @@ json RunInfo::toJson() const {
   j["rmse_skip_s"] = rmse_skip_s;
   j["required_fraction"] = required_fraction;
   j["trace_rate_hz"] = trace_rate_hz;
+  j["estimator_bike"] = estimator_bike;
   j["input_hashes"] = input_hashes;
   json tc = json::array();
   for (const auto& c : tyre_curves) {
@@ -109,6 +110,8 @@ RunInfo RunInfo::fromJson(const json& j) {
   r.rmse_skip_s = j.at("rmse_skip_s").get<double>();
   r.required_fraction = j.at("required_fraction").get<double>();
   r.trace_rate_hz = j.at("trace_rate_hz").get<double>();
+  // Shards written before the key existed modelled the estimator config's bike.
+  r.estimator_bike = j.value("estimator_bike", std::string("estimator"));
   if (j.contains("input_hashes")) {
     r.input_hashes = j.at("input_hashes").get<std::map<std::string, std::string>>();
   }

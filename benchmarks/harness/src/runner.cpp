@@ -275,6 +275,7 @@ SuiteRunner::SuiteRunner(const Suite& suite) : suite_(suite), cache_(new Cache) 
   info_.rmse_skip_s = suite.metrics.rmse_skip_s;
   info_.required_fraction = suite.required_fraction;
   info_.trace_rate_hz = suite.trace_rate_hz;
+  info_.estimator_bike = toString(suite.estimator_bike);
   info_.tyre_curves = tyreCurves(scenarios_.front(), info_.scenarios.front());
   std::set<std::string> inputs;
   if (!suite.file.empty()) inputs.insert(suite.file);
@@ -450,8 +451,12 @@ void SuiteRunner::replayCase(const CaseSpec& c, const CaseSpec& first, CaseResul
   }
   try {
     const EstimatorSpec& spec = suite_.estimators[c.estimator];
+    BuildContext context;
+    if (suite_.estimator_bike == EstimatorBike::kScenario) {
+      context.bike_file = scenarios_[first.scenario].bike_file;
+    }
     std::unique_ptr<Estimator> est =
-        estimatorRegistry().build(ConfigMap(spec.config, spec.file, spec.prefix));
+        estimatorRegistry().build(ConfigMap(spec.config, spec.file, spec.prefix), context);
     // A fused estimator on a road with water: the classifier's windows fed in time order.
     auto* fused = dynamic_cast<fusion::FusedEstimator*>(est.get());
     const std::vector<wetness::WetnessEstimate>* windows = nullptr;

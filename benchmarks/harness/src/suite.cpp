@@ -324,8 +324,16 @@ Suite Suite::fromFile(const std::string& path) {
   s.metrics.rmse_skip_s = map.number("rmse_skip_s", 1.0, 0.0, 1e4);
   s.required_fraction = map.number("required_fraction", 0.95, 0.01, 1.0);
   s.trace_rate_hz = map.number("trace_rate_hz", 100.0, 0.1, 1e5);
+  s.estimator_bike =
+      map.choice("estimator_bike", "scenario", {"scenario", "estimator"}) == "scenario"
+          ? EstimatorBike::kScenario
+          : EstimatorBike::kEstimator;
   map.finish();
   return s;
+}
+
+const char* toString(EstimatorBike bike) {
+  return bike == EstimatorBike::kScenario ? "scenario" : "estimator";
 }
 
 const char* toString(ScenarioRole role) {

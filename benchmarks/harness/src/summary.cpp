@@ -215,6 +215,7 @@ json settingsJson(const RunInfo& info) {
           {"band", info.band},
           {"rmse_skip_s", info.rmse_skip_s},
           {"required_fraction", info.required_fraction},
+          {"estimator_bike", info.estimator_bike},
           {"reference_excitation", info.excitations[info.reference_index]},
           {"sweep", std::vector<double>(info.excitations.begin(),
                                         info.excitations.begin() + info.sweep_size)},

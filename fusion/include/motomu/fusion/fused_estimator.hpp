@@ -123,9 +123,10 @@ class FusedEstimator final : public Estimator {
 /// {use: NAME, model: {...}, options: {...}} (the shipped file, those keys replaced), or an
 /// inline estimator config mapping; not itself fused) and `fusion: {classifier, prior: {dry, damp,
 /// wet, ponding}, min_confidence, sigma, confirm_windows, hold: {below, tau_s, classes: {dry, damp,
-/// wet, ponding}}}`. Strict; errors name file, line,
-/// key. @throws InputError.
-std::unique_ptr<Estimator> buildFused(const ConfigMap& config, const EstimatorRegistry& registry);
+/// wet, ponding}}}`. The inner estimator is built with `context` (e.g. the bike of a suite
+/// case). Strict; errors name file, line, key. @throws InputError.
+std::unique_ptr<Estimator> buildFused(const ConfigMap& config, const EstimatorRegistry& registry,
+                                      const BuildContext& context = {});
 
 /// Registers "fused" (a composite type: its inner estimator comes from `registry`).
 void registerEstimators(EstimatorRegistry& registry);

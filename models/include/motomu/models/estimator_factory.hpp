@@ -36,6 +36,14 @@ struct EstimatorTraits {
   double relative_cost = 1.0;
 };
 
+/// What the caller of EstimatorRegistry::build knows about the vehicle the estimator runs on.
+struct BuildContext {
+  /// The bike file of the vehicle (a suite case: its scenario's bike). When set, the model's
+  /// bike unless the config names one (`model.bike`); empty: the config's `model.bike` or the
+  /// shipped sport tourer.
+  std::string bike_file;
+};
+
 class EstimatorRegistry {
  public:
   using Builder =
@@ -46,9 +54,10 @@ class EstimatorRegistry {
            std::vector<NumericOption> numeric_options = {}, EstimatorTraits traits = {});
   /// A type built from the whole config node, e.g. a wrapper whose config names another
   /// estimator config (`type: fused`, `inner: ...`); the builder reads and finishes the node
-  /// itself (type and name included) and may build inner estimators with `registry`.
+  /// itself (type and name included) and may build inner estimators with `registry`, passing
+  /// `context` on.
   using CompositeBuilder = std::function<std::unique_ptr<Estimator>(
-      const ConfigMap& config, const EstimatorRegistry& registry)>;
+      const ConfigMap& config, const EstimatorRegistry& registry, const BuildContext& context)>;
   /// `traits_of` gives the traits of a composite config (e.g. those of its inner estimator).
   using CompositeTraits =
       std::function<EstimatorTraits(const ConfigMap& config, const EstimatorRegistry& registry)>;
@@ -61,8 +70,9 @@ class EstimatorRegistry {
   /// The numeric option keys of `type` with their valid ranges and scales (for tuners).
   /// @throws std::invalid_argument for an unregistered type.
   const std::vector<NumericOption>& numericOptions(const std::string& type) const;
-  /// Builds from a whole estimator config node (type/name/model/options). Throws InputError.
-  std::unique_ptr<Estimator> build(const ConfigMap& config) const;
+  /// Builds from a whole estimator config node (type/name/model/options); `context` supplies
+  /// what the config leaves out (the bike). Throws InputError.
+  std::unique_ptr<Estimator> build(const ConfigMap& config, const BuildContext& context = {}) const;
   /// Loads an estimator config file and builds it.
   std::unique_ptr<Estimator> buildFromFile(const std::string& path) const;
 

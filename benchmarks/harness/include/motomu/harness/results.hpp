@@ -49,6 +49,8 @@ struct RunInfo {
   int reference_index = 0;          ///< index of the reference excitation in excitations
   int seeds = 0;
   double band = 0.10, rmse_skip_s = 1.0, required_fraction = 0.95, trace_rate_hz = 100.0;
+  /// The suite's `estimator_bike` ("scenario" | "estimator"; shards without it: "estimator").
+  std::string estimator_bike = "scenario";
   std::vector<TyreCurve> tyre_curves;
   /// Content hash (FNV-1a 64, hex) of every input file, by absolute path: the suite, each
   /// scenario with its bike, tyre and torque files, each estimator config and the files it

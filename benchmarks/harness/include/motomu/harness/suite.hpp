@@ -35,6 +35,12 @@ struct EstimatorSpec {
 enum class ScenarioRole { kBoth, kTrain, kTest };
 const char* toString(ScenarioRole role);
 
+/// Which bike the estimators model in a suite's cases: each scenario's own bike file (unless an
+/// estimator config names `model.bike`), or what the estimator config says (default: the
+/// shipped sport tourer, whatever the scenario rides).
+enum class EstimatorBike { kScenario, kEstimator };
+const char* toString(EstimatorBike bike);
+
 /// Which part of a suite to run: everything (the suite's seeds on every scenario), the training
 /// part or the held-out test part.
 enum class SuitePart { kAll, kTrain, kTest };
@@ -73,7 +79,9 @@ struct Suite {
   MetricOptions metrics;               ///< band, rmse_skip_s
   double required_fraction = 0.95;     ///< for the excitation threshold
   double trace_rate_hz = 100.0;        ///< decimation of the exported reference traces
-  std::map<std::string, int> lines;    ///< line of each top-level key in `file` (for errors)
+  /// `estimator_bike: scenario | estimator` (default scenario).
+  EstimatorBike estimator_bike = EstimatorBike::kScenario;
+  std::map<std::string, int> lines;  ///< line of each top-level key in `file` (for errors)
 
   /// Line of top-level key `key` in `file`, 0 if absent.
   int lineOf(const std::string& key) const;

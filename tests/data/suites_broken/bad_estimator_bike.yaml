@@ -1,0 +1,5 @@
+name: broken
+scenarios: s.yaml
+estimators:
+  - {type: ekf, name: a}
+estimator_bike: plant
