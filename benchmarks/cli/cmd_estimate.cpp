@@ -89,14 +89,18 @@ int run(const Options& o) {
   const std::string tmp = o.out + ".tmp" + std::to_string(::getpid());
   std::FILE* out = std::fopen(tmp.c_str(), "w");
   if (!out) throw motomu::InputError(o.out, 0, "--out", "cannot open the output file");
-  // The header follows the first estimate: it tells whether stiffness columns follow.
+  // The header follows the first estimate: it tells whether stiffness and accelerometer
+  // offset columns follow.
   int stiffness_columns = -1;
-  const auto header = [&](int count) {
+  bool offset_columns = false;
+  const auto header = [&](int count, bool offset) {
     stiffness_columns = count;
-    std::fprintf(out, "t,mu_max,mu_sigma,vx,omega1,omega2,status,update_us%s\n",
+    offset_columns = offset;
+    std::fprintf(out, "t,mu_max,mu_sigma,vx,omega1,omega2,status,update_us%s%s\n",
                  count == 1   ? ",k,k_sigma,k_learned"
                  : count == 2 ? ",k1,k2,k1_sigma,k2_sigma,k_learned"
-                              : "");
+                              : "",
+                 offset ? ",ax_offset,ax_offset_sigma" : "");
   };
 
   std::array<long, kStatusCount> counts{};
@@ -114,7 +118,7 @@ int run(const Options& o) {
       if (fused) fused->observe(s.t, c.wet_class, c.wet_confidence);
     }
     last = estimator->update(s);
-    if (stiffness_columns < 0) header(last.stiffness_count);
+    if (stiffness_columns < 0) header(last.stiffness_count, last.ax_offset_estimated);
     std::fprintf(out, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%s,%.3f", last.t, last.mu_max,
                  last.mu_sigma, last.vx, last.omega1, last.omega2, motomu::toString(last.status),
                  last.update_us);
@@ -126,11 +130,12 @@ int run(const Options& o) {
                    last.stiffness_sigma[0], last.stiffness_sigma[1],
                    last.stiffness_learned ? 1 : 0);
     }
+    if (offset_columns) std::fprintf(out, ",%.17g,%.17g", last.ax_offset, last.ax_offset_sigma);
     std::fputc('\n', out);
     for (int i = 0; i < kStatusCount; ++i) counts[i] += last.status == kStatuses[i];
     update_us.push_back(last.update_us);
   }
-  if (stiffness_columns < 0) header(0);
+  if (stiffness_columns < 0) header(0, false);
   if (std::fclose(out) != 0 || std::rename(tmp.c_str(), o.out.c_str()) != 0) {
     std::remove(tmp.c_str());
     throw motomu::InputError(o.out, 0, "--out", "error while writing the output file");
@@ -162,6 +167,11 @@ int run(const Options& o) {
                                                 : " (not learned: the slip did not "
                                                   "visit the linear region enough)")
                       : "");
+    std::cout << line;
+  }
+  if (last.ax_offset_estimated) {
+    std::snprintf(line, sizeof line, "final      a_x offset = %.4f +- %.4f m/s^2\n", last.ax_offset,
+                  last.ax_offset_sigma);
     std::cout << line;
   }
   std::cout << "status    ";

@@ -41,3 +41,7 @@ options:
   # Loads F_zi from the previous step's measured a_x (paper form) | ground-force (m a_x + drag).
   loads: acceleration
   load_floor: 0.05          # each F_zi >= load_floor m g (lift-off is not modelled)
+  # Accelerometer offset b (a_x = dv_x/dt + b: zero-g offset + g sin(mounting pitch)):
+  # fixed (b = 0) | estimate (a state with prior std sigma0 [m/s^2] and random walk q
+  # [(m/s^2)^2/s]; the loads then use a_x - b). Not the road grade (docs/ekf.md).
+  ax_offset: {mode: fixed, sigma0: 0.3, q: 1.0e-4}

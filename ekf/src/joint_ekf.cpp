@@ -9,8 +9,8 @@
 
 namespace motomu::ekf {
 
-template <int NK>
-JointEkfT<NK>::JointEkfT(const EstimatorModel& model, const EkfOptions& options)
+template <int NK, AxOffsetMode AX>
+JointEkfT<NK, AX>::JointEkfT(const EstimatorModel& model, const EkfOptions& options)
     : Base(model, options, EkfVariant::kJoint),
       model_(FrictionModel(model, options.modelSettings()), options.slip_stiffness.bounds()) {
   if (options.slip_stiffness.count() != NK) {
@@ -18,10 +18,16 @@ JointEkfT<NK>::JointEkfT(const EstimatorModel& model, const EkfOptions& options)
                                 std::to_string(options.slip_stiffness.count()) +
                                 " stiffness states, this filter has " + std::to_string(NK));
   }
+  if (options.ax_offset.mode != AX) {
+    throw std::invalid_argument("JointEkfT: the ax_offset mode differs from this filter's");
+  }
   auto& f = this->filter_;
   const EkfOptions& o = this->options_;
   f.q_density.setZero();
   f.q_density.template head<joint::kN>() << o.q_vx, o.q_omega, o.q_omega, o.q_mu;
+  if constexpr (AX == AxOffsetMode::kEstimate) {
+    f.q_density(JointModelT<NK, AX>::kOffsetIndex) = o.ax_offset.q;
+  }
   f.r.setZero();
   f.r(joint::kAx, joint::kAx) = o.sigma_ax * o.sigma_ax;
   f.r(joint::kOmega1Meas, joint::kOmega1Meas) = o.sigma_omega1 * o.sigma_omega1;
@@ -29,16 +35,16 @@ JointEkfT<NK>::JointEkfT(const EstimatorModel& model, const EkfOptions& options)
   f.plausible << o.ax_limit, o.omega_limit, o.omega_limit;
 }
 
-template <int NK>
-void JointEkfT<NK>::initialise(const Sample& s) {
+template <int NK, AxOffsetMode AX>
+void JointEkfT<NK, AX>::initialise(const Sample& s) {
   const EkfOptions& o = this->options_;
   const BikeParameters& bike = this->bike_;
   const double v0 = initialSpeed(s, bike);
   this->initialiseTorques(s);
-  typename JointModelT<NK>::template StateT<double> x;
+  typename JointModelT<NK, AX>::template StateT<double> x;
   x.template head<joint::kN>() << v0, plausibleOmega(s.omega1) ? s.omega1 : v0 / bike.radius_front,
       plausibleOmega(s.omega2) ? s.omega2 : v0 / bike.radius_rear, o.mu0;
-  typename FrictionFilter<JointModelT<NK>>::Cov p;
+  typename FrictionFilter<JointModelT<NK, AX>>::Cov p;
   p.setZero();
   const double sw = o.omega_sigma0 * o.omega_sigma0;
   p.diagonal().template head<joint::kN>() << o.vx_sigma0 * o.vx_sigma0, sw, sw,
@@ -51,26 +57,46 @@ void JointEkfT<NK>::initialise(const Sample& s) {
     x(joint::kStiffness + i) = s0;
     p(joint::kStiffness + i, joint::kStiffness + i) = sd * sd;
   }
+  if constexpr (AX == AxOffsetMode::kEstimate) {
+    constexpr int b = JointModelT<NK, AX>::kOffsetIndex;
+    x(b) = 0.0;
+    p(b, b) = o.ax_offset.sigma0 * o.ax_offset.sigma0;
+  }
   this->startFilter(s, x, p);
 }
 
-template <int NK>
-double JointEkfT<NK>::stiffness(int i) const {
+template <int NK, AxOffsetMode AX>
+double JointEkfT<NK, AX>::stiffness(int i) const {
   if (NK == 0) return 1.0;
   return model_.stiffnessBounds().scale(
       this->filter_.ekf.x(joint::kStiffness + std::min(i, NK - 1)));
 }
 
-template <int NK>
-double JointEkfT<NK>::stiffnessSigma(int i) const {
+template <int NK, AxOffsetMode AX>
+double JointEkfT<NK, AX>::stiffnessSigma(int i) const {
   if (NK == 0) return 0.0;
   const int j = joint::kStiffness + std::min(i, NK - 1);
   const double var = std::max(this->filter_.ekf.P(j, j), 0.0);
   return model_.stiffnessBounds().slope(this->filter_.ekf.x(j)) * std::sqrt(var);
 }
 
-template <int NK>
-void JointEkfT<NK>::wheelSpeeds(Estimate* e) const {
+template <int NK, AxOffsetMode AX>
+double JointEkfT<NK, AX>::axOffset() const {
+  return model_.offset(this->filter_.ekf.x);
+}
+
+template <int NK, AxOffsetMode AX>
+double JointEkfT<NK, AX>::axOffsetSigma() const {
+  if constexpr (AX == AxOffsetMode::kEstimate) {
+    constexpr int b = JointModelT<NK, AX>::kOffsetIndex;
+    return std::sqrt(std::max(this->filter_.ekf.P(b, b), 0.0));
+  } else {
+    return 0.0;
+  }
+}
+
+template <int NK, AxOffsetMode AX>
+void JointEkfT<NK, AX>::wheelSpeeds(Estimate* e) const {
   const auto& x = this->filter_.ekf.x;
   e->vx = x(joint::kVx);
   e->omega1 = x(joint::kOmega1);
@@ -83,10 +109,15 @@ void JointEkfT<NK>::wheelSpeeds(Estimate* e) const {
     learned = learned && e->stiffness_sigma[i] <= this->options_.slip_stiffness.learned_sigma;
   }
   e->stiffness_learned = learned;
+  if constexpr (AX == AxOffsetMode::kEstimate) {
+    e->ax_offset_estimated = true;
+    e->ax_offset = axOffset();
+    e->ax_offset_sigma = axOffsetSigma();
+  }
 }
 
-template <int NK>
-Estimate JointEkfT<NK>::update(const Sample& s) {
+template <int NK, AxOffsetMode AX>
+Estimate JointEkfT<NK, AX>::update(const Sample& s) {
   const auto start = std::chrono::steady_clock::now();
   typename Base::Interval iv;
   if (auto early = this->begin(s, start, &iv)) return *early;
@@ -107,9 +138,9 @@ Estimate JointEkfT<NK>::update(const Sample& s) {
     auto& x = filter_.ekf.x;
     auto& p = filter_.ekf.P;
     restartAfterGap(x, p, joint::kVx, joint::kMu, s, bike_, options_, dt, &counters_);
-    for (int i = 0; i < NK; ++i) {  // the stiffness keeps its value, its random walk over the gap
-      p(joint::kStiffness + i, joint::kStiffness + i) +=
-          filter_.q_density(joint::kStiffness + i) * dt;
+    // The stiffness and the offset keep their values, their random walks over the gap.
+    for (int i = joint::kStiffness; i < JointModelT<NK, AX>::kStates; ++i) {
+      p(i, i) += filter_.q_density(i) * dt;
     }
     const double w[2] = {s.omega1, s.omega2};
     const int idx[2] = {joint::kOmega1, joint::kOmega2};
@@ -124,7 +155,8 @@ Estimate JointEkfT<NK>::update(const Sample& s) {
   u.dt = dt;
   u.torques = {torques.t1, torques.t2};
   const double vx = filter_.ekf.x(joint::kVx);
-  u.op = model_.model().operatingPoint(this->inputs_.ax(), vx);
+  // Loads from the previous sample's a_x less the estimated offset (the specific force).
+  u.op = model_.model().operatingPoint(this->inputs_.ax() - model_.offset(filter_.ekf.x), vx);
   u.substeps = model_.model().substeps(dt, model_.slipRate(u, filter_.ekf.x, vx));
   // The stiffness coordinates' random walk: k's own density q mapped to s (dk/ds floored at
   // 2 % of the range, so the density stays finite close to a bound).
@@ -142,16 +174,16 @@ Estimate JointEkfT<NK>::update(const Sample& s) {
   const bool hold = standstill || locked || torque_unknown;
   if (hold) ++counters_.hold;
 
-  typename JointModelT<NK>::template MeasT<double> y;
+  typename JointModelT<NK, AX>::template MeasT<double> y;
   y << s.ax, s.omega1, s.omega2;
   // The stiffness learns in the linear region only (linear_utilisation); nearer the peak the
   // slip carries mu_max, and k is a consider state.
   const double utilisation =
       std::isfinite(s.ax) ? std::abs(s.ax) / (bike_.gravity * std::max(filter_.mu(), 1e-3)) : 1.0;
-  const int frozen_from = NK > 0 && utilisation > options_.slip_stiffness.linear_utilisation
-                              ? static_cast<int>(joint::kStiffness)
-                              : JointModelT<NK>::kStates;
-  const auto res = filter_.step(model_, u, y, hold, frozen_from);
+  const bool freeze_stiffness = NK > 0 && utilisation > options_.slip_stiffness.linear_utilisation;
+  const int frozen_from = freeze_stiffness ? static_cast<int>(joint::kStiffness) : 0;
+  const int frozen_to = freeze_stiffness ? static_cast<int>(joint::kStiffness) + NK : 0;
+  const auto res = filter_.step(model_, u, y, hold, frozen_from, frozen_to);
   this->afterStep(s, res, 1u << joint::kAx);
   if (res.report.gated & (1u << joint::kOmega1Meas)) ++counters_.gated_omega1;
   if (res.report.gated & (1u << joint::kOmega2Meas)) ++counters_.gated_omega2;
@@ -166,19 +198,31 @@ Estimate JointEkfT<NK>::update(const Sample& s) {
   return this->finish(s, status, detail, start);
 }
 
-template class JointEkfT<0>;
-template class JointEkfT<1>;
-template class JointEkfT<2>;
+template class JointEkfT<0, AxOffsetMode::kFixed>;
+template class JointEkfT<1, AxOffsetMode::kFixed>;
+template class JointEkfT<2, AxOffsetMode::kFixed>;
+template class JointEkfT<0, AxOffsetMode::kEstimate>;
+template class JointEkfT<1, AxOffsetMode::kEstimate>;
+template class JointEkfT<2, AxOffsetMode::kEstimate>;
 
-std::unique_ptr<Estimator> makeJointEkf(const EstimatorModel& model, const EkfOptions& options) {
+namespace {
+template <AxOffsetMode AX>
+std::unique_ptr<Estimator> makeJoint(const EstimatorModel& model, const EkfOptions& options) {
   switch (options.slip_stiffness.count()) {
     case 1:
-      return std::make_unique<JointEkfT<1>>(model, options);
+      return std::make_unique<JointEkfT<1, AX>>(model, options);
     case 2:
-      return std::make_unique<JointEkfT<2>>(model, options);
+      return std::make_unique<JointEkfT<2, AX>>(model, options);
     default:
-      return std::make_unique<JointEkfT<0>>(model, options);
+      return std::make_unique<JointEkfT<0, AX>>(model, options);
   }
+}
+}  // namespace
+
+std::unique_ptr<Estimator> makeJointEkf(const EstimatorModel& model, const EkfOptions& options) {
+  return options.ax_offset.mode == AxOffsetMode::kEstimate
+             ? makeJoint<AxOffsetMode::kEstimate>(model, options)
+             : makeJoint<AxOffsetMode::kFixed>(model, options);
 }
 
 }  // namespace motomu::ekf

@@ -43,6 +43,9 @@ std::vector<NumericOption> EkfOptions::numericOptions(EkfVariant variant) {
          motomu::numericOptions(slipStiffnessOptionTable(), "slip_stiffness.")) {
       all.push_back(o);
     }
+    for (const NumericOption& o : motomu::numericOptions(axOffsetOptionTable(), "ax_offset.")) {
+      all.push_back(o);
+    }
   }
   return all;
 }
@@ -59,6 +62,11 @@ std::optional<OptionViolation> EkfOptions::firstViolation(EkfVariant variant) co
     return OptionViolation{"slip_stiffness.mode",
                            "ekf-paper is the paper's filter and presumes the tyres' stiffness: "
                            "only 'fixed' (estimate it with ekf or mhe)"};
+  }
+  if (variant == EkfVariant::kSwitching && ax_offset.mode != AxOffsetMode::kFixed) {
+    return OptionViolation{"ax_offset.mode",
+                           "ekf-paper is the paper's filter: only 'fixed' (the joint ekf "
+                           "estimates the accelerometer offset)"};
   }
   return std::nullopt;
 }

@@ -85,6 +85,11 @@ std::optional<OptionViolation> MheOptions::firstViolation() const {
   if (!(load_floor > 0.0 && load_floor < 0.5)) {
     return OptionViolation{"load_floor", "must be in (0, 0.5)"};
   }
+  if (ax_offset.mode != AxOffsetMode::kFixed) {
+    return OptionViolation{"ax_offset.mode",
+                           "the MHE does not estimate the accelerometer offset: only 'fixed' "
+                           "(the joint ekf estimates it)"};
+  }
   try {
     ipopt.validate();
   } catch (const std::invalid_argument& e) {

@@ -57,10 +57,24 @@ const OptionTable<SlipStiffnessOptions>& slipStiffnessOptionTable() {
   return table;
 }
 
+const OptionTable<AxOffsetOptions>& axOffsetOptionTable() {
+  using O = AxOffsetOptions;
+  constexpr OptionScale kLog = OptionScale::kLog;
+  static const OptionTable<O> table = {
+      realOption<O>("sigma0", &O::sigma0, 1e-4, 10.0, kLog),
+      realOption<O>("q", &O::q, 1e-12, 10.0, kLog),
+  };
+  return table;
+}
+
 std::optional<OptionViolation> checkEstimatorOptions(const EstimatorOptions& o) {
   if (auto v = checkRanges(estimatorOptionTable(), o)) return v;
   if (auto v = checkRanges(slipStiffnessOptionTable(), o.slip_stiffness)) {
     v->key = "slip_stiffness." + v->key;
+    return v;
+  }
+  if (auto v = checkRanges(axOffsetOptionTable(), o.ax_offset)) {
+    v->key = "ax_offset." + v->key;
     return v;
   }
   if (!(o.mu_upper > o.mu_lower))
@@ -96,6 +110,18 @@ void readEstimatorOptions(const ConfigMap& map, EstimatorOptions* o) {
     k.finish();
   } else {
     map.allow("slip_stiffness");
+  }
+  if (map.has("ax_offset")) {
+    const ConfigMap a = map.map("ax_offset");
+    AxOffsetOptions& ao = o->ax_offset;
+    ao.mode = a.choice("mode", ao.mode == AxOffsetMode::kEstimate ? "estimate" : "fixed",
+                       {"fixed", "estimate"}) == "estimate"
+                  ? AxOffsetMode::kEstimate
+                  : AxOffsetMode::kFixed;
+    readOptions(a, axOffsetOptionTable(), &ao);
+    a.finish();
+  } else {
+    map.allow("ax_offset");
   }
 }
 

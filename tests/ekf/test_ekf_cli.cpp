@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -185,6 +186,34 @@ TEST_F(EstimateCli, StiffnessColumnsFollowTheEstimatedScales) {
     EXPECT_GE(k, 0.5);
     EXPECT_LE(k, 1.6);
   }
+}
+
+}  // namespace
+}  // namespace motomu
+
+namespace motomu {
+namespace {
+
+TEST_F(EstimateCli, OffsetColumnsFollowWhenTheOffsetIsEstimated) {
+  const std::string cfg = path("ekf_offset.yaml");
+  std::ofstream(cfg) << "type: ekf\noptions: {ax_offset: {mode: estimate}, slip_stiffness: "
+                        "{mode: estimate}}\n";
+  const std::string out = path("est_offset.csv");
+  const CommandResult r =
+      runCli("estimate --log " + path("log.csv") + " --config " + cfg + " --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.all();
+  EXPECT_NE(r.all().find("final      a_x offset ="), std::string::npos) << r.all();
+  const std::vector<std::string> lines = readLines(out);
+  ASSERT_EQ(lines.size(), samples_ + 1);
+  EXPECT_EQ(lines[0],
+            "t,mu_max,mu_sigma,vx,omega1,omega2,status,update_us,k,k_sigma,k_learned,ax_offset,"
+            "ax_offset_sigma");
+  std::stringstream ss(lines.back());
+  std::vector<std::string> f;
+  for (std::string field; std::getline(ss, field, ',');) f.push_back(field);
+  ASSERT_EQ(f.size(), 13u) << lines.back();
+  EXPECT_TRUE(std::isfinite(std::strtod(f[11].c_str(), nullptr))) << lines.back();
+  EXPECT_GT(std::strtod(f[12].c_str(), nullptr), 0.0) << lines.back();
 }
 
 }  // namespace

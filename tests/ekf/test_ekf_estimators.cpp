@@ -41,8 +41,16 @@ ConformanceCase ekfCase(const std::string& type) {
   return c;
 }
 
+/// The joint EKF with the accelerometer offset as a state.
+ConformanceCase offsetCase() {
+  ConformanceCase c = ekfCase("ekf");
+  c.name = "joint_ax_offset";
+  c.config_file = std::string(MOTOMU_TEST_DATA_DIR) + "/ekf/ekf_ax_offset.yaml";
+  return c;
+}
+
 INSTANTIATE_TEST_SUITE_P(Ekf, EstimatorConformance,
-                         ::testing::Values(ekfCase("ekf-paper"), ekfCase("ekf")),
+                         ::testing::Values(ekfCase("ekf-paper"), ekfCase("ekf"), offsetCase()),
                          conformanceCaseName);
 
 /// The paper_sawtooth log at e = 0.8 (seed 1), simulated once.

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "../common/derivative_check.hpp"
+#include "joint_model_check.hpp"
 #include "motomu/ekf/ekf_core.hpp"
 #include "motomu/ekf/friction_ekf.hpp"
 #include "motomu/ekf/models.hpp"
@@ -22,11 +23,7 @@
 namespace motomu::ekf {
 namespace {
 
-const EstimatorModel& model() {
-  static const EstimatorModel m =
-      EstimatorModel::fromConfig(ConfigMap(YAML::Load("simplified_mf: {}"), "<test>"));
-  return m;
-}
+const EstimatorModel& model() { return test::defaultModel(); }
 
 struct Point {
   std::string name;
@@ -54,7 +51,6 @@ template <int NK>
 void checkJointModel(const Point& p) {
   const BoundedScale kb{0.5, 1.6};
   const JointModelT<NK> jm(FrictionModel(model(), FrictionModelSettings{}), kb);
-  constexpr int N = JointModelT<NK>::kStates;
   typename JointModelT<NK>::template StateT<double> x;
   x.template head<4>() << p.vx, omegaFor(p.vx, p.kappa1, model().bike.radius_front, model().v_min),
       omegaFor(p.vx, p.kappa2, model().bike.radius_rear, model().v_min), p.mu;
@@ -68,34 +64,13 @@ void checkJointModel(const Point& p) {
   u.torques = {p.t1, p.t2};
   u.op = jm.model().operatingPoint(loadsFromAcceleration(model().bike, p.ax_prev));
   u.substeps = jm.model().substeps(u.dt, jm.slipRate(u, x, p.vx));
-  using V = Eigen::Matrix<double, N, 1>;
-  for (int which = 0; which < 2; ++which) {
-    Eigen::VectorXd value;
-    Eigen::MatrixXd jac;
-    if (which == 0) {
-      Eigen::Matrix<double, N, 1> v;
-      Eigen::Matrix<double, N, N> j;
-      valueAndJacobian<N, N>([&](const auto& s) { return jm.transition(s, u); }, x, &v, &j);
-      jac = j;
-    } else {
-      Eigen::Matrix<double, 3, 1> v;
-      Eigen::Matrix<double, 3, N> j;
-      valueAndJacobian<N, 3>([&](const auto& s) { return jm.measurement(s, u); }, x, &v, &j);
-      jac = j;
-    }
-    const auto g = [&](const Eigen::VectorXd& z) -> Eigen::VectorXd {
-      const V s = z;
-      if (which == 0) return jm.template transition<double>(s, u);
-      return jm.template measurement<double>(s, u);
-    };
-    const std::string what = p.name + (which == 0 ? " F" : " H") + " NK=" + std::to_string(NK);
-    test::expectJacobianMatchesDifferences(jac, g, Eigen::VectorXd(x), what, 5e-6);
-    if constexpr (NK > 0) {
-      // The stiffness column is not structurally zero where the slip is not (it is at zero
-      // slip: the force there is 0 whatever k).
-      if (which == 1 && (p.kappa1 != 0.0 || p.kappa2 != 0.0)) {
-        EXPECT_GT(jac.rightCols(NK).cwiseAbs().maxCoeff(), 0.0) << what;
-      }
+  const std::string what = p.name + " NK=" + std::to_string(NK);
+  const auto [f, h] = test::checkedJacobians(jm, x, u, what);
+  if constexpr (NK > 0) {
+    // The stiffness column is not structurally zero where the slip is not (it is at zero
+    // slip: the force there is 0 whatever k).
+    if (p.kappa1 != 0.0 || p.kappa2 != 0.0) {
+      EXPECT_GT(h.rightCols(NK).cwiseAbs().maxCoeff(), 0.0) << what;
     }
   }
 }

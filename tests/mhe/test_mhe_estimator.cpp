@@ -125,6 +125,9 @@ TEST(MheOptions, UnknownAndBadKeysAreInputErrorsNamingTheKey) {
   expectError("{mu_min: 0.5}", "mu_lower");  // the former name, refused with the new one
   expectError("{ipopt: {tol: 1e-2, acceptable_tol: 1e-3}}", "ipopt");
   expectError("{budget_ms: -1}", "budget_ms");
+  // The accelerometer offset is a joint-EKF state; the MHE says so instead of ignoring it.
+  expectError("{ax_offset: {mode: estimate}}", "ax_offset.mode");
+  expectError("{ax_offset: {q: 0}}", "ax_offset.q");
 }
 
 TEST(MheEstimator, SolvesOnlyAtNodesAndReportsIterations) {

@@ -193,12 +193,15 @@ class PaperEkf final : public FrictionEkfBase<SingleWheelModel> {
 /// [a_x, omega_1, omega_2], running through every phase. mu_max (and the stiffness) is held
 /// (status hold) below v_hold and while a wheel is locked or spinning (|kappa_meas| >
 /// lock_slip). The stiffness coordinate s has the random walk q / (dk/ds)^2 (k's own random
-/// walk is q); its prior is k = 1 with std sigma0.
-template <int NK>
-class JointEkfT final : public FrictionEkfBase<JointModelT<NK>> {
+/// walk is q); its prior is k = 1 with std sigma0. With AX = kEstimate the accelerometer
+/// offset b is the last state (prior 0 with std ax_offset.sigma0, random walk ax_offset.q),
+/// a_x = dv_x/dt + b, and the loads come from the previous sample's a_x - b.
+template <int NK, AxOffsetMode AX = AxOffsetMode::kFixed>
+class JointEkfT final : public FrictionEkfBase<JointModelT<NK, AX>> {
  public:
   /// @throws InputError for invalid options; std::invalid_argument if
-  /// options.slip_stiffness.count() != NK (makeJointEkf picks the right one).
+  /// options.slip_stiffness.count() != NK or options.ax_offset.mode != AX (makeJointEkf picks
+  /// the right one).
   JointEkfT(const EstimatorModel& model, const EkfOptions& options);
   Estimate update(const Sample& sample) override;
   std::string_view name() const override { return "ekf"; }
@@ -207,19 +210,23 @@ class JointEkfT final : public FrictionEkfBase<JointModelT<NK>> {
   /// when not estimated.
   double stiffness(int i) const;
   double stiffnessSigma(int i) const;
+  /// The accelerometer offset b (m/s^2) and its std, or 0 and 0 when not estimated.
+  double axOffset() const;
+  double axOffsetSigma() const;
 
  private:
-  using Base = FrictionEkfBase<JointModelT<NK>>;
+  using Base = FrictionEkfBase<JointModelT<NK, AX>>;
   void initialise(const Sample& s) override;
   void wheelSpeeds(Estimate* e) const override;
 
-  JointModelT<NK> model_;
+  JointModelT<NK, AX> model_;
 };
 
 /// The joint EKF with the presumed slip stiffness (four states).
 using JointEkf = JointEkfT<0>;
 
-/// The joint EKF for options.slip_stiffness (fixed, one shared k, or k per tyre).
+/// The joint EKF for options.slip_stiffness (fixed, one shared k, or k per tyre) and
+/// options.ax_offset (fixed or estimated).
 std::unique_ptr<Estimator> makeJointEkf(const EstimatorModel& model, const EkfOptions& options);
 
 }  // namespace motomu::ekf

@@ -231,7 +231,8 @@ EstimateStatus stepStatus(const StepResult& res, TimeStep time, bool hold, const
 }
 
 /// The guarded EKF step of one structure (model type). The model parameters (mu_max at
-/// Model::kMuIndex and the stiffness coordinates after it, if any) are the last states.
+/// Model::kMuIndex, the stiffness coordinates and the accelerometer offset after it, if any)
+/// are the last states.
 template <class Model>
 class FrictionFilter {
  public:
@@ -278,10 +279,10 @@ class FrictionFilter {
   /// mu_max capped at sqrt(mu_var_max) by scaling its row and column (congruence D P D, PD
   /// preserved, correlations kept); any non-finite or non-PD result is replaced by the last
   /// good state.
-  /// `frozen_from` (< kN): the states from this index on get a zero gain row in this update
-  /// (consider states: their covariance stays exact and is used, their mean is not moved).
+  /// States [frozen_from, frozen_to) get a zero gain row in this update (consider states:
+  /// their covariance stays exact and is used, their mean is not moved).
   StepResult step(const Model& model, const ModelInput& u, const Meas& y, bool hold,
-                  int frozen_from = kN) {
+                  int frozen_from = kN, int frozen_to = kN) {
     StepResult res;
     Cov q = Cov::Zero();
     q.diagonal() = q_density * u.dt;
@@ -293,7 +294,7 @@ class FrictionFilter {
     if (hold) {
       for (int i = kMu; i < kN; ++i) mask(i) = 0.0;
     }
-    for (int i = std::max(frozen_from, 0); i < kN; ++i) mask(i) = 0.0;
+    for (int i = std::max(frozen_from, 0); i < std::min(frozen_to, kN); ++i) mask(i) = 0.0;
     // Physically implausible values are outliers whatever the filter thinks: +Inf -> gated.
     // A channel the chi-square gate has rejected gate_reset times in a row is not an outlier
     // but a filter that has lost the track: its next plausible value bypasses the gate.

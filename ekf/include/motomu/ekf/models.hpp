@@ -35,7 +35,8 @@ enum Measurement : int { kAx = 0, kOmegaMeas = 1, kM = 2 };
 
 /// Named indices of the joint EKF: state and measurement vectors (the augmented state of
 /// the shared model: [v_x, omega_1, omega_2, mu_max] and, when the slip stiffness is
-/// estimated, its bounded coordinate(s) s from kStiffness on).
+/// estimated, its bounded coordinate(s) s from kStiffness on; the accelerometer offset b, when
+/// estimated, is the last state, JointModelT::kOffsetIndex).
 namespace joint {
 enum State : int {
   kVx = augmented::kVx,
@@ -142,17 +143,22 @@ class SingleWheelModel {
   double mass_ratio_ = 1.0;  ///< m / m_eff, m_eff = m + I_o / r_o^2 (or 1: F_xo = 0)
 };
 
-/// The joint structure: states [v_x, omega_1, omega_2, mu_max, s_1 .. s_NK], inputs T_1, T_2,
-/// measurements [a_x, omega_1, omega_2], one mu_max for both tyres. NK stiffness coordinates:
-/// 0 (the presumed K_x, k_1 = k_2 = 1), 1 (one scale for both tyres, k_1 = k_2 = k(s_1)) or 2
-/// (k_i = k(s_i) per tyre), k(s) the BoundedScale of the shared model; ds/dt = 0 (+ random
-/// walk in the filter's Q).
-template <int NK>
+/// The joint structure: states [v_x, omega_1, omega_2, mu_max, s_1 .. s_NK (, b)], inputs T_1,
+/// T_2, measurements [a_x, omega_1, omega_2], one mu_max for both tyres. NK stiffness
+/// coordinates: 0 (the presumed K_x, k_1 = k_2 = 1), 1 (one scale for both tyres, k_1 = k_2 =
+/// k(s_1)) or 2 (k_i = k(s_i) per tyre), k(s) the BoundedScale of the shared model; ds/dt = 0
+/// (+ random walk in the filter's Q). With AX = kEstimate the accelerometer offset b is a state:
+///   a_x = dv_x/dt + b,   db/dt = 0 (+ random walk)
+/// (the dynamics do not change: b is what the sensor adds, not a force).
+template <int NK, AxOffsetMode AX = AxOffsetMode::kFixed>
 class JointModelT {
  public:
   static_assert(NK >= 0 && NK <= 2, "0, 1 or 2 stiffness coordinates");
   static constexpr int kStiffnessStates = NK;
-  static constexpr int kStates = joint::kN + NK;
+  static constexpr int kOffsetStates = AX == AxOffsetMode::kEstimate ? 1 : 0;
+  static constexpr int kStates = joint::kN + NK + kOffsetStates;
+  /// Index of b (kStates when it is not estimated).
+  static constexpr int kOffsetIndex = joint::kN + NK;
   static constexpr int kMeasurements = joint::kM;
   static constexpr int kMuIndex = joint::kMu;
   using Input = ModelInput;
@@ -209,10 +215,22 @@ class JointModelT {
                        u.substeps);
   }
 
+  /// y = [a_x + b, omega_1, omega_2] (b = 0 when the offset is not estimated).
   template <class T>
   MeasT<T> measurement(const StateT<T>& x, const Input& u) const {
-    return model_.measurement<T>(x.template head<kPlantStates>(), parameters<T>(x), u.torques,
-                                 u.op);
+    MeasT<T> y =
+        model_.measurement<T>(x.template head<kPlantStates>(), parameters<T>(x), u.torques, u.op);
+    if constexpr (kOffsetStates == 1) y(joint::kAx) += x(kOffsetIndex);
+    return y;
+  }
+
+  /// The offset b of the state x (0 when it is not estimated).
+  double offset([[maybe_unused]] const StateT<double>& x) const {
+    if constexpr (kOffsetStates == 1) {
+      return x(kOffsetIndex);
+    } else {
+      return 0.0;
+    }
   }
 
  private:

@@ -52,6 +52,11 @@ struct Estimate {
   /// Every estimated k has its std at or below the option learned_sigma: the data have
   /// taught it (false while the slip stayed where it cannot be told from mu_max).
   bool stiffness_learned = false;
+  /// The accelerometer offset b (a_x = dv_x/dt + b) is estimated; then ax_offset (m/s^2) and
+  /// its std ax_offset_sigma (both 0 otherwise).
+  bool ax_offset_estimated = false;
+  double ax_offset = 0.0;
+  double ax_offset_sigma = 0.0;
 };
 
 /// One instance per run; not shared between threads. `update` is causal.

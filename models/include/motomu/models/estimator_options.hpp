@@ -145,6 +145,19 @@ struct SlipStiffnessOptions {
 /// `slip_stiffness:`).
 const OptionTable<SlipStiffnessOptions>& slipStiffnessOptionTable();
 
+/// Offset of the accelerometer (config key `ax_offset:`): zero, or estimated as a state b with
+///   a_x,measured = dv_x/dt + b,   db/dt = w,  E[w w] = q
+/// (zero-g offset plus g sin(mounting pitch), docs/ekf.md, "Accelerometer offset"). The loads
+/// are then computed from a_x - b.
+struct AxOffsetOptions {
+  AxOffsetMode mode = AxOffsetMode::kFixed;  ///< `mode`: fixed | estimate
+  double sigma0 = 0.3;                       ///< m/s^2, initial std of b (prior mean 0)
+  double q = 1e-4;                           ///< (m/s^2)^2 / s, random walk of b
+};
+
+/// The numeric keys of AxOffsetOptions with their ranges (keys relative to `ax_offset:`).
+const OptionTable<AxOffsetOptions>& axOffsetOptionTable();
+
 /// The options the EKFs and the MHE share (same keys, same meaning, same ranges). Each
 /// estimator's options struct derives from it and sets its own defaults (docs/ekf.md,
 /// docs/mhe.md); the values here are the common ones.
@@ -186,6 +199,9 @@ struct EstimatorOptions {
 
   // --- Slip stiffness ----------------------------------------------------------------------
   SlipStiffnessOptions slip_stiffness;  ///< `slip_stiffness: {mode, per_tyre, sigma0, q, ...}`
+
+  // --- Accelerometer offset ----------------------------------------------------------------
+  AxOffsetOptions ax_offset;  ///< `ax_offset: {mode, sigma0, q}`
 
   /// The friction model's load policy and discretisation from these options.
   FrictionModelSettings modelSettings() const {

@@ -72,6 +72,12 @@ enum class StiffnessMode {
   kEstimate  ///< the scale(s) k estimated with mu_max (a slow random walk, bounded)
 };
 
+/// Whether the accelerometer's offset is taken as zero or estimated.
+enum class AxOffsetMode {
+  kFixed,    ///< a_x measures dv_x/dt of the model exactly (no offset)
+  kEstimate  ///< a_x = dv_x/dt + b with the offset b a slow random walk (joint EKF)
+};
+
 /// A stiffness scale k inside true bounds through an unbounded coordinate s (the joint EKF's
 /// state; an EKF update of s can never leave the bounds, so nothing is clamped afterwards):
 ///   k(s) = k_min + (k_max - k_min) / (1 + exp(-s)),   dk/ds = (k - k_min)(k_max - k) / (k_max - k_min).
