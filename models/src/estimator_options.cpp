@@ -89,6 +89,16 @@ void throwOptionViolation(const OptionViolation& v) {
   throw InputError("", 0, "options." + v.key, v.what);
 }
 
+namespace {
+/// The `mode` key of an option block: fixed | estimate (Mode has kFixed and kEstimate).
+template <class Mode>
+Mode readFixedOrEstimate(const ConfigMap& block, Mode current) {
+  const std::string fallback = current == Mode::kEstimate ? "estimate" : "fixed";
+  return block.choice("mode", fallback, {"fixed", "estimate"}) == "estimate" ? Mode::kEstimate
+                                                                             : Mode::kFixed;
+}
+}  // namespace
+
 void readEstimatorOptions(const ConfigMap& map, EstimatorOptions* o) {
   if (map.has("mu_min")) map.fail("mu_min", "renamed: the lower bound of mu_max is mu_lower");
   if (map.has("mu_max")) map.fail("mu_max", "renamed: the upper bound of mu_max is mu_upper");
@@ -101,10 +111,7 @@ void readEstimatorOptions(const ConfigMap& map, EstimatorOptions* o) {
   if (map.has("slip_stiffness")) {
     const ConfigMap k = map.map("slip_stiffness");
     SlipStiffnessOptions& so = o->slip_stiffness;
-    so.mode = k.choice("mode", so.mode == StiffnessMode::kEstimate ? "estimate" : "fixed",
-                       {"fixed", "estimate"}) == "estimate"
-                  ? StiffnessMode::kEstimate
-                  : StiffnessMode::kFixed;
+    so.mode = readFixedOrEstimate(k, so.mode);
     so.per_tyre = k.boolean("per_tyre", so.per_tyre);
     readOptions(k, slipStiffnessOptionTable(), &so);
     k.finish();
@@ -114,10 +121,7 @@ void readEstimatorOptions(const ConfigMap& map, EstimatorOptions* o) {
   if (map.has("ax_offset")) {
     const ConfigMap a = map.map("ax_offset");
     AxOffsetOptions& ao = o->ax_offset;
-    ao.mode = a.choice("mode", ao.mode == AxOffsetMode::kEstimate ? "estimate" : "fixed",
-                       {"fixed", "estimate"}) == "estimate"
-                  ? AxOffsetMode::kEstimate
-                  : AxOffsetMode::kFixed;
+    ao.mode = readFixedOrEstimate(a, ao.mode);
     readOptions(a, axOffsetOptionTable(), &ao);
     a.finish();
   } else {
