@@ -28,6 +28,3 @@ band: 0.10
 required_fraction: 0.95
 rmse_skip_s: 1.0
 trace_rate_hz: 100
-# The results of docs/tuning.md were measured with every estimator modelling the sport tourer
-# (its config's bike) on the touring-bike scenarios too: kept so they reproduce.
-estimator_bike: estimator

@@ -27,11 +27,8 @@ holdout_seeds: 2    # held-out seeds k = 2, 3
 tuning:
   evaluations: 40
   algorithm: sbplx
-  safety_weight: 0.0
+  safety_weight: 1.0   # over-estimation weighs as much as delay (docs/tuning.md)
   params:
     ekf-paper: [q_mu, q_omega, sigma_ax, sigma_omega1, sigma_omega2]
     ekf: [q_mu, q_omega, sigma_ax, sigma_omega1, sigma_omega2]
     mhe: [q_mu, q_omega, sigma_ax, sigma_omega1, sigma_omega2]
-# The results of docs/tuning.md were measured with every estimator modelling the sport tourer
-# (its config's bike) on the touring-bike scenarios too: kept so they reproduce.
-estimator_bike: estimator

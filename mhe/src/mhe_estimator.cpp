@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <limits>
 #include <vector>
 
@@ -124,6 +125,7 @@ class Runner : public MheEstimator::Impl {
     std::string detail;
     int iterations = 0;
     if (s.t - t_node_ >= node_period_ - 0.5 * h) {
+      if constexpr (NK > 0) freezeStiffnessOutsideLinearRegion();
       MheInterval d =
           model_.makeInterval(std::move(pending_), state_(kVx), last_ax_, kFront(), kRear());
       pending_.clear();
@@ -274,8 +276,25 @@ class Runner : public MheEstimator::Impl {
     }
     horizon_ = std::make_unique<Horizon>(model_, hopt_, x0, p0, p_init, p_fixed);
     pending_.clear();
+    utilisation_.clear();
     t_node_ = s.t;
     if (std::isfinite(s.ax)) last_ax_ = s.ax;
+  }
+
+  /// The stiffness learns in the linear region only, as in the joint EKF: the window fits k
+  /// when the measured utilisation |a_x| / (g mu_max) of every sample in it (and in the
+  /// interval leaving it) is at most linear_utilisation; otherwise k is a consider parameter
+  /// of this window (MovingHorizon::freezeParameters). A missing a_x counts as beyond it.
+  void freezeStiffnessOutsideLinearRegion() {
+    const double g_mu = model_.estimatorModel().bike.gravity * std::max(mu_, 1e-3);
+    double peak = 0.0;
+    for (const MheSample& m : pending_)
+      peak = std::max(peak, std::isfinite(m.ax) ? std::abs(m.ax) / g_mu : 1.0);
+    utilisation_.push_back(peak);
+    while (static_cast<int>(utilisation_.size()) > o_.horizon + 1) utilisation_.pop_front();
+    const bool linear = *std::max_element(utilisation_.begin(), utilisation_.end()) <=
+                        o_.slip_stiffness.linear_utilisation;
+    horizon_->freezeParameters(linear ? 0 : kK, linear ? 0 : kK + NK);
   }
 
   /// One sample step of the reported estimate (RK4 with the sample's torques).
@@ -345,6 +364,7 @@ class Runner : public MheEstimator::Impl {
   double node_period_;
   std::unique_ptr<Horizon> horizon_;
   std::vector<MheSample> pending_;
+  std::deque<double> utilisation_;  ///< peak |a_x| / (g mu_max) of the last horizon + 1 intervals
   Sample prev_;
   double t_node_ = 0.0;
   double last_t_ = 0.0;      ///< last finite sample time (echoed for a NaN time)

@@ -2,6 +2,7 @@
 #include "motomu/models/estimator_factory.hpp"
 
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 
 #include "motomu/models/config.hpp"
@@ -30,11 +31,68 @@ EstimatorModel EstimatorModel::defaults() {
   return fromConfig(ConfigMap(YAML::Node(), "<defaults>"));
 }
 
+namespace {
+/// One tyre's block of a `motomu fit --simplified` file (every field required).
+SimplifiedMf readSimplifiedMf(const ConfigMap& m) {
+  SimplifiedMf s;
+  s.stiffness_law = parseLaw(m.choice("stiffness_law", "full", {"full", "linear", "proportional"}));
+  s.c = m.requiredNumber("c", 1.0 + 1e-9, 2.0 - 1e-9);  // the peak is reached: 1 < C < 2
+  s.e_drive = m.requiredNumber("e_drive", -1e3, 1.0);   // E <= 1: the curve does not bend back
+  s.e_brake = m.requiredNumber("e_brake", -1e3, 1.0);
+  s.fz0 = m.requiredNumber("fz0", 1.0, 1e6);
+  s.kx1 = m.requiredNumber("kx1", 1e-6, 1e4);
+  s.kx2 = m.requiredNumber("kx2", -1e4, 1e4);
+  s.kx3 = m.requiredNumber("kx3", -1e2, 1e2);
+  s.lkx = m.requiredNumber("lkx", 1e-6, 1e3);
+  m.finish();
+  return s;
+}
+
+/// The simplified MFs of a `motomu fit --simplified` file: `same_tyres` and `simplified_mf`
+/// (same) or `front` and `rear` (own).
+/// Returns the file's same_tyres.
+bool readSimplifiedMfFile(const std::string& path, EstimatorModel* model) {
+  const ConfigMap f(loadYamlFile(path), path);
+  if (!f.has("same_tyres")) f.fail("same_tyres", "expected true or false");
+  const bool same = f.boolean("same_tyres", true);
+  if (same) {
+    model->rear = readSimplifiedMf(f.map("simplified_mf"));
+    model->front = model->rear;
+  } else {
+    model->front = readSimplifiedMf(f.map("front"));
+    model->rear = readSimplifiedMf(f.map("rear"));
+  }
+  f.finish();
+  return same;
+}
+}  // namespace
+
 EstimatorModel EstimatorModel::fromConfig(const ConfigMap& map, const std::string& default_bike) {
   EstimatorModel model;
   const std::string bike_path = map.path(
       "bike", default_bike.empty() ? dataPath("data/bikes/sport_tourer.yaml") : default_bike);
   model.bike = BikeParameters::fromYamlFile(bike_path);
+  if (map.has("simplified_mf_file")) {
+    // Fitted tyres replace the rule from the .tir files (and say whether both are the same).
+    for (const char* key : {"front_tyre", "rear_tyre", "simplified_mf"}) {
+      if (map.has(key)) {
+        map.fail(key, "not allowed with simplified_mf_file (the fitted file sets the tyres)");
+      }
+    }
+    const std::string path = map.path("simplified_mf_file");
+    if (!std::filesystem::is_regular_file(path)) {
+      map.fail("simplified_mf_file", "cannot read '" + path + "' (a motomu fit --simplified file)");
+    }
+    model.v_min = map.number("v_min", 1.0, 0.01, 10.0);
+    const std::optional<bool> same =
+        map.has("same_tyres") ? std::optional<bool>(map.boolean("same_tyres", true)) : std::nullopt;
+    map.finish();
+    const bool file_same = readSimplifiedMfFile(path, &model);
+    if (same.has_value() && *same != file_same) {
+      map.fail("same_tyres", "contradicts same_tyres of '" + path + "'");
+    }
+    return model;
+  }
   const std::string front_path =
       map.path("front_tyre", dataPath("data/tyres/front_120_70_ZR17.tir"));
   const std::string rear_path = map.path("rear_tyre", dataPath("data/tyres/rear_180_55_ZR17.tir"));

@@ -62,10 +62,20 @@ TEST(Suite, ShippedPaperSuite) {
   EXPECT_NE(s.scenarios[0].find("paper_sawtooth.yaml"), std::string::npos);
   EXPECT_EQ(s.estimator_bike, EstimatorBike::kScenario);  // the default
   s.validateEstimators();
-  // The suites whose documented results modelled the sport tourer on every bike say so.
+  // The tuning suite tunes every estimator with the scenario's bike.
   const Suite tuning =
       Suite::fromFile(std::string(MOTOMU_DATA_DIR) + "/benchmarks/suites/tuning.yaml");
-  EXPECT_EQ(tuning.estimator_bike, EstimatorBike::kEstimator);
+  EXPECT_EQ(tuning.estimator_bike, EstimatorBike::kScenario);
+}
+
+TEST(Suite, EstimatorBikeKeyKeepsTheConfigsBike) {
+  const std::filesystem::path path =
+      std::filesystem::path(testing::TempDir()) / "estimator_bike_suite.yaml";
+  std::ofstream(path) << "name: own-bike\n"
+                         "scenarios: [a.yaml]\n"
+                         "estimators: [ekf]\n"
+                         "estimator_bike: estimator\n";
+  EXPECT_EQ(Suite::fromFile(path.string()).estimator_bike, EstimatorBike::kEstimator);
 }
 
 TEST(Suite, InlineEstimatorsAndRangeSweep) {

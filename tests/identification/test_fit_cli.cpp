@@ -8,6 +8,8 @@
 
 #include "cli_runner.hpp"
 #include "motomu/identification/fit_data.hpp"
+#include "motomu/models/config.hpp"
+#include "motomu/models/estimator_model.hpp"
 #include "motomu/models/tyre.hpp"
 #include "synthetic.hpp"
 
@@ -129,6 +131,46 @@ TEST(FitCli, SimplifiedWritesYamlAndReducesTheMismatch) {
             2)
       << yaml;
   EXPECT_LT(after, 0.5 * before);
+
+  // An estimator model reads the file back exactly (model key simplified_mf_file).
+  const std::string config = (dir / "model.yaml").string();
+  std::ofstream(config) << "simplified_mf_file: s.yaml\n";
+  const EstimatorModel fitted = EstimatorModel::fromConfig(ConfigMap(loadYamlFile(config), config));
+  double front_c = 0, rear_e_brake = 0;
+  ASSERT_EQ(std::sscanf(yaml.c_str() + yaml.find("\nfront:\n"),
+                        "\nfront:\n  stiffness_law: full\n  c: %lf", &front_c),
+            1);
+  const size_t rear_at = yaml.find("e_brake: ", yaml.find("\nrear:\n"));
+  ASSERT_EQ(std::sscanf(yaml.c_str() + rear_at, "e_brake: %lf", &rear_e_brake), 1);
+  EXPECT_EQ(fitted.front.c, front_c);
+  EXPECT_EQ(fitted.rear.e_brake, rear_e_brake);
+  const EstimatorModel rule =
+      EstimatorModel::fromConfig(ConfigMap(YAML::Load("{same_tyres: false}"), "<rule>"));
+  EXPECT_NE(fitted.front.fx(1500.0, -0.08, 1.0), rule.front.fx(1500.0, -0.08, 1.0));
+  // same_tyres may repeat the file's; a contradicting one, or tyre keys beside it, are errors;
+  // a bad coefficient names the fitted file and the key.
+  std::ofstream(config) << "simplified_mf_file: s.yaml\nsame_tyres: false\n";
+  EXPECT_EQ(EstimatorModel::fromConfig(ConfigMap(loadYamlFile(config), config)).front.c, front_c);
+  std::ofstream(config) << "simplified_mf_file: s.yaml\nsame_tyres: true\n";
+  try {
+    EstimatorModel::fromConfig(ConfigMap(loadYamlFile(config), config));
+    ADD_FAILURE() << "same_tyres beside simplified_mf_file accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("same_tyres"), std::string::npos) << e.what();
+  }
+  std::string broken = yaml;
+  broken.replace(broken.find("  c: ", broken.find("\nrear:\n")), 5, "  c: 2.5 #");
+  std::ofstream((dir / "broken.yaml").string()) << broken;
+  std::ofstream(config) << "simplified_mf_file: broken.yaml\n";
+  try {
+    EstimatorModel::fromConfig(ConfigMap(loadYamlFile(config), config));
+    ADD_FAILURE() << "C = 2.5 accepted";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("broken.yaml"), std::string::npos) << what;
+    EXPECT_NE(what.find("rear.c"), std::string::npos) << what;
+  }
+
   const auto bad =
       runCli("fit --simplified --scenario '" + scenario + "' --tyres both --out '" + out + "'");
   EXPECT_EQ(bad.exit_code, 2);

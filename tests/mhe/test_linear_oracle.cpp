@@ -5,8 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <stdexcept>
 #include <vector>
 
 #include "motomu/mhe/moving_horizon.hpp"
@@ -171,6 +173,75 @@ TEST(LinearOracle, LongerHorizonFilteredArrivalEqualsKalmanFilter) {
 
 TEST(LinearOracle, WindowConstantParameterEqualsAugmentedKalmanFilterAtHorizonOne) {
   runOracle<1>(1, ArrivalMean::kFiltered, 60, 1e-6);
+}
+
+/// A frozen window parameter is known: the MHE equals the Kalman filter on x alone with p at
+/// its prior mean (x's prior conditioned on it), p never moves, and its variance grows by
+/// the random walk alone, uncorrelated with x. Then released, it is estimated again.
+void runFrozenOracle(int horizon) {
+  LinearModel<1> model;
+  HorizonOptions o;
+  o.horizon = horizon;
+  o.ipopt.tol = 1e-10;
+  o.ipopt.acceptable_tol = 1e-9;
+  o.ipopt.max_iter = 50;
+  using MH = MovingHorizon<LinearModel<1>>;
+  const MH::VecX x0(0.5, -0.2);
+  const MH::VecP p0 = MH::VecP::Constant(0.3);
+  MH::MatA p_init = MH::MatA::Identity() * 0.5;
+  p_init(0, 1) = p_init(1, 0) = 0.1;
+  p_init(0, 2) = p_init(2, 0) = 0.2;  // x and p correlated a priori
+  MH mhe(model, o, x0, p0, p_init, MH::MatA::Identity());
+  mhe.freezeParameters(0, 1);
+  EXPECT_TRUE(mhe.anyFrozen());
+
+  // KF on x with p = p0 known: input a_param p0 on x_1, offset c_param p0 on y.
+  LinearModel<0> plain;
+  Kalman<0> kf;
+  kf.x = x0;
+  const Eigen::Vector2d pxp = p_init.block<2, 1>(0, 2);
+  kf.p = p_init.topLeftCorner<2, 2>() - pxp * pxp.transpose() / p_init(2, 2);
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> n01;
+  for (int k = 0; k < 40; ++k) {
+    LinearModel<1>::Interval d;
+    d.u = std::sin(0.1 * k) * 3.0;
+    d.y = 0.8 * std::cos(0.2 * k) + 0.1 * n01(rng) + model.c_param * (-0.4);  // p_true = -0.4
+    const HorizonStep st = mhe.push(d);
+    ASSERT_EQ(st.status, SolveStatus::kSolved) << st.status_text << " at step " << k;
+    LinearModel<0>::Interval dk;
+    dk.u = d.u;
+    dk.y = d.y - model.c_param * p0(0);
+    kf.step(plain, dk);
+    kf.x(1) += model.a_param * p0(0);
+    ASSERT_DOUBLE_EQ(mhe.params()(0), p0(0)) << "step " << k;
+    for (int i = 0; i < 2; ++i) ASSERT_NEAR(mhe.lastNode()(i), kf.x(i), 1e-6) << i << " " << k;
+    const int shifts = std::max(0, k + 1 - horizon);
+    for (int i = 0; i < 2; ++i) {
+      for (int j = 0; j < 2; ++j) ASSERT_NEAR(mhe.lastCovariance()(i, j), kf.p(i, j), 1e-9);
+      ASSERT_EQ(mhe.lastCovariance()(i, 2), 0.0) << "step " << k;
+      if (shifts > 0) ASSERT_EQ(mhe.arrivalCovariance()(i, 2), 0.0) << "step " << k;
+    }
+    ASSERT_NEAR(mhe.arrivalCovariance()(2, 2),
+                p_init(2, 2) + shifts * model.q_param * model.q_param, 1e-12)
+        << "step " << k;
+  }
+  // Released: the data move p towards the truth again.
+  mhe.freezeParameters(0, 0);
+  for (int k = 0; k < 40; ++k) {
+    LinearModel<1>::Interval d;
+    d.u = std::sin(0.1 * k) * 3.0;
+    d.y = 0.8 * std::cos(0.2 * k) + model.c_param * (-0.4);
+    ASSERT_EQ(mhe.push(d).status, SolveStatus::kSolved);
+  }
+  EXPECT_LT(mhe.params()(0), p0(0) - 0.1);
+  EXPECT_THROW(mhe.freezeParameters(0, 2), std::invalid_argument);
+  EXPECT_THROW(mhe.freezeParameters(1, 0), std::invalid_argument);
+}
+
+TEST(LinearOracle, FrozenParameterEqualsKalmanFilterWithTheParameterKnown) {
+  runFrozenOracle(1);
+  runFrozenOracle(4);
 }
 
 TEST(LinearOracle, SmoothedArrivalDiffersFromKalmanFilterForLongerHorizons) {

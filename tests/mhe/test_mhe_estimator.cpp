@@ -280,6 +280,33 @@ TEST(MheEstimator, BoundsHoldUnderAdversarialData) {
   }
 }
 
+TEST(MheEstimator, StiffnessLearnsOnlyInTheLinearRegion) {
+  MheOptions o = shippedOptions();
+  o.ipopt.budget_ms = 0.0;
+  o.slip_stiffness.mode = StiffnessMode::kEstimate;
+  const std::vector<Sample> log = sawtooth(4.0);
+  EstimatorModel stiff = testModel();  // presumes the tyres 20 % stiffer than the plant's
+  stiff.front.lkx *= 1.2;
+  stiff.rear.lkx *= 1.2;
+  auto final_estimate = [&](double linear_utilisation) {
+    o.slip_stiffness.linear_utilisation = linear_utilisation;
+    MheEstimator est(stiff, o);
+    Estimate e;
+    for (const Sample& s : log) e = est.update(s);
+    EXPECT_EQ(e.stiffness_count, 1);
+    return e;
+  };
+  // Every window beyond 1 % utilisation: k is a consider parameter throughout, its mean stays
+  // at the prior and its variance only grows.
+  const Estimate frozen = final_estimate(0.01);
+  EXPECT_EQ(frozen.stiffness[0], 1.0);
+  EXPECT_GT(frozen.stiffness_sigma[0], o.slip_stiffness.sigma0);
+  // Learning on every window moves it towards 1 / 1.2 and shrinks its variance.
+  const Estimate free = final_estimate(1.0);
+  EXPECT_LT(free.stiffness[0], 0.95);
+  EXPECT_LT(free.stiffness_sigma[0], o.slip_stiffness.sigma0);
+}
+
 TEST(MheEstimator, ConstantMuModeAndFixedArrivalRun) {
   MheOptions o = shippedOptions();
   o.ipopt.budget_ms = 0.0;

@@ -117,6 +117,20 @@ class MovingHorizon {
     return step;
   }
 
+  /// Freezes the window parameters p_i, from <= i < to, for the following pushes (until called
+  /// again; [0, 0) freezes none): a consider parameter. Each solve keeps p_i at its arrival
+  /// mean a_i (NLP bounds lo = hi = a_i), and the arrival and last-node covariance updates
+  /// treat it as known (its Jacobian columns and cross-covariances zero), so no measurement
+  /// moves it and its variance grows by its random walk alone:
+  ///   a_i+ = a_i,   P_ii+ = P_ii + sigma_i^2(d),   P_ij+ = 0 (j != i).
+  /// @throws std::invalid_argument unless 0 <= from <= to <= NP.
+  void freezeParameters(int from, int to) {
+    if (from < 0 || from > to || to > NP)
+      throw std::invalid_argument("freezeParameters: need 0 <= from <= to <= NP");
+    frozen_from_ = from, frozen_to_ = to;
+  }
+  bool anyFrozen() const { return frozen_to_ > frozen_from_; }
+
   const VecX& lastNode() const { return nodes_.back(); }
   const VecP& params() const { return p_; }
   const std::deque<VecX>& nodes() const { return nodes_; }
@@ -164,8 +178,41 @@ class MovingHorizon {
   std::unique_ptr<Nlp> makeNlp() {
     std::vector<const Interval*> ptrs;
     for (const Interval& d : intervals_) ptrs.push_back(&d);
-    return std::make_unique<Nlp>(model_, ptrs, arrival_mean_, arrival_weight_, options_.loss,
-                                 options_.hessian, &pattern(static_cast<int>(ptrs.size())));
+    auto nlp = std::make_unique<Nlp>(model_, ptrs, arrival_mean_, arrival_weight_, options_.loss,
+                                     options_.hessian, &pattern(static_cast<int>(ptrs.size())));
+    if constexpr (NP > 0) {
+      if (anyFrozen()) {
+        VecP lo = model_.paramLower(), hi = model_.paramUpper();
+        for (int i = frozen_from_; i < frozen_to_; ++i) lo(i) = hi(i) = p_(i);
+        nlp->setParameterBounds(lo, hi);
+      }
+    }
+    return nlp;
+  }
+  /// The frozen parameters at their arrival mean (inside the model's bounds).
+  void pinFrozen() {
+    if constexpr (NP > 0) {
+      const VecP a = clampParams(arrival_mean_.template tail<NP>());
+      for (int i = frozen_from_; i < frozen_to_; ++i) p_(i) = a(i);
+    }
+  }
+  /// Block b and covariance p with the frozen parameters treated as known (freezeParameters):
+  /// their Jacobian columns zero, the rest of P conditioned on them (as the window cost with
+  /// the parameter pinned at its arrival mean does), P_rr - P_rf P_ff^-1 P_fr, and their cross
+  /// covariances zero.
+  void treatFrozenAsKnown(typename Nlp::Block* b, MatA* p) const {
+    for (int i = NX + frozen_from_; i < NX + frozen_to_; ++i) {
+      b->jac.col(i).setZero();
+      b->a.col(i).setZero();
+      const double v = (*p)(i, i);
+      if (v > 0.0) {  // conditioning on p_i (one scalar Schur step)
+        const VecA c = p->col(i);
+        *p -= c * c.transpose() / v;
+      }
+      p->row(i).setZero();
+      p->col(i).setZero();
+      (*p)(i, i) = v;
+    }
   }
 
   Eigen::VectorXd trajectory() const {
@@ -182,6 +229,7 @@ class MovingHorizon {
   }
 
   void solve(HorizonStep* step) {
+    pinFrozen();
     std::unique_ptr<Nlp> nlp = makeNlp();
     const Eigen::VectorXd z0 = trajectory();
     nlp->setStart(z0);
@@ -253,8 +301,11 @@ class MovingHorizon {
 
   /// One EKF step of (P, [a]) over interval k at linearisation b; q_params adds the parameter
   /// random walk. Returns false when not positive definite / not finite.
-  bool ekfStep(const typename Nlp::Block& b, const MatA& p, bool q_params, MatA* p_plus,
+  bool ekfStep(const typename Nlp::Block& block, const MatA& p_in, bool q_params, MatA* p_plus,
                MatA* p_next, const Interval& d) const {
+    typename Nlp::Block b = block;
+    MatA p = p_in;
+    if (anyFrozen()) treatFrozenAsKnown(&b, &p);
     Eigen::VectorXd w(b.residuals.size());
     for (int i = 0; i < w.size(); ++i) w(i) = options_.loss.weight(b.residuals(i));
     Eigen::LLT<MatA> llt_p(p);
@@ -303,11 +354,14 @@ class MovingHorizon {
         lin_ok_ && ekfStep(lin_block0_, arrival_cov_, true, &p_plus, &p_next, intervals_.front());
     VecA mean = smoothed;
     if (ok && options_.arrival_mean == ArrivalMean::kFiltered) {
-      // z+ = z0* + P+ (P^-1 (a - z0*) - H^T psi(e))
-      Eigen::VectorXd psi(lin_block0_.residuals.size());
-      for (int i = 0; i < psi.size(); ++i) psi(i) = options_.loss.psi(lin_block0_.residuals(i));
-      Eigen::LLT<MatA> llt_p(arrival_cov_);
-      const VecA rhs = llt_p.solve(arrival_mean_ - lin_z0_) - lin_block0_.jac.transpose() * psi;
+      // z+ = z0* + P+ (P^-1 (a - z0*) - H^T psi(e)), frozen parameters as known (ekfStep)
+      typename Nlp::Block b = lin_block0_;
+      MatA p = arrival_cov_;
+      if (anyFrozen()) treatFrozenAsKnown(&b, &p);
+      Eigen::VectorXd psi(b.residuals.size());
+      for (int i = 0; i < psi.size(); ++i) psi(i) = options_.loss.psi(b.residuals(i));
+      Eigen::LLT<MatA> llt_p(p);
+      const VecA rhs = llt_p.solve(arrival_mean_ - lin_z0_) - b.jac.transpose() * psi;
       const VecA zp = lin_z0_ + p_plus * rhs;
       VecX xp = clampState(zp.template head<NX>());
       VecP pp;
@@ -350,6 +404,7 @@ class MovingHorizon {
   VecA lin_z0_;
   VecX lin_x1_;
   int arrival_fallbacks_ = 0;
+  int frozen_from_ = 0, frozen_to_ = 0;  ///< freezeParameters()
 };
 
 }  // namespace motomu::mhe

@@ -33,6 +33,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -171,6 +172,16 @@ class WindowNlp : public Nlp {
     if (z.size() != n_) throw std::invalid_argument("WindowNlp::setStart: wrong size");
     start_ = z;
   }
+  /// Bounds of the window parameters for this NLP instead of the model's (lo = hi fixes one).
+  /// @throws std::invalid_argument if lo > hi anywhere or outside the model's bounds.
+  void setParameterBounds(const VecP& lo, const VecP& hi) {
+    const VecP mlo = model_.paramLower(), mhi = model_.paramUpper();
+    for (int i = 0; i < NP; ++i) {
+      if (!(lo(i) <= hi(i)) || lo(i) < mlo(i) || hi(i) > mhi(i))
+        throw std::invalid_argument("WindowNlp::setParameterBounds: bounds not inside the model's");
+    }
+    param_lower_ = lo, param_upper_ = hi;
+  }
   /// Whether objective() evaluates the Jacobians too (default true; see objective()).
   void setJacobianWithObjective(bool on) { jacobian_with_objective_ = on; }
   void setStartMultipliers(const Eigen::VectorXd& z_l, const Eigen::VectorXd& z_u) {
@@ -189,7 +200,8 @@ class WindowNlp : public Nlp {
     const VecX lo = model_.stateLower(), hi = model_.stateUpper();
     for (int k = 0; k <= numIntervals(); ++k)
       for (int i = 0; i < NX; ++i) x_l[nodeIndex(k, i)] = lo(i), x_u[nodeIndex(k, i)] = hi(i);
-    const VecP plo = model_.paramLower(), phi = model_.paramUpper();
+    const VecP plo = param_lower_.value_or(model_.paramLower());
+    const VecP phi = param_upper_.value_or(model_.paramUpper());
     for (int i = 0; i < NP; ++i) x_l[paramIndex(i)] = plo(i), x_u[paramIndex(i)] = phi(i);
   }
   void startingPoint(double* x) const override {
@@ -487,6 +499,7 @@ class WindowNlp : public Nlp {
   MatA arrival_weight_, arrival_info_;
   RobustLoss loss_;
   HessianMode hessian_mode_;
+  std::optional<VecP> param_lower_, param_upper_;  ///< setParameterBounds(), else the model's
   int n_ = 0;
   std::vector<Block> blocks_;
   std::vector<Block> seeds_;

@@ -20,8 +20,10 @@ struct EstimatorModel {
   /// Keys: bike (path), front_tyre (path), rear_tyre (path), same_tyres (bool, default true:
   /// the paper presumes equal characteristics, both use the rear tyre's simplified MF),
   /// simplified_mf {stiffness_law: full|linear|proportional, sign_dependent_curvature: bool},
-  /// v_min. Paths relative to the config file; without `bike`, `default_bike` (when not empty)
-  /// or the shipped sport tourer.
+  /// v_min; or, instead of the tyre keys, simplified_mf_file (path): the simplified MFs fitted
+  /// by `motomu fit --simplified` (same_tyres and the coefficients from that file). Paths
+  /// relative to the config file; without `bike`, `default_bike` (when not empty) or the
+  /// shipped sport tourer.
   /// @throws InputError naming file, line and key for a bad value or file.
   static EstimatorModel fromConfig(const ConfigMap& map, const std::string& default_bike = "");
   /// The shipped bike and tyres (data/).

@@ -131,9 +131,10 @@ struct SlipStiffnessOptions {
   double max = 1.6;       ///< upper bound of k
   /// std of k at or below which the stiffness counts as learned (Estimate::stiffness_learned)
   double learned_sigma = 0.03;
-  /// Joint EKF: k is updated only while the measured utilisation |a_x| / (g mu_max) is at or
-  /// below this (the linear region of Fig. 1, where the force is k K_x kappa whatever mu_max);
-  /// nearer the peak k is a consider state (covariance used, mean not moved). 1 = always.
+  /// k is updated only while the measured utilisation |a_x| / (g mu_max) is at or below this
+  /// (the linear region of Fig. 1, where the force is k K_x kappa whatever mu_max); nearer the
+  /// peak k is a consider state (joint EKF: per sample; MHE: per window, when any of its
+  /// samples is beyond). 1 = always.
   double linear_utilisation = 0.5;
 
   /// Number of estimated scales: 0 (fixed), 1 (shared) or 2 (per tyre).
