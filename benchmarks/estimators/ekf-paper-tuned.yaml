@@ -1,8 +1,8 @@
 # Tuned by motomu tune (docs/tuning.md); a complete estimator config.
-# command: motomu tune benchmarks/suites/tuning.yaml --estimator ekf-paper --params q_mu,q_omega,sigma_ax,sigma_omega1,sigma_omega2 --evaluations 40 --algorithm sbplx --safety-weight 0 --seed 1 --out benchmarks/estimators/ekf-paper-tuned.yaml
-# search: 40 of 40 evaluations (sbplx), status maxeval_reached, 321 s
-# parameters: q_mu 0.01 -> 0.001; q_omega 0.2 -> 0.09739; sigma_ax 0.1 -> 0.1; sigma_omega1 0.3 -> 0.3; sigma_omega2 0.3 -> 0.5335;
-# objective (mean delay / window, not converged = 1): train 0.8237 -> 0.7204 (24 cases), held-out test 0.8908 -> 0.8203 (24 cases)
+# command: motomu tune benchmarks/suites/tuning.yaml --estimator ekf-paper --params q_mu,q_omega,sigma_ax,sigma_omega1,sigma_omega2 --evaluations 40 --algorithm sbplx --safety-weight 1 --seed 1 --out benchmarks/estimators/ekf-paper-tuned.yaml
+# search: 40 of 40 evaluations (sbplx), status maxeval_reached, 149 s
+# parameters: q_mu 0.01 -> 0.01433; q_omega 0.2 -> 0.1795; sigma_ax 0.1 -> 0.09883; sigma_omega1 0.3 -> 0.3423; sigma_omega2 0.3 -> 0.3;
+# objective (mean delay / window, not converged = 1): train 1.0461 -> 1.0310 (24 cases), held-out test 1.1199 -> 1.1107 (24 cases)
 type: ekf-paper
 name: ekf-paper-tuned
 model:
@@ -14,12 +14,12 @@ options:
   vx_sigma0: 0.5
   omega_sigma0: 1.0
   q_vx: 0.0005
-  q_omega: 0.0973935050331726
-  q_mu: 0.0010000000000000002
+  q_omega: 0.1795374264894629
+  q_mu: 0.014330125702369625
   mu_sigma_max: 0.8
-  sigma_ax: 0.10000000000000002
-  sigma_omega1: 0.3
-  sigma_omega2: 0.5334838230116768
+  sigma_ax: 0.09882641626798556
+  sigma_omega1: 0.3422726767576376
+  sigma_omega2: 0.3
   mu_lower: 0.05
   mu_upper: 1.6
   gate_chi2: 25.0
