@@ -20,6 +20,7 @@ estimators:
   - ekf-paper
   - ekf
   - {use: mhe, name: mhe, options: {budget_ms: 0}}
+  - {use: mhe-fitted, name: mhe-fitted, options: {budget_ms: 0}}
 reference_excitation: 0.8
 sweep: [0.4, 0.5, 0.6, 0.7, 0.8, 0.9]
 seeds: 4            # training seeds k = 0..3

@@ -6,6 +6,8 @@
 # The estimate options are the defaults (sigma0 0.15, q 1e-5 /s, bounds [0.5, 1.6], EKF
 # linear_utilisation 0.5); q was chosen on seed 1 of matched, lkx_085 and lkx_115 (train);
 # lkx_070, lkx_130, lkx_warmup and seeds 2-3 are held out. mhe-k runs q 1e-4 (as measured).
+# mhe-fitted / mhe-k-fitted: the MHE with the simplified MF fitted to the full MF (fitted on
+# paper_sawtooth, i.e. on the matched scenario only; docs/mhe.md "Fitted simplified MF").
 # docs/ekf.md, "Slip stiffness".
 name: tyre_mismatch
 description: >-
@@ -24,6 +26,8 @@ estimators:
   - {use: ekf, name: ekf-k, options: {slip_stiffness: {mode: estimate}}}
   - {use: mhe, name: mhe, options: {budget_ms: 0}}
   - {use: mhe, name: mhe-k, options: {budget_ms: 0, slip_stiffness: {mode: estimate, q: 1.0e-4}}}
+  - {use: mhe-fitted, name: mhe-fitted, options: {budget_ms: 0}}
+  - {use: mhe-fitted, name: mhe-k-fitted, options: {budget_ms: 0, slip_stiffness: {mode: estimate}}}
 reference_excitation: 0.8
 sweep: [0.4, 0.5, 0.6, 0.8]
 seeds: 3

@@ -6,7 +6,9 @@
 #include <fstream>
 #include <string>
 
+#include "motomu/harness/registry.hpp"
 #include "motomu/harness/suite.hpp"
+#include "motomu/models/estimator_factory.hpp"
 #include "motomu/models/error.hpp"
 
 namespace motomu::harness {
@@ -66,6 +68,27 @@ TEST(Suite, ShippedPaperSuite) {
   const Suite tuning =
       Suite::fromFile(std::string(MOTOMU_DATA_DIR) + "/benchmarks/suites/tuning.yaml");
   EXPECT_EQ(tuning.estimator_bike, EstimatorBike::kScenario);
+}
+
+TEST(Suite, EveryShippedSuiteAndEstimatorConfigLoads) {
+  namespace fs = std::filesystem;
+  const fs::path root(MOTOMU_DATA_DIR);
+  int suites = 0, configs = 0;
+  for (const auto& e : fs::directory_iterator(root / "benchmarks/suites")) {
+    if (e.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(e.path().string());
+    const Suite s = Suite::fromFile(e.path().string());
+    EXPECT_NO_THROW(s.validateEstimators());
+    ++suites;
+  }
+  for (const auto& e : fs::directory_iterator(root / "benchmarks/estimators")) {
+    if (e.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(e.path().string());
+    EXPECT_NO_THROW(estimatorRegistry().buildFromFile(e.path().string()));
+    ++configs;
+  }
+  EXPECT_GE(suites, 10);
+  EXPECT_GE(configs, 9);
 }
 
 TEST(Suite, EstimatorBikeKeyKeepsTheConfigsBike) {
