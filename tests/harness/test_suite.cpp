@@ -8,8 +8,8 @@
 
 #include "motomu/harness/registry.hpp"
 #include "motomu/harness/suite.hpp"
-#include "motomu/models/estimator_factory.hpp"
 #include "motomu/models/error.hpp"
+#include "motomu/models/estimator_factory.hpp"
 
 namespace motomu::harness {
 namespace {
