@@ -10,7 +10,8 @@
 /// excludes descheduling on a loaded machine), Ipopt iterations per solve, the share of a solve
 /// spent in the NLP evaluations (model + AD + Hessian assembly), the cost of the cheap updates
 /// between nodes, and the real-time figure: the sum of update_us over all updates per simulated
-/// second. Goal (issue 4): median <= 2 ms, p99 <= 10 ms at N >= 20; <= 0.2 s per simulated second.
+/// second. Goal: median <= 2 ms, p99 <= 10 ms at N >= 20; <= 0.2 s per simulated second.
+/// BM_MheStiffnessUpdate: N = 5 with the slip stiffness estimated (goal: median <= 1.3x fixed).
 #include <benchmark/benchmark.h>
 #include <time.h>
 #include <yaml-cpp/yaml.h>
@@ -27,11 +28,13 @@
 
 namespace {
 
-/// The shipped mhe.yaml with `horizon` = n.
-std::unique_ptr<motomu::mhe::MheEstimator> shipped(int n) {
+/// The shipped mhe.yaml with `horizon` = n and the slip stiffness fixed or estimated.
+std::unique_ptr<motomu::mhe::MheEstimator> shipped(int n, motomu::StiffnessMode stiffness) {
   const std::string file = motomu::dataPath("benchmarks/estimators/mhe.yaml");
   YAML::Node root = motomu::loadYamlFile(file);
   root["options"]["horizon"] = n;
+  root["options"]["slip_stiffness"]["mode"] =
+      stiffness == motomu::StiffnessMode::kEstimate ? "estimate" : "fixed";
   const motomu::ConfigMap config(root, file);
   const motomu::EstimatorModel model = motomu::EstimatorModel::fromConfig(config.map("model"));
   const motomu::ConfigMap options = config.map("options");
@@ -56,9 +59,9 @@ double quantile(std::vector<double> v, double q) {
   return v[k];
 }
 
-void BM_MheUpdate(benchmark::State& state) {
+void mheUpdate(benchmark::State& state, motomu::StiffnessMode stiffness) {
   const int n = static_cast<int>(state.range(0));
-  auto est = shipped(n);
+  auto est = shipped(n, stiffness);
   motomu::micro::LoopedStream stream;
   auto next = [&stream]() { return stream.next(); };
   // Warm-up: 1 s, the window is full and in steady state.
@@ -107,11 +110,23 @@ void BM_MheUpdate(benchmark::State& state) {
   state.counters["s_per_sim_s"] = 1e-6 * total_us / std::max(1e-9, t_last - t_first);
 }
 
+void BM_MheUpdate(benchmark::State& state) { mheUpdate(state, motomu::StiffnessMode::kFixed); }
+/// The same with one slip stiffness scale estimated (a window parameter, frozen outside the
+/// linear region).
+void BM_MheStiffnessUpdate(benchmark::State& state) {
+  mheUpdate(state, motomu::StiffnessMode::kEstimate);
+}
+
 // 2400 solves = 96 s of 25 Hz MHE nodes: the 24 s stream four times per run.
 BENCHMARK(BM_MheUpdate)
     ->Arg(5)
     ->Arg(10)
     ->Arg(20)
+    ->UseManualTime()
+    ->Iterations(2400)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_MheStiffnessUpdate)
+    ->Arg(5)
     ->UseManualTime()
     ->Iterations(2400)
     ->Unit(benchmark::kMicrosecond);

@@ -4,7 +4,7 @@
 # than the tuning suite's 2), and with `--part all` on everything.
 name: tuned
 description: >-
-  ekf-paper and ekf, shipped vs tuned on the training scenarios, scored on held-out robustness
+  ekf-paper, ekf and mhe, shipped vs tuned on the training scenarios, scored on held-out robustness
   scenarios and seeds.
 scenarios:
   - {file: ../scenarios/robustness/train_touring.yaml, role: train}
@@ -20,6 +20,8 @@ estimators:
   - ekf-paper-tuned
   - ekf
   - ekf-tuned
+  - {use: mhe, name: mhe, options: {budget_ms: 0}}
+  - {use: mhe-tuned, name: mhe-tuned, options: {budget_ms: 0}}
 reference_excitation: 0.8
 sweep: [0.4, 0.5, 0.6, 0.7, 0.8, 0.9]
 seeds: 4            # training seeds k = 0..3
