@@ -91,6 +91,31 @@ TEST(Suite, EveryShippedSuiteAndEstimatorConfigLoads) {
   EXPECT_GE(configs, 9);
 }
 
+TEST(Suite, OverrideWithNullRemovesAShippedKey) {
+  // ekf.yaml names simplified_mf options, which a fitted file replaces: null removes them.
+  const std::filesystem::path path =
+      std::filesystem::path(testing::TempDir()) / "override_null_suite.yaml";
+  const std::string fitted = "../../data/tyres/simplified_sport_tourer.yaml";
+  std::ofstream(path)
+      << "name: fitted\nscenarios: [a.yaml]\nestimators:\n"
+         "  - {use: ekf, name: ekf-fitted, model: {simplified_mf: null, same_tyres: null, "
+         "simplified_mf_file: "
+      << fitted << "}}\n";
+  const Suite s = Suite::fromFile(path.string());
+  EXPECT_FALSE(s.estimators[0].config["model"]["simplified_mf"].IsDefined());
+  EXPECT_NO_THROW(s.validateEstimators());
+  // Without the null the shipped key stays and contradicts the fitted file.
+  std::ofstream(path) << "name: fitted\nscenarios: [a.yaml]\nestimators:\n"
+                         "  - {use: ekf, name: ekf-fitted, model: {simplified_mf_file: "
+                      << fitted << "}}\n";
+  try {
+    Suite::fromFile(path.string()).validateEstimators();
+    ADD_FAILURE() << "simplified_mf beside simplified_mf_file accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("simplified_mf"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Suite, EstimatorBikeKeyKeepsTheConfigsBike) {
   const std::filesystem::path path =
       std::filesystem::path(testing::TempDir()) / "estimator_bike_suite.yaml";

@@ -171,10 +171,15 @@ TuningPlan readTuning(const ConfigMap& map, const std::vector<EstimatorSpec>& es
   return plan;
 }
 
-/// Merges `src` into `target`: mappings key by key (recursively), anything else replaces.
+/// Merges `src` into `target`: mappings key by key (recursively), a null value removes the key
+/// (as in a JSON merge patch), anything else replaces.
 void deepMerge(YAML::Node target, const YAML::Node& src) {
   for (auto it = src.begin(); it != src.end(); ++it) {
     const std::string k = it->first.Scalar();
+    if (it->second.IsNull()) {
+      target.remove(k);
+      continue;
+    }
     YAML::Node t = target[k];
     if (it->second.IsMap() && t.IsDefined() && t.IsMap()) {
       deepMerge(t, it->second);
