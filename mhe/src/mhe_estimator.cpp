@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <deque>
 #include <limits>
 #include <vector>
 
@@ -277,6 +276,7 @@ class Runner : public MheEstimator::Impl {
     horizon_ = std::make_unique<Horizon>(model_, hopt_, x0, p0, p_init, p_fixed);
     pending_.clear();
     utilisation_.clear();
+    utilisation_next_ = 0;
     t_node_ = s.t;
     if (std::isfinite(s.ax)) last_ax_ = s.ax;
   }
@@ -290,8 +290,14 @@ class Runner : public MheEstimator::Impl {
     double peak = 0.0;
     for (const MheSample& m : pending_)
       peak = std::max(peak, std::isfinite(m.ax) ? std::abs(m.ax) / g_mu : 1.0);
-    utilisation_.push_back(peak);
-    while (static_cast<int>(utilisation_.size()) > o_.horizon + 1) utilisation_.pop_front();
+    // Ring buffer of the last horizon + 1 intervals (sized once, no per-step allocation).
+    if (utilisation_.empty()) utilisation_.reserve(static_cast<std::size_t>(o_.horizon) + 1);
+    if (utilisation_.size() < static_cast<std::size_t>(o_.horizon) + 1) {
+      utilisation_.push_back(peak);
+    } else {
+      utilisation_[utilisation_next_] = peak;
+    }
+    utilisation_next_ = (utilisation_next_ + 1) % (static_cast<std::size_t>(o_.horizon) + 1);
     const bool linear = *std::max_element(utilisation_.begin(), utilisation_.end()) <=
                         o_.slip_stiffness.linear_utilisation;
     horizon_->freezeParameters(linear ? 0 : kK, linear ? 0 : kK + NK);
@@ -364,7 +370,9 @@ class Runner : public MheEstimator::Impl {
   double node_period_;
   std::unique_ptr<Horizon> horizon_;
   std::vector<MheSample> pending_;
-  std::deque<double> utilisation_;  ///< peak |a_x| / (g mu_max) of the last horizon + 1 intervals
+  /// Peak |a_x| / (g mu_max) of the last horizon + 1 intervals (ring buffer, next slot).
+  std::vector<double> utilisation_;
+  std::size_t utilisation_next_ = 0;
   Sample prev_;
   double t_node_ = 0.0;
   double last_t_ = 0.0;      ///< last finite sample time (echoed for a NaN time)

@@ -120,8 +120,9 @@ class MovingHorizon {
   /// Freezes the window parameters p_i, from <= i < to, for the following pushes (until called
   /// again; [0, 0) freezes none): a consider parameter. Each solve keeps p_i at its arrival
   /// mean a_i (NLP bounds lo = hi = a_i), and the arrival and last-node covariance updates
-  /// treat it as known (its Jacobian columns and cross-covariances zero), so no measurement
-  /// moves it and its variance grows by its random walk alone:
+  /// treat it as known (its Jacobian columns zero, the other variables' covariance conditioned
+  /// on it, cross-covariances zero), so no measurement moves it and its variance grows by its
+  /// random walk alone:
   ///   a_i+ = a_i,   P_ii+ = P_ii + sigma_i^2(d),   P_ij+ = 0 (j != i).
   /// @throws std::invalid_argument unless 0 <= from <= to <= NP.
   void freezeParameters(int from, int to) {
