@@ -17,7 +17,7 @@ estimators:
   - {use: mhe, name: mhe, options: {budget_ms: 0}}
   - {use: mhe-fused, name: mhe-fused, inner: {use: mhe, options: {budget_ms: 0}}}
   - {use: mhe-fitted, name: mhe-fitted, options: {budget_ms: 0}}
-  - {use: mhe-fused, name: mhe-fitted-fused, inner: {use: mhe-fitted, options: {budget_ms: 0}}}
+  - {use: mhe-fitted-fused, name: mhe-fitted-fused, inner: {use: mhe-fitted, options: {budget_ms: 0}}}
 reference_excitation: 0.6
 sweep: {from: 0.2, to: 0.8, step: 0.2}
 seeds: 2            # training seeds k = 0, 1 (as fusion.yaml)
