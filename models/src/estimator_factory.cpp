@@ -2,7 +2,6 @@
 #include "motomu/models/estimator_factory.hpp"
 
 #include <filesystem>
-#include <optional>
 #include <stdexcept>
 
 #include "motomu/models/config.hpp"
@@ -25,17 +24,16 @@ MfTyre loadTyre(const ConfigMap& map, const std::string& key, const std::string&
     map.fail(key, std::string("cannot load tyre file '") + path + "': " + e.what());
   }
 }
-}  // namespace
 
-EstimatorModel EstimatorModel::defaults() {
-  return fromConfig(ConfigMap(YAML::Node(), "<defaults>"));
+/// The `stiffness_law` key of a simplified MF block (default full).
+SlipStiffnessLaw readLaw(const ConfigMap& m) {
+  return parseLaw(m.choice("stiffness_law", "full", {"full", "linear", "proportional"}));
 }
 
-namespace {
 /// One tyre's block of a `motomu fit --simplified` file (every field required).
 SimplifiedMf readSimplifiedMf(const ConfigMap& m) {
   SimplifiedMf s;
-  s.stiffness_law = parseLaw(m.choice("stiffness_law", "full", {"full", "linear", "proportional"}));
+  s.stiffness_law = readLaw(m);
   s.c = m.requiredNumber("c", 1.0 + 1e-9, 2.0 - 1e-9);  // the peak is reached: 1 < C < 2
   s.e_drive = m.requiredNumber("e_drive", -1e3, 1.0);   // E <= 1: the curve does not bend back
   s.e_brake = m.requiredNumber("e_brake", -1e3, 1.0);
@@ -67,11 +65,16 @@ bool readSimplifiedMfFile(const std::string& path, EstimatorModel* model) {
 }
 }  // namespace
 
+EstimatorModel EstimatorModel::defaults() {
+  return fromConfig(ConfigMap(YAML::Node(), "<defaults>"));
+}
+
 EstimatorModel EstimatorModel::fromConfig(const ConfigMap& map, const std::string& default_bike) {
   EstimatorModel model;
   const std::string bike_path = map.path(
       "bike", default_bike.empty() ? dataPath("data/bikes/sport_tourer.yaml") : default_bike);
   model.bike = BikeParameters::fromYamlFile(bike_path);
+  model.v_min = map.number("v_min", 1.0, 0.01, 10.0);
   if (map.has("simplified_mf_file")) {
     // Fitted tyres replace the rule from the .tir files (and say whether both are the same).
     for (const char* key : {"front_tyre", "rear_tyre", "simplified_mf"}) {
@@ -83,12 +86,11 @@ EstimatorModel EstimatorModel::fromConfig(const ConfigMap& map, const std::strin
     if (!std::filesystem::is_regular_file(path)) {
       map.fail("simplified_mf_file", "cannot read '" + path + "' (a motomu fit --simplified file)");
     }
-    model.v_min = map.number("v_min", 1.0, 0.01, 10.0);
-    const std::optional<bool> same =
-        map.has("same_tyres") ? std::optional<bool>(map.boolean("same_tyres", true)) : std::nullopt;
+    const bool same_given = map.has("same_tyres");
+    const bool same = map.boolean("same_tyres", true);
     map.finish();
     const bool file_same = readSimplifiedMfFile(path, &model);
-    if (same.has_value() && *same != file_same) {
+    if (same_given && same != file_same) {
       map.fail("same_tyres", "contradicts same_tyres of '" + path + "'");
     }
     return model;
@@ -99,12 +101,10 @@ EstimatorModel EstimatorModel::fromConfig(const ConfigMap& map, const std::strin
   const bool same_tyres = map.boolean("same_tyres", true);
   SimplifiedMfOptions options;
   const ConfigMap mf = map.map("simplified_mf");
-  options.stiffness_law =
-      parseLaw(mf.choice("stiffness_law", "full", {"full", "linear", "proportional"}));
+  options.stiffness_law = readLaw(mf);
   options.sign_dependent_curvature = mf.boolean("sign_dependent_curvature", true);
   options.reference_load = mf.number("reference_load", 0.0, 0.0, 1e5);
   mf.finish();
-  model.v_min = map.number("v_min", 1.0, 0.01, 10.0);
   map.finish();
 
   const MfTyre rear = loadTyre(map, "rear_tyre", rear_path);

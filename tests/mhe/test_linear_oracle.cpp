@@ -220,7 +220,9 @@ void runFrozenOracle(int horizon) {
     for (int i = 0; i < 2; ++i) {
       for (int j = 0; j < 2; ++j) ASSERT_NEAR(mhe.lastCovariance()(i, j), kf.p(i, j), 1e-9);
       ASSERT_EQ(mhe.lastCovariance()(i, 2), 0.0) << "step " << k;
-      if (shifts > 0) ASSERT_EQ(mhe.arrivalCovariance()(i, 2), 0.0) << "step " << k;
+      if (shifts > 0) {
+        ASSERT_EQ(mhe.arrivalCovariance()(i, 2), 0.0) << "step " << k;
+      }
     }
     ASSERT_NEAR(mhe.arrivalCovariance()(2, 2),
                 p_init(2, 2) + shifts * model.q_param * model.q_param, 1e-12)

@@ -25,6 +25,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "motomu/mhe/modes.hpp"
@@ -201,6 +202,18 @@ class MovingHorizon {
   /// their Jacobian columns zero, the rest of P conditioned on them (as the window cost with
   /// the parameter pinned at its arrival mean does), P_rr - P_rf P_ff^-1 P_fr, and their cross
   /// covariances zero.
+  /// The block and covariance an update uses: b and p themselves when nothing is frozen, else
+  /// copies in *b_known, *p_known with the frozen parameters treated as known.
+  std::pair<const typename Nlp::Block*, const MatA*> asKnown(const typename Nlp::Block& b,
+                                                             const MatA& p,
+                                                             typename Nlp::Block* b_known,
+                                                             MatA* p_known) const {
+    if (!anyFrozen()) return {&b, &p};
+    *b_known = b;
+    *p_known = p;
+    treatFrozenAsKnown(b_known, p_known);
+    return {b_known, p_known};
+  }
   void treatFrozenAsKnown(typename Nlp::Block* b, MatA* p) const {
     for (int i = NX + frozen_from_; i < NX + frozen_to_; ++i) {
       b->jac.col(i).setZero();
@@ -301,12 +314,10 @@ class MovingHorizon {
   }
 
   /// One EKF step of (P, [a]) over interval k at linearisation b; q_params adds the parameter
-  /// random walk. Returns false when not positive definite / not finite.
-  bool ekfStep(const typename Nlp::Block& block, const MatA& p_in, bool q_params, MatA* p_plus,
+  /// random walk. Frozen parameters: pass b and p through asKnown(). Returns false when not
+  /// positive definite / not finite.
+  bool ekfStep(const typename Nlp::Block& b, const MatA& p, bool q_params, MatA* p_plus,
                MatA* p_next, const Interval& d) const {
-    typename Nlp::Block b = block;
-    MatA p = p_in;
-    if (anyFrozen()) treatFrozenAsKnown(&b, &p);
     Eigen::VectorXd w(b.residuals.size());
     for (int i = 0; i < w.size(); ++i) w(i) = options_.loss.weight(b.residuals(i));
     Eigen::LLT<MatA> llt_p(p);
@@ -332,9 +343,11 @@ class MovingHorizon {
   }
 
   void propagateCovariance(const Nlp& nlp) {
-    MatA p = arrival_cov_, p_plus, p_next;
+    MatA p = arrival_cov_, p_plus, p_next, p_known;
+    typename Nlp::Block b_known;
     for (int k = 0; k < nlp.numIntervals(); ++k) {
-      if (!ekfStep(nlp.block(k), p, false, &p_plus, &p_next, intervals_[k])) {
+      const auto [b, pk] = asKnown(nlp.block(k), p, &b_known, &p_known);
+      if (!ekfStep(*b, *pk, false, &p_plus, &p_next, intervals_[k])) {
         last_cov_ = arrival_cov_;
         return;
       }
@@ -350,19 +363,17 @@ class MovingHorizon {
       arrival_mean_ = smoothed;
       return true;  // fixed by choice, not a fall-back
     }
-    MatA p_plus, p_next;
-    bool ok =
-        lin_ok_ && ekfStep(lin_block0_, arrival_cov_, true, &p_plus, &p_next, intervals_.front());
+    MatA p_plus, p_next, p_known;
+    typename Nlp::Block b_known;
+    const auto [b, p] = asKnown(lin_block0_, arrival_cov_, &b_known, &p_known);
+    bool ok = lin_ok_ && ekfStep(*b, *p, true, &p_plus, &p_next, intervals_.front());
     VecA mean = smoothed;
     if (ok && options_.arrival_mean == ArrivalMean::kFiltered) {
-      // z+ = z0* + P+ (P^-1 (a - z0*) - H^T psi(e)), frozen parameters as known (ekfStep)
-      typename Nlp::Block b = lin_block0_;
-      MatA p = arrival_cov_;
-      if (anyFrozen()) treatFrozenAsKnown(&b, &p);
-      Eigen::VectorXd psi(b.residuals.size());
-      for (int i = 0; i < psi.size(); ++i) psi(i) = options_.loss.psi(b.residuals(i));
-      Eigen::LLT<MatA> llt_p(p);
-      const VecA rhs = llt_p.solve(arrival_mean_ - lin_z0_) - b.jac.transpose() * psi;
+      // z+ = z0* + P+ (P^-1 (a - z0*) - H^T psi(e)), frozen parameters as known
+      Eigen::VectorXd psi(b->residuals.size());
+      for (int i = 0; i < psi.size(); ++i) psi(i) = options_.loss.psi(b->residuals(i));
+      Eigen::LLT<MatA> llt_p(*p);
+      const VecA rhs = llt_p.solve(arrival_mean_ - lin_z0_) - b->jac.transpose() * psi;
       const VecA zp = lin_z0_ + p_plus * rhs;
       VecX xp = clampState(zp.template head<NX>());
       VecP pp;
