@@ -9,8 +9,8 @@
 
 namespace motomu::ekf {
 
-template <int NK, AxOffsetMode AX>
-JointEkfT<NK, AX>::JointEkfT(const EstimatorModel& model, const EkfOptions& options)
+template <int NK, ErrorStates E>
+JointEkfT<NK, E>::JointEkfT(const EstimatorModel& model, const EkfOptions& options)
     : Base(model, options, EkfVariant::kJoint),
       model_(FrictionModel(model, options.modelSettings()), options.slip_stiffness.bounds()) {
   if (options.slip_stiffness.count() != NK) {
@@ -18,15 +18,20 @@ JointEkfT<NK, AX>::JointEkfT(const EstimatorModel& model, const EkfOptions& opti
                                 std::to_string(options.slip_stiffness.count()) +
                                 " stiffness states, this filter has " + std::to_string(NK));
   }
-  if (options.ax_offset.mode != AX) {
-    throw std::invalid_argument("JointEkfT: the ax_offset mode differs from this filter's");
+  if (errorStates(options) != E) {
+    throw std::invalid_argument(
+        "JointEkfT: the sensor and road error options ask for another layout than this filter's");
   }
   auto& f = this->filter_;
   const EkfOptions& o = this->options_;
   f.q_density.setZero();
   f.q_density.template head<joint::kN>() << o.q_vx, o.q_omega, o.q_omega, o.q_mu;
-  if constexpr (AX == AxOffsetMode::kEstimate) {
-    f.q_density(JointModelT<NK, AX>::kOffsetIndex) = o.ax_offset.q;
+  constexpr int b = JointModelT<NK, E>::kOffsetIndex;
+  for (int i = 0; i < JointModelT<NK, E>::kErrorStates; ++i) {
+    const ErrorStateOptions& eo = errorOptions(i);
+    const bool estimated = eo.mode == AxOffsetMode::kEstimate;
+    f.q_density(b + i) = estimated ? eo.q : 0.0;
+    f.frozen(b + i) = estimated ? 0.0 : 1.0;
   }
   f.r.setZero();
   f.r(joint::kAx, joint::kAx) = o.sigma_ax * o.sigma_ax;
@@ -35,16 +40,16 @@ JointEkfT<NK, AX>::JointEkfT(const EstimatorModel& model, const EkfOptions& opti
   f.plausible << o.ax_limit, o.omega_limit, o.omega_limit;
 }
 
-template <int NK, AxOffsetMode AX>
-void JointEkfT<NK, AX>::initialise(const Sample& s) {
+template <int NK, ErrorStates E>
+void JointEkfT<NK, E>::initialise(const Sample& s) {
   const EkfOptions& o = this->options_;
   const BikeParameters& bike = this->bike_;
   const double v0 = initialSpeed(s, bike);
   this->initialiseTorques(s);
-  typename JointModelT<NK, AX>::template StateT<double> x;
+  typename JointModelT<NK, E>::template StateT<double> x;
   x.template head<joint::kN>() << v0, plausibleOmega(s.omega1) ? s.omega1 : v0 / bike.radius_front,
       plausibleOmega(s.omega2) ? s.omega2 : v0 / bike.radius_rear, o.mu0;
-  typename FrictionFilter<JointModelT<NK, AX>>::Cov p;
+  typename FrictionFilter<JointModelT<NK, E>>::Cov p;
   p.setZero();
   const double sw = o.omega_sigma0 * o.omega_sigma0;
   p.diagonal().template head<joint::kN>() << o.vx_sigma0 * o.vx_sigma0, sw, sw,
@@ -57,46 +62,72 @@ void JointEkfT<NK, AX>::initialise(const Sample& s) {
     x(joint::kStiffness + i) = s0;
     p(joint::kStiffness + i, joint::kStiffness + i) = sd * sd;
   }
-  if constexpr (AX == AxOffsetMode::kEstimate) {
-    constexpr int b = JointModelT<NK, AX>::kOffsetIndex;
-    x(b) = 0.0;
-    p(b, b) = o.ax_offset.sigma0 * o.ax_offset.sigma0;
+  constexpr int b = JointModelT<NK, E>::kOffsetIndex;
+  for (int i = 0; i < JointModelT<NK, E>::kErrorStates; ++i) {
+    const ErrorStateOptions& eo = errorOptions(i);
+    // A fixed error of the full layout: a consider state with a negligible variance (kept
+    // positive so that P stays positive definite).
+    const double sd = eo.mode == AxOffsetMode::kEstimate ? eo.sigma0 : 1e-9;
+    x(b + i) = nominalError(i);
+    p(b + i, b + i) = sd * sd;
   }
   this->startFilter(s, x, p);
 }
 
-template <int NK, AxOffsetMode AX>
-double JointEkfT<NK, AX>::stiffness(int i) const {
+template <int NK, ErrorStates E>
+const ErrorStateOptions& JointEkfT<NK, E>::errorOptions(int i) const {
+  const EkfOptions& o = this->options_;
+  switch (theta::kAxOffset + i) {
+    case theta::kAxOffset:
+      return o.ax_offset;
+    case theta::kGrade:
+      return o.grade;
+    case theta::kRadiusScale:
+      return o.radius_scale;
+    default:
+      return o.torque_scale;
+  }
+}
+
+template <int NK, ErrorStates E>
+double JointEkfT<NK, E>::stiffness(int i) const {
   if (NK == 0) return 1.0;
   return model_.stiffnessBounds().scale(
       this->filter_.ekf.x(joint::kStiffness + std::min(i, NK - 1)));
 }
 
-template <int NK, AxOffsetMode AX>
-double JointEkfT<NK, AX>::stiffnessSigma(int i) const {
+template <int NK, ErrorStates E>
+double JointEkfT<NK, E>::stiffnessSigma(int i) const {
   if (NK == 0) return 0.0;
   const int j = joint::kStiffness + std::min(i, NK - 1);
   const double var = std::max(this->filter_.ekf.P(j, j), 0.0);
   return model_.stiffnessBounds().slope(this->filter_.ekf.x(j)) * std::sqrt(var);
 }
 
-template <int NK, AxOffsetMode AX>
-double JointEkfT<NK, AX>::axOffset() const {
-  return model_.offset(this->filter_.ekf.x);
+template <int NK, ErrorStates E>
+double JointEkfT<NK, E>::error(int i) const {
+  return model_.error(this->filter_.ekf.x, i);
 }
 
-template <int NK, AxOffsetMode AX>
-double JointEkfT<NK, AX>::axOffsetSigma() const {
-  if constexpr (AX == AxOffsetMode::kEstimate) {
-    constexpr int b = JointModelT<NK, AX>::kOffsetIndex;
-    return std::sqrt(std::max(this->filter_.ekf.P(b, b), 0.0));
-  } else {
-    return 0.0;
-  }
+template <int NK, ErrorStates E>
+double JointEkfT<NK, E>::errorSigma(int i) const {
+  if (i >= JointModelT<NK, E>::kErrorStates) return 0.0;
+  const int j = JointModelT<NK, E>::kOffsetIndex + i;
+  return std::sqrt(std::max(this->filter_.ekf.P(j, j), 0.0));
 }
 
-template <int NK, AxOffsetMode AX>
-void JointEkfT<NK, AX>::wheelSpeeds(Estimate* e) const {
+template <int NK, ErrorStates E>
+double JointEkfT<NK, E>::axOffset() const {
+  return error(0);
+}
+
+template <int NK, ErrorStates E>
+double JointEkfT<NK, E>::axOffsetSigma() const {
+  return errorSigma(0);
+}
+
+template <int NK, ErrorStates E>
+void JointEkfT<NK, E>::wheelSpeeds(Estimate* e) const {
   const auto& x = this->filter_.ekf.x;
   e->vx = x(joint::kVx);
   e->omega1 = x(joint::kOmega1);
@@ -109,15 +140,29 @@ void JointEkfT<NK, AX>::wheelSpeeds(Estimate* e) const {
     learned = learned && e->stiffness_sigma[i] <= this->options_.slip_stiffness.learned_sigma;
   }
   e->stiffness_learned = learned;
-  if constexpr (AX == AxOffsetMode::kEstimate) {
-    e->ax_offset_estimated = true;
-    e->ax_offset = axOffset();
-    e->ax_offset_sigma = axOffsetSigma();
-  }
+  const auto report = [&](int i, bool* estimated, double* value, double* sigma) {
+    *estimated =
+        i < JointModelT<NK, E>::kErrorStates && errorOptions(i).mode == AxOffsetMode::kEstimate;
+    if (*estimated) {
+      *value = error(i);
+      *sigma = errorSigma(i);
+    }
+  };
+  report(0, &e->ax_offset_estimated, &e->ax_offset, &e->ax_offset_sigma);
+  constexpr int g = theta::kGrade - theta::kAxOffset;
+  constexpr int r = theta::kRadiusScale - theta::kAxOffset;
+  constexpr int c1 = theta::kTorqueScaleFront - theta::kAxOffset;
+  constexpr int c2 = theta::kTorqueScaleRear - theta::kAxOffset;
+  report(g, &e->grade.estimated, &e->grade.value, &e->grade.sigma);
+  report(r, &e->radius_scale.estimated, &e->radius_scale.value, &e->radius_scale.sigma);
+  report(c1, &e->torque_scale_front.estimated, &e->torque_scale_front.value,
+         &e->torque_scale_front.sigma);
+  report(c2, &e->torque_scale_rear.estimated, &e->torque_scale_rear.value,
+         &e->torque_scale_rear.sigma);
 }
 
-template <int NK, AxOffsetMode AX>
-Estimate JointEkfT<NK, AX>::update(const Sample& s) {
+template <int NK, ErrorStates E>
+Estimate JointEkfT<NK, E>::update(const Sample& s) {
   const auto start = std::chrono::steady_clock::now();
   typename Base::Interval iv;
   if (auto early = this->begin(s, start, &iv)) return *early;
@@ -139,7 +184,7 @@ Estimate JointEkfT<NK, AX>::update(const Sample& s) {
     auto& p = filter_.ekf.P;
     restartAfterGap(x, p, joint::kVx, joint::kMu, s, bike_, options_, dt, &counters_);
     // The stiffness and the offset keep their values, their random walks over the gap.
-    for (int i = joint::kStiffness; i < JointModelT<NK, AX>::kStates; ++i) {
+    for (int i = joint::kStiffness; i < JointModelT<NK, E>::kStates; ++i) {
       p(i, i) += filter_.q_density(i) * dt;
     }
     const double w[2] = {s.omega1, s.omega2};
@@ -174,7 +219,7 @@ Estimate JointEkfT<NK, AX>::update(const Sample& s) {
   const bool hold = standstill || locked || torque_unknown;
   if (hold) ++counters_.hold;
 
-  typename JointModelT<NK, AX>::template MeasT<double> y;
+  typename JointModelT<NK, E>::template MeasT<double> y;
   y << s.ax, s.omega1, s.omega2;
   // The stiffness learns in the linear region only (linear_utilisation); nearer the peak the
   // slip carries mu_max, and k is a consider state.
@@ -198,31 +243,45 @@ Estimate JointEkfT<NK, AX>::update(const Sample& s) {
   return this->finish(s, status, detail, start);
 }
 
-template class JointEkfT<0, AxOffsetMode::kFixed>;
-template class JointEkfT<1, AxOffsetMode::kFixed>;
-template class JointEkfT<2, AxOffsetMode::kFixed>;
-template class JointEkfT<0, AxOffsetMode::kEstimate>;
-template class JointEkfT<1, AxOffsetMode::kEstimate>;
-template class JointEkfT<2, AxOffsetMode::kEstimate>;
+template class JointEkfT<0, ErrorStates::kNone>;
+template class JointEkfT<1, ErrorStates::kNone>;
+template class JointEkfT<2, ErrorStates::kNone>;
+template class JointEkfT<0, ErrorStates::kAxOffset>;
+template class JointEkfT<1, ErrorStates::kAxOffset>;
+template class JointEkfT<2, ErrorStates::kAxOffset>;
+template class JointEkfT<0, ErrorStates::kAll>;
+template class JointEkfT<1, ErrorStates::kAll>;
+template class JointEkfT<2, ErrorStates::kAll>;
+
+ErrorStates errorStates(const EstimatorOptions& options) {
+  if (options.estimatesErrorsBeyondOffset()) return ErrorStates::kAll;
+  return options.ax_offset.mode == AxOffsetMode::kEstimate ? ErrorStates::kAxOffset
+                                                           : ErrorStates::kNone;
+}
 
 namespace {
-template <AxOffsetMode AX>
+template <ErrorStates E>
 std::unique_ptr<Estimator> makeJoint(const EstimatorModel& model, const EkfOptions& options) {
   switch (options.slip_stiffness.count()) {
     case 1:
-      return std::make_unique<JointEkfT<1, AX>>(model, options);
+      return std::make_unique<JointEkfT<1, E>>(model, options);
     case 2:
-      return std::make_unique<JointEkfT<2, AX>>(model, options);
+      return std::make_unique<JointEkfT<2, E>>(model, options);
     default:
-      return std::make_unique<JointEkfT<0, AX>>(model, options);
+      return std::make_unique<JointEkfT<0, E>>(model, options);
   }
 }
 }  // namespace
 
 std::unique_ptr<Estimator> makeJointEkf(const EstimatorModel& model, const EkfOptions& options) {
-  return options.ax_offset.mode == AxOffsetMode::kEstimate
-             ? makeJoint<AxOffsetMode::kEstimate>(model, options)
-             : makeJoint<AxOffsetMode::kFixed>(model, options);
+  switch (errorStates(options)) {
+    case ErrorStates::kAll:
+      return makeJoint<ErrorStates::kAll>(model, options);
+    case ErrorStates::kAxOffset:
+      return makeJoint<ErrorStates::kAxOffset>(model, options);
+    default:
+      return makeJoint<ErrorStates::kNone>(model, options);
+  }
 }
 
 }  // namespace motomu::ekf

@@ -43,8 +43,11 @@ std::vector<NumericOption> EkfOptions::numericOptions(EkfVariant variant) {
          motomu::numericOptions(slipStiffnessOptionTable(), "slip_stiffness.")) {
       all.push_back(o);
     }
-    for (const NumericOption& o : motomu::numericOptions(axOffsetOptionTable(), "ax_offset.")) {
-      all.push_back(o);
+    for (const auto& [key, block] : errorStateBlocks(EstimatorOptions{})) {
+      for (const NumericOption& o :
+           motomu::numericOptions(errorStateOptionTable(), std::string(key) + ".")) {
+        all.push_back(o);
+      }
     }
   }
   return all;
@@ -63,10 +66,14 @@ std::optional<OptionViolation> EkfOptions::firstViolation(EkfVariant variant) co
                            "ekf-paper is the paper's filter and presumes the tyres' stiffness: "
                            "only 'fixed' (estimate it with ekf or mhe)"};
   }
-  if (variant == EkfVariant::kSwitching && ax_offset.mode != AxOffsetMode::kFixed) {
-    return OptionViolation{"ax_offset.mode",
-                           "ekf-paper is the paper's filter: only 'fixed' (the joint ekf "
-                           "estimates the accelerometer offset)"};
+  if (variant == EkfVariant::kSwitching) {
+    for (const auto& [key, block] : errorStateBlocks(*this)) {
+      if (block->mode != AxOffsetMode::kFixed) {
+        return OptionViolation{std::string(key) + ".mode",
+                               "ekf-paper is the paper's filter: only 'fixed' (the joint ekf "
+                               "estimates the sensor and road errors)"};
+      }
+    }
   }
   return std::nullopt;
 }

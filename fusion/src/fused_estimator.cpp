@@ -120,59 +120,11 @@ bool FusedEstimator::observe(double t, int road_class, double confidence) {
   return true;
 }
 
-namespace {
-
-/// The inner estimator's config node: a name, a .yaml path or an inline mapping.
-ConfigMap innerConfig(const ConfigMap& config) {
-  if (!config.has("inner")) config.fail("inner", "required: an estimator name, file or mapping");
-  const YAML::Node node = config.node("inner");
-  const std::string where = config.qualified("inner");
-  if (node.IsMap() && node["use"]) {
-    // {use: NAME, model: {...}, options: {...}}: a shipped config with overrides.
-    const ConfigMap use(node, config.file(), where);
-    const std::string name = use.string("use");
-    const std::string path = dataPath("benchmarks/estimators/" + name + ".yaml");
-    if (!std::filesystem::exists(path)) {
-      use.fail("use", "no shipped estimator named '" + name + "' (" + path + ")");
-    }
-    YAML::Node base = YAML::Clone(loadYamlFile(path));
-    for (const char* k : {"model", "options"}) {
-      if (!use.has(k)) {
-        use.allow(k);
-        continue;
-      }
-      const YAML::Node o = use.node(k);
-      if (!o.IsMap()) ConfigMap::failAt(o, config.file(), where + "." + k, "expected a mapping");
-      if (!base[k] || !base[k].IsMap()) base[k] = YAML::Node(YAML::NodeType::Map);
-      for (const auto& kv : o) base[k][kv.first.as<std::string>()] = kv.second;
-    }
-    use.finish();
-    return ConfigMap(base, path);
-  }
-  if (node.IsMap()) return ConfigMap(node, config.file(), where);
-  if (!node.IsScalar()) {
-    ConfigMap::failAt(node, config.file(), where, "expected an estimator name, file or mapping");
-  }
-  const std::string text = node.as<std::string>();
-  std::string path;
-  if (text.size() > 5 && text.substr(text.size() - 5) == ".yaml") {
-    path = resolvePath(text, config.file());
-  } else {
-    path = dataPath("benchmarks/estimators/" + text + ".yaml");
-  }
-  if (!std::filesystem::exists(path)) {
-    ConfigMap::failAt(node, config.file(), where, "estimator file not found: " + path);
-  }
-  return ConfigMap(loadYamlFile(path), path);
-}
-
-}  // namespace
-
 std::unique_ptr<Estimator> buildFused(const ConfigMap& config, const EstimatorRegistry& registry,
                                       const BuildContext& context) {
   config.string("type");
   config.string("name", "fused");
-  const ConfigMap inner_config = innerConfig(config);
+  const ConfigMap inner_config = innerEstimatorConfig(config);
   if (inner_config.has("type") && inner_config.string("type") == "fused") {
     config.fail("inner", "the inner estimator of a fused estimator cannot be fused itself");
   }
@@ -228,7 +180,7 @@ void registerEstimators(EstimatorRegistry& registry) {
       },
       // A fused estimator costs and runs as its inner one (fusion adds one window per 25 ms).
       [](const ConfigMap& config, const EstimatorRegistry& r) {
-        return r.traits(innerConfig(config));
+        return r.traits(innerEstimatorConfig(config));
       });
 }
 

@@ -85,10 +85,12 @@ std::optional<OptionViolation> MheOptions::firstViolation() const {
   if (!(load_floor > 0.0 && load_floor < 0.5)) {
     return OptionViolation{"load_floor", "must be in (0, 0.5)"};
   }
-  if (ax_offset.mode != AxOffsetMode::kFixed) {
-    return OptionViolation{"ax_offset.mode",
-                           "the MHE does not estimate the accelerometer offset: only 'fixed' "
-                           "(the joint ekf estimates it)"};
+  for (const auto& [key, block] : errorStateBlocks(*this)) {
+    if (block->mode != AxOffsetMode::kFixed) {
+      return OptionViolation{std::string(key) + ".mode",
+                             "the MHE does not estimate the sensor and road errors: only "
+                             "'fixed' (the joint ekf estimates them)"};
+    }
   }
   try {
     ipopt.validate();

@@ -57,8 +57,8 @@ const OptionTable<SlipStiffnessOptions>& slipStiffnessOptionTable() {
   return table;
 }
 
-const OptionTable<AxOffsetOptions>& axOffsetOptionTable() {
-  using O = AxOffsetOptions;
+const OptionTable<ErrorStateOptions>& errorStateOptionTable() {
+  using O = ErrorStateOptions;
   constexpr OptionScale kLog = OptionScale::kLog;
   static const OptionTable<O> table = {
       realOption<O>("sigma0", &O::sigma0, 1e-4, 10.0, kLog),
@@ -67,15 +67,32 @@ const OptionTable<AxOffsetOptions>& axOffsetOptionTable() {
   return table;
 }
 
+std::array<std::pair<const char*, ErrorStateOptions*>, 4> errorStateBlocks(EstimatorOptions& o) {
+  return {{{"ax_offset", &o.ax_offset},
+           {"grade", &o.grade},
+           {"radius_scale", &o.radius_scale},
+           {"torque_scale", &o.torque_scale}}};
+}
+
+std::array<std::pair<const char*, const ErrorStateOptions*>, 4> errorStateBlocks(
+    const EstimatorOptions& o) {
+  return {{{"ax_offset", &o.ax_offset},
+           {"grade", &o.grade},
+           {"radius_scale", &o.radius_scale},
+           {"torque_scale", &o.torque_scale}}};
+}
+
 std::optional<OptionViolation> checkEstimatorOptions(const EstimatorOptions& o) {
   if (auto v = checkRanges(estimatorOptionTable(), o)) return v;
   if (auto v = checkRanges(slipStiffnessOptionTable(), o.slip_stiffness)) {
     v->key = "slip_stiffness." + v->key;
     return v;
   }
-  if (auto v = checkRanges(axOffsetOptionTable(), o.ax_offset)) {
-    v->key = "ax_offset." + v->key;
-    return v;
+  for (const auto& [key, block] : errorStateBlocks(o)) {
+    if (auto v = checkRanges(errorStateOptionTable(), *block)) {
+      v->key = std::string(key) + "." + v->key;
+      return v;
+    }
   }
   if (!(o.mu_upper > o.mu_lower))
     return OptionViolation{"mu_upper", "must be greater than mu_lower"};
@@ -118,14 +135,15 @@ void readEstimatorOptions(const ConfigMap& map, EstimatorOptions* o) {
   } else {
     map.allow("slip_stiffness");
   }
-  if (map.has("ax_offset")) {
-    const ConfigMap a = map.map("ax_offset");
-    AxOffsetOptions& ao = o->ax_offset;
-    ao.mode = readFixedOrEstimate(a, ao.mode);
-    readOptions(a, axOffsetOptionTable(), &ao);
-    a.finish();
-  } else {
-    map.allow("ax_offset");
+  for (const auto& [key, block] : errorStateBlocks(*o)) {
+    if (map.has(key)) {
+      const ConfigMap a = map.map(key);
+      block->mode = readFixedOrEstimate(a, block->mode);
+      readOptions(a, errorStateOptionTable(), block);
+      a.finish();
+    } else {
+      map.allow(key);
+    }
   }
 }
 

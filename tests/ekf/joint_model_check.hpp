@@ -11,7 +11,9 @@
 #include "../common/derivative_check.hpp"
 #include "motomu/ekf/ekf_core.hpp"
 #include "motomu/ekf/models.hpp"
+#include "motomu/ekf/options.hpp"
 #include "motomu/models/config.hpp"
+#include "motomu/models/error.hpp"
 #include "motomu/models/estimator_factory.hpp"
 
 namespace motomu::ekf::test {
@@ -51,6 +53,17 @@ std::pair<Eigen::MatrixXd, Eigen::MatrixXd> checkedJacobians(
   motomu::test::expectJacobianMatchesDifferences(h, measurement, Eigen::VectorXd(x), what + " H",
                                                  tol);
   return {f, h};
+}
+
+/// The message of the InputError that reading `yaml` as joint (or switching) EKF options
+/// gives, or "" when it reads.
+inline std::string optionError(const std::string& yaml, EkfVariant variant = EkfVariant::kJoint) {
+  try {
+    EkfOptions::fromConfig(ConfigMap(YAML::Load(yaml), "cfg.yaml"), variant);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
 }
 
 }  // namespace motomu::ekf::test

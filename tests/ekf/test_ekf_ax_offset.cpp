@@ -44,7 +44,7 @@ double omegaFor(double vx, double kappa, double r, double v_min) {
 
 template <int NK>
 void checkJointModel(const Point& p) {
-  using Model = JointModelT<NK, AxOffsetMode::kEstimate>;
+  using Model = JointModelT<NK, ErrorStates::kAxOffset>;
   const BoundedScale kb{0.5, 1.6};
   const Model jm(FrictionModel(model(), FrictionModelSettings{}), kb);
   constexpr int N = Model::kStates;
@@ -87,15 +87,7 @@ EkfOptions offsetOptions() {
   return o;
 }
 
-/// The message of the InputError that reading `yaml` as joint (or switching) EKF options gives.
-std::string optionError(const std::string& yaml, EkfVariant variant = EkfVariant::kJoint) {
-  try {
-    EkfOptions::fromConfig(ConfigMap(YAML::Load(yaml), "cfg.yaml"), variant);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
+using test::optionError;
 
 TEST(AxOffset, OptionsAreCheckedAndTheFactoryPicksTheLayout) {
   const Estimate plain =

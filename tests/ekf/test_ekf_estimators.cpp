@@ -13,6 +13,7 @@
 #include "motomu/ekf/friction_ekf.hpp"
 #include "motomu/ekf/options.hpp"
 #include "motomu/ekf/register.hpp"
+#include "motomu/models/aligned_estimator.hpp"
 #include "motomu/models/scenario.hpp"
 #include "motomu/models/simulation.hpp"
 
@@ -49,8 +50,34 @@ ConformanceCase offsetCase() {
   return c;
 }
 
+/// The joint EKF with every sensor and road error as a state.
+ConformanceCase errorStatesCase() {
+  ConformanceCase c = ekfCase("ekf");
+  c.name = "joint_error_states";
+  c.config_file = std::string(MOTOMU_TEST_DATA_DIR) + "/ekf/ekf_error_states.yaml";
+  return c;
+}
+
+/// The joint EKF behind the measurement alignment (aligned_estimator.hpp). Its statuses come
+/// D = 5 ms after the samples they belong to, so a spike shows a few samples late.
+ConformanceCase alignedCase() {
+  ConformanceCase c = ekfCase("ekf");
+  c.name = "aligned_joint";
+  c.config_file = std::string(MOTOMU_TEST_DATA_DIR) + "/ekf/aligned_ekf.yaml";
+  c.build = [](const ConfigMap& config) {
+    EstimatorRegistry registry;
+    ekf::registerEstimators(registry);
+    registerAlignedEstimator(registry);
+    return registry.build(config);
+  };
+  c.options_path = {"inner", "options"};
+  c.reports_every_spike = false;
+  return c;
+}
+
 INSTANTIATE_TEST_SUITE_P(Ekf, EstimatorConformance,
-                         ::testing::Values(ekfCase("ekf-paper"), ekfCase("ekf"), offsetCase()),
+                         ::testing::Values(ekfCase("ekf-paper"), ekfCase("ekf"), offsetCase(),
+                                           errorStatesCase(), alignedCase()),
                          conformanceCaseName);
 
 /// The paper_sawtooth log at e = 0.8 (seed 1), simulated once.

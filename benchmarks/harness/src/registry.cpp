@@ -6,6 +6,7 @@
 #include "motomu/ekf/register.hpp"
 #include "motomu/fusion/fused_estimator.hpp"
 #include "motomu/mhe/register.hpp"
+#include "motomu/models/aligned_estimator.hpp"
 #include "motomu/models/error.hpp"
 
 namespace motomu::harness {
@@ -16,6 +17,7 @@ const EstimatorRegistry& estimatorRegistry() {
     ekf::registerEstimators(r);
     mhe::registerEstimators(r);
     fusion::registerEstimators(r);
+    registerAlignedEstimator(r);
     return r;
   }();
   return registry;

@@ -207,13 +207,13 @@ std::vector<EstimatorSpec> readEstimators(const ConfigMap& map) {
       spec.file = estimatorConfigPath(e.Scalar());
       spec.config = loadYamlFile(spec.file);
       const ConfigMap cfg(spec.config, spec.file);
-      for (const char* k : {"model", "options", "inner", "fusion"}) cfg.allow(k);
+      for (const char* k : {"model", "options", "inner", "fusion", "alignment"}) cfg.allow(k);
       spec.type = cfg.string("type");
       spec.name = cfg.string("name", e.Scalar());
       cfg.finish();
     } else if (e.IsMap() && e["use"]) {
       // A shipped config with overrides: {use: NAME, name: ..., model: {...}, options: {...}}
-      // (a fused config: also fusion: {...} merged, inner: replaced).
+      // (a wrapper: also fusion: {...} or alignment: {...} merged, inner: replaced).
       const ConfigMap cfg(e, map.file(), key);
       const std::string use = cfg.string("use");
       spec.file = estimatorConfigPath(use);
@@ -222,7 +222,7 @@ std::vector<EstimatorSpec> readEstimators(const ConfigMap& map) {
       const ConfigMap base_cfg(base, spec.file);
       spec.type = base_cfg.string("type");
       spec.name = cfg.string("name", use);
-      for (const char* k : {"model", "options", "fusion"}) {
+      for (const char* k : {"model", "options", "fusion", "alignment"}) {
         if (!cfg.has(k)) {
           cfg.allow(k);
           continue;
@@ -249,7 +249,7 @@ std::vector<EstimatorSpec> readEstimators(const ConfigMap& map) {
       spec.prefix = key;
       spec.config = e;
       const ConfigMap cfg(e, map.file(), key);
-      for (const char* k : {"model", "options", "inner", "fusion"}) cfg.allow(k);
+      for (const char* k : {"model", "options", "inner", "fusion", "alignment"}) cfg.allow(k);
       spec.type = cfg.string("type");
       spec.name = cfg.string("name", spec.type);
       cfg.finish();

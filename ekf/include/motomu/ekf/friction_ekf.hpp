@@ -193,15 +193,17 @@ class PaperEkf final : public FrictionEkfBase<SingleWheelModel> {
 /// [a_x, omega_1, omega_2], running through every phase. mu_max (and the stiffness) is held
 /// (status hold) below v_hold and while a wheel is locked or spinning (|kappa_meas| >
 /// lock_slip). The stiffness coordinate s has the random walk q / (dk/ds)^2 (k's own random
-/// walk is q); its prior is k = 1 with std sigma0. With AX = kEstimate the accelerometer
-/// offset b is the last state (prior 0 with std ax_offset.sigma0, random walk ax_offset.q),
-/// a_x = dv_x/dt + b, and the loads come from the previous sample's a_x - b.
-template <int NK, AxOffsetMode AX = AxOffsetMode::kFixed>
-class JointEkfT final : public FrictionEkfBase<JointModelT<NK, AX>> {
+/// walk is q); its prior is k = 1 with std sigma0. The sensor and road errors E follow
+/// (ErrorStates: none, the accelerometer offset b, or b, gamma, rho, c_1, c_2), each with prior
+/// mean at its nominal value, std sigma0 and random walk q of its option block; one that is
+/// `fixed` in the full layout is a consider state (std 1e-9, never updated). The loads come
+/// from the previous sample's a_x - b.
+template <int NK, ErrorStates E = ErrorStates::kNone>
+class JointEkfT final : public FrictionEkfBase<JointModelT<NK, E>> {
  public:
   /// @throws InputError for invalid options; std::invalid_argument if
-  /// options.slip_stiffness.count() != NK or options.ax_offset.mode != AX (makeJointEkf picks
-  /// the right one).
+  /// options.slip_stiffness.count() != NK or the error options ask for another layout than E
+  /// (makeJointEkf picks the right one).
   JointEkfT(const EstimatorModel& model, const EkfOptions& options);
   Estimate update(const Sample& sample) override;
   std::string_view name() const override { return "ekf"; }
@@ -213,20 +215,30 @@ class JointEkfT final : public FrictionEkfBase<JointModelT<NK, AX>> {
   /// The accelerometer offset b (m/s^2) and its std, or 0 and 0 when not estimated.
   double axOffset() const;
   double axOffsetSigma() const;
+  /// Sensor or road error i (theta::kAxOffset + i: b, gamma, rho, c_1, c_2) and its std, or
+  /// the nominal value and 0 when not in the state.
+  double error(int i) const;
+  double errorSigma(int i) const;
 
  private:
-  using Base = FrictionEkfBase<JointModelT<NK, AX>>;
+  using Base = FrictionEkfBase<JointModelT<NK, E>>;
   void initialise(const Sample& s) override;
   void wheelSpeeds(Estimate* e) const override;
+  /// The option block of error i.
+  const ErrorStateOptions& errorOptions(int i) const;
 
-  JointModelT<NK, AX> model_;
+  JointModelT<NK, E> model_;
 };
+
+/// The error layout the options ask for: kAll when grade, radius_scale or torque_scale is
+/// estimated, else kAxOffset when the offset is, else kNone.
+ErrorStates errorStates(const EstimatorOptions& options);
 
 /// The joint EKF with the presumed slip stiffness (four states).
 using JointEkf = JointEkfT<0>;
 
-/// The joint EKF for options.slip_stiffness (fixed, one shared k, or k per tyre) and
-/// options.ax_offset (fixed or estimated).
+/// The joint EKF for options.slip_stiffness (fixed, one shared k, or k per tyre) and the
+/// sensor and road error options (errorStates).
 std::unique_ptr<Estimator> makeJointEkf(const EstimatorModel& model, const EkfOptions& options);
 
 }  // namespace motomu::ekf

@@ -257,6 +257,8 @@ class FrictionFilter {
   double mu_lo = 0.05, mu_hi = 1.6, mu_var_max = 0.64, gate_chi2 = 0.0;
   int gate_reset = 0;  ///< consecutive gate rejections after which a channel is re-admitted
   bool hold_random_walk = true;
+  /// States never updated (1): consider states held at their value, their covariance exact.
+  State frozen = State::Zero();
 
   /// Sets the state and the last good state.
   void initialise(const State& x, const Cov& p) {
@@ -295,6 +297,9 @@ class FrictionFilter {
       for (int i = kMu; i < kN; ++i) mask(i) = 0.0;
     }
     for (int i = std::max(frozen_from, 0); i < std::min(frozen_to, kN); ++i) mask(i) = 0.0;
+    for (int i = kMu; i < kN; ++i) {
+      if (frozen(i) != 0.0) mask(i) = 0.0;
+    }
     // Physically implausible values are outliers whatever the filter thinks: +Inf -> gated.
     // A channel the chi-square gate has rejected gate_reset times in a row is not an outlier
     // but a filter that has lost the track: its next plausible value bypasses the gate.

@@ -143,21 +143,35 @@ class SingleWheelModel {
   double mass_ratio_ = 1.0;  ///< m / m_eff, m_eff = m + I_o / r_o^2 (or 1: F_xo = 0)
 };
 
-/// The joint structure: states [v_x, omega_1, omega_2, mu_max, s_1 .. s_NK (, b)], inputs T_1,
-/// T_2, measurements [a_x, omega_1, omega_2], one mu_max for both tyres. NK stiffness
+/// Which sensor and road errors the joint EKF carries as states (after the stiffness
+/// coordinates, in the order of theta: b, gamma, rho, c_1, c_2).
+enum class ErrorStates {
+  kNone,      ///< none: the errors at their nominal values
+  kAxOffset,  ///< the accelerometer offset b only
+  /// all five; an error whose option is `fixed` is a consider state at its nominal value (a
+  /// tiny prior variance, no random walk, never updated)
+  kAll
+};
+
+/// The joint structure: states [v_x, omega_1, omega_2, mu_max, s_1 .. s_NK, errors], inputs
+/// T_1, T_2, measurements [a_x, omega_1, omega_2], one mu_max for both tyres. NK stiffness
 /// coordinates: 0 (the presumed K_x, k_1 = k_2 = 1), 1 (one scale for both tyres, k_1 = k_2 =
 /// k(s_1)) or 2 (k_i = k(s_i) per tyre), k(s) the BoundedScale of the shared model; ds/dt = 0
-/// (+ random walk in the filter's Q). With AX = kEstimate the accelerometer offset b is a state:
-///   a_x = dv_x/dt + b,   db/dt = 0 (+ random walk)
-/// (the dynamics do not change: b is what the sensor adds, not a force).
-template <int NK, AxOffsetMode AX = AxOffsetMode::kFixed>
+/// (+ random walk in the filter's Q). The error states (E) are entries of the shared model's
+/// theta (friction_model.hpp), each d/dt = 0 (+ random walk):
+///   a_x = dv_x/dt + gamma + b,   m dv_x/dt = F_x1 + F_x2 - F_res - m gamma,
+///   I_i domega_i/dt = c_i T_i - r_i F_xi,   kappa_2 with the rear radius rho r_2.
+template <int NK, ErrorStates E = ErrorStates::kNone>
 class JointModelT {
  public:
   static_assert(NK >= 0 && NK <= 2, "0, 1 or 2 stiffness coordinates");
   static constexpr int kStiffnessStates = NK;
-  static constexpr int kOffsetStates = AX == AxOffsetMode::kEstimate ? 1 : 0;
-  static constexpr int kStates = joint::kN + NK + kOffsetStates;
-  /// Index of b (kStates when it is not estimated).
+  static constexpr int kErrorStates =
+      E == ErrorStates::kAll ? theta::kErrorCount : (E == ErrorStates::kAxOffset ? 1 : 0);
+  /// Kept for the offset-only layout.
+  static constexpr int kOffsetStates = kErrorStates > 0 ? 1 : 0;
+  static constexpr int kStates = joint::kN + NK + kErrorStates;
+  /// Index of b, the first error state (kStates when none is estimated).
   static constexpr int kOffsetIndex = joint::kN + NK;
   static constexpr int kMeasurements = joint::kM;
   static constexpr int kMuIndex = joint::kMu;
@@ -175,18 +189,22 @@ class JointModelT {
   const BoundedScale& stiffnessBounds() const { return bounds_; }
   double vMin() const { return model_.vMin(); }
 
-  /// theta = [mu_max, k_1, k_2] of the state x.
+  /// theta = [mu_max, k_1, k_2, b, gamma, rho, c_1, c_2] of the state x (the errors not in
+  /// the state at their nominal values).
   template <class T>
   ModelParameters<T> parameters(const StateT<T>& x) const {
+    ModelParameters<T> th;
     if constexpr (NK == 0) {
-      return modelParameters<T>(x(joint::kMu));
+      th = modelParameters<T>(x(joint::kMu));
     } else if constexpr (NK == 1) {
       const T k = bounds_.scale<T>(x(joint::kStiffness));
-      return modelParameters<T>(x(joint::kMu), k, k);
+      th = modelParameters<T>(x(joint::kMu), k, k);
     } else {
-      return modelParameters<T>(x(joint::kMu), bounds_.scale<T>(x(joint::kStiffness)),
-                                bounds_.scale<T>(x(joint::kStiffness + 1)));
+      th = modelParameters<T>(x(joint::kMu), bounds_.scale<T>(x(joint::kStiffness)),
+                              bounds_.scale<T>(x(joint::kStiffness + 1)));
     }
+    for (int i = 0; i < kErrorStates; ++i) th(theta::kAxOffset + i) = x(kOffsetIndex + i);
+    return th;
   }
 
   /// The faster of the two wheels' slip modes at speed vx, presumed stiffness (k = 1).
@@ -197,7 +215,7 @@ class JointModelT {
     return model_.slipRate(u.op, vx, th(theta::kStiffnessFront), th(theta::kStiffnessRear));
   }
 
-  /// The shared model's right-hand side on [v_x, omega_1, omega_2], dmu_max/dt = ds/dt = 0.
+  /// The shared model's right-hand side on [v_x, omega_1, omega_2]; the parameters constant.
   template <class T>
   StateT<T> derivative(const StateT<T>& x, const Input& u, T* ax = nullptr) const {
     const PlantState<T> dp =
@@ -215,22 +233,19 @@ class JointModelT {
                        u.substeps);
   }
 
-  /// y = [a_x + b, omega_1, omega_2] (b = 0 when the offset is not estimated).
+  /// y = [a_x, omega_1, omega_2] of the shared model (a_x = dv_x/dt + gamma + b).
   template <class T>
   MeasT<T> measurement(const StateT<T>& x, const Input& u) const {
-    MeasT<T> y =
-        model_.measurement<T>(x.template head<kPlantStates>(), parameters<T>(x), u.torques, u.op);
-    if constexpr (kOffsetStates == 1) y(joint::kAx) += x(kOffsetIndex);
-    return y;
+    return model_.measurement<T>(x.template head<kPlantStates>(), parameters<T>(x), u.torques,
+                                 u.op);
   }
 
   /// The offset b of the state x (0 when it is not estimated).
-  double offset([[maybe_unused]] const StateT<double>& x) const {
-    if constexpr (kOffsetStates == 1) {
-      return x(kOffsetIndex);
-    } else {
-      return 0.0;
-    }
+  double offset(const StateT<double>& x) const { return error(x, 0); }
+  /// Sensor or road error i (theta::kAxOffset + i) of the state x, or its nominal value.
+  double error([[maybe_unused]] const StateT<double>& x, int i) const {
+    if (i < kErrorStates) return x(kOffsetIndex + i);
+    return nominalError(i);
   }
 
  private:

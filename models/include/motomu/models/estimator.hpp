@@ -57,6 +57,17 @@ struct Estimate {
   bool ax_offset_estimated = false;
   double ax_offset = 0.0;
   double ax_offset_sigma = 0.0;
+  /// A sensor or road error beyond the offset (EstimatorOptions: grade, radius_scale,
+  /// torque_scale): estimated or not, its value and std (nominal value and 0 when not).
+  struct ErrorEstimate {
+    bool estimated = false;
+    double value = 0.0;
+    double sigma = 0.0;
+  };
+  ErrorEstimate grade;                                ///< gamma = g sin(grade), m/s^2
+  ErrorEstimate radius_scale{false, 1.0, 0.0};        ///< rho: rear rolling radius / presumed
+  ErrorEstimate torque_scale_front{false, 1.0, 0.0};  ///< c_1: front wheel torque / logged
+  ErrorEstimate torque_scale_rear{false, 1.0, 0.0};   ///< c_2: rear wheel torque / logged
 };
 
 /// One instance per run; not shared between threads. `update` is causal.

@@ -84,4 +84,10 @@ class EstimatorRegistry {
   std::map<std::string, CompositeTraits> composite_traits_;
 };
 
+/// The config node of a wrapper's inner estimator (key `inner`): a shipped estimator's name,
+/// a .yaml path (relative to the config file) or an inline mapping, or {use: NAME, model:
+/// {...}, options: {...}} (a shipped config with those keys overridden).
+/// @throws InputError naming file and key when it is missing or names no file.
+ConfigMap innerEstimatorConfig(const ConfigMap& config);
+
 }  // namespace motomu

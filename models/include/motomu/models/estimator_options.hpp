@@ -7,6 +7,7 @@
 /// and for tools that search the options (a tuner reads the bounds and the scale from here).
 /// No YAML here: the reader is option_reader.hpp.
 
+#include <array>
 #include <functional>
 #include <optional>
 #include <string>
@@ -146,18 +147,28 @@ struct SlipStiffnessOptions {
 /// `slip_stiffness:`).
 const OptionTable<SlipStiffnessOptions>& slipStiffnessOptionTable();
 
-/// Offset of the accelerometer (config key `ax_offset:`): zero, or estimated as a state b with
-///   a_x,measured = dv_x/dt + b,   db/dt = w,  E[w w] = q
-/// (zero-g offset plus g sin(mounting pitch), docs/ekf.md, "Accelerometer offset"). The loads
-/// are then computed from a_x - b.
-struct AxOffsetOptions {
+/// A sensor or road error that an estimator takes as its nominal value (fixed) or estimates as
+/// a slow random walk with prior mean at the nominal value (config keys `ax_offset:`, `grade:`,
+/// `radius_scale:`, `torque_scale:`; docs/ekf.md, "Sensor and road errors"):
+///   ax_offset b:      a_x,measured = dv_x/dt + gamma + b   (zero-g offset + g sin(mounting pitch)), nominal 0
+///   grade gamma:      dv_x/dt = (F_x1 + F_x2 - F_res)/m - gamma   (gamma = g sin(road grade)), nominal 0
+///   radius_scale rho: the rear rolling radius r_2 -> rho r_2 relative to the front, nominal 1
+///   torque_scale c_i: the torque at wheel i = c_i x the logged T_i (one per wheel), nominal 1
+/// With d/dt of each = w, E[w w] = q. The loads are computed from a_x - b.
+struct ErrorStateOptions {
   AxOffsetMode mode = AxOffsetMode::kFixed;  ///< `mode`: fixed | estimate
-  double sigma0 = 0.3;                       ///< m/s^2, initial std of b (prior mean 0)
-  double q = 1e-4;                           ///< (m/s^2)^2 / s, random walk of b
+  double sigma0 = 0.3;                       ///< initial std (prior mean: the nominal value)
+  double q = 1e-4;                           ///< spectral density of the random walk, unit^2 / s
 };
 
-/// The numeric keys of AxOffsetOptions with their ranges (keys relative to `ax_offset:`).
-const OptionTable<AxOffsetOptions>& axOffsetOptionTable();
+/// The accelerometer offset's options (m/s^2; prior std 0.3, q 1e-4 (m/s^2)^2/s).
+using AxOffsetOptions = ErrorStateOptions;
+
+/// The numeric keys of an ErrorStateOptions block with their ranges (keys relative to the
+/// block: `sigma0`, `q`).
+const OptionTable<ErrorStateOptions>& errorStateOptionTable();
+/// The same table (the accelerometer offset's block).
+inline const OptionTable<AxOffsetOptions>& axOffsetOptionTable() { return errorStateOptionTable(); }
 
 /// The options the EKFs and the MHE share (same keys, same meaning, same ranges). Each
 /// estimator's options struct derives from it and sets its own defaults (docs/ekf.md,
@@ -201,8 +212,21 @@ struct EstimatorOptions {
   // --- Slip stiffness ----------------------------------------------------------------------
   SlipStiffnessOptions slip_stiffness;  ///< `slip_stiffness: {mode, per_tyre, sigma0, q, ...}`
 
-  // --- Accelerometer offset ----------------------------------------------------------------
-  AxOffsetOptions ax_offset;  ///< `ax_offset: {mode, sigma0, q}`
+  // --- Sensor and road errors (ErrorStateOptions) ------------------------------------------
+  AxOffsetOptions ax_offset;  ///< `ax_offset: {mode, sigma0, q}`, m/s^2
+  /// `grade: {mode, sigma0, q}`: gamma = g sin(grade), m/s^2 (0.5: about 5 %)
+  ErrorStateOptions grade{AxOffsetMode::kFixed, 0.5, 1e-2};
+  /// `radius_scale: {mode, sigma0, q}`: rear rolling radius relative to the front
+  ErrorStateOptions radius_scale{AxOffsetMode::kFixed, 0.02, 1e-8};
+  /// `torque_scale: {mode, sigma0, q}`: wheel torque / logged torque, both wheels
+  ErrorStateOptions torque_scale{AxOffsetMode::kFixed, 0.15, 1e-6};
+
+  /// Whether an error beyond the accelerometer offset (grade, radius scale, torque scales) is
+  /// estimated.
+  bool estimatesErrorsBeyondOffset() const {
+    return grade.mode == AxOffsetMode::kEstimate || radius_scale.mode == AxOffsetMode::kEstimate ||
+           torque_scale.mode == AxOffsetMode::kEstimate;
+  }
 
   /// The friction model's load policy and discretisation from these options.
   FrictionModelSettings modelSettings() const {
@@ -214,6 +238,12 @@ struct EstimatorOptions {
     return s;
   }
 };
+
+/// The sensor and road error blocks of `o` with their config keys, in the order of the
+/// estimators' error states: ax_offset, grade, radius_scale, torque_scale.
+std::array<std::pair<const char*, ErrorStateOptions*>, 4> errorStateBlocks(EstimatorOptions& o);
+std::array<std::pair<const char*, const ErrorStateOptions*>, 4> errorStateBlocks(
+    const EstimatorOptions& o);
 
 /// The numeric keys of EstimatorOptions with their ranges.
 const OptionTable<EstimatorOptions>& estimatorOptionTable();

@@ -9,9 +9,13 @@
 ///   m dv_x/dt       = F_x1 + F_x2 - F_res(v_x),     I_i domega_i/dt = T_i - r_i F_xi,
 ///   F_xi = F_x(F_zi, kappa_i, mu_max, k_i)   (simplified MF, one mu_max for both tyres, the
 ///                                            presumed slip stiffness scaled: K_x -> k_i K_x),
-///   dtheta/dt = 0                        (theta = [mu_max, k_1, k_2]; random walks and bounds
-///                                         are the estimators').
-/// Measurements y = [a_x, omega_1, omega_2] with a_x = dv_x/dt of the model.
+///   dtheta/dt = 0                        (theta = [mu_max, k_1, k_2, b, gamma, rho, c_1, c_2];
+///                                         random walks and bounds are the estimators').
+/// Sensor and road errors (nominal b = gamma = 0, rho = c_i = 1): the rear radius is rho r_2,
+/// the wheel torques c_i T_i, and the road grade takes gamma = g sin(grade) from dv_x/dt:
+///   m dv_x/dt = F_x1 + F_x2 - F_res(v_x) - m gamma,   I_i domega_i/dt = c_i T_i - r_i F_xi.
+/// Measurements y = [a_x, omega_1, omega_2] with a_x = dv_x/dt + gamma + b (the specific force
+/// plus the accelerometer offset).
 /// Loads F_zi are inputs held over an interval (load policy below), the torques T_i too.
 /// Discrete model: classic RK4 over the interval in n sub-steps, n from the fast slip mode
 /// (integration.hpp).
@@ -35,15 +39,24 @@ enum Index : int {
   kMu = 0,  ///< mu_max, the friction potential of both tyres
   kStiffnessFront =
       1,  ///< k_1, scale of the front tyre's presumed slip stiffness K_x (1: as presumed)
-  kStiffnessRear = 2,  ///< k_2, scale of the rear tyre's presumed slip stiffness
-  kCount = 3
+  kStiffnessRear = 2,     ///< k_2, scale of the rear tyre's presumed slip stiffness
+  kAxOffset = 3,          ///< b, accelerometer offset (m/s^2): a_x = dv_x/dt + gamma + b
+  kGrade = 4,             ///< gamma = g sin(road grade) (m/s^2): dv_x/dt loses gamma
+  kRadiusScale = 5,       ///< rho, rear rolling radius r_2 -> rho r_2 (front as presumed)
+  kTorqueScaleFront = 6,  ///< c_1: the front wheel torque is c_1 T_1 (T_1 as logged)
+  kTorqueScaleRear = 7,   ///< c_2: the rear wheel torque is c_2 T_2
+  kCount = 8
 };
+/// Number of sensor and road error entries (b, gamma, rho, c_1, c_2) from kAxOffset on.
+constexpr int kErrorCount = kCount - kAxOffset;
 }  // namespace theta
 
 template <class T>
 using ModelParameters = Eigen::Matrix<T, theta::kCount, 1>;
 
-/// theta = [mu_max, k_1, k_2] (the stiffness scales default to 1: the tyre as presumed).
+/// theta = [mu_max, k_1, k_2, b, gamma, rho, c_1, c_2] with the sensor and road errors at their
+/// nominal values (b = gamma = 0, rho = c_i = 1) and the stiffness scales default 1 (the tyre
+/// as presumed).
 template <class T>
 ModelParameters<T> modelParameters(const T& mu, const T& k_front = T(1.0),
                                    const T& k_rear = T(1.0)) {
@@ -51,7 +64,18 @@ ModelParameters<T> modelParameters(const T& mu, const T& k_front = T(1.0),
   th(theta::kMu) = mu;
   th(theta::kStiffnessFront) = k_front;
   th(theta::kStiffnessRear) = k_rear;
+  th(theta::kAxOffset) = T(0.0);
+  th(theta::kGrade) = T(0.0);
+  th(theta::kRadiusScale) = T(1.0);
+  th(theta::kTorqueScaleFront) = T(1.0);
+  th(theta::kTorqueScaleRear) = T(1.0);
   return th;
+}
+
+/// The nominal value of sensor and road error i (0 .. theta::kErrorCount - 1): 0 for the
+/// offsets, 1 for the scales.
+inline double nominalError(int i) {
+  return theta::kAxOffset + i >= theta::kRadiusScale ? 1.0 : 0.0;
 }
 
 /// Layout of the augmented state [v_x, omega_1, omega_2, mu_max, (stiffness coordinates)] of
@@ -243,16 +267,23 @@ class FrictionModel {
     const auto fx2 = [&](const T& fz, const T& kappa) {
       return active == ActiveTyres::kFrontOnly ? T(0.0) : op.rear.fx(fz, kappa, mu, k2);
     };
-    return planarDynamics<T>(model_.bike, x, T(u.front), T(u.rear), T(op.fz.front), T(op.fz.rear),
-                             fx1, fx2, model_.v_min);
+    const BikeParameters& b = model_.bike;
+    const WheelRadii<T> radii{T(b.radius_front), T(b.radius_rear) * theta(theta::kRadiusScale)};
+    PlantState<T> dx = planarDynamics<T>(b, radii, x, theta(theta::kTorqueScaleFront) * T(u.front),
+                                         theta(theta::kTorqueScaleRear) * T(u.rear), T(op.fz.front),
+                                         T(op.fz.rear), fx1, fx2, model_.v_min);
+    dx(kVx) -= theta(theta::kGrade);
+    return dx;
   }
 
-  /// y = [a_x, omega_1, omega_2] at x, a_x = dv_x/dt of derivative().
+  /// y = [a_x, omega_1, omega_2] at x, a_x = dv_x/dt + gamma + b of derivative() (the specific
+  /// force (F_x1 + F_x2 - F_res)/m plus the accelerometer offset).
   template <class T>
   ModelMeasurement<T> measurement(const PlantState<T>& x, const ModelParameters<T>& theta,
                                   const WheelTorques& u, const OperatingPoint& op) const {
     ModelMeasurement<T> y;
-    y(measurement::kAx) = derivative<T>(x, theta, u, op)(kVx);
+    y(measurement::kAx) =
+        derivative<T>(x, theta, u, op)(kVx) + theta(theta::kGrade) + theta(theta::kAxOffset);
     y(measurement::kOmega1) = x(kOmega1);
     y(measurement::kOmega2) = x(kOmega2);
     return y;

@@ -85,13 +85,19 @@ WheelLoads<T> loadsFromGroundForce(const BikeParameters& bike, const T& ground_f
 /// Longitudinal slip kappa = (omega r - v_x) / max(|v_x|, v_min) (docs/architecture.md). Below
 /// v_min the denominator is frozen at v_min, so standstill and a locked wheel (omega = 0) give
 /// finite slip: kappa = -v_x / max(|v_x|, v_min), i.e. -1 when locked above v_min.
-template <class T>
-T longitudinalSlip(const T& omega, double radius, const T& vx, double v_min) {
+template <class T, class R>
+T longitudinalSlip(const T& omega, const R& radius, const T& vx, double v_min) {
   using std::abs;
   const T speed = abs(vx);
   const T denom = speed > T(v_min) ? speed : T(v_min);
   return (omega * T(radius) - vx) / denom;
 }
+
+/// Rolling radii of the two wheels (m), scalar-typed for a model that estimates one of them.
+template <class T>
+struct WheelRadii {
+  T front, rear;
+};
 
 /// Forces and kinematics behind one evaluation of the planar dynamics.
 template <class T>
@@ -102,24 +108,37 @@ struct PlanarForces {
   T ax;              ///< dv_x/dt, m/s^2
 };
 
-/// Time derivative of the plant state for given torques and loads. `fx1(fz, kappa)` and
-/// `fx2(fz, kappa)` return the tyre forces (full MF in the plant, simplified MF in estimators).
+/// Time derivative of the plant state for given torques, loads and rolling radii:
+///   m dv_x/dt = F_x1 + F_x2 - F_res(v_x),   I_i domega_i/dt = T_i - r_i F_xi,   kappa_i = (omega_i r_i - v_x) / max(|v_x|, v_min).
+/// `fx1(fz, kappa)` and `fx2(fz, kappa)` return the tyre forces (full MF in the plant,
+/// simplified MF in estimators).
 template <class T, class FxFront, class FxRear>
-PlantState<T> planarDynamics(const BikeParameters& bike, const PlantState<T>& x,
-                             const T& torque_front, const T& torque_rear, const T& fz1,
-                             const T& fz2, const FxFront& fx1_fn, const FxRear& fx2_fn,
-                             double v_min, PlanarForces<T>* forces = nullptr) {
-  const T kappa1 = longitudinalSlip(x(kOmega1), bike.radius_front, x(kVx), v_min);
-  const T kappa2 = longitudinalSlip(x(kOmega2), bike.radius_rear, x(kVx), v_min);
+PlantState<T> planarDynamics(const BikeParameters& bike, const WheelRadii<T>& radii,
+                             const PlantState<T>& x, const T& torque_front, const T& torque_rear,
+                             const T& fz1, const T& fz2, const FxFront& fx1_fn,
+                             const FxRear& fx2_fn, double v_min,
+                             PlanarForces<T>* forces = nullptr) {
+  const T kappa1 = longitudinalSlip(x(kOmega1), radii.front, x(kVx), v_min);
+  const T kappa2 = longitudinalSlip(x(kOmega2), radii.rear, x(kVx), v_min);
   const T fx1 = fx1_fn(fz1, kappa1);
   const T fx2 = fx2_fn(fz2, kappa2);
   const T res = resistiveForce(bike, x(kVx));
   PlantState<T> dx;
   dx(kVx) = (fx1 + fx2 - res) / T(bike.mass);
-  dx(kOmega1) = (torque_front - T(bike.radius_front) * fx1) / T(bike.inertia_front);
-  dx(kOmega2) = (torque_rear - T(bike.radius_rear) * fx2) / T(bike.inertia_rear);
+  dx(kOmega1) = (torque_front - radii.front * fx1) / T(bike.inertia_front);
+  dx(kOmega2) = (torque_rear - radii.rear * fx2) / T(bike.inertia_rear);
   if (forces) *forces = {kappa1, kappa2, fx1, fx2, res, dx(kVx)};
   return dx;
+}
+
+/// planarDynamics with the bike file's rolling radii.
+template <class T, class FxFront, class FxRear>
+PlantState<T> planarDynamics(const BikeParameters& bike, const PlantState<T>& x,
+                             const T& torque_front, const T& torque_rear, const T& fz1,
+                             const T& fz2, const FxFront& fx1_fn, const FxRear& fx2_fn,
+                             double v_min, PlanarForces<T>* forces = nullptr) {
+  return planarDynamics<T>(bike, WheelRadii<T>{T(bike.radius_front), T(bike.radius_rear)}, x,
+                           torque_front, torque_rear, fz1, fz2, fx1_fn, fx2_fn, v_min, forces);
 }
 
 }  // namespace motomu
