@@ -93,14 +93,28 @@ int run(const Options& o) {
   // offset columns follow.
   int stiffness_columns = -1;
   bool offset_columns = false;
-  const auto header = [&](int count, bool offset) {
-    stiffness_columns = count;
-    offset_columns = offset;
-    std::fprintf(out, "t,mu_max,mu_sigma,vx,omega1,omega2,status,update_us%s%s\n",
-                 count == 1   ? ",k,k_sigma,k_learned"
-                 : count == 2 ? ",k1,k2,k1_sigma,k2_sigma,k_learned"
-                              : "",
-                 offset ? ",ax_offset,ax_offset_sigma" : "");
+  // The sensor and road errors beyond the offset, each NAME,NAME_sigma when estimated.
+  using Error = motomu::Estimate::ErrorEstimate motomu::Estimate::*;
+  const std::pair<const char*, Error> kErrors[] = {
+      {"grade", &motomu::Estimate::grade},
+      {"radius_scale", &motomu::Estimate::radius_scale},
+      {"torque_scale1", &motomu::Estimate::torque_scale_front},
+      {"torque_scale2", &motomu::Estimate::torque_scale_rear}};
+  std::vector<Error> error_columns;
+  const auto header = [&](const motomu::Estimate& first) {
+    stiffness_columns = first.stiffness_count;
+    offset_columns = first.ax_offset_estimated;
+    std::string errors;
+    for (const auto& [name, member] : kErrors) {
+      if (!(first.*member).estimated) continue;
+      error_columns.push_back(member);
+      errors += std::string(",") + name + "," + name + "_sigma";
+    }
+    std::fprintf(out, "t,mu_max,mu_sigma,vx,omega1,omega2,status,update_us%s%s%s\n",
+                 stiffness_columns == 1   ? ",k,k_sigma,k_learned"
+                 : stiffness_columns == 2 ? ",k1,k2,k1_sigma,k2_sigma,k_learned"
+                                          : "",
+                 offset_columns ? ",ax_offset,ax_offset_sigma" : "", errors.c_str());
   };
 
   std::array<long, kStatusCount> counts{};
@@ -118,7 +132,7 @@ int run(const Options& o) {
       if (fused) fused->observe(s.t, c.wet_class, c.wet_confidence);
     }
     last = estimator->update(s);
-    if (stiffness_columns < 0) header(last.stiffness_count, last.ax_offset_estimated);
+    if (stiffness_columns < 0) header(last);
     std::fprintf(out, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%s,%.3f", last.t, last.mu_max,
                  last.mu_sigma, last.vx, last.omega1, last.omega2, motomu::toString(last.status),
                  last.update_us);
@@ -131,11 +145,14 @@ int run(const Options& o) {
                    last.stiffness_learned ? 1 : 0);
     }
     if (offset_columns) std::fprintf(out, ",%.17g,%.17g", last.ax_offset, last.ax_offset_sigma);
+    for (const Error member : error_columns) {
+      std::fprintf(out, ",%.17g,%.17g", (last.*member).value, (last.*member).sigma);
+    }
     std::fputc('\n', out);
     for (int i = 0; i < kStatusCount; ++i) counts[i] += last.status == kStatuses[i];
     update_us.push_back(last.update_us);
   }
-  if (stiffness_columns < 0) header(0, false);
+  if (stiffness_columns < 0) header(motomu::Estimate{});
   if (std::fclose(out) != 0 || std::rename(tmp.c_str(), o.out.c_str()) != 0) {
     std::remove(tmp.c_str());
     throw motomu::InputError(o.out, 0, "--out", "error while writing the output file");
@@ -172,6 +189,12 @@ int run(const Options& o) {
   if (last.ax_offset_estimated) {
     std::snprintf(line, sizeof line, "final      a_x offset = %.4f +- %.4f m/s^2\n", last.ax_offset,
                   last.ax_offset_sigma);
+    std::cout << line;
+  }
+  for (const auto& [name, member] : kErrors) {
+    if (!(last.*member).estimated) continue;
+    std::snprintf(line, sizeof line, "final      %s = %.4f +- %.4f%s\n", name, (last.*member).value,
+                  (last.*member).sigma, member == &motomu::Estimate::grade ? " m/s^2" : "");
     std::cout << line;
   }
   std::cout << "status    ";

@@ -35,15 +35,17 @@ MotorcycleModelSettings modelSettings(const MheOptions& o) {
   return m;
 }
 
-template <bool RW, int NK>
+template <bool RW, int NK, MheErrors E>
 class Runner : public MheEstimator::Impl {
  public:
-  using Model = MotorcycleMheModel<RW, NK>;
+  using Model = MotorcycleMheModel<RW, NK, E>;
   using Horizon = MovingHorizon<Model>;
   static constexpr int NX = Model::kStates;
   static constexpr int NA = Horizon::NA;
   static constexpr int kMu = 3;                      ///< index of mu in [x; p]
   static constexpr int kK = Model::kStiffnessParam;  ///< first k in p
+  static constexpr int kE = Model::kErrorParam;      ///< first sensor / road error in p
+  static constexpr int NE = Model::kErrors;
 
   Runner(const EstimatorModel& model, const MheOptions& o)
       : o_(o), model_(model, modelSettings(o)), node_period_(1.0 / o.rate) {
@@ -60,6 +62,11 @@ class Runner : public MheEstimator::Impl {
     for (int i = 0; i < NK; ++i) {
       k_[i] = 1.0;
       k_var_[i] = o.slip_stiffness.sigma0 * o.slip_stiffness.sigma0;
+    }
+    for (int i = 0; i < NE; ++i) {
+      e_[i] = nominalError(i);
+      const double sd = model_.errorOptions(i).sigma0;
+      e_var_[i] = sd * sd;
     }
   }
 
@@ -125,8 +132,8 @@ class Runner : public MheEstimator::Impl {
     int iterations = 0;
     if (s.t - t_node_ >= node_period_ - 0.5 * h) {
       if constexpr (NK > 0) freezeStiffnessOutsideLinearRegion();
-      MheInterval d =
-          model_.makeInterval(std::move(pending_), state_(kVx), last_ax_, kFront(), kRear());
+      MheInterval d = model_.makeInterval(std::move(pending_), state_(kVx), last_ax_, kFront(),
+                                          kRear(), offset());
       pending_.clear();
       t_node_ = s.t;
       const HorizonStep step = horizon_->push(d);
@@ -273,7 +280,15 @@ class Runner : public MheEstimator::Impl {
       p_init(NX + kK + i, NX + kK + i) = k_var_[i];
       p_fixed(NX + kK + i, NX + kK + i) = o_.slip_stiffness.sigma0 * o_.slip_stiffness.sigma0;
     }
+    // The sensor and road errors too; a fixed one is a known constant at its nominal value.
+    for (int i = 0; i < NE; ++i) {
+      const double sd = model_.errorOptions(i).sigma0;
+      p0(kE + i) = e_[i];
+      p_init(NX + kE + i, NX + kE + i) = e_var_[i];
+      p_fixed(NX + kE + i, NX + kE + i) = sd * sd;
+    }
     horizon_ = std::make_unique<Horizon>(model_, hopt_, x0, p0, p_init, p_fixed);
+    if constexpr (NE > 0) horizon_->setKnownParameters(model_.knownParameters());
     pending_.clear();
     utilisation_.clear();
     utilisation_next_ = 0;
@@ -305,7 +320,7 @@ class Runner : public MheEstimator::Impl {
 
   /// One sample step of the reported estimate (RK4 with the sample's torques).
   void propagate(const MheSample& m) {
-    MheInterval d = model_.makeInterval({m}, state_(kVx), last_ax_, kFront(), kRear());
+    MheInterval d = model_.makeInterval({m}, state_(kVx), last_ax_, kFront(), kRear(), offset());
     typename Horizon::VecX x, next;
     x.template head<3>() = state_;
     typename Horizon::VecP p;
@@ -315,6 +330,7 @@ class Runner : public MheEstimator::Impl {
       p(0) = mu_;
     }
     for (int i = 0; i < NK; ++i) p(kK + i) = k_[i];
+    for (int i = 0; i < NE; ++i) p(kE + i) = e_[i];
     double res[3];
     model_.evaluate(x, p, d, &next, res);
     if (next.allFinite()) {
@@ -337,7 +353,15 @@ class Runner : public MheEstimator::Impl {
       const double kv = horizon_->lastCovariance()(NX + kK + i, NX + kK + i);
       if (std::isfinite(kv) && kv >= 0.0) k_var_[i] = kv;
     }
+    for (int i = 0; i < NE; ++i) {
+      e_[i] = horizon_->params()(kE + i);
+      const double ev = horizon_->lastCovariance()(NX + kE + i, NX + kE + i);
+      if (std::isfinite(ev) && ev >= 0.0) e_var_[i] = ev;
+    }
   }
+
+  /// The estimate of the accelerometer offset b (0 when not estimated).
+  double offset() const { return NE > 0 ? e_[0] : 0.0; }
 
   double kFront() const { return NK > 0 ? k_[0] : 1.0; }
   double kRear() const { return NK > 1 ? k_[1] : kFront(); }
@@ -361,6 +385,22 @@ class Runner : public MheEstimator::Impl {
       learned = learned && e.stiffness_sigma[i] <= o_.slip_stiffness.learned_sigma;
     }
     e.stiffness_learned = learned;
+    const auto report = [&](int i, bool* estimated, double* value, double* sigma) {
+      *estimated = i < NE && model_.errorOptions(i).mode == AxOffsetMode::kEstimate;
+      if (*estimated) {
+        *value = e_[i];
+        *sigma = std::sqrt(std::max(e_var_[i], 0.0));
+      }
+    };
+    report(theta::kAxOffset - theta::kAxOffset, &e.ax_offset_estimated, &e.ax_offset,
+           &e.ax_offset_sigma);
+    report(theta::kGrade - theta::kAxOffset, &e.grade.estimated, &e.grade.value, &e.grade.sigma);
+    report(theta::kRadiusScale - theta::kAxOffset, &e.radius_scale.estimated, &e.radius_scale.value,
+           &e.radius_scale.sigma);
+    report(theta::kTorqueScaleFront - theta::kAxOffset, &e.torque_scale_front.estimated,
+           &e.torque_scale_front.value, &e.torque_scale_front.sigma);
+    report(theta::kTorqueScaleRear - theta::kAxOffset, &e.torque_scale_rear.estimated,
+           &e.torque_scale_rear.value, &e.torque_scale_rear.sigma);
     return e;
   }
 
@@ -387,18 +427,28 @@ class Runner : public MheEstimator::Impl {
   double mu_ = 1.0, mu_var_ = 0.16;
   double k_[2] = {1.0, 1.0};      ///< stiffness scales (NK of them used)
   double k_var_[2] = {0.0, 0.0};  ///< their variances
+  double e_[theta::kErrorCount] = {0.0, 0.0, 1.0, 1.0, 1.0};  ///< sensor and road errors
+  double e_var_[theta::kErrorCount] = {};                     ///< their variances
 };
 
-template <bool RW>
+template <bool RW, MheErrors E>
 std::unique_ptr<MheEstimator::Impl> makeRunner(const EstimatorModel& model, const MheOptions& o) {
   switch (o.slip_stiffness.count()) {
     case 1:
-      return std::make_unique<Runner<RW, 1>>(model, o);
+      return std::make_unique<Runner<RW, 1, E>>(model, o);
     case 2:
-      return std::make_unique<Runner<RW, 2>>(model, o);
+      return std::make_unique<Runner<RW, 2, E>>(model, o);
     default:
-      return std::make_unique<Runner<RW, 0>>(model, o);
+      return std::make_unique<Runner<RW, 0, E>>(model, o);
   }
+}
+
+template <bool RW>
+std::unique_ptr<MheEstimator::Impl> makeRunner(const EstimatorModel& model, const MheOptions& o) {
+  const bool errors =
+      o.ax_offset.mode == AxOffsetMode::kEstimate || o.estimatesErrorsBeyondOffset();
+  return errors ? makeRunner<RW, MheErrors::kAll>(model, o)
+                : makeRunner<RW, MheErrors::kNone>(model, o);
 }
 
 }  // namespace

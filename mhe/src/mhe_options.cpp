@@ -72,6 +72,12 @@ std::vector<NumericOption> MheOptions::numericOptions() {
        motomu::numericOptions(slipStiffnessOptionTable(), "slip_stiffness.")) {
     all.push_back(o);
   }
+  for (const auto& [key, block] : errorStateBlocks(EstimatorOptions{})) {
+    for (const NumericOption& o :
+         motomu::numericOptions(errorStateOptionTable(), std::string(key) + ".")) {
+      all.push_back(o);
+    }
+  }
   return all;
 }
 
@@ -84,13 +90,6 @@ std::optional<OptionViolation> MheOptions::firstViolation() const {
   }
   if (!(load_floor > 0.0 && load_floor < 0.5)) {
     return OptionViolation{"load_floor", "must be in (0, 0.5)"};
-  }
-  for (const auto& [key, block] : errorStateBlocks(*this)) {
-    if (block->mode != AxOffsetMode::kFixed) {
-      return OptionViolation{std::string(key) + ".mode",
-                             "the MHE does not estimate the sensor and road errors: only "
-                             "'fixed' (the joint ekf estimates them)"};
-    }
   }
   try {
     ipopt.validate();

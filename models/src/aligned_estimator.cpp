@@ -25,6 +25,13 @@ void AlignmentOptions::validate() const {
   if (!(ax_window >= 0.0 && ax_window <= 0.5)) {
     throw std::invalid_argument("AlignmentOptions: ax_window must be in [0, 0.5] s");
   }
+  if (!(torque_break >= 0.0 && torque_break <= 1e5)) {
+    throw std::invalid_argument("AlignmentOptions: torque_break must be in [0, 1e5] N m");
+  }
+  if (!(torque_lag_front >= 0.0 && torque_lag_front <= 2.0) ||
+      !(torque_lag_rear >= 0.0 && torque_lag_rear <= 2.0)) {
+    throw std::invalid_argument("AlignmentOptions: torque lags must be in [0, 2] s");
+  }
   if (!(ax_limit >= 1.0 && ax_limit <= 1e4)) {
     throw std::invalid_argument("AlignmentOptions: ax_limit must be in [1, 1e4] m/s^2");
   }
@@ -37,7 +44,26 @@ AlignedEstimator::AlignedEstimator(std::unique_ptr<Estimator> inner, AlignmentOp
   ring_.resize(64);
 }
 
-void AlignedEstimator::push(const Sample& s) {
+namespace {
+/// The wheel torque behind a logged torque with a first-order lag tau (exact inversion of the
+/// discrete lag over the interval dt; the logged value when tau = 0 or no previous value).
+double unlag(double logged, double previous, double dt, double tau) {
+  if (!(tau > 0.0) || !std::isfinite(logged) || !std::isfinite(previous) || !(dt > 0.0)) {
+    return logged;
+  }
+  const double a = -std::expm1(-dt / tau);
+  return previous + (logged - previous) / a;
+}
+}  // namespace
+
+void AlignedEstimator::push(const Sample& logged) {
+  Sample s = logged;
+  const double dt = logged.t - logged_time_;
+  s.T1 = unlag(logged.T1, logged_t1_, dt, options_.torque_lag_front);
+  s.T2 = unlag(logged.T2, logged_t2_, dt, options_.torque_lag_rear);
+  logged_t1_ = logged.T1;
+  logged_t2_ = logged.T2;
+  logged_time_ = logged.t;
   if (size_ == ring_.size()) {
     std::vector<Slot> grown(2 * ring_.size());
     for (std::size_t i = 0; i < size_; ++i) grown[i] = slot(i);
@@ -78,20 +104,37 @@ Sample AlignedEstimator::aligned(std::size_t i) {
   out.omega1 = c.omega1;
   out.omega2 = c.omega2;
   if (options_.ax_window > 0.0) {
-    const double half = 0.5 * options_.ax_window, t = c.raw.t;
+    const double half = 0.5 * options_.ax_window, t = c.raw.t, tb = options_.torque_break;
+    const auto plausible = [&](double ax) { return std::abs(ax) <= options_.ax_limit; };
+    // A torque step between buffered samples a and a + 1 (a NaN torque counts as one).
+    const auto step = [&](std::size_t a) {
+      if (tb <= 0.0) return false;
+      const Sample& x = slot(a).raw;
+      const Sample& y = slot(a + 1).raw;
+      return !(std::abs(y.T1 - x.T1) <= tb) || !(std::abs(y.T2 - x.T2) <= tb);
+    };
     double sum = 0.0;
     int n = 0;
-    for (std::size_t k = 0; k < size_; ++k) {
-      const Sample& r = slot(k).raw;
-      if (r.t < t - half - 1e-12) continue;
-      if (r.t > t + half + 1e-12) break;
-      if (std::abs(r.ax) <= options_.ax_limit) {
-        sum += r.ax;
-        ++n;
+    if (plausible(c.raw.ax)) {
+      sum = c.raw.ax;
+      n = 1;
+    }
+    // Grown symmetrically, one sample on each side at a time, until the window is full or a
+    // torque step lies on either side.
+    for (std::size_t d = 1; d <= i && i + d < size_; ++d) {
+      const Sample& lo = slot(i - d).raw;
+      const Sample& hi = slot(i + d).raw;
+      if (lo.t < t - half - 1e-12 || hi.t > t + half + 1e-12) break;
+      if (step(i - d) || step(i + d - 1)) break;
+      for (const double ax : {lo.ax, hi.ax}) {
+        if (plausible(ax)) {
+          sum += ax;
+          ++n;
+        }
       }
     }
     // A missing or implausible a_x is handed on as logged: the inner estimator reports it.
-    if (n > 0 && std::abs(c.raw.ax) <= options_.ax_limit) out.ax = sum / n;
+    if (n > 0 && plausible(c.raw.ax)) out.ax = sum / n;
   }
   return out;
 }
@@ -168,6 +211,15 @@ std::unique_ptr<Estimator> buildAligned(const ConfigMap& config, const Estimator
   AlignmentOptions o;
   o.wheel_speed_age = a.number("wheel_speed_age", o.wheel_speed_age, 0.0, 1.0);
   o.ax_window = a.number("ax_window", o.ax_window, 0.0, 0.5);
+  o.torque_break = a.number("torque_break", o.torque_break, 0.0, 1e5);
+  if (a.has("torque_lag")) {
+    const ConfigMap lag = a.map("torque_lag");
+    o.torque_lag_front = lag.number("T1", o.torque_lag_front, 0.0, 2.0);
+    o.torque_lag_rear = lag.number("T2", o.torque_lag_rear, 0.0, 2.0);
+    lag.finish();
+  } else {
+    a.allow("torque_lag");
+  }
   o.ax_limit = a.number("ax_limit", o.ax_limit, 1.0, 1e4);
   a.finish();
   config.finish();

@@ -127,6 +127,24 @@ TEST(Tuning, ValuesAreWrittenIntoTheOptionsAndBuild) {
   EXPECT_NO_THROW(estimatorRegistry().build(ConfigMap(tuned, estimatorConfigPath("mhe"))));
 }
 
+TEST(Tuning, AWrappersParametersAreItsInlineInnerEstimatorsOptions) {
+  const YAML::Node cfg = YAML::Load(
+      "{type: aligned, name: al, alignment: {wheel_speed_age: 0.016}, inner: {type: ekf, "
+      "options: {q_mu: 0.005, grade: {mode: estimate, q: 0.01}}}}");
+  const auto p = resolveParameters("aligned", cfg, {"q_mu", "grade.q"}, "cli");
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_DOUBLE_EQ(p[0].initial, 0.005);
+  EXPECT_DOUBLE_EQ(p[1].initial, 0.01);
+  const YAML::Node tuned = withParameters(cfg, p, {0.007, 0.02});
+  EXPECT_DOUBLE_EQ(tuned["inner"]["options"]["q_mu"].as<double>(), 0.007);
+  EXPECT_DOUBLE_EQ(tuned["inner"]["options"]["grade"]["q"].as<double>(), 0.02);
+  EXPECT_FALSE(tuned["options"]);
+  EXPECT_DOUBLE_EQ(cfg["inner"]["options"]["q_mu"].as<double>(), 0.005);  // input unchanged
+  EXPECT_NO_THROW(estimatorRegistry().build(ConfigMap(tuned, "<test>")));
+  // An option the inner type does not have.
+  EXPECT_THROW(resolveParameters("aligned", cfg, {"ipopt.tol"}, "cli"), InputError);
+}
+
 /// A suite file with two training and one test scenario (written into a temporary dir).
 std::string writeSplitSuite(const fs::path& dir, const std::string& extra) {
   fs::create_directories(dir);

@@ -126,7 +126,9 @@ TEST(MheOptions, UnknownAndBadKeysAreInputErrorsNamingTheKey) {
   expectError("{ipopt: {tol: 1e-2, acceptable_tol: 1e-3}}", "ipopt");
   expectError("{budget_ms: -1}", "budget_ms");
   // The accelerometer offset is a joint-EKF state; the MHE says so instead of ignoring it.
-  expectError("{ax_offset: {mode: estimate}}", "ax_offset.mode");
+  expectError("{ax_offset: {mode: learn}}", "ax_offset.mode");
+  expectError("{radius_scale: {sigma0: -1}}", "radius_scale.sigma0");
+  expectError("{torque_scale: {wheels: both}}", "torque_scale.wheels");
   expectError("{ax_offset: {q: 0}}", "ax_offset.q");
 }
 

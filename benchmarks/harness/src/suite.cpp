@@ -222,6 +222,14 @@ std::vector<EstimatorSpec> readEstimators(const ConfigMap& map) {
       const ConfigMap base_cfg(base, spec.file);
       spec.type = base_cfg.string("type");
       spec.name = cfg.string("name", use);
+      // A wrapper's inner estimator is replaced as a whole.
+      if (cfg.has("inner")) {
+        base["inner"] = cfg.node("inner");
+      } else {
+        cfg.allow("inner");
+      }
+      // model and options go to the estimator that has them: a wrapper's inline inner one.
+      YAML::Node estimator = innermostEstimatorConfig(base);
       for (const char* k : {"model", "options", "fusion", "alignment"}) {
         if (!cfg.has(k)) {
           cfg.allow(k);
@@ -229,14 +237,11 @@ std::vector<EstimatorSpec> readEstimators(const ConfigMap& map) {
         }
         const YAML::Node o = cfg.node(k);
         if (!o.IsMap()) ConfigMap::failAt(o, map.file(), key + "." + k, "expected a mapping");
-        if (!base[k] || !base[k].IsMap()) base[k] = YAML::Node(YAML::NodeType::Map);
-        deepMerge(base[k], o);
-      }
-      // A wrapper's inner estimator is replaced as a whole.
-      if (cfg.has("inner")) {
-        base["inner"] = cfg.node("inner");
-      } else {
-        cfg.allow("inner");
+        const bool inner_key = std::string(k) == "model" || std::string(k) == "options";
+        YAML::Node target;
+        target.reset(inner_key ? estimator : base);
+        if (!target[k] || !target[k].IsMap()) target[k] = YAML::Node(YAML::NodeType::Map);
+        deepMerge(target[k], o);
       }
       cfg.finish();
       base["name"] = spec.name;
@@ -273,6 +278,16 @@ std::vector<EstimatorSpec> readEstimators(const ConfigMap& map) {
   return out;
 }
 }  // namespace
+
+YAML::Node innermostEstimatorConfig(const YAML::Node& config) {
+  YAML::Node n;
+  n.reset(config);
+  while (n.IsMap() && n["inner"] && n["inner"].IsMap() && n["inner"]["type"]) {
+    YAML::Node inner = n["inner"];
+    n.reset(inner);
+  }
+  return n;
+}
 
 std::vector<double> gridRange(double from, double to, double step) {
   std::vector<double> out;

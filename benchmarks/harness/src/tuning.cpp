@@ -222,9 +222,15 @@ ObjectiveValue tuningObjective(const RunInfo& info, const std::vector<CaseResult
   return o;
 }
 
-std::vector<TunedParameter> resolveParameters(const std::string& type, const YAML::Node& config,
+std::vector<TunedParameter> resolveParameters(const std::string& wrapper_type,
+                                              const YAML::Node& whole_config,
                                               const std::vector<std::string>& specs,
                                               const std::string& where) {
+  // A wrapper's (fused, aligned) parameters are its inline inner estimator's options.
+  const YAML::Node config = innermostEstimatorConfig(whole_config);
+  const std::string type = config.IsMap() && config["type"] && config["type"].IsScalar()
+                               ? config["type"].as<std::string>()
+                               : wrapper_type;
   const std::vector<NumericOption>& table = estimatorRegistry().numericOptions(type);
   std::vector<TunedParameter> out;
   std::set<std::string> seen;
@@ -302,11 +308,12 @@ std::vector<TunedParameter> resolveParameters(const std::string& type, const YAM
 YAML::Node withParameters(const YAML::Node& config, const std::vector<TunedParameter>& params,
                           const std::vector<double>& values) {
   YAML::Node out = YAML::Clone(config);
-  if (!out["options"] || !out["options"].IsMap()) {
-    out["options"] = YAML::Node(YAML::NodeType::Map);
+  YAML::Node target = innermostEstimatorConfig(out);
+  if (!target["options"] || !target["options"].IsMap()) {
+    target["options"] = YAML::Node(YAML::NodeType::Map);
   }
   for (std::size_t i = 0; i < params.size(); ++i) {
-    YAML::Node n = nodeAt(out["options"], params[i].key, true);
+    YAML::Node n = nodeAt(target["options"], params[i].key, true);
     if (params[i].integer) {
       n = static_cast<long long>(std::llround(values[i]));
     } else {

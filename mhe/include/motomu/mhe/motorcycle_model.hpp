@@ -21,12 +21,16 @@
 /// between windows (through the arrival cost). NK slip stiffness scales (0: the presumed K_x;
 /// 1: one k for both tyres; 2: k_1, k_2; K_x -> k K_x in the shared model) follow as
 /// window-constant parameters p = [(mu), k...] with true NLP bounds [min, max] and the random
-/// walk q between windows (arrival cost).
+/// walk q between windows (arrival cost). With E = kAll the sensor and road errors of the shared
+/// model (b, gamma, rho, c_1, c_2) follow as window parameters with true bounds and their random
+/// walks; the a_x residual is then a_x - (dv_x/dt + gamma + b).
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "motomu/mhe/nlp.hpp"
@@ -79,15 +83,25 @@ struct MheInterval {
   int residual_count = 0;          ///< finite measurements in the interval
 };
 
-template <bool RandomWalk, int NK = 0>
+/// Whether the MHE's window parameters include the sensor and road errors of the shared model.
+enum class MheErrors {
+  kNone,  ///< the errors at their nominal values
+  /// b, gamma, rho, c_1, c_2 as window parameters after the stiffness scales (those whose
+  /// option is `fixed`: known constants at the nominal value, MovingHorizon::setKnownParameters)
+  kAll
+};
+
+template <bool RandomWalk, int NK = 0, MheErrors E = MheErrors::kNone>
 class MotorcycleMheModel {
  public:
   static_assert(NK >= 0 && NK <= 2, "0, 1 or 2 stiffness scales");
   static constexpr int kStates = RandomWalk ? 4 : 3;
   static constexpr int kStiffnessScales = NK;
-  static constexpr int kParams = (RandomWalk ? 0 : 1) + NK;
+  static constexpr int kErrors = E == MheErrors::kAll ? theta::kErrorCount : 0;
+  static constexpr int kParams = (RandomWalk ? 0 : 1) + NK + kErrors;
   static constexpr int kMuIndex = 3;  ///< in x (random walk) or index 0 of p (constant)
   static constexpr int kStiffnessParam = RandomWalk ? 0 : 1;  ///< first k in p
+  static constexpr int kErrorParam = kStiffnessParam + NK;    ///< b, the first error in p
   using Interval = MheInterval;
   template <class T>
   using VecX = Eigen::Matrix<T, kStates, 1>;
@@ -104,15 +118,17 @@ class MotorcycleMheModel {
   /// Builds an interval from its samples: each sample's loads from its a_x (the last finite
   /// one before it, `ax_fallback` before the first), and its sub-steps from the slip-mode rate
   /// at those loads, speed `vx_guess` and the stiffness scales k_1, k_2 (the current estimate).
+  /// The loads use a_x - ax_offset (the current estimate of b: the specific force).
   MheInterval makeInterval(std::vector<MheSample> samples, double vx_guess, double ax_fallback,
-                           double k_front = 1.0, double k_rear = 1.0) const {
+                           double k_front = 1.0, double k_rear = 1.0,
+                           double ax_offset = 0.0) const {
     MheInterval d;
     double ax = ax_fallback;
     for (MheSample& s : samples) {
       if (std::isfinite(s.ax)) ax = s.ax;
       d.residual_count += std::isfinite(s.ax) + std::isfinite(s.omega1) + std::isfinite(s.omega2);
       d.duration += s.h;
-      s.op = friction_.operatingPoint(ax, vx_guess);
+      s.op = friction_.operatingPoint(ax - ax_offset, vx_guess);
       s.substeps = friction_.substeps(s.h, friction_.slipRate(s.op, vx_guess, k_front, k_rear));
     }
     d.samples = std::move(samples);
@@ -140,13 +156,17 @@ class MotorcycleMheModel {
     } else {
       theta = modelParameters<T>(mu, p(kStiffnessParam), p(kStiffnessParam + 1));
     }
+    for (int i = 0; i < kErrors; ++i) theta(theta::kAxOffset + i) = p(kErrorParam + i);
     const EstimatorOptions& o = s_.shared;
     const T inv_ax(1.0 / o.sigma_ax), inv_w1(1.0 / o.sigma_omega1), inv_w2(1.0 / o.sigma_omega2);
     int r = 0;
     for (const MheSample& m : d.samples) {
       const WheelTorques u{m.t1, m.t2};
       const PlantState<T> k1 = friction_.derivative<T>(s, theta, u, m.op);
-      if (std::isfinite(m.ax)) res[r++] = (T(m.ax) - k1(kVx)) * inv_ax;
+      // a_x = dv_x/dt + gamma + b (FrictionModel::measurement from the stage RK4 needs anyway)
+      if (std::isfinite(m.ax)) {
+        res[r++] = (T(m.ax) - (k1(kVx) + theta(theta::kGrade) + theta(theta::kAxOffset))) * inv_ax;
+      }
       if (std::isfinite(m.omega1)) res[r++] = (T(m.omega1) - s(kOmega1)) * inv_w1;
       if (std::isfinite(m.omega2)) res[r++] = (T(m.omega2) - s(kOmega2)) * inv_w2;
       s = friction_.step<T>(s, theta, u, m.op, m.h, m.substeps, &k1);
@@ -172,7 +192,23 @@ class MotorcycleMheModel {
     if constexpr (!RandomWalk) s(0) = std::sqrt(s_.shared.q_mu * dt);
     for (int i = 0; i < NK; ++i)
       s(kStiffnessParam + i) = std::sqrt(s_.shared.slip_stiffness.q * dt);
+    for (int i = 0; i < kErrors; ++i) {
+      const ErrorStateOptions& e = errorOptions(i);
+      s(kErrorParam + i) = e.mode == AxOffsetMode::kEstimate ? std::sqrt(e.q * dt) : 0.0;
+    }
     return s;
+  }
+  /// The option block of error i (b, gamma, rho, c_1, c_2; both torque scales share one).
+  const ErrorStateOptions& errorOptions(int i) const {
+    return *errorStateBlocks(s_.shared)[static_cast<std::size_t>(std::min(i, 3))].second;
+  }
+  /// Which parameters are known constants: the errors whose option is fixed.
+  std::array<bool, static_cast<std::size_t>(kParams)> knownParameters() const {
+    std::array<bool, static_cast<std::size_t>(kParams)> known{};
+    for (int i = 0; i < kErrors; ++i)
+      known[static_cast<std::size_t>(kErrorParam + i)] =
+          errorOptions(i).mode != AxOffsetMode::kEstimate;
+    return known;
   }
   Eigen::Matrix<double, kStates, 1> stateLower() const {
     Eigen::Matrix<double, kStates, 1> lo;
@@ -190,13 +226,29 @@ class MotorcycleMheModel {
     Eigen::Matrix<double, kParams, 1> lo;
     if constexpr (!RandomWalk) lo(0) = s_.shared.mu_lower;
     for (int i = 0; i < NK; ++i) lo(kStiffnessParam + i) = s_.shared.slip_stiffness.min;
+    for (int i = 0; i < kErrors; ++i) lo(kErrorParam + i) = errorBounds(i).first;
     return lo;
   }
   Eigen::Matrix<double, kParams, 1> paramUpper() const {
     Eigen::Matrix<double, kParams, 1> hi;
     if constexpr (!RandomWalk) hi(0) = s_.shared.mu_upper;
     for (int i = 0; i < NK; ++i) hi(kStiffnessParam + i) = s_.shared.slip_stiffness.max;
+    for (int i = 0; i < kErrors; ++i) hi(kErrorParam + i) = errorBounds(i).second;
     return hi;
+  }
+  /// True bounds of error i: b in +-5 m/s^2, gamma in +-3 m/s^2 (about 30 %), rho in
+  /// [0.8, 1.2], c_i in [0.3, 3].
+  static std::pair<double, double> errorBounds(int i) {
+    switch (theta::kAxOffset + i) {
+      case theta::kAxOffset:
+        return {-5.0, 5.0};
+      case theta::kGrade:
+        return {-3.0, 3.0};
+      case theta::kRadiusScale:
+        return {0.8, 1.2};
+      default:
+        return {0.3, 3.0};
+    }
   }
 
  private:

@@ -20,6 +20,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <deque>
 #include <map>
@@ -131,7 +132,18 @@ class MovingHorizon {
       throw std::invalid_argument("freezeParameters: need 0 <= from <= to <= NP");
     frozen_from_ = from, frozen_to_ = to;
   }
-  bool anyFrozen() const { return frozen_to_ > frozen_from_; }
+  /// Parameters p_i with known[i] true are known constants for every push (as a frozen
+  /// parameter: held at the arrival mean, treated as known in the covariance updates; a model
+  /// gives them no random walk), on top of those freezeParameters freezes.
+  void setKnownParameters(const std::array<bool, static_cast<std::size_t>(NP)>& known) {
+    known_ = known;
+    any_known_ = std::find(known_.begin(), known_.end(), true) != known_.end();
+  }
+  bool anyFrozen() const { return frozen_to_ > frozen_from_ || any_known_; }
+  /// p_i is frozen for this push (freezeParameters) or known (setKnownParameters).
+  bool frozen(int i) const {
+    return (i >= frozen_from_ && i < frozen_to_) || known_[static_cast<std::size_t>(i)];
+  }
 
   const VecX& lastNode() const { return nodes_.back(); }
   const VecP& params() const { return p_; }
@@ -185,7 +197,9 @@ class MovingHorizon {
     if constexpr (NP > 0) {
       if (anyFrozen()) {
         VecP lo = model_.paramLower(), hi = model_.paramUpper();
-        for (int i = frozen_from_; i < frozen_to_; ++i) lo(i) = hi(i) = p_(i);
+        for (int i = 0; i < NP; ++i) {
+          if (frozen(i)) lo(i) = hi(i) = p_(i);
+        }
         nlp->setParameterBounds(lo, hi);
       }
     }
@@ -195,7 +209,9 @@ class MovingHorizon {
   void pinFrozen() {
     if constexpr (NP > 0) {
       const VecP a = clampParams(arrival_mean_.template tail<NP>());
-      for (int i = frozen_from_; i < frozen_to_; ++i) p_(i) = a(i);
+      for (int i = 0; i < NP; ++i) {
+        if (frozen(i)) p_(i) = a(i);
+      }
     }
   }
   /// Block b and covariance p with the frozen parameters treated as known (freezeParameters):
@@ -215,7 +231,8 @@ class MovingHorizon {
     return {b_known, p_known};
   }
   void treatFrozenAsKnown(typename Nlp::Block* b, MatA* p) const {
-    for (int i = NX + frozen_from_; i < NX + frozen_to_; ++i) {
+    for (int i = NX; i < NX + NP; ++i) {
+      if (!frozen(i - NX)) continue;
       b->jac.col(i).setZero();
       b->a.col(i).setZero();
       const double v = (*p)(i, i);
@@ -416,7 +433,9 @@ class MovingHorizon {
   VecA lin_z0_;
   VecX lin_x1_;
   int arrival_fallbacks_ = 0;
-  int frozen_from_ = 0, frozen_to_ = 0;  ///< freezeParameters()
+  int frozen_from_ = 0, frozen_to_ = 0;                     ///< freezeParameters()
+  std::array<bool, static_cast<std::size_t>(NP)> known_{};  ///< setKnownParameters()
+  bool any_known_ = false;
 };
 
 }  // namespace motomu::mhe

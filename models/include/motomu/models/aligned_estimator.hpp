@@ -11,7 +11,9 @@
 ///   D = max(wheel_speed_age, ax_window / 2),
 /// and gets sample j (time t_j <= t_n - D, torques and time as logged) with
 ///   omega_i,j = the value that arrived at t_k with |t_k - wheel_speed_age - t_j| smallest (NaN if none),
-///   a_x,j = mean of the a_x with |a_x| <= ax_limit of the samples with |t_k - t_j| <= ax_window / 2 (centred: a ramp passes unchanged, vibration at f averages to sinc(pi f W)),
+///   a_x,j = mean of the a_x with |a_x| <= ax_limit of the samples j - d .. j + d, d the largest with |t_(j+-d) - t_j| <= ax_window / 2 and no torque step (torque_break) inside (centred: a ramp passes unchanged, vibration at f averages to about sinc(pi f W); a torque step is not smeared),
+/// and each torque with a lag tau_i > 0 (logged y_k = y_(k-1) + a_k (T_k - y_(k-1)), a_k = 1 - exp(-(t_k - t_(k-1))/tau_i)) inverted exactly,
+///   T_i,k = y_(k-1) + (y_k - y_(k-1)) / a_k   (y the logged torque; a missing one restarts it),
 /// so every channel of an inner sample refers to t_j. The answer at t_n is the inner estimate
 /// after its newest sample (states of t_n - D; t set to t_n). Sample 0 is passed on at once so
 /// that an estimate exists from the first sample on, and after a gap longer than D every
@@ -19,6 +21,7 @@
 /// with a time that is not finite or not increasing is not handed on: the answer is the last
 /// one with status missing.
 
+#include <limits>
 #include <memory>
 #include <string_view>
 #include <vector>
@@ -36,6 +39,16 @@ struct AlignmentOptions {
   double wheel_speed_age = 0.0;
   /// s, width of the centred moving average of a_x, in [0, 0.5]; 0 = a_x as logged.
   double ax_window = 0.0;
+  /// N m per sample, in [0, 1e5]: a change of T_1 or T_2 between two samples larger than this
+  /// is a torque step, and the a_x window of a sample ends before the first step on either
+  /// side (staying symmetric): a_x steps with the torque, an average across the step would
+  /// smear it over the window. 0: the window never ends early.
+  double torque_break = 20.0;
+  /// s, in [0, 2]: first-order lag of the logged brake (T1) and drive (T2) torque behind the
+  /// wheel's (an engine map's torque model, a filtered pressure signal); 0 = none. The lag is
+  /// inverted before the inner estimator sees the torque (see the rule above).
+  double torque_lag_front = 0.0;
+  double torque_lag_rear = 0.0;
   /// m/s^2, in [1, 1e4]: an a_x beyond it (or not finite) is left out of the averages and
   /// handed on as logged, so the inner estimator's plausibility gate sees it.
   double ax_limit = 50.0;
@@ -89,13 +102,18 @@ class AlignedEstimator final : public Estimator {
   std::vector<Slot> ring_;
   std::size_t head_ = 0, size_ = 0;
   std::size_t next_ = 0;  ///< index (in the buffer) of the next sample to hand on
+  /// The last logged torques and their time (lag inversion), NaN before the first.
+  double logged_t1_ = std::numeric_limits<double>::quiet_NaN();
+  double logged_t2_ = std::numeric_limits<double>::quiet_NaN();
+  double logged_time_ = 0.0;
   bool started_ = false;
   double last_handed_t_ = 0.0;  ///< time of the last sample handed on
   double last_t_ = 0.0;
   Estimate last_;
 };
 
-/// Registers `type: aligned` (keys: inner, alignment {wheel_speed_age, ax_window, ax_limit}).
+/// Registers `type: aligned` (keys: inner, alignment {wheel_speed_age, ax_window, torque_break,
+/// torque_lag {T1, T2}, ax_limit}).
 void registerAlignedEstimator(EstimatorRegistry& registry);
 
 }  // namespace motomu

@@ -121,4 +121,10 @@ struct Suite {
 /// Generates from, from + step, ... <= to (+1e-9), each rounded to 1e-9.
 std::vector<double> gridRange(double from, double to, double step);
 
+/// The estimator config that holds the model and options: `config` itself, or for a wrapper
+/// (fused, aligned) with an inline inner estimator mapping (with `type`), that inner config
+/// (innermost first). A node sharing `config`'s data (a suite's `{use: NAME, options: ...}`
+/// overrides and a tuner's parameters go there).
+YAML::Node innermostEstimatorConfig(const YAML::Node& config);
+
 }  // namespace motomu::harness

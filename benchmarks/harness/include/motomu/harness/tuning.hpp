@@ -58,14 +58,16 @@ struct TunedParameter {
 /// (their ranges are the ones its config reader validates: one source of truth). Without an
 /// explicit range, a log-scale option is searched in [v0 / 10, 10 v0] and a linear one in
 /// v0 +- 50 % (or its whole range when finite and v0 = 0), both inside the valid range.
-/// `config` is the estimator's whole config (its `options:` value is the start, v0).
+/// `config` is the estimator's whole config (its `options:` value is the start, v0; a
+/// wrapper's: its inline inner estimator's, innermostEstimatorConfig, whose type then counts).
 /// @throws InputError naming `where` for an unknown key, a non-numeric value, an explicit range
 /// outside the valid one or empty, or a key given twice.
 std::vector<TunedParameter> resolveParameters(const std::string& type, const YAML::Node& config,
                                               const std::vector<std::string>& specs,
                                               const std::string& where);
 
-/// The estimator config with `values` (one per parameter) written into its `options:` mapping.
+/// The estimator config with `values` (one per parameter) written into its `options:` mapping
+/// (a wrapper's: into the one of innermostEstimatorConfig).
 YAML::Node withParameters(const YAML::Node& config, const std::vector<TunedParameter>& params,
                           const std::vector<double>& values);
 

@@ -1,0 +1,59 @@
+# The joint EKF for a production motorcycle (docs/sensors.md, "Estimators that cope"): wheel
+# speeds from ABS tone rings in 100 Hz CAN frames, an accelerometer with offset and engine
+# vibration, torques the bike believes, rolling radii off the bike file, a road grade.
+#  - alignment: every CAN wheel-speed value is put at the time it describes (its age: CAN
+#    latency 10 ms + half the 10 ms frame + about 1 ms to the last tooth edge), and the 30 ms
+#    first-order lag of the engine map's drive torque is inverted. SET BOTH FOR YOUR BIKE.
+#    a_x is not averaged: any smoothing of a_x biases the joint EKF (docs/sensors.md).
+#  - the inner joint EKF estimates the accelerometer offset, the grade, the rear radius relative
+#    to the front and both torque scales as states; its wheel-speed noise is that of a frame.
+type: aligned
+name: ekf-production
+alignment:
+  wheel_speed_age: 0.016    # s
+  torque_lag: {T1: 0.0, T2: 0.030}   # s
+inner:
+  type: ekf
+  model:
+    same_tyres: true          # the rear tyre's simplified MF on both wheels (paper)
+    simplified_mf: {stiffness_law: full, sign_dependent_curvature: true}
+  options:
+    # Initial state (v_x and omega_i start from the first wheel-speed samples).
+    mu0: 1.0
+    mu_sigma0: 0.4
+    vx_sigma0: 0.5            # m/s
+    omega_sigma0: 1.0         # rad/s
+    # Process noise, continuous-time spectral densities (Q = diag(q) dt).
+    q_vx: 0.0005              # (m/s)^2/s
+    q_omega: 2.0             # (rad/s)^2/s
+    q_mu: 0.005               # 1/s, random walk of mu_max
+    mu_sigma_max: 0.8
+    # Measurement noise (standard deviations).
+    sigma_ax: 0.05            # m/s^2
+    sigma_omega1: 0.1         # rad/s (a CAN frame: the tone ring's error, docs/sensors.md)
+    sigma_omega2: 0.1         # rad/s
+    # Bounds, gate, plausibility.
+    mu_lower: 0.05
+    mu_upper: 1.6
+    gate_chi2: 25.0           # per channel, 1 dof; 0 = off
+    gate_reset: 20            # consecutive rejections after which a channel is re-admitted
+    ax_limit: 50.0            # m/s^2
+    omega_limit: 500.0        # rad/s
+    torque_limit: 5000.0      # N m
+    # Degraded operation.
+    v_hold: 2.0               # m/s
+    lock_slip: 0.5
+    hold_random_walk: true
+    max_gap: 0.05             # s
+    # Discretisation: RK4 sub-steps so that h lambda_slip <= stiffness_limit.
+    stiffness_limit: 2.0
+    max_substeps: 16
+    # Loads F_zi from the previous step's measured a_x (paper form) | ground-force (m a_x + drag).
+    loads: acceleration
+    load_floor: 0.05          # each F_zi >= load_floor m g (lift-off is not modelled)
+    # Sensor and road errors as states (docs/ekf.md, "Sensor and road errors"): prior std
+    # sigma0 around the nominal value, random walk q.
+    ax_offset: {mode: estimate, sigma0: 0.3, q: 1.0e-4}     # m/s^2: zero-g offset + g sin(pitch)
+    grade: {mode: estimate, sigma0: 0.5, q: 1.0e-2}         # m/s^2: g sin(road grade)
+    radius_scale: {mode: estimate, sigma0: 0.02, q: 1.0e-8} # rear rolling radius / presumed
+    torque_scale: {mode: estimate, sigma0: 0.15, q: 1.0e-6} # wheel torque / logged torque
