@@ -3,7 +3,8 @@
 /// shipped configs, on a recorded stream of paper_sawtooth samples (e = 0.8, replayed in a loop
 /// so every phase - drive, brake, coasting, hand-over - is in the mix). Also the two halves of
 /// an update (predict, measurement update) of the joint filter's core. Goal: <= 1 us per
-/// update; with the slip stiffness estimated (one shared k, or k_1, k_2) <= 1.5 us.
+/// update; with the slip stiffness estimated (one shared k, or k_1, k_2) <= 1.5 us. Also the
+/// joint filter with the sensor and road error states and the production config.
 #include <benchmark/benchmark.h>
 #include <yaml-cpp/yaml.h>
 
@@ -44,6 +45,21 @@ void jointStiffnessUpdate(benchmark::State& state, bool per_tyre) {
   state.SetItemsProcessed(state.iterations());
 }
 void BM_EkfJointStiffnessUpdate(benchmark::State& state) { jointStiffnessUpdate(state, false); }
+
+/// The shipped joint EKF with the five sensor and road errors as states (ErrorStates::kAll).
+void BM_EkfJointErrorStatesUpdate(benchmark::State& state) {
+  YAML::Node cfg = YAML::LoadFile(motomu::harness::estimatorConfigPath("ekf"));
+  for (const char* key : {"ax_offset", "grade", "radius_scale", "torque_scale"})
+    cfg["options"][key]["mode"] = "estimate";
+  auto estimator = motomu::harness::estimatorRegistry().build(
+      motomu::ConfigMap(cfg, motomu::harness::estimatorConfigPath("ekf")));
+  motomu::micro::LoopedStream stream;
+  for (auto _ : state) benchmark::DoNotOptimize(estimator->update(stream.next()));
+  state.SetItemsProcessed(state.iterations());
+}
+/// The production EKF (ekf-production.yaml: aligned CAN wheel speeds, inverted drive-torque
+/// lag, error states) on the same stream.
+void BM_EkfProductionUpdate(benchmark::State& state) { estimatorUpdate(state, "ekf-production"); }
 void BM_EkfJointStiffnessPerTyreUpdate(benchmark::State& state) {
   jointStiffnessUpdate(state, true);
 }
@@ -98,6 +114,8 @@ void BM_EkfJointCoreUpdate(benchmark::State& state) {
 BENCHMARK(BM_EkfPaperUpdate);
 BENCHMARK(BM_EkfJointUpdate);
 BENCHMARK(BM_EkfJointStiffnessUpdate);
+BENCHMARK(BM_EkfJointErrorStatesUpdate);
+BENCHMARK(BM_EkfProductionUpdate);
 BENCHMARK(BM_EkfJointStiffnessPerTyreUpdate);
 BENCHMARK(BM_EkfJointCorePredict);
 BENCHMARK(BM_EkfJointCoreUpdate);

@@ -28,13 +28,19 @@
 
 namespace {
 
-/// The shipped mhe.yaml with `horizon` = n and the slip stiffness fixed or estimated.
-std::unique_ptr<motomu::mhe::MheEstimator> shipped(int n, motomu::StiffnessMode stiffness) {
+/// The shipped mhe.yaml with `horizon` = n, the slip stiffness fixed or estimated and, with
+/// `errors`, every sensor and road error estimated (window parameters).
+std::unique_ptr<motomu::mhe::MheEstimator> shipped(int n, motomu::StiffnessMode stiffness,
+                                                   bool errors = false) {
   const std::string file = motomu::dataPath("benchmarks/estimators/mhe.yaml");
   YAML::Node root = motomu::loadYamlFile(file);
   root["options"]["horizon"] = n;
   root["options"]["slip_stiffness"]["mode"] =
       stiffness == motomu::StiffnessMode::kEstimate ? "estimate" : "fixed";
+  if (errors) {
+    for (const char* key : {"ax_offset", "grade", "radius_scale", "torque_scale"})
+      root["options"][key]["mode"] = "estimate";
+  }
   const motomu::ConfigMap config(root, file);
   const motomu::EstimatorModel model = motomu::EstimatorModel::fromConfig(config.map("model"));
   const motomu::ConfigMap options = config.map("options");
@@ -59,9 +65,9 @@ double quantile(std::vector<double> v, double q) {
   return v[k];
 }
 
-void mheUpdate(benchmark::State& state, motomu::StiffnessMode stiffness) {
+void mheUpdate(benchmark::State& state, motomu::StiffnessMode stiffness, bool errors = false) {
   const int n = static_cast<int>(state.range(0));
-  auto est = shipped(n, stiffness);
+  auto est = shipped(n, stiffness, errors);
   motomu::micro::LoopedStream stream;
   auto next = [&stream]() { return stream.next(); };
   // Warm-up: 1 s, the window is full and in steady state.
@@ -117,6 +123,11 @@ void BM_MheStiffnessUpdate(benchmark::State& state) {
   mheUpdate(state, motomu::StiffnessMode::kEstimate);
 }
 
+/// The same with the five sensor and road errors estimated (window parameters).
+void BM_MheErrorParametersUpdate(benchmark::State& state) {
+  mheUpdate(state, motomu::StiffnessMode::kFixed, true);
+}
+
 // 2400 solves = 96 s of 25 Hz MHE nodes: the 24 s stream four times per run.
 BENCHMARK(BM_MheUpdate)
     ->Arg(5)
@@ -126,6 +137,12 @@ BENCHMARK(BM_MheUpdate)
     ->Iterations(2400)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_MheStiffnessUpdate)
+    ->Arg(5)
+    ->UseManualTime()
+    ->Iterations(2400)
+    ->Unit(benchmark::kMicrosecond);
+
+BENCHMARK(BM_MheErrorParametersUpdate)
     ->Arg(5)
     ->UseManualTime()
     ->Iterations(2400)

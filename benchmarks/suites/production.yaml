@@ -8,7 +8,8 @@ name: production
 description: >-
   paper_sawtooth with each production error alone (tone-ring wheel speeds, accelerometer,
   drive torque, brake torque, rolling radii, road grade; three magnitudes) and all together
-  (production_sawtooth), for ekf-paper, ekf and mhe.
+  (production_sawtooth), for ekf-paper, ekf and mhe, and the estimators that model the errors
+  (mhe-errors, ekf-production, mhe-production).
 scenarios:
   - ../scenarios/paper_sawtooth.yaml
   # ABS tone rings on CAN (noise/bias of the wheel speeds off: the ring's errors replace them).
@@ -113,6 +114,14 @@ estimators:
   - ekf-paper
   - ekf
   - {use: mhe, name: mhe, options: {budget_ms: 0}}   # as in paper.yaml: no wall-clock budget
+  # Estimators that model the errors (docs/sensors.md, "Estimators that cope"): the fitted MHE
+  # with every sensor and road error as a window parameter (no alignment: right for the 1 kHz
+  # wheel speeds of the single-error rows), and the production configs, whose alignment (CAN
+  # wheel-speed age 16 ms, drive-torque lag 30 ms) is the one of production_sawtooth.
+  - {use: mhe-fitted, name: mhe-errors, options: {budget_ms: 0, ax_offset: {mode: estimate},
+     grade: {mode: estimate}, radius_scale: {mode: estimate}, torque_scale: {mode: estimate}}}
+  - ekf-production
+  - {use: mhe-production, options: {budget_ms: 0}}
 reference_excitation: 0.8
 # Two grid points and two seeds keep the 20 scenarios within ~15 min on 2 cores; the threshold
 # is then 0.6, 0.8 or none (run with --seeds N for more).

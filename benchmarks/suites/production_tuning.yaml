@@ -16,6 +16,7 @@ scenarios:
   - {file: ../scenarios/production/test_touring.yaml, role: test}
 estimators:
   - ekf-production
+  - {use: mhe-production, options: {budget_ms: 0}}
 reference_excitation: 0.8
 sweep: [0.6, 0.8]
 seeds: 2            # training seeds k = 0, 1
@@ -30,3 +31,4 @@ tuning:
   safety_weight: 1.0
   params:
     ekf-production: [q_mu, q_omega, sigma_ax, sigma_omega1, sigma_omega2]
+    mhe-production: [q_mu, q_omega, sigma_ax, sigma_omega1, sigma_omega2]

@@ -116,6 +116,22 @@ TEST(Suite, OverrideWithNullRemovesAShippedKey) {
   }
 }
 
+TEST(Suite, AWrappersOverridesGoToItsInlineInnerEstimator) {
+  const std::filesystem::path path =
+      std::filesystem::path(testing::TempDir()) / "wrapper_override_suite.yaml";
+  std::ofstream(path) << "name: wrapped\nscenarios: [a.yaml]\nestimators:\n"
+                         "  - {use: mhe-production, name: mp, options: {budget_ms: 0}, "
+                         "alignment: {wheel_speed_age: 0.008}}\n";
+  const Suite s = Suite::fromFile(path.string());
+  const YAML::Node c = s.estimators[0].config;
+  EXPECT_EQ(c["inner"]["options"]["budget_ms"].as<double>(), 0.0);
+  EXPECT_EQ(c["inner"]["options"]["rate"].as<double>(), 25.0);  // the shipped options kept
+  EXPECT_FALSE(c["options"].IsDefined());
+  EXPECT_EQ(c["alignment"]["wheel_speed_age"].as<double>(), 0.008);
+  EXPECT_EQ(c["alignment"]["torque_lag"]["T2"].as<double>(), 0.03);
+  EXPECT_NO_THROW(s.validateEstimators());
+}
+
 TEST(Suite, EstimatorBikeKeyKeepsTheConfigsBike) {
   const std::filesystem::path path =
       std::filesystem::path(testing::TempDir()) / "estimator_bike_suite.yaml";

@@ -165,6 +165,34 @@ TEST(AlignedEstimator, BadTimesAreNotHandedOnAndAGapFlushes) {
   EXPECT_THROW(AlignedEstimator(std::make_unique<Recorder>(&seen), bad), std::invalid_argument);
 }
 
+TEST(AlignedEstimator, ALaggedTorqueIsInvertedExactly) {
+  std::vector<Sample> seen;
+  AlignmentOptions o;
+  o.torque_lag_rear = 0.03;
+  AlignedEstimator a(std::make_unique<Recorder>(&seen), o);
+  // The wheel torque: a ramp, a drop to zero, a ramp; logged through the first-order lag.
+  const double alpha = -std::expm1(-1e-3 / 0.03);
+  double y = 0.0;
+  std::vector<double> truth;
+  for (int k = 0; k < 400; ++k) {
+    const double t2 = k < 200 ? 2.0 * k : 0.5 * (k - 200);
+    y = k == 0 ? t2 : y + alpha * (t2 - y);
+    truth.push_back(t2);
+    Sample s;
+    s.t = 1e-3 * k;
+    s.T1 = -50.0;
+    s.T2 = y;
+    s.ax = 0.0;
+    s.omega1 = s.omega2 = 60.0;
+    a.update(s);
+  }
+  ASSERT_EQ(seen.size(), 400u);
+  for (std::size_t k = 0; k < seen.size(); ++k) {
+    EXPECT_NEAR(seen[k].T2, truth[k], 1e-8 * (1.0 + std::abs(truth[k]))) << k;
+    EXPECT_EQ(seen[k].T1, -50.0);  // no lag given for T1
+  }
+}
+
 /// The InputError message of building `yaml` with a registry that knows `recorder`.
 std::string buildError(const std::string& yaml) {
   static std::vector<Sample> sink;
