@@ -1,10 +1,13 @@
-# The joint EKF for a production motorcycle (docs/sensors.md, "Estimators that cope"): wheel
-# speeds from ABS tone rings in 100 Hz CAN frames, an accelerometer with offset and engine
-# vibration, torques the bike believes, rolling radii off the bike file, a road grade.
+# The joint EKF with everything a production motorcycle needs modelled (docs/sensors.md,
+# "Estimators that cope"), kept as the measured counter-example: IT DOES NOT COPE. On
+# production_sawtooth and on the held-out production scenarios it converges in 0 % of the steps
+# at e = 0.8 (mhe-production: 100 %). With all five error states the filter spreads each step
+# over mu_max, the radius and the torque scales (docs/ekf.md: each state alone removes its
+# error), and engine vibration breaks it while averaging a_x biases it. For a bike with one
+# dominant error, estimate only that one in `ekf`; for a production bike use mhe-production.
 #  - alignment: every CAN wheel-speed value is put at the time it describes (its age: CAN
 #    latency 10 ms + half the 10 ms frame + about 1 ms to the last tooth edge), and the 30 ms
-#    first-order lag of the engine map's drive torque is inverted. SET BOTH FOR YOUR BIKE.
-#    a_x is not averaged: any smoothing of a_x biases the joint EKF (docs/sensors.md).
+#    first-order lag of the engine map's drive torque is inverted.
 #  - the inner joint EKF estimates the accelerometer offset, the grade, the rear radius relative
 #    to the front and both torque scales as states; its wheel-speed noise is that of a frame.
 type: aligned
