@@ -46,7 +46,9 @@ struct AlignmentOptions {
   double torque_break = 20.0;
   /// s, in [0, 2]: first-order lag of the logged brake (T1) and drive (T2) torque behind the
   /// wheel's (an engine map's torque model, a filtered pressure signal); 0 = none. The lag is
-  /// inverted before the inner estimator sees the torque (see the rule above).
+  /// inverted before the inner estimator sees the torque (see the rule above); the inversion
+  /// multiplies the logged torque's sample-to-sample noise by about tau / dt (30 at 30 ms and
+  /// 1 kHz), so it suits a smooth signal such as an engine map's output.
   double torque_lag_front = 0.0;
   double torque_lag_rear = 0.0;
   /// m/s^2, in [1, 1e4]: an a_x beyond it (or not finite) is left out of the averages and
