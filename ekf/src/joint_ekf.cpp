@@ -28,7 +28,7 @@ JointEkfT<NK, E>::JointEkfT(const EstimatorModel& model, const EkfOptions& optio
   f.q_density.template head<joint::kN>() << o.q_vx, o.q_omega, o.q_omega, o.q_mu;
   constexpr int b = JointModelT<NK, E>::kOffsetIndex;
   for (int i = 0; i < JointModelT<NK, E>::kErrorStates; ++i) {
-    const ErrorStateOptions& eo = errorOptions(i);
+    const ErrorStateOptions& eo = o.errorOptions(i);
     const bool estimated = eo.mode == AxOffsetMode::kEstimate;
     f.q_density(b + i) = estimated ? eo.q : 0.0;
     f.frozen(b + i) = estimated ? 0.0 : 1.0;
@@ -64,7 +64,7 @@ void JointEkfT<NK, E>::initialise(const Sample& s) {
   }
   constexpr int b = JointModelT<NK, E>::kOffsetIndex;
   for (int i = 0; i < JointModelT<NK, E>::kErrorStates; ++i) {
-    const ErrorStateOptions& eo = errorOptions(i);
+    const ErrorStateOptions& eo = o.errorOptions(i);
     // A fixed error of the full layout: a consider state with a negligible variance (kept
     // positive so that P stays positive definite).
     const double sd = eo.mode == AxOffsetMode::kEstimate ? eo.sigma0 : 1e-9;
@@ -72,21 +72,6 @@ void JointEkfT<NK, E>::initialise(const Sample& s) {
     p(b + i, b + i) = sd * sd;
   }
   this->startFilter(s, x, p);
-}
-
-template <int NK, ErrorStates E>
-const ErrorStateOptions& JointEkfT<NK, E>::errorOptions(int i) const {
-  const EkfOptions& o = this->options_;
-  switch (theta::kAxOffset + i) {
-    case theta::kAxOffset:
-      return o.ax_offset;
-    case theta::kGrade:
-      return o.grade;
-    case theta::kRadiusScale:
-      return o.radius_scale;
-    default:
-      return o.torque_scale;
-  }
 }
 
 template <int NK, ErrorStates E>
@@ -140,25 +125,11 @@ void JointEkfT<NK, E>::wheelSpeeds(Estimate* e) const {
     learned = learned && e->stiffness_sigma[i] <= this->options_.slip_stiffness.learned_sigma;
   }
   e->stiffness_learned = learned;
-  const auto report = [&](int i, bool* estimated, double* value, double* sigma) {
-    *estimated =
-        i < JointModelT<NK, E>::kErrorStates && errorOptions(i).mode == AxOffsetMode::kEstimate;
-    if (*estimated) {
-      *value = error(i);
-      *sigma = errorSigma(i);
-    }
-  };
-  report(0, &e->ax_offset_estimated, &e->ax_offset, &e->ax_offset_sigma);
-  constexpr int g = theta::kGrade - theta::kAxOffset;
-  constexpr int r = theta::kRadiusScale - theta::kAxOffset;
-  constexpr int c1 = theta::kTorqueScaleFront - theta::kAxOffset;
-  constexpr int c2 = theta::kTorqueScaleRear - theta::kAxOffset;
-  report(g, &e->grade.estimated, &e->grade.value, &e->grade.sigma);
-  report(r, &e->radius_scale.estimated, &e->radius_scale.value, &e->radius_scale.sigma);
-  report(c1, &e->torque_scale_front.estimated, &e->torque_scale_front.value,
-         &e->torque_scale_front.sigma);
-  report(c2, &e->torque_scale_rear.estimated, &e->torque_scale_rear.value,
-         &e->torque_scale_rear.sigma);
+  // The estimated errors: those not held as consider states.
+  constexpr int b = JointModelT<NK, E>::kOffsetIndex;
+  for (int i = 0; i < JointModelT<NK, E>::kErrorStates; ++i) {
+    if (this->filter_.frozen(b + i) == 0.0) e->setEstimatedError(i, error(i), errorSigma(i));
+  }
 }
 
 template <int NK, ErrorStates E>
@@ -255,8 +226,7 @@ template class JointEkfT<2, ErrorStates::kAll>;
 
 ErrorStates errorStates(const EstimatorOptions& options) {
   if (options.estimatesErrorsBeyondOffset()) return ErrorStates::kAll;
-  return options.ax_offset.mode == AxOffsetMode::kEstimate ? ErrorStates::kAxOffset
-                                                           : ErrorStates::kNone;
+  return options.estimatesAnyError() ? ErrorStates::kAxOffset : ErrorStates::kNone;
 }
 
 namespace {

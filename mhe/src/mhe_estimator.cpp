@@ -385,22 +385,11 @@ class Runner : public MheEstimator::Impl {
       learned = learned && e.stiffness_sigma[i] <= o_.slip_stiffness.learned_sigma;
     }
     e.stiffness_learned = learned;
-    const auto report = [&](int i, bool* estimated, double* value, double* sigma) {
-      *estimated = i < NE && model_.errorOptions(i).mode == AxOffsetMode::kEstimate;
-      if (*estimated) {
-        *value = e_[i];
-        *sigma = std::sqrt(std::max(e_var_[i], 0.0));
+    for (int i = 0; i < NE; ++i) {
+      if (model_.errorOptions(i).mode == AxOffsetMode::kEstimate) {
+        e.setEstimatedError(i, e_[i], std::sqrt(std::max(e_var_[i], 0.0)));
       }
-    };
-    report(theta::kAxOffset - theta::kAxOffset, &e.ax_offset_estimated, &e.ax_offset,
-           &e.ax_offset_sigma);
-    report(theta::kGrade - theta::kAxOffset, &e.grade.estimated, &e.grade.value, &e.grade.sigma);
-    report(theta::kRadiusScale - theta::kAxOffset, &e.radius_scale.estimated, &e.radius_scale.value,
-           &e.radius_scale.sigma);
-    report(theta::kTorqueScaleFront - theta::kAxOffset, &e.torque_scale_front.estimated,
-           &e.torque_scale_front.value, &e.torque_scale_front.sigma);
-    report(theta::kTorqueScaleRear - theta::kAxOffset, &e.torque_scale_rear.estimated,
-           &e.torque_scale_rear.value, &e.torque_scale_rear.sigma);
+    }
     return e;
   }
 
@@ -445,10 +434,8 @@ std::unique_ptr<MheEstimator::Impl> makeRunner(const EstimatorModel& model, cons
 
 template <bool RW>
 std::unique_ptr<MheEstimator::Impl> makeRunner(const EstimatorModel& model, const MheOptions& o) {
-  const bool errors =
-      o.ax_offset.mode == AxOffsetMode::kEstimate || o.estimatesErrorsBeyondOffset();
-  return errors ? makeRunner<RW, MheErrors::kAll>(model, o)
-                : makeRunner<RW, MheErrors::kNone>(model, o);
+  return o.estimatesAnyError() ? makeRunner<RW, MheErrors::kAll>(model, o)
+                               : makeRunner<RW, MheErrors::kNone>(model, o);
 }
 
 }  // namespace

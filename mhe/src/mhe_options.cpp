@@ -72,12 +72,7 @@ std::vector<NumericOption> MheOptions::numericOptions() {
        motomu::numericOptions(slipStiffnessOptionTable(), "slip_stiffness.")) {
     all.push_back(o);
   }
-  for (const auto& [key, block] : errorStateBlocks(EstimatorOptions{})) {
-    for (const NumericOption& o :
-         motomu::numericOptions(errorStateOptionTable(), std::string(key) + ".")) {
-      all.push_back(o);
-    }
-  }
+  for (const NumericOption& o : errorStateNumericOptions()) all.push_back(o);
   return all;
 }
 

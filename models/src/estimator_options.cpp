@@ -82,6 +82,16 @@ std::array<std::pair<const char*, const ErrorStateOptions*>, 4> errorStateBlocks
            {"torque_scale", &o.torque_scale}}};
 }
 
+std::vector<NumericOption> errorStateNumericOptions() {
+  std::vector<NumericOption> all;
+  for (const auto& [key, block] : errorStateBlocks(EstimatorOptions{})) {
+    for (const NumericOption& o : numericOptions(errorStateOptionTable(), std::string(key) + ".")) {
+      all.push_back(o);
+    }
+  }
+  return all;
+}
+
 std::optional<OptionViolation> checkEstimatorOptions(const EstimatorOptions& o) {
   if (auto v = checkRanges(estimatorOptionTable(), o)) return v;
   if (auto v = checkRanges(slipStiffnessOptionTable(), o.slip_stiffness)) {

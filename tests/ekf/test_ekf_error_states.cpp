@@ -9,11 +9,10 @@
 #include <cmath>
 #include <string>
 
+#include "../common/error_logs.hpp"
 #include "joint_model_check.hpp"
 #include "motomu/ekf/friction_ekf.hpp"
 #include "motomu/models/error.hpp"
-#include "motomu/models/scenario.hpp"
-#include "motomu/models/simulation.hpp"
 
 namespace motomu::ekf {
 namespace {
@@ -169,17 +168,9 @@ TEST(ErrorStates, OptionsAreCheckedAndTheFactoryPicksTheLayout) {
 }
 
 /// The last estimate of the first 34 s of paper_sawtooth (10 s after its step back to
-/// lambda = 1) with a rear rolling radius 1 % small and brake pads 15 % grippier than the
-/// bike believes (logged T_1 = 1.15 x the wheel's).
+/// lambda = 1), with or without the radius and brake-torque errors.
 Estimate runWithErrors(bool errors, Estimator* est) {
-  Scenario sc = Scenario::fromYamlFile(std::string(MOTOMU_DATA_DIR) +
-                                       "/benchmarks/scenarios/paper_sawtooth.yaml");
-  sc.duration = 34.0;
-  if (errors) {
-    sc.radius_error.rear = -0.01;
-    sc.sensors.torque_error.front_gain = 1.15;
-  }
-  const MeasurementLog log = simulate(sc).log;
+  const MeasurementLog log = motomu::test::radiusAndBrakeErrorLog(34.0, errors);
   Estimate e;
   for (const Sample& s : log.samples) {
     e = est->update(s);

@@ -11,14 +11,12 @@
 #include <string>
 #include <vector>
 
-#include "../common/derivative_check.hpp"
-#include "motomu/mhe/autodiff.hpp"
+#include "../common/error_logs.hpp"
+#include "mhe_model_check.hpp"
 #include "motomu/mhe/mhe.hpp"
 #include "motomu/mhe/motorcycle_model.hpp"
 #include "motomu/models/config.hpp"
 #include "motomu/models/estimator_factory.hpp"
-#include "motomu/models/scenario.hpp"
-#include "motomu/models/simulation.hpp"
 
 namespace motomu::mhe {
 namespace {
@@ -57,26 +55,7 @@ void checkDerivatives(const std::string& what, double slip1, double slip2, doubl
   static_assert(NP == 1 + 1 + 5, "mu, k, five errors");
   Eigen::VectorXd z(NA);
   z << 20.0, s[0].omega1, s[0].omega2, 0.9, 1.1, 0.15, 0.3, 0.985, 1.0 / 1.15, 1.05;
-  const auto g = [&](const Eigen::VectorXd& v) {
-    Eigen::Matrix<double, NX, 1> x = v.head<NX>(), next;
-    Eigen::Matrix<double, NP, 1> p = v.tail<NP>();
-    std::vector<double> res(m.residualCount(d));
-    m.evaluate(x, p, d, &next, res.data());
-    Eigen::VectorXd out(NX + res.size());
-    out << next, Eigen::Map<Eigen::VectorXd>(res.data(), res.size());
-    return out;
-  };
-  using T = AdScalar<NA>;
-  Eigen::Matrix<T, NX, 1> xa, na;
-  Eigen::Matrix<T, NP, 1> pa;
-  for (int i = 0; i < NX; ++i) xa(i) = T(z(i), NA, i);
-  for (int i = 0; i < NP; ++i) pa(i) = T(z(NX + i), NA, NX + i);
-  std::vector<T> ra(m.residualCount(d), T(0.0));
-  m.evaluate(xa, pa, d, &na, ra.data());
-  Eigen::MatrixXd jac(NX + ra.size(), NA);
-  for (int i = 0; i < NX; ++i) jac.row(i) = na(i).derivatives().transpose();
-  for (std::size_t i = 0; i < ra.size(); ++i) jac.row(NX + i) = ra[i].derivatives().transpose();
-  test::expectJacobianMatchesDifferences(jac, g, z, "mhe errors " + what, 5e-6);
+  const Eigen::MatrixXd jac = test::checkedIntervalJacobian(m, d, z, "mhe errors " + what);
   // The first a_x residual: d/db = -1/sigma_ax, no grade in it (the specific force).
   const int b = NX + Model::kErrorParam, gamma = b + 1, c1 = b + 3;
   EXPECT_NEAR(jac(NX, b), -1.0 / settings().shared.sigma_ax, 1e-12) << what;
@@ -134,17 +113,9 @@ TEST(MheErrors, BoundsRandomWalksAndKnownParameters) {
 }
 
 /// The last estimate of the first 24 s of paper_sawtooth (12 s after its step to
-/// lambda = 0.6) with a rear rolling radius 1 % small and brake pads 15 % grippier than the
-/// bike believes (or none of it).
+/// lambda = 0.6), with or without the radius and brake-torque errors.
 Estimate runWithErrors(bool errors, Estimator* est) {
-  Scenario sc = Scenario::fromYamlFile(std::string(MOTOMU_DATA_DIR) +
-                                       "/benchmarks/scenarios/paper_sawtooth.yaml");
-  sc.duration = 24.0;
-  if (errors) {
-    sc.radius_error.rear = -0.01;
-    sc.sensors.torque_error.front_gain = 1.15;
-  }
-  const MeasurementLog log = simulate(sc).log;
+  const MeasurementLog log = motomu::test::radiusAndBrakeErrorLog(24.0, errors);
   Estimate e;
   for (const Sample& s : log.samples) e = est->update(s);
   return e;

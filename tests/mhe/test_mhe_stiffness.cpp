@@ -9,8 +9,7 @@
 #include <cmath>
 #include <vector>
 
-#include "../common/derivative_check.hpp"
-#include "motomu/mhe/autodiff.hpp"
+#include "mhe_model_check.hpp"
 #include "motomu/mhe/motorcycle_model.hpp"
 #include "motomu/models/config.hpp"
 #include "motomu/models/estimator_factory.hpp"
@@ -51,26 +50,8 @@ void checkDerivatives(double slip1, double slip2, double t1, double t2) {
   Eigen::VectorXd z(NA);
   z << 20.0, s[0].omega1, s[0].omega2, 0.9, Eigen::VectorXd::Constant(NK, 1.1);
   if (NK == 2) z(NA - 1) = 0.85;
-  const auto g = [&](const Eigen::VectorXd& v) {
-    Eigen::Matrix<double, NX, 1> x = v.head<NX>(), next;
-    Eigen::Matrix<double, NP, 1> p = v.tail<NP>();
-    std::vector<double> res(m.residualCount(d));
-    m.evaluate(x, p, d, &next, res.data());
-    Eigen::VectorXd out(NX + res.size());
-    out << next, Eigen::Map<Eigen::VectorXd>(res.data(), res.size());
-    return out;
-  };
-  using T = AdScalar<NA>;
-  Eigen::Matrix<T, NX, 1> xa, na;
-  Eigen::Matrix<T, NP, 1> pa;
-  for (int i = 0; i < NX; ++i) xa(i) = T(z(i), NA, i);
-  for (int i = 0; i < NP; ++i) pa(i) = T(z(NX + i), NA, NX + i);
-  std::vector<T> ra(m.residualCount(d), T(0.0));
-  m.evaluate(xa, pa, d, &na, ra.data());
-  Eigen::MatrixXd jac(NX + ra.size(), NA);
-  for (int i = 0; i < NX; ++i) jac.row(i) = na(i).derivatives().transpose();
-  for (std::size_t i = 0; i < ra.size(); ++i) jac.row(NX + i) = ra[i].derivatives().transpose();
-  test::expectJacobianMatchesDifferences(jac, g, z, "mhe NK=" + std::to_string(NK), 5e-6);
+  const Eigen::MatrixXd jac =
+      test::checkedIntervalJacobian(m, d, z, "mhe NK=" + std::to_string(NK));
   // The stiffness columns are not zero where a tyre slips.
   EXPECT_GT(jac.rightCols(NK).cwiseAbs().maxCoeff(), 0.0);
 }

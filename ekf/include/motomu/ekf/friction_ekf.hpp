@@ -224,8 +224,6 @@ class JointEkfT final : public FrictionEkfBase<JointModelT<NK, E>> {
   using Base = FrictionEkfBase<JointModelT<NK, E>>;
   void initialise(const Sample& s) override;
   void wheelSpeeds(Estimate* e) const override;
-  /// The option block of error i.
-  const ErrorStateOptions& errorOptions(int i) const;
 
   JointModelT<NK, E> model_;
 };

@@ -168,8 +168,6 @@ class JointModelT {
   static constexpr int kStiffnessStates = NK;
   static constexpr int kErrorStates =
       E == ErrorStates::kAll ? theta::kErrorCount : (E == ErrorStates::kAxOffset ? 1 : 0);
-  /// Kept for the offset-only layout.
-  static constexpr int kOffsetStates = kErrorStates > 0 ? 1 : 0;
   static constexpr int kStates = joint::kN + NK + kErrorStates;
   /// Index of b, the first error state (kStates when none is estimated).
   static constexpr int kOffsetIndex = joint::kN + NK;

@@ -199,9 +199,7 @@ class MotorcycleMheModel {
     return s;
   }
   /// The option block of error i (b, gamma, rho, c_1, c_2; both torque scales share one).
-  const ErrorStateOptions& errorOptions(int i) const {
-    return *errorStateBlocks(s_.shared)[static_cast<std::size_t>(std::min(i, 3))].second;
-  }
+  const ErrorStateOptions& errorOptions(int i) const { return s_.shared.errorOptions(i); }
   /// Which parameters are known constants: the errors whose option is fixed.
   std::array<bool, static_cast<std::size_t>(kParams)> knownParameters() const {
     std::array<bool, static_cast<std::size_t>(kParams)> known{};

@@ -68,6 +68,20 @@ struct Estimate {
   ErrorEstimate radius_scale{false, 1.0, 0.0};        ///< rho: rear rolling radius / presumed
   ErrorEstimate torque_scale_front{false, 1.0, 0.0};  ///< c_1: front wheel torque / logged
   ErrorEstimate torque_scale_rear{false, 1.0, 0.0};   ///< c_2: rear wheel torque / logged
+
+  /// Reports sensor or road error i as estimated with its value and std, i in the order of
+  /// the shared model's theta from theta::kAxOffset on (0 b, 1 gamma, 2 rho, 3 c_1, 4 c_2).
+  void setEstimatedError(int i, double value, double sigma) {
+    if (i == 0) {
+      ax_offset_estimated = true;
+      ax_offset = value;
+      ax_offset_sigma = sigma;
+      return;
+    }
+    ErrorEstimate* const errors[] = {&grade, &radius_scale, &torque_scale_front,
+                                     &torque_scale_rear};
+    if (i >= 1 && i <= 4) *errors[i - 1] = {true, value, sigma};
+  }
 };
 
 /// One instance per run; not shared between threads. `update` is causal.

@@ -167,6 +167,9 @@ using AxOffsetOptions = ErrorStateOptions;
 /// The numeric keys of an ErrorStateOptions block with their ranges (keys relative to the
 /// block: `sigma0`, `q`).
 const OptionTable<ErrorStateOptions>& errorStateOptionTable();
+/// The numeric keys of every sensor and road error block, prefixed with the block's key
+/// (`ax_offset.sigma0`, ..., `torque_scale.q`), for the estimators' option lists.
+std::vector<NumericOption> errorStateNumericOptions();
 /// The same table (the accelerometer offset's block).
 inline const OptionTable<AxOffsetOptions>& axOffsetOptionTable() { return errorStateOptionTable(); }
 
@@ -226,6 +229,25 @@ struct EstimatorOptions {
   bool estimatesErrorsBeyondOffset() const {
     return grade.mode == AxOffsetMode::kEstimate || radius_scale.mode == AxOffsetMode::kEstimate ||
            torque_scale.mode == AxOffsetMode::kEstimate;
+  }
+  /// Whether any sensor or road error (the offset included) is estimated.
+  bool estimatesAnyError() const {
+    return ax_offset.mode == AxOffsetMode::kEstimate || estimatesErrorsBeyondOffset();
+  }
+  /// The option block of sensor or road error i in the order of the shared model's theta from
+  /// theta::kAxOffset on (0 b, 1 gamma, 2 rho, 3 c_1, 4 c_2; both torque scales share
+  /// `torque_scale`).
+  const ErrorStateOptions& errorOptions(int i) const {
+    switch (i) {
+      case 0:
+        return ax_offset;
+      case 1:
+        return grade;
+      case 2:
+        return radius_scale;
+      default:
+        return torque_scale;
+    }
   }
 
   /// The friction model's load policy and discretisation from these options.
