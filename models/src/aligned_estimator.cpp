@@ -35,10 +35,11 @@ void AlignmentOptions::validate() const {
   if (!(ax_limit >= 1.0 && ax_limit <= 1e4)) {
     throw std::invalid_argument("AlignmentOptions: ax_limit must be in [1, 1e4] m/s^2");
   }
+  vibration.validate();
 }
 
 AlignedEstimator::AlignedEstimator(std::unique_ptr<Estimator> inner, AlignmentOptions options)
-    : inner_(std::move(inner)), options_(options) {
+    : inner_(std::move(inner)), options_(options), canceller_(options.vibration) {
   if (!inner_) throw std::invalid_argument("AlignedEstimator: no inner estimator");
   options_.validate();
   ring_.resize(64);
@@ -136,6 +137,15 @@ Sample AlignedEstimator::aligned(std::size_t i) {
     // A missing or implausible a_x is handed on as logged: the inner estimator reports it.
     if (n > 0 && plausible(c.raw.ax)) out.ax = sum / n;
   }
+  if (options_.vibration.enabled()) {
+    const double tb = options_.torque_break;
+    const bool step =
+        tb > 0.0 && std::isfinite(handed_t1_) &&
+        (!(std::abs(c.raw.T1 - handed_t1_) <= tb) || !(std::abs(c.raw.T2 - handed_t2_) <= tb));
+    out.ax = canceller_.filter(out.t, out.ax, out.omega2, step, options_.ax_limit);
+  }
+  handed_t1_ = c.raw.T1;
+  handed_t2_ = c.raw.T2;
   return out;
 }
 
@@ -221,6 +231,35 @@ std::unique_ptr<Estimator> buildAligned(const ConfigMap& config, const Estimator
     a.allow("torque_lag");
   }
   o.ax_limit = a.number("ax_limit", o.ax_limit, 1.0, 1e4);
+  if (a.has("vibration")) {
+    const ConfigMap v = a.map("vibration");
+    VibrationOptions& vo = o.vibration;
+    vo.orders = v.numberList("orders");
+    if (vo.orders.empty() || vo.orders.size() > VibrationOptions::kMaxOrders) {
+      v.fail("orders",
+             "expected a list of 1 to 4 engine orders (multiples of the crank frequency)");
+    }
+    for (std::size_t i = 0; i < vo.orders.size(); ++i) {
+      if (!(vo.orders[i] > 0.0 && vo.orders[i] <= 20.0)) {
+        v.fail("orders[" + std::to_string(i) + "]", "expected an engine order in (0, 20]");
+      }
+    }
+    // `auto` (default) or a number.
+    if (v.string("engine_ratio", "auto") != "auto") {
+      vo.engine_ratio = v.number("engine_ratio", 0.0, 1e-3, 50.0);
+    }
+    vo.ratio_min = v.number("ratio_min", vo.ratio_min, 0.1, 49.0);
+    vo.ratio_max = v.number("ratio_max", vo.ratio_max, 0.2, 50.0);
+    if (!(vo.ratio_max > vo.ratio_min)) v.fail("ratio_max", "expected more than ratio_min");
+    vo.search_window = v.number("search_window", vo.search_window, 0.1, 10.0);
+    vo.detection = v.number("detection", vo.detection, 2.0, 1e6);
+    vo.time_constant = v.number("time_constant", vo.time_constant, 0.01, 10.0);
+    vo.min_frequency = v.number("min_frequency", vo.min_frequency, 1.0, 500.0);
+    vo.max_speed_age = v.number("max_speed_age", vo.max_speed_age, 1e-3, 1.0);
+    v.finish();
+  } else {
+    a.allow("vibration");
+  }
   a.finish();
   config.finish();
   return std::make_unique<AlignedEstimator>(std::move(inner), o);

@@ -14,7 +14,9 @@
 ///   a_x,j = mean of the a_x with |a_x| <= ax_limit of the samples j - d .. j + d, d the largest with |t_(j+-d) - t_j| <= ax_window / 2 and no torque step (torque_break) inside (centred: a ramp passes unchanged, vibration at f averages to about sinc(pi f W); a torque step is not smeared),
 /// and each torque with a lag tau_i > 0 (logged y_k = y_(k-1) + a_k (T_k - y_(k-1)), a_k = 1 - exp(-(t_k - t_(k-1))/tau_i)) inverted exactly,
 ///   T_i,k = y_(k-1) + (y_k - y_(k-1)) / a_k   (y the logged torque; a missing one restarts it),
-/// so every channel of an inner sample refers to t_j. The answer at t_n is the inner estimate
+/// so every channel of an inner sample refers to t_j. With `vibration` the engine orders are
+/// then removed from a_x,j (vibration_canceller.hpp; a torque step between inner samples j - 1
+/// and j restarts the canceller's level). The answer at t_n is the inner estimate
 /// after its newest sample (states of t_n - D; t set to t_n). Sample 0 is passed on at once so
 /// that an estimate exists from the first sample on, and after a gap longer than D every
 /// buffered sample and the new one at once (the inner estimator reports the gap). A sample
@@ -27,6 +29,7 @@
 #include <vector>
 
 #include "motomu/models/estimator.hpp"
+#include "motomu/models/vibration_canceller.hpp"
 
 namespace motomu {
 
@@ -54,6 +57,9 @@ struct AlignmentOptions {
   /// m/s^2, in [1, 1e4]: an a_x beyond it (or not finite) is left out of the averages and
   /// handed on as logged, so the inner estimator's plausibility gate sees it.
   double ax_limit = 50.0;
+  /// Engine-order vibration removed from the (averaged) a_x of every inner sample
+  /// (vibration_canceller.hpp, the rear wheel speed as placed); off without orders.
+  VibrationOptions vibration;
 
   /// The lag D of the inner estimator, s.
   double lag() const {
@@ -82,6 +88,7 @@ class AlignedEstimator final : public Estimator {
   const Estimator& inner() const { return *inner_; }
   const AlignmentOptions& options() const { return options_; }
   const AlignmentStatistics& statistics() const { return stats_; }
+  const VibrationCanceller& canceller() const { return canceller_; }
 
  private:
   /// A buffered sample: as logged, with the wheel speeds placed at it.
@@ -99,6 +106,10 @@ class AlignedEstimator final : public Estimator {
   std::unique_ptr<Estimator> inner_;
   AlignmentOptions options_;
   AlignmentStatistics stats_;
+  VibrationCanceller canceller_;
+  /// Torques of the last sample handed on (torque steps for the canceller), NaN before it.
+  double handed_t1_ = std::numeric_limits<double>::quiet_NaN();
+  double handed_t2_ = std::numeric_limits<double>::quiet_NaN();
   /// Ring buffer of the samples not yet handed on plus those the a_x window still needs
   /// (grown when full, never shrunk: no allocation per sample once it fits).
   std::vector<Slot> ring_;
@@ -115,7 +126,8 @@ class AlignedEstimator final : public Estimator {
 };
 
 /// Registers `type: aligned` (keys: inner, alignment {wheel_speed_age, ax_window, torque_break,
-/// torque_lag {T1, T2}, ax_limit}).
+/// torque_lag {T1, T2}, ax_limit, vibration {orders, engine_ratio (auto | number), ratio_min,
+/// ratio_max, search_window, detection, time_constant, min_frequency, max_speed_age}}).
 void registerAlignedEstimator(EstimatorRegistry& registry);
 
 }  // namespace motomu

@@ -1,0 +1,222 @@
+/// @file vibration_canceller.cpp
+/// VibrationCanceller (rule in vibration_canceller.hpp).
+#include "motomu/models/vibration_canceller.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+
+namespace motomu {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+/// Prior variance of a parameter that is unknown (RLS start, the level after a torque step).
+constexpr double kUnknown = 1e4;
+/// Samples a ratio search holds at most (a longer window at a high sample rate is cut).
+constexpr std::size_t kSearchCapacity = 1u << 14;
+/// Crank cycles of the lowest order and candidate ratio a search needs at least.
+constexpr double kMinSearchCycles = 20.0;
+}  // namespace
+
+void VibrationOptions::validate() const {
+  if (orders.size() > static_cast<std::size_t>(kMaxOrders)) {
+    throw std::invalid_argument("VibrationOptions: at most 4 engine orders");
+  }
+  for (const double o : orders) {
+    if (!(o > 0.0 && o <= 20.0)) {
+      throw std::invalid_argument("VibrationOptions: an engine order must be in (0, 20]");
+    }
+  }
+  if (!(engine_ratio >= 0.0 && engine_ratio <= 50.0)) {
+    throw std::invalid_argument("VibrationOptions: engine_ratio must be in [0, 50]");
+  }
+  if (!(ratio_min > 0.0 && ratio_min < 50.0 && ratio_max > ratio_min && ratio_max <= 50.0)) {
+    throw std::invalid_argument(
+        "VibrationOptions: the ratio search needs 0 < ratio_min < ratio_max <= 50");
+  }
+  if (!(search_window >= 0.1 && search_window <= 10.0)) {
+    throw std::invalid_argument("VibrationOptions: search_window must be in [0.1, 10] s");
+  }
+  if (!(detection >= 2.0 && detection <= 1e6)) {
+    throw std::invalid_argument("VibrationOptions: detection must be in [2, 1e6]");
+  }
+  if (!(time_constant >= 0.01 && time_constant <= 10.0)) {
+    throw std::invalid_argument("VibrationOptions: time_constant must be in [0.01, 10] s");
+  }
+  if (!(min_frequency >= 1.0 && min_frequency <= 500.0)) {
+    throw std::invalid_argument("VibrationOptions: min_frequency must be in [1, 500] Hz");
+  }
+  if (!(max_speed_age > 0.0 && max_speed_age <= 1.0)) {
+    throw std::invalid_argument("VibrationOptions: max_speed_age must be in (0, 1] s");
+  }
+}
+
+VibrationCanceller::VibrationCanceller(VibrationOptions options) : options_(std::move(options)) {
+  options_.validate();
+  n_ = 1 + 2 * static_cast<int>(options_.orders.size());
+  theta_.setZero(n_);
+  p_.setZero(n_, n_);
+  phi_.setZero(n_);
+  k_.setZero(n_);
+  ratio_ = options_.engine_ratio;
+  previous_ax_ = kNaN;
+  if (options_.enabled() && ratio_ == 0.0) {
+    search_x_.reserve(kSearchCapacity);
+    search_angle_.reserve(kSearchCapacity);
+  }
+  restart();
+}
+
+void VibrationCanceller::restart() {
+  theta_.setZero();
+  p_.setZero();
+  p_.diagonal().setConstant(kUnknown);
+  active_ = false;
+}
+
+double VibrationCanceller::lowestOrder() const {
+  double lowest = options_.orders.empty() ? 1.0 : options_.orders[0];
+  for (const double o : options_.orders) lowest = std::min(lowest, o);
+  return lowest;
+}
+
+double VibrationCanceller::amplitude(int j) const {
+  if (!active_ || j < 0 || 2 * j + 2 >= n_ + 1) return 0.0;
+  return std::hypot(theta_(1 + 2 * j), theta_(2 + 2 * j));
+}
+
+double VibrationCanceller::searchRatio() const {
+  const std::size_t n = search_x_.size();
+  if (n < 16) return 0.0;
+  const double span = search_angle_.back() - search_angle_.front();
+  if (!(span * options_.ratio_min * lowestOrder() >= 2.0 * kPi * kMinSearchCycles)) return 0.0;
+  double highest = 0.0;
+  for (const double o : options_.orders) highest = std::max(highest, o);
+  const double step = 0.25 * 2.0 * kPi / (highest * span);
+  const auto candidates =
+      static_cast<std::size_t>((options_.ratio_max - options_.ratio_min) / step) + 1;
+  // P(r_k) accumulated sample by sample: exp(-i o r_k theta_n) = exp(-i o r_0 theta_n) exp(-i o step theta_n)^k.
+  std::vector<double> power(candidates, 0.0);
+  std::vector<std::complex<double>> sum(candidates);
+  for (const double o : options_.orders) {
+    std::fill(sum.begin(), sum.end(), std::complex<double>(0.0, 0.0));
+    for (std::size_t m = 0; m < n; ++m) {
+      const double w =
+          0.5 - 0.5 * std::cos(2.0 * kPi * static_cast<double>(m) / static_cast<double>(n - 1));
+      const double angle = search_angle_[m] - search_angle_.front();
+      std::complex<double> z = std::polar(w * search_x_[m], -o * options_.ratio_min * angle);
+      const std::complex<double> rotation = std::polar(1.0, -o * step * angle);
+      for (std::size_t k = 0; k < candidates; ++k) {
+        sum[k] += z;
+        z *= rotation;
+      }
+    }
+    for (std::size_t k = 0; k < candidates; ++k) power[k] += std::norm(sum[k]);
+  }
+  const auto peak =
+      static_cast<std::size_t>(std::max_element(power.begin(), power.end()) - power.begin());
+  std::vector<double> sorted = power;
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(candidates / 2),
+                   sorted.end());
+  const double median = sorted[candidates / 2];
+  if (!(power[peak] >= options_.detection * median) || !(power[peak] > 0.0)) return 0.0;
+  double offset = 0.0;
+  if (peak > 0 && peak + 1 < candidates) {
+    const double a = power[peak - 1], b = power[peak], c = power[peak + 1];
+    const double curvature = a - 2.0 * b + c;
+    if (curvature < 0.0) offset = std::clamp(0.5 * (a - c) / curvature, -0.5, 0.5);
+  }
+  return options_.ratio_min + (static_cast<double>(peak) + offset) * step;
+}
+
+void VibrationCanceller::collect(double t, double ax, bool level_step, double ax_limit) {
+  const bool usable = std::isfinite(ax) && std::abs(ax) <= ax_limit;
+  if (usable && std::isfinite(previous_ax_) && !level_step) {
+    if (search_x_.empty()) search_start_ = t;
+    search_x_.push_back(ax - previous_ax_);
+    search_angle_.push_back(wheel_angle_);
+  }
+  previous_ax_ = usable ? ax : kNaN;
+  if (search_x_.empty()) return;
+  if (t - search_start_ < options_.search_window && search_x_.size() < kSearchCapacity) return;
+  ratio_ = searchRatio();
+  search_x_.clear();
+  search_angle_.clear();
+  previous_ax_ = kNaN;
+  if (ratio_ == 0.0) search_after_ = t + 5.0 * options_.search_window;
+}
+
+double VibrationCanceller::filter(double t, double ax, double omega2, bool level_step,
+                                  double ax_limit) {
+  if (!options_.enabled() || !std::isfinite(t) || (started_ && !(t > last_t_))) return ax;
+  const double dt = started_ ? t - last_t_ : 0.0;
+  started_ = true;
+  last_t_ = t;
+  if (std::isfinite(omega2)) {
+    if (t - omega2_time_ <= options_.max_speed_age) {
+      // Between two wheel-speed values the speed is taken as linear (trapezoid rule).
+      wheel_angle_base_ += 0.5 * (omega2_ + omega2) * (t - omega2_time_);
+    } else {
+      // After a gap the crank phase is lost: the fit (and a search) start again.
+      wheel_angle_base_ = wheel_angle_;
+      if (active_) restart();
+      search_x_.clear();
+      search_angle_.clear();
+    }
+    omega2_ = omega2;
+    omega2_time_ = t;
+  }
+  const bool speed_known = t - omega2_time_ <= options_.max_speed_age;
+  // Beyond the last value, extrapolated with it.
+  if (speed_known) wheel_angle_ = wheel_angle_base_ + omega2_ * (t - omega2_time_);
+  const double wheel_hz = std::abs(omega2_) / (2.0 * kPi);
+  const double ratio_for_check = ratio_ > 0.0 ? ratio_ : options_.ratio_min;
+  if (!speed_known || !(lowestOrder() * ratio_for_check * wheel_hz >= options_.min_frequency)) {
+    if (active_) restart();
+    search_x_.clear();
+    search_angle_.clear();
+    previous_ax_ = kNaN;
+    return ax;
+  }
+  if (ratio_ == 0.0) {
+    if (t >= search_after_) collect(t, ax, level_step, ax_limit);
+    return ax;
+  }
+  if (!active_) {
+    restart();
+    active_ = true;
+  }
+  const double psi = ratio_ * wheel_angle_;
+  phi_(0) = 1.0;
+  for (std::size_t j = 0; j < options_.orders.size(); ++j) {
+    const double angle = options_.orders[j] * psi;
+    phi_(1 + 2 * j) = std::cos(angle);
+    phi_(2 + 2 * j) = std::sin(angle);
+  }
+  // The a priori vibration of this sample.
+  const double vibration = phi_.tail(n_ - 1).dot(theta_.tail(n_ - 1));
+  if (!std::isfinite(ax) || !(std::abs(ax) <= ax_limit)) return ax;
+  if (level_step) {
+    // A new level, unknown and uncorrelated with the amplitudes.
+    p_.row(0).setZero();
+    p_.col(0).setZero();
+    p_(0, 0) = kUnknown;
+  }
+  // RLS with forgetting lambda: k = P phi / (lambda + phi' P phi), theta += k e, P = (P - k phi' P) / lambda.
+  const double lambda = std::exp(-dt / options_.time_constant);
+  k_.noalias() = p_ * phi_;
+  k_ /= lambda + phi_.dot(k_);
+  theta_ += k_ * (ax - phi_.dot(theta_));
+  p_ -= k_ * (p_ * phi_).transpose();
+  p_ = 0.5 * (p_ + p_.transpose()).eval();
+  // The regressor [1, cos, sin, ...] keeps exciting every parameter while the crank turns, so
+  // P stays bounded under the forgetting.
+  p_ /= lambda;
+  return ax - vibration;
+}
+
+}  // namespace motomu
