@@ -15,6 +15,10 @@ name: ekf-production
 alignment:
   wheel_speed_age: 0.016    # s
   torque_lag: {T1: 0.0, T2: 0.030}   # s
+  # Engine orders removed from a_x (crank angle = engine ratio x rear wheel angle; the ratio of
+  # the gear ridden is found from the data): the half orders up to the second cover four-stroke
+  # engines of one to four cylinders.
+  vibration: {orders: [0.5, 1, 1.5, 2], engine_ratio: auto}
 inner:
   type: ekf
   model:

@@ -3,10 +3,13 @@
 /// simplified MF with exact derivatives (AutoDiffScalar: dF_x/dkappa, dF_x/dF_z,
 /// dF_x/dmu_max), one plant RK4 step (load loop included), a whole paper_sawtooth simulate()
 /// (96 s, shooting included), simulateTruth() and the per-seed resample() that replaces
-/// simulate() for every further seed.
+/// simulate() for every further seed; the engine-order canceller per sample (known ratio, four
+/// orders) and one ratio search over a second of data.
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Core>
+#include <cmath>
+#include <limits>
 #include <string>
 #include <unsupported/Eigen/AutoDiff>
 #include <vector>
@@ -16,6 +19,7 @@
 #include "motomu/models/scenario.hpp"
 #include "motomu/models/simulation.hpp"
 #include "motomu/models/tyre.hpp"
+#include "motomu/models/vibration_canceller.hpp"
 
 namespace {
 
@@ -172,6 +176,55 @@ void BM_ApplySensorsPaperSawtooth(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_ApplySensorsPaperSawtooth)->Unit(benchmark::kMillisecond);
+
+/// A bike at 65 rad/s rear wheel speed (100 Hz frames), a_x with orders 1 and 2 of ratio 5.4.
+struct VibratingStream {
+  double t = 0.0, angle = 0.0;
+  int k = 0;
+  double ax() const {
+    return 0.5 + 0.1 * std::sin(5.4 * angle) + 0.3 * std::sin(10.8 * angle + 1.0);
+  }
+  double omega2() const { return k % 10 == 0 ? 65.0 : std::numeric_limits<double>::quiet_NaN(); }
+  void next() {
+    t += 1e-3;
+    angle += 65.0e-3;
+    ++k;
+  }
+};
+
+motomu::VibrationOptions fourOrders(double ratio) {
+  motomu::VibrationOptions o;
+  o.orders = {0.5, 1.0, 1.5, 2.0};
+  o.engine_ratio = ratio;
+  return o;
+}
+
+/// One sample through the canceller (the shipped four orders, ratio known).
+void BM_VibrationCancellerFilter(benchmark::State& state) {
+  motomu::VibrationCanceller c(fourOrders(5.4));
+  VibratingStream s;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(c.filter(s.t, s.ax(), s.omega2(), false, 50.0));
+    s.next();
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_VibrationCancellerFilter);
+
+/// The ratio search: a fresh canceller (ratio auto, search window 1 s) fed until it has found
+/// the ratio; the time is that of one search plus a second of collecting.
+void BM_VibrationRatioSearch(benchmark::State& state) {
+  for (auto _ : state) {
+    motomu::VibrationCanceller c(fourOrders(0.0));
+    VibratingStream s;
+    while (c.ratio() == 0.0 && s.t < 3.0) {
+      benchmark::DoNotOptimize(c.filter(s.t, s.ax(), s.omega2(), false, 50.0));
+      s.next();
+    }
+    if (c.ratio() == 0.0) state.SkipWithError("no ratio found");
+  }
+}
+BENCHMARK(BM_VibrationRatioSearch)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

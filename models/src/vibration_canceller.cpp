@@ -18,8 +18,10 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kUnknown = 1e4;
 /// Samples a ratio search holds at most (a longer window at a high sample rate is cut).
 constexpr std::size_t kSearchCapacity = 1u << 14;
-/// Crank cycles of the lowest order and candidate ratio a search needs at least.
+/// Crank cycles of the highest order at ratio_min a search needs at least.
 constexpr double kMinSearchCycles = 20.0;
+/// The refinement uses this many search windows of data.
+constexpr double kRefineWindows = 4.0;
 }  // namespace
 
 void VibrationOptions::validate() const {
@@ -65,6 +67,7 @@ VibrationCanceller::VibrationCanceller(VibrationOptions options) : options_(std:
   ratio_ = options_.engine_ratio;
   previous_ax_ = kNaN;
   if (options_.enabled() && ratio_ == 0.0) {
+    search_ = SearchStage::kSearching;
     search_x_.reserve(kSearchCapacity);
     search_angle_.reserve(kSearchCapacity);
   }
@@ -89,65 +92,95 @@ double VibrationCanceller::amplitude(int j) const {
   return std::hypot(theta_(1 + 2 * j), theta_(2 + 2 * j));
 }
 
-double VibrationCanceller::searchRatio() const {
+double VibrationCanceller::highestOrder() const {
+  double highest = 0.0;
+  for (const double o : options_.orders) highest = std::max(highest, o);
+  return highest;
+}
+
+double VibrationCanceller::searchRatio(double lo, double hi, bool require_detection) const {
   const std::size_t n = search_x_.size();
   if (n < 16) return 0.0;
   const double span = search_angle_.back() - search_angle_.front();
-  if (!(span * options_.ratio_min * lowestOrder() >= 2.0 * kPi * kMinSearchCycles)) return 0.0;
-  double highest = 0.0;
-  for (const double o : options_.orders) highest = std::max(highest, o);
-  const double step = 0.25 * 2.0 * kPi / (highest * span);
-  const auto candidates =
-      static_cast<std::size_t>((options_.ratio_max - options_.ratio_min) / step) + 1;
+  if (!(span > 0.0)) return 0.0;
+  const double step = 0.25 * 2.0 * kPi / (highestOrder() * span);
+  const auto candidates = static_cast<std::size_t>((hi - lo) / step) + 1;
   // P(r_k) accumulated sample by sample: exp(-i o r_k theta_n) = exp(-i o r_0 theta_n) exp(-i o step theta_n)^k.
-  std::vector<double> power(candidates, 0.0);
-  std::vector<std::complex<double>> sum(candidates);
+  power_.assign(candidates, 0.0);
+  sum_.resize(candidates);
   for (const double o : options_.orders) {
-    std::fill(sum.begin(), sum.end(), std::complex<double>(0.0, 0.0));
+    std::fill(sum_.begin(), sum_.end(), std::complex<double>(0.0, 0.0));
     for (std::size_t m = 0; m < n; ++m) {
       const double w =
           0.5 - 0.5 * std::cos(2.0 * kPi * static_cast<double>(m) / static_cast<double>(n - 1));
       const double angle = search_angle_[m] - search_angle_.front();
-      std::complex<double> z = std::polar(w * search_x_[m], -o * options_.ratio_min * angle);
+      std::complex<double> z = std::polar(w * search_x_[m], -o * lo * angle);
       const std::complex<double> rotation = std::polar(1.0, -o * step * angle);
       for (std::size_t k = 0; k < candidates; ++k) {
-        sum[k] += z;
+        sum_[k] += z;
         z *= rotation;
       }
     }
-    for (std::size_t k = 0; k < candidates; ++k) power[k] += std::norm(sum[k]);
+    for (std::size_t k = 0; k < candidates; ++k) power_[k] += std::norm(sum_[k]);
   }
   const auto peak =
-      static_cast<std::size_t>(std::max_element(power.begin(), power.end()) - power.begin());
-  std::vector<double> sorted = power;
-  std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(candidates / 2),
-                   sorted.end());
-  const double median = sorted[candidates / 2];
-  if (!(power[peak] >= options_.detection * median) || !(power[peak] > 0.0)) return 0.0;
+      static_cast<std::size_t>(std::max_element(power_.begin(), power_.end()) - power_.begin());
+  if (!(power_[peak] > 0.0)) return 0.0;
+  if (require_detection) {
+    sorted_ = power_;
+    std::nth_element(sorted_.begin(), sorted_.begin() + static_cast<long>(candidates / 2),
+                     sorted_.end());
+    if (!(power_[peak] >= options_.detection * sorted_[candidates / 2])) return 0.0;
+  }
   double offset = 0.0;
   if (peak > 0 && peak + 1 < candidates) {
-    const double a = power[peak - 1], b = power[peak], c = power[peak + 1];
+    const double a = power_[peak - 1], b = power_[peak], c = power_[peak + 1];
     const double curvature = a - 2.0 * b + c;
     if (curvature < 0.0) offset = std::clamp(0.5 * (a - c) / curvature, -0.5, 0.5);
   }
-  return options_.ratio_min + (static_cast<double>(peak) + offset) * step;
+  return lo + (static_cast<double>(peak) + offset) * step;
+}
+
+void VibrationCanceller::clearSearch() {
+  search_x_.clear();
+  search_angle_.clear();
+  previous_ax_ = kNaN;
 }
 
 void VibrationCanceller::collect(double t, double ax, bool level_step, double ax_limit) {
   const bool usable = std::isfinite(ax) && std::abs(ax) <= ax_limit;
-  if (usable && std::isfinite(previous_ax_) && !level_step) {
+  if (usable && std::isfinite(previous_ax_) && !level_step && search_x_.size() < kSearchCapacity) {
     if (search_x_.empty()) search_start_ = t;
     search_x_.push_back(ax - previous_ax_);
     search_angle_.push_back(wheel_angle_);
   }
   previous_ax_ = usable ? ax : kNaN;
   if (search_x_.empty()) return;
-  if (t - search_start_ < options_.search_window && search_x_.size() < kSearchCapacity) return;
-  ratio_ = searchRatio();
-  search_x_.clear();
-  search_angle_.clear();
-  previous_ax_ = kNaN;
-  if (ratio_ == 0.0) search_after_ = t + 5.0 * options_.search_window;
+  const double span = search_angle_.back() - search_angle_.front();
+  // Enough crank cycles for the highest order at the lowest ratio, or a full buffer.
+  const bool full = search_x_.size() >= kSearchCapacity;
+  const bool cycles = span * options_.ratio_min * highestOrder() >= 2.0 * kPi * kMinSearchCycles;
+  if (search_ == SearchStage::kSearching) {
+    if ((t - search_start_ < options_.search_window || !cycles) && !full) return;
+    ratio_ = searchRatio(options_.ratio_min, options_.ratio_max, true);
+    if (ratio_ == 0.0) {
+      clearSearch();
+      search_after_ = t + 5.0 * options_.search_window;
+      return;
+    }
+    search_ = SearchStage::kRefining;  // the buffer goes on filling for the refinement
+    coarse_step_ = 0.25 * 2.0 * kPi / (highestOrder() * span);
+    return;
+  }
+  // kRefining: the ratio again from refine_windows x the data, around the coarse value.
+  if (t - search_start_ < kRefineWindows * options_.search_window && !full) return;
+  const double refined =
+      searchRatio(std::max(options_.ratio_min, ratio_ - 2.0 * coarse_step_),
+                  std::min(options_.ratio_max, ratio_ + 2.0 * coarse_step_), false);
+  if (refined > 0.0) ratio_ = refined;
+  search_ = SearchStage::kDone;
+  clearSearch();
+  restart();  // the crank phase of the new ratio: the amplitudes are learnt again
 }
 
 double VibrationCanceller::filter(double t, double ax, double omega2, bool level_step,
@@ -164,8 +197,7 @@ double VibrationCanceller::filter(double t, double ax, double omega2, bool level
       // After a gap the crank phase is lost: the fit (and a search) start again.
       wheel_angle_base_ = wheel_angle_;
       if (active_) restart();
-      search_x_.clear();
-      search_angle_.clear();
+      clearSearch();
     }
     omega2_ = omega2;
     omega2_time_ = t;
@@ -177,15 +209,11 @@ double VibrationCanceller::filter(double t, double ax, double omega2, bool level
   const double ratio_for_check = ratio_ > 0.0 ? ratio_ : options_.ratio_min;
   if (!speed_known || !(lowestOrder() * ratio_for_check * wheel_hz >= options_.min_frequency)) {
     if (active_) restart();
-    search_x_.clear();
-    search_angle_.clear();
-    previous_ax_ = kNaN;
+    clearSearch();
     return ax;
   }
-  if (ratio_ == 0.0) {
-    if (t >= search_after_) collect(t, ax, level_step, ax_limit);
-    return ax;
-  }
+  if (search_ != SearchStage::kDone && t >= search_after_) collect(t, ax, level_step, ax_limit);
+  if (ratio_ == 0.0) return ax;
   if (!active_) {
     restart();
     active_ = true;

@@ -108,13 +108,22 @@ TEST(VibrationCanceller, AKnownRatioRemovesTheOrdersAndKeepsTheSlowAx) {
 
 TEST(VibrationCanceller, AnUnknownRatioIsFoundFromTheData) {
   for (const double ratio : {4.6, 5.4, 11.3}) {
-    const SyntheticRun r = makeRun(8.0, ratio, 0.1, 0.3, 2);
+    const SyntheticRun r = makeRun(10.0, ratio, 0.1, 0.3, 2);
     VibrationCanceller c(orders12(0.0));
-    const std::vector<double> out = filtered(c, r);
-    EXPECT_NEAR(c.ratio(), ratio, 2e-3 * ratio) << ratio;
+    std::vector<double> out;
+    double coarse = 0.0;
+    for (std::size_t k = 0; k < r.t.size(); ++k) {
+      out.push_back(c.filter(r.t[k], r.ax[k], r.omega2[k], r.step[k], 50.0));
+      if (r.t[k] < 3.0) coarse = c.ratio();
+    }
+    // The first search (1 s of data) within 0.2 %, the refined one (4 s) within 0.03 %.
+    EXPECT_NEAR(coarse, ratio, 2e-3 * ratio) << ratio;
+    EXPECT_NEAR(c.ratio(), ratio, 3e-4 * ratio) << ratio;
     // During the first search window the a_x passes as logged.
     for (int k = 0; k < 900; ++k) ASSERT_EQ(out[k], r.ax[k]) << k;
-    EXPECT_LT(residual(r, out, 3.0, 8.0), 0.1 * 0.224) << ratio;
+    // Cancelled after the first search, and again after the refinement's restart.
+    EXPECT_LT(residual(r, out, 2.5, 4.0), 0.2 * 0.224) << ratio;
+    EXPECT_LT(residual(r, out, 6.0, 10.0), 0.1 * 0.224) << ratio;
   }
 }
 
@@ -237,7 +246,7 @@ TEST(VibrationCanceller, TheAlignedEstimatorHandsOnTheCleanedAx) {
   sink.clear();
   std::unique_ptr<Estimator> a =
       build("{type: aligned, inner: {type: recorder}, alignment: {vibration: {orders: [1, 2]}}}");
-  const SyntheticRun r = makeRun(6.0, 5.4, 0.1, 0.3, 8);
+  const SyntheticRun r = makeRun(8.0, 5.4, 0.1, 0.3, 8);
   for (std::size_t k = 0; k < r.t.size(); ++k) {
     Sample s;
     s.t = r.t[k];
@@ -248,10 +257,10 @@ TEST(VibrationCanceller, TheAlignedEstimatorHandsOnTheCleanedAx) {
     a->update(s);
   }
   ASSERT_EQ(sink.size(), r.t.size());
-  EXPECT_GT(residual(r, r.ax, 3.0, 6.0), 0.2);
-  EXPECT_LT(residual(r, sink, 3.0, 6.0), 0.1 * 0.224);
+  EXPECT_GT(residual(r, r.ax, 6.0, 8.0), 0.2);
+  EXPECT_LT(residual(r, sink, 6.0, 8.0), 0.1 * 0.224);
   const auto& aligned = dynamic_cast<const AlignedEstimator&>(*a);
-  EXPECT_NEAR(aligned.canceller().ratio(), 5.4, 0.01);
+  EXPECT_NEAR(aligned.canceller().ratio(), 5.4, 2e-3);
 }
 
 TEST(VibrationCanceller, ReaderNamesTheKeyOfABadValue) {

@@ -16,13 +16,18 @@
 /// with the amplitudes before sample k (a priori: the sample's own noise stays white); the level
 /// stays in.
 ///
-/// An unknown ratio (engine_ratio = 0, `auto`) is found first from search_window of data: the
-/// a_x differences x_n (none across a torque step) against the wheel angle, Hann weights w_n,
+/// An unknown ratio (engine_ratio = 0, `auto`) is found from the data: the a_x differences x_n
+/// (none across a torque step) against the wheel angle, Hann weights w_n,
 ///   P(r) = sum_j |sum_n w_n x_n exp(-i o_j r theta_n)|^2   on r in [ratio_min, ratio_max],
 /// grid step a quarter of the highest order's resolution 2 pi / (o_max (theta_N - theta_1)),
 /// the peak refined by a parabola through its neighbours; accepted when P(r*) is at least
 /// detection x the median of P (else a_x passes as logged and the search is repeated after five
-/// windows). While the search runs a_x passes as logged.
+/// windows). The first search runs after search_window (and 20 cycles of the highest order at
+/// ratio_min); until then a_x passes as logged. The data go on being collected, and after
+/// 4 search_window the ratio is searched again within two grid steps of the first (the error
+/// falls as the window^(-3/2): 1 s gives about 0.1 %, too coarse for a 100 Hz order over a
+/// 0.5 s memory); the fit restarts with it. With engine orders o_j and o_j' = 2 o_j both in
+/// the list, r and r/2 can fit equally: either removes the same frequencies.
 ///
 /// The fit stops (a_x passed as logged, amplitudes forgotten) while the lowest order is slower
 /// than min_frequency (there it would remove the manoeuvre) or no rear wheel speed has come
@@ -30,6 +35,7 @@
 /// fit sees no coherent order and removes about nothing).
 
 #include <Eigen/Core>
+#include <complex>
 #include <vector>
 
 namespace motomu {
@@ -91,11 +97,20 @@ class VibrationCanceller {
   using Matrix =
       Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxParameters, kMaxParameters>;
   void restart();
-  /// Collects one sample for the ratio search and runs it once the window is full.
+  /// Where the ratio search stands.
+  enum class SearchStage {
+    kSearching,  ///< collecting for the first search (or waiting after a failed one)
+    kRefining,   ///< found, collecting for the refinement
+    kDone        ///< refined (or configured)
+  };
+  /// Collects one sample for the ratio search and runs the search when its data are there.
   void collect(double t, double ax, bool level_step, double ax_limit);
-  /// The ratio search over the collected samples (rule above); 0 if none is found.
-  double searchRatio() const;
+  /// The peak of P(r) on [lo, hi] over the collected samples (rule above); 0 if none, or if
+  /// require_detection and it is not detection x the median.
+  double searchRatio(double lo, double hi, bool require_detection) const;
+  void clearSearch();
   double lowestOrder() const;
+  double highestOrder() const;
 
   VibrationOptions options_;
   int n_ = 1;       ///< parameters: level, then (A_j, B_j)
@@ -112,6 +127,11 @@ class VibrationCanceller {
   bool active_ = false;
   // Ratio search: a_x differences and wheel angles (capacity reserved once).
   std::vector<double> search_x_, search_angle_;
+  SearchStage search_ = SearchStage::kDone;
+  double coarse_step_ = 0.0;  ///< grid step of the first search
+  /// Work space of the search (allocated at a search, not per sample).
+  mutable std::vector<double> power_, sorted_;
+  mutable std::vector<std::complex<double>> sum_;
   double search_start_ = 0.0;     ///< time of the first collected sample
   double search_after_ = -1e300;  ///< no search before this time (after a failed one)
   double previous_ax_ = 0.0;      ///< a_x of the previous sample (NaN: none usable)
