@@ -1,13 +1,12 @@
 # The joint EKF with everything a production motorcycle needs modelled (docs/sensors.md,
-# "Estimators that cope"), kept as the measured counter-example: IT DOES NOT COPE. On
-# production_sawtooth and on the held-out production scenarios it converges in 0 % of the steps
-# at e = 0.8 (mhe-production: 100 %). With all five error states the filter spreads each step
-# over mu_max, the radius and the torque scales (docs/ekf.md: each state alone removes its
-# error), and engine vibration breaks it while averaging a_x biases it. For a bike with one
-# dominant error, estimate only that one in `ekf`; for a production bike use mhe-production.
+# "Estimators that cope"). Measured (4 seeds, e = 0.8): production_sawtooth 100 % of the steps
+# (median 10 s: slow, mu_hat at the band's lower edge after the drive ramps; 94 % over seeds
+# 0-5), the held-out touring bike 100 % (1.5 s); NOT a bike whose drive-torque lag differs much
+# from the one configured (50 ms logged, 30 ms inverted: 0 %). mhe-production is faster.
 #  - alignment: every CAN wheel-speed value is put at the time it describes (its age: CAN
-#    latency 10 ms + half the 10 ms frame + about 1 ms to the last tooth edge), and the 30 ms
-#    first-order lag of the engine map's drive torque is inverted.
+#    latency 10 ms + half the 10 ms frame + about 1 ms to the last tooth edge), the 30 ms
+#    first-order lag of the engine map's drive torque is inverted, and the engine orders are
+#    removed from a_x (without that the vibration breaks the filter: 0 %).
 #  - the inner joint EKF estimates the accelerometer offset, the grade, the rear radius relative
 #    to the front and both torque scales as states; its wheel-speed noise is that of a frame.
 type: aligned

@@ -4,8 +4,6 @@
 #  - alignment: every CAN wheel-speed value is put at the time it describes (its age: CAN
 #    latency 10 ms + half the 10 ms frame + about 1 ms to the last tooth edge), and the 30 ms
 #    first-order lag of the engine map's drive torque is inverted. SET BOTH FOR YOUR BIKE.
-#    The engine orders are removed from a_x (crank angle = engine ratio x rear wheel angle, the
-#    ratio of the gear ridden found from the data).
 #  - the inner MHE (mhe-fitted: the simplified MF fitted to the full MF) estimates the
 #    accelerometer offset, the grade, the rear radius relative to the front and both torque
 #    scales as window parameters; its wheel-speed noise is that of a frame.
@@ -14,8 +12,6 @@ name: mhe-production
 alignment:
   wheel_speed_age: 0.016    # s
   torque_lag: {T1: 0.0, T2: 0.030}   # s
-  # Half orders up to the second: four-stroke engines of one to four cylinders.
-  vibration: {orders: [0.5, 1, 1.5, 2], engine_ratio: auto}
 inner:
   type: mhe
   model:

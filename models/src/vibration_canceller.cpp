@@ -20,6 +20,8 @@ constexpr double kUnknown = 1e4;
 constexpr std::size_t kSearchCapacity = 1u << 14;
 /// Crank cycles of the highest order at ratio_min a search needs at least.
 constexpr double kMinSearchCycles = 20.0;
+/// A failed search is retried after 5 windows, then after twice as many each time, at most this.
+constexpr double kMaxRetryWindows = 80.0;
 /// The refinement uses this many search windows of data.
 constexpr double kRefineWindows = 4.0;
 }  // namespace
@@ -165,7 +167,9 @@ void VibrationCanceller::collect(double t, double ax, bool level_step, double ax
     ratio_ = searchRatio(options_.ratio_min, options_.ratio_max, true);
     if (ratio_ == 0.0) {
       clearSearch();
-      search_after_ = t + 5.0 * options_.search_window;
+      // Retried after 5, 10, 20 ... 80 windows: a bike without vibration pays a search rarely.
+      search_after_ = t + retry_windows_ * options_.search_window;
+      retry_windows_ = std::min(2.0 * retry_windows_, kMaxRetryWindows);
       return;
     }
     search_ = SearchStage::kRefining;  // the buffer goes on filling for the refinement

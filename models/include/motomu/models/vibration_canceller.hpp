@@ -21,8 +21,8 @@
 ///   P(r) = sum_j |sum_n w_n x_n exp(-i o_j r theta_n)|^2   on r in [ratio_min, ratio_max],
 /// grid step a quarter of the highest order's resolution 2 pi / (o_max (theta_N - theta_1)),
 /// the peak refined by a parabola through its neighbours; accepted when P(r*) is at least
-/// detection x the median of P (else a_x passes as logged and the search is repeated after five
-/// windows). The first search runs after search_window (and 20 cycles of the highest order at
+/// detection x the median of P (else a_x passes as logged and the search is repeated after 5,
+/// then 10, 20, 40, 80 windows). The first search runs after search_window (and 20 cycles of the highest order at
 /// ratio_min); until then a_x passes as logged. The data go on being collected, and after
 /// 4 search_window the ratio is searched again within two grid steps of the first (the error
 /// falls as the window^(-3/2): 1 s gives about 0.1 %, too coarse for a 100 Hz order over a
@@ -134,6 +134,7 @@ class VibrationCanceller {
   mutable std::vector<std::complex<double>> sum_;
   double search_start_ = 0.0;     ///< time of the first collected sample
   double search_after_ = -1e300;  ///< no search before this time (after a failed one)
+  double retry_windows_ = 5.0;    ///< windows until the next search after a failed one
   double previous_ax_ = 0.0;      ///< a_x of the previous sample (NaN: none usable)
 };
 
