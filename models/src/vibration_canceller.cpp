@@ -6,6 +6,7 @@
 #include <cmath>
 #include <complex>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <utility>
 
@@ -20,6 +21,9 @@ constexpr double kUnknown = 1e4;
 constexpr std::size_t kSearchCapacity = 1u << 14;
 /// Crank cycles of the highest order at ratio_min a search needs at least.
 constexpr double kMinSearchCycles = 20.0;
+/// Candidate-sample products of the search per sample: the search is spread over the updates
+/// (about 50 us each; the first search of four orders over a second takes about 0.2 s).
+constexpr long kSearchBudget = 20000;
 /// A failed search is retried after 5 windows, then after twice as many each time, at most this.
 constexpr double kMaxRetryWindows = 80.0;
 /// The refinement uses this many search windows of data.
@@ -100,35 +104,62 @@ double VibrationCanceller::highestOrder() const {
   return highest;
 }
 
-double VibrationCanceller::searchRatio(double lo, double hi, bool require_detection) const {
+void VibrationCanceller::startSearch(double lo, double hi, bool require_detection) {
+  job_ = SearchJob{};
   const std::size_t n = search_x_.size();
-  if (n < 16) return 0.0;
-  const double span = search_angle_.back() - search_angle_.front();
-  if (!(span > 0.0)) return 0.0;
-  const double step = 0.25 * 2.0 * kPi / (highestOrder() * span);
-  const auto candidates = static_cast<std::size_t>((hi - lo) / step) + 1;
-  // P(r_k) accumulated sample by sample: exp(-i o r_k theta_n) = exp(-i o r_0 theta_n) exp(-i o step theta_n)^k.
-  power_.assign(candidates, 0.0);
-  sum_.resize(candidates);
-  for (const double o : options_.orders) {
-    std::fill(sum_.begin(), sum_.end(), std::complex<double>(0.0, 0.0));
-    for (std::size_t m = 0; m < n; ++m) {
-      const double w =
-          0.5 - 0.5 * std::cos(2.0 * kPi * static_cast<double>(m) / static_cast<double>(n - 1));
-      const double angle = search_angle_[m] - search_angle_.front();
-      std::complex<double> z = std::polar(w * search_x_[m], -o * lo * angle);
-      const std::complex<double> rotation = std::polar(1.0, -o * step * angle);
-      for (std::size_t k = 0; k < candidates; ++k) {
-        sum_[k] += z;
-        z *= rotation;
-      }
-    }
-    for (std::size_t k = 0; k < candidates; ++k) power_[k] += std::norm(sum_[k]);
+  const double span = n > 0 ? search_angle_[n - 1] - search_angle_[0] : 0.0;
+  job_.running = true;
+  job_.detect = require_detection;
+  job_.samples = n;
+  if (n < 16 || !(span > 0.0) || !(hi > lo)) {
+    job_.candidates = 0;  // nothing to search: finishes with 0 at the next advance
+    return;
   }
+  job_.lo = lo;
+  job_.step = 0.25 * 2.0 * kPi / (highestOrder() * span);
+  job_.candidates = static_cast<std::size_t>((hi - lo) / job_.step) + 1;
+  power_.assign(job_.candidates, 0.0);
+  sum_.assign(job_.candidates, std::complex<double>(0.0, 0.0));
+}
+
+std::optional<double> VibrationCanceller::advanceSearch() {
+  if (job_.candidates == 0) {
+    job_.running = false;
+    return 0.0;
+  }
+  const std::size_t n = job_.samples;
+  long budget = kSearchBudget;
+  while (budget > 0) {
+    // P(r_k) accumulated sample by sample: exp(-i o r_k theta_m) = exp(-i o r_0 theta_m) exp(-i o step theta_m)^k.
+    const double o = options_.orders[job_.order];
+    const std::size_t m = job_.sample;
+    const double w =
+        0.5 - 0.5 * std::cos(2.0 * kPi * static_cast<double>(m) / static_cast<double>(n - 1));
+    const double angle = search_angle_[m] - search_angle_[0];
+    std::complex<double> z = std::polar(w * search_x_[m], -o * job_.lo * angle);
+    const std::complex<double> rotation = std::polar(1.0, -o * job_.step * angle);
+    for (std::size_t k = 0; k < job_.candidates; ++k) {
+      sum_[k] += z;
+      z *= rotation;
+    }
+    budget -= static_cast<long>(job_.candidates);
+    if (++job_.sample < n) continue;
+    for (std::size_t k = 0; k < job_.candidates; ++k) power_[k] += std::norm(sum_[k]);
+    std::fill(sum_.begin(), sum_.end(), std::complex<double>(0.0, 0.0));
+    job_.sample = 0;
+    if (++job_.order < options_.orders.size()) continue;
+    job_.running = false;
+    return peakOfPower();
+  }
+  return std::nullopt;
+}
+
+double VibrationCanceller::peakOfPower() {
+  const std::size_t candidates = job_.candidates;
   const auto peak =
       static_cast<std::size_t>(std::max_element(power_.begin(), power_.end()) - power_.begin());
   if (!(power_[peak] > 0.0)) return 0.0;
-  if (require_detection) {
+  if (job_.detect) {
     sorted_ = power_;
     std::nth_element(sorted_.begin(), sorted_.begin() + static_cast<long>(candidates / 2),
                      sorted_.end());
@@ -140,13 +171,34 @@ double VibrationCanceller::searchRatio(double lo, double hi, bool require_detect
     const double curvature = a - 2.0 * b + c;
     if (curvature < 0.0) offset = std::clamp(0.5 * (a - c) / curvature, -0.5, 0.5);
   }
-  return lo + (static_cast<double>(peak) + offset) * step;
+  return job_.lo + (static_cast<double>(peak) + offset) * job_.step;
 }
 
 void VibrationCanceller::clearSearch() {
   search_x_.clear();
   search_angle_.clear();
   previous_ax_ = kNaN;
+  job_.running = false;
+}
+
+void VibrationCanceller::finishSearch(double t, double found) {
+  if (search_ == SearchStage::kSearching) {
+    if (found == 0.0) {
+      clearSearch();
+      // Retried after 5, 10, 20 ... 80 windows: a bike without vibration pays a search rarely.
+      search_after_ = t + retry_windows_ * options_.search_window;
+      retry_windows_ = std::min(2.0 * retry_windows_, kMaxRetryWindows);
+      return;
+    }
+    ratio_ = found;
+    coarse_step_ = job_.step;
+    search_ = SearchStage::kRefining;  // the buffer goes on filling for the refinement
+    return;
+  }
+  if (found > 0.0) ratio_ = found;
+  search_ = SearchStage::kDone;
+  clearSearch();
+  restart();  // the crank phase of the new ratio: the amplitudes are learnt again
 }
 
 void VibrationCanceller::collect(double t, double ax, bool level_step, double ax_limit) {
@@ -157,34 +209,23 @@ void VibrationCanceller::collect(double t, double ax, bool level_step, double ax
     search_angle_.push_back(wheel_angle_);
   }
   previous_ax_ = usable ? ax : kNaN;
-  if (search_x_.empty()) return;
-  const double span = search_angle_.back() - search_angle_.front();
-  // Enough crank cycles for the highest order at the lowest ratio, or a full buffer.
-  const bool full = search_x_.size() >= kSearchCapacity;
-  const bool cycles = span * options_.ratio_min * highestOrder() >= 2.0 * kPi * kMinSearchCycles;
-  if (search_ == SearchStage::kSearching) {
-    if ((t - search_start_ < options_.search_window || !cycles) && !full) return;
-    ratio_ = searchRatio(options_.ratio_min, options_.ratio_max, true);
-    if (ratio_ == 0.0) {
-      clearSearch();
-      // Retried after 5, 10, 20 ... 80 windows: a bike without vibration pays a search rarely.
-      search_after_ = t + retry_windows_ * options_.search_window;
-      retry_windows_ = std::min(2.0 * retry_windows_, kMaxRetryWindows);
-      return;
-    }
-    search_ = SearchStage::kRefining;  // the buffer goes on filling for the refinement
-    coarse_step_ = 0.25 * 2.0 * kPi / (highestOrder() * span);
-    return;
-  }
-  // kRefining: the ratio again from refine_windows x the data, around the coarse value.
-  if (t - search_start_ < kRefineWindows * options_.search_window && !full) return;
-  const double refined =
-      searchRatio(std::max(options_.ratio_min, ratio_ - 2.0 * coarse_step_),
+  if (!job_.running) {
+    if (search_x_.empty()) return;
+    const double span = search_angle_.back() - search_angle_.front();
+    // Enough crank cycles for the highest order at the lowest ratio, or a full buffer.
+    const bool full = search_x_.size() >= kSearchCapacity;
+    const bool cycles = span * options_.ratio_min * highestOrder() >= 2.0 * kPi * kMinSearchCycles;
+    if (search_ == SearchStage::kSearching) {
+      if ((t - search_start_ < options_.search_window || !cycles) && !full) return;
+      startSearch(options_.ratio_min, options_.ratio_max, true);
+    } else {
+      // kRefining: the ratio again from kRefineWindows x the data, around the coarse value.
+      if (t - search_start_ < kRefineWindows * options_.search_window && !full) return;
+      startSearch(std::max(options_.ratio_min, ratio_ - 2.0 * coarse_step_),
                   std::min(options_.ratio_max, ratio_ + 2.0 * coarse_step_), false);
-  if (refined > 0.0) ratio_ = refined;
-  search_ = SearchStage::kDone;
-  clearSearch();
-  restart();  // the crank phase of the new ratio: the amplitudes are learnt again
+    }
+  }
+  if (const std::optional<double> found = advanceSearch()) finishSearch(t, *found);
 }
 
 double VibrationCanceller::filter(double t, double ax, double omega2, bool level_step,

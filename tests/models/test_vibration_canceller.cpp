@@ -111,11 +111,14 @@ TEST(VibrationCanceller, AnUnknownRatioIsFoundFromTheData) {
     const SyntheticRun r = makeRun(10.0, ratio, 0.1, 0.3, 2);
     VibrationCanceller c(orders12(0.0));
     std::vector<double> out;
-    double coarse = 0.0;
+    double coarse = 0.0, at_window_end = -1.0;
     for (std::size_t k = 0; k < r.t.size(); ++k) {
       out.push_back(c.filter(r.t[k], r.ax[k], r.omega2[k], r.step[k], 50.0));
       if (r.t[k] < 3.0) coarse = c.ratio();
+      if (k == 1005) at_window_end = c.ratio();
     }
+    // The search is spread over the samples after its window: not done 5 ms after it.
+    EXPECT_EQ(at_window_end, 0.0) << ratio;
     // The first search (1 s of data) within 0.2 %, the refined one (4 s) within 0.03 %.
     EXPECT_NEAR(coarse, ratio, 2e-3 * ratio) << ratio;
     EXPECT_NEAR(c.ratio(), ratio, 3e-4 * ratio) << ratio;

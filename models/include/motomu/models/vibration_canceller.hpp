@@ -22,9 +22,11 @@
 /// grid step a quarter of the highest order's resolution 2 pi / (o_max (theta_N - theta_1)),
 /// the peak refined by a parabola through its neighbours; accepted when P(r*) is at least
 /// detection x the median of P (else a_x passes as logged and the search is repeated after 5,
-/// then 10, 20, 40, 80 windows). The first search runs after search_window (and 20 cycles of the highest order at
-/// ratio_min); until then a_x passes as logged. The data go on being collected, and after
-/// 4 search_window the ratio is searched again within two grid steps of the first (the error
+/// then 10, 20, 40, 80 windows). The first search runs after search_window (and 20 cycles of
+/// the highest order at ratio_min), spread over the following updates (a slice of the sums per
+/// sample: no update pays the whole search); until it is done a_x passes as logged. The data go
+/// on being collected, and after 4 search_window the ratio is searched again within two grid
+/// steps of the first (the error
 /// falls as the window^(-3/2): 1 s gives about 0.1 %, too coarse for a 100 Hz order over a
 /// 0.5 s memory); the fit restarts with it. With engine orders o_j and o_j' = 2 o_j both in
 /// the list, r and r/2 can fit equally: either removes the same frequencies.
@@ -36,6 +38,7 @@
 
 #include <Eigen/Core>
 #include <complex>
+#include <optional>
 #include <vector>
 
 namespace motomu {
@@ -103,11 +106,24 @@ class VibrationCanceller {
     kRefining,   ///< found, collecting for the refinement
     kDone        ///< refined (or configured)
   };
-  /// Collects one sample for the ratio search and runs the search when its data are there.
+  /// A search of P(r) on [lo, hi] over the samples collected when it starts, done a slice per
+  /// sample (kSearchBudget candidate-sample products).
+  struct SearchJob {
+    bool running = false;
+    bool detect = false;          ///< the peak must be detection x the median
+    double lo = 0.0, step = 0.0;  ///< candidates r_k = lo + k step
+    std::size_t candidates = 0, samples = 0;
+    std::size_t order = 0, sample = 0;  ///< progress
+  };
+  /// Collects one sample for the ratio search, starts a search when its data are there and
+  /// advances a running one.
   void collect(double t, double ax, bool level_step, double ax_limit);
-  /// The peak of P(r) on [lo, hi] over the collected samples (rule above); 0 if none, or if
-  /// require_detection and it is not detection x the median.
-  double searchRatio(double lo, double hi, bool require_detection) const;
+  void startSearch(double lo, double hi, bool require_detection);
+  /// One slice of the running search; its result (the peak of P, 0 if none or not detected)
+  /// when it is done.
+  std::optional<double> advanceSearch();
+  double peakOfPower();
+  void finishSearch(double t, double found);
   void clearSearch();
   double lowestOrder() const;
   double highestOrder() const;
@@ -130,8 +146,9 @@ class VibrationCanceller {
   SearchStage search_ = SearchStage::kDone;
   double coarse_step_ = 0.0;  ///< grid step of the first search
   /// Work space of the search (allocated at a search, not per sample).
-  mutable std::vector<double> power_, sorted_;
-  mutable std::vector<std::complex<double>> sum_;
+  SearchJob job_;
+  std::vector<double> power_, sorted_;
+  std::vector<std::complex<double>> sum_;
   double search_start_ = 0.0;     ///< time of the first collected sample
   double search_after_ = -1e300;  ///< no search before this time (after a failed one)
   double retry_windows_ = 5.0;    ///< windows until the next search after a failed one
