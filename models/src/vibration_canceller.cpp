@@ -24,6 +24,11 @@ constexpr double kMinSearchCycles = 20.0;
 /// Candidate-sample products of the search per sample: the search is spread over the updates
 /// (about 50 us each; the first search of four orders over a second takes about 0.2 s).
 constexpr long kSearchBudget = 20000;
+/// A found ratio is given up (and searched again) when the explained vibration power stays
+/// below kLostFraction of its peak over kReferenceMemory s for kLostWindows search windows.
+constexpr double kLostFraction = 0.05;
+constexpr double kReferenceMemory = 10.0;
+constexpr double kLostWindows = 2.0;
 /// A failed search is retried after 5 windows, then after twice as many each time, at most this.
 constexpr double kMaxRetryWindows = 80.0;
 /// The refinement uses this many search windows of data.
@@ -81,6 +86,9 @@ VibrationCanceller::VibrationCanceller(VibrationOptions options) : options_(std:
 }
 
 void VibrationCanceller::restart() {
+  reference_ = 0.0;
+  lost_time_ = 0.0;
+  fit_time_ = 0.0;
   theta_.setZero();
   p_.setZero();
   p_.diagonal().setConstant(kUnknown);
@@ -289,7 +297,28 @@ double VibrationCanceller::filter(double t, double ax, double omega2, bool level
   // The regressor [1, cos, sin, ...] keeps exciting every parameter while the crank turns, so
   // P stays bounded under the forgetting.
   p_ /= lambda;
+  if (options_.engine_ratio == 0.0 && search_ == SearchStage::kDone) watchForAnotherGear(dt);
   return ax - vibration;
+}
+
+void VibrationCanceller::watchForAnotherGear(double dt) {
+  // The explained vibration power against its recent peak (memory kReferenceMemory): in
+  // another gear the orders of the kept ratio are incoherent and the amplitudes fall to the
+  // noise's (about 1 % of a 0.3 m/s^2 order).
+  // Not while the fit is young: its first amplitudes (few samples) can be far off.
+  fit_time_ += dt;
+  if (fit_time_ < 3.0 * options_.time_constant) return;
+  const double explained = theta_.tail(n_ - 1).squaredNorm();
+  reference_ = std::max(explained, reference_ * std::exp(-dt / kReferenceMemory));
+  lost_time_ = explained < kLostFraction * reference_ ? lost_time_ + dt : 0.0;
+  if (!(lost_time_ > kLostWindows * options_.search_window)) return;
+  // The ratio is searched again (a gear change, or the engine stopped).
+  ratio_ = 0.0;
+  search_ = SearchStage::kSearching;
+  retry_windows_ = 5.0;
+  search_after_ = -1e300;
+  clearSearch();
+  restart();
 }
 
 }  // namespace motomu

@@ -37,19 +37,23 @@ struct SyntheticRun {
 /// amplitudes a1, a2 of the crank angle ratio x wheel angle; the wheel speeds up from 60 rad/s
 /// at 0.5 rad/s^2 and is sent every 10 ms (the frame's mean speed at its centre).
 SyntheticRun makeRun(double seconds, double ratio, double a1, double a2, unsigned seed,
-                     double wheel0 = 60.0) {
+                     double wheel0 = 60.0, double shift_time = 1e9, double ratio_after = 0.0) {
   SyntheticRun r;
   std::mt19937 rng(seed);
   std::normal_distribution<double> noise(0.0, 0.05);
   const int n = static_cast<int>(seconds * 1000.0);
-  double psi = 0.0;  // wheel angle
+  double psi = 0.0;    // wheel angle
+  double crank = 0.0;  // crank angle (ratio x wheel angle while in one gear)
   for (int k = 0; k < n; ++k) {
     const double t = 1e-3 * k;
     const double w = wheel0 + 0.5 * t;
-    if (k > 0) psi += 1e-3 * (wheel0 + 0.5 * (t - 0.5e-3));  // exact integral over the step
+    if (k > 0) {
+      const double dpsi = 1e-3 * (wheel0 + 0.5 * (t - 0.5e-3));  // exact integral over the step
+      psi += dpsi;
+      crank += (t < shift_time ? ratio : ratio_after) * dpsi;
+    }
     const double phase = std::fmod(t, 2.0);
     const double slow = 2.0 * phase;  // 4 m/s^2 at the end of each 2 s ramp
-    const double crank = ratio * psi;
     r.t.push_back(t);
     r.clean_ax.push_back(slow + noise(rng));
     r.ax.push_back(r.clean_ax.back() + a1 * std::sin(crank + 0.7) +
@@ -128,6 +132,28 @@ TEST(VibrationCanceller, AnUnknownRatioIsFoundFromTheData) {
     EXPECT_LT(residual(r, out, 2.5, 4.0), 0.2 * 0.224) << ratio;
     EXPECT_LT(residual(r, out, 6.0, 10.0), 0.1 * 0.224) << ratio;
   }
+}
+
+TEST(VibrationCanceller, AnotherGearIsFoundAgain) {
+  // 5.4 (4th gear) for 8 s, then 4.6 (5th): the kept ratio explains nothing any more, it is
+  // given up, and the new one is found and refined.
+  const SyntheticRun r = makeRun(24.0, 5.4, 0.1, 0.3, 9, 60.0, 8.0, 4.6);
+  VibrationCanceller c(orders12(0.0));
+  std::vector<double> out;
+  double before = 0.0;
+  for (std::size_t k = 0; k < r.t.size(); ++k) {
+    out.push_back(c.filter(r.t[k], r.ax[k], r.omega2[k], r.step[k], 50.0));
+    if (r.t[k] < 8.0) before = c.ratio();
+  }
+  EXPECT_NEAR(before, 5.4, 3e-4 * 5.4);
+  EXPECT_NEAR(c.ratio(), 4.6, 3e-4 * 4.6);
+  EXPECT_LT(residual(r, out, 6.0, 8.0), 0.1 * 0.224);
+  EXPECT_LT(residual(r, out, 20.0, 24.0), 0.1 * 0.224);
+  // A configured ratio is kept: after the shift the a_x is no longer cleaned.
+  VibrationCanceller fixed(orders12(5.4));
+  const std::vector<double> kept = filtered(fixed, r);
+  EXPECT_EQ(fixed.ratio(), 5.4);
+  EXPECT_GT(residual(r, kept, 20.0, 24.0), 0.8 * 0.224);
 }
 
 TEST(VibrationCanceller, ATorqueStepDoesNotLeakIntoTheAmplitudes) {

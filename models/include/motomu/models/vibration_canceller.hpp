@@ -33,8 +33,10 @@
 ///
 /// The fit stops (a_x passed as logged, amplitudes forgotten) while the lowest order is slower
 /// than min_frequency (there it would remove the manoeuvre) or no rear wheel speed has come
-/// for max_speed_age. Not modelled: gear changes (a found ratio is kept; in another gear the
-/// fit sees no coherent order and removes about nothing).
+/// for max_speed_age. A found ratio is given up when the fitted amplitudes' power stays below
+/// 5 % of its peak over the last 10 s for two search windows (another gear: the kept ratio's
+/// orders are incoherent; or the engine has stopped) and the ratio is searched again; until
+/// then a_x is cleaned of about nothing. A configured ratio is never given up.
 
 #include <Eigen/Core>
 #include <complex>
@@ -124,6 +126,8 @@ class VibrationCanceller {
   std::optional<double> advanceSearch();
   double peakOfPower();
   void finishSearch(double t, double found);
+  /// Gives a found ratio up when the fit explains no vibration any more (rule above).
+  void watchForAnotherGear(double dt);
   void clearSearch();
   double lowestOrder() const;
   double highestOrder() const;
@@ -152,6 +156,9 @@ class VibrationCanceller {
   double search_start_ = 0.0;     ///< time of the first collected sample
   double search_after_ = -1e300;  ///< no search before this time (after a failed one)
   double retry_windows_ = 5.0;    ///< windows until the next search after a failed one
+  double reference_ = 0.0;        ///< recent peak of the explained vibration power
+  double lost_time_ = 0.0;        ///< s the explained power has been below kLostFraction of it
+  double fit_time_ = 0.0;         ///< s since the fit (re)started
   double previous_ax_ = 0.0;      ///< a_x of the previous sample (NaN: none usable)
 };
 
