@@ -1,14 +1,15 @@
 # The joint EKF with everything a production motorcycle needs modelled (docs/sensors.md,
-# "Estimators that cope"). Measured (4 seeds, e = 0.8): production_sawtooth 100 % of the steps
-# (median 10 s: slow, mu_hat at the band's lower edge after the drive ramps; 94 % over seeds
-# 0-5), the held-out touring bike 100 % (1.5 s); NOT a bike whose drive-torque lag differs much
-# from the one configured (50 ms logged, 30 ms inverted: 0 %). mhe-production is faster.
+# "Estimators that cope"). Measured (e = 0.8): production_sawtooth 100 % of the steps over six
+# seeds (median 9.7 s: slow), the held-out touring bike 100 % (7.7 s); hardly a bike whose
+# drive-torque lag differs much from the one configured (50 ms logged, 30 ms inverted: 12 %).
+# mhe-production is faster (1.2-1.3 s).
 #  - alignment: every CAN wheel-speed value is put at the time it describes (its age: CAN
 #    latency 10 ms + half the 10 ms frame + about 1 ms to the last tooth edge), the 30 ms
 #    first-order lag of the engine map's drive torque is inverted, and the engine orders are
 #    removed from a_x (without that the vibration breaks the filter: 0 %).
 #  - the inner joint EKF estimates the accelerometer offset, the grade, the rear radius relative
-#    to the front and both torque scales as states; its wheel-speed noise is that of a frame.
+#    to the front and both torque scales as states (the radius only in light riding,
+#    utilisation <= 0.25: learn_below); its wheel-speed noise is that of a frame.
 type: aligned
 name: ekf-production
 alignment:
@@ -61,5 +62,5 @@ inner:
     # sigma0 around the nominal value, random walk q.
     ax_offset: {mode: estimate, sigma0: 0.3, q: 1.0e-4}     # m/s^2: zero-g offset + g sin(pitch)
     grade: {mode: estimate, sigma0: 0.5, q: 1.0e-2}         # m/s^2: g sin(road grade)
-    radius_scale: {mode: estimate, sigma0: 0.02, q: 1.0e-8} # rear rolling radius / presumed
+    radius_scale: {mode: estimate, sigma0: 0.02, q: 1.0e-8, learn_below: 0.25} # rear radius / presumed
     torque_scale: {mode: estimate, sigma0: 0.15, q: 1.0e-6} # wheel torque / logged torque

@@ -33,6 +33,7 @@ JointEkfT<NK, E>::JointEkfT(const EstimatorModel& model, const EkfOptions& optio
     f.q_density(b + i) = estimated ? eo.q : 0.0;
     f.frozen(b + i) = estimated ? 0.0 : 1.0;
   }
+  fixed_ = f.frozen;
   f.r.setZero();
   f.r(joint::kAx, joint::kAx) = o.sigma_ax * o.sigma_ax;
   f.r(joint::kOmega1Meas, joint::kOmega1Meas) = o.sigma_omega1 * o.sigma_omega1;
@@ -128,7 +129,7 @@ void JointEkfT<NK, E>::wheelSpeeds(Estimate* e) const {
   // The estimated errors: those not held as consider states.
   constexpr int b = JointModelT<NK, E>::kOffsetIndex;
   for (int i = 0; i < JointModelT<NK, E>::kErrorStates; ++i) {
-    if (this->filter_.frozen(b + i) == 0.0) e->setEstimatedError(i, error(i), errorSigma(i));
+    if (fixed_(b + i) == 0.0) e->setEstimatedError(i, error(i), errorSigma(i));
   }
 }
 
@@ -199,6 +200,12 @@ Estimate JointEkfT<NK, E>::update(const Sample& s) {
   const bool freeze_stiffness = NK > 0 && utilisation > options_.slip_stiffness.linear_utilisation;
   const int frozen_from = freeze_stiffness ? static_cast<int>(joint::kStiffness) : 0;
   const int frozen_to = freeze_stiffness ? static_cast<int>(joint::kStiffness) + NK : 0;
+  // An error learnt below a utilisation (learn_below) is a consider state above it.
+  constexpr int b = JointModelT<NK, E>::kOffsetIndex;
+  filter_.frozen = fixed_;
+  for (int i = 0; i < JointModelT<NK, E>::kErrorStates; ++i) {
+    if (utilisation > options_.errorOptions(i).learn_below) filter_.frozen(b + i) = 1.0;
+  }
   const auto res = filter_.step(model_, u, y, hold, frozen_from, frozen_to);
   this->afterStep(s, res, 1u << joint::kAx);
   if (res.report.gated & (1u << joint::kOmega1Meas)) ++counters_.gated_omega1;

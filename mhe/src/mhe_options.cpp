@@ -86,6 +86,13 @@ std::optional<OptionViolation> MheOptions::firstViolation() const {
   if (!(load_floor > 0.0 && load_floor < 0.5)) {
     return OptionViolation{"load_floor", "must be in (0, 0.5)"};
   }
+  for (const auto& [key, block] : errorStateBlocks(*this)) {
+    if (block->learn_below != ErrorStateOptions::kAlwaysLearnt) {
+      return OptionViolation{std::string(key) + ".learn_below",
+                             "not an MHE option (the window fits its errors from all its samples; "
+                             "the joint ekf has it)"};
+    }
+  }
   try {
     ipopt.validate();
   } catch (const std::invalid_argument& e) {

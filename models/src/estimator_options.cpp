@@ -63,6 +63,7 @@ const OptionTable<ErrorStateOptions>& errorStateOptionTable() {
   static const OptionTable<O> table = {
       realOption<O>("sigma0", &O::sigma0, 1e-4, 10.0, kLog),
       realOption<O>("q", &O::q, 1e-12, 10.0, kLog),
+      realOption<O>("learn_below", &O::learn_below, 0.01, O::kAlwaysLearnt, kLog),
   };
   return table;
 }

@@ -152,6 +152,7 @@ TEST(ErrorStates, OptionsAreCheckedAndTheFactoryPicksTheLayout) {
     EXPECT_NE(optionError(k + ": {sigma0: 0}").find(k + ".sigma0"), std::string::npos);
     EXPECT_NE(optionError(k + ": {q: -1}").find(k + ".q"), std::string::npos);
     EXPECT_NE(optionError(k + ": {bias: 1}").find(k + ".bias"), std::string::npos);
+    EXPECT_NE(optionError(k + ": {learn_below: 0}").find(k + ".learn_below"), std::string::npos);
     EXPECT_NE(optionError(k + ": {mode: estimate}", EkfVariant::kSwitching).find(k + ".mode"),
               std::string::npos);
   }
@@ -199,6 +200,45 @@ TEST(ErrorStates, RadiusAndBrakeGainAreFoundAndMuMaxKeptWhereTheErrorFreeRunPuts
   // error-free run does; the plain filter does not.
   EXPECT_NEAR(ee.mu_max, ec.mu_max, 0.03 * ec.mu_max);
   EXPECT_GT(std::abs(ep.mu_max - ec.mu_max), 3.0 * std::abs(ee.mu_max - ec.mu_max));
+}
+
+TEST(ErrorStates, AnErrorLearntBelowAUtilisationIsAConsiderStateAboveIt) {
+  // The radius ratio learnt only while |a_x| / (g mu_hat) <= 0.25: between two samples above it
+  // the estimate does not move (the random walk still widens its sigma); without learn_below it
+  // moves there too, and with it the ratio is still found (from the lightly loaded samples).
+  EkfOptions o = EkfOptions::defaults(EkfVariant::kJoint);
+  o.radius_scale.mode = AxOffsetMode::kEstimate;
+  o.torque_scale.mode = AxOffsetMode::kEstimate;
+  EkfOptions gated = o;
+  gated.radius_scale.learn_below = 0.25;
+  auto always = makeJointEkf(model(), o);
+  auto below = makeJointEkf(model(), gated);
+  const MeasurementLog log = motomu::test::radiusAndBrakeErrorLog(34.0, true);
+  const double g = model().bike.gravity;
+  Estimate pa, pb;
+  int above = 0, moved_always = 0, moved_below = 0, learnt_below = 0;
+  for (std::size_t k = 0; k < log.samples.size(); ++k) {
+    const Sample& s = log.samples[k];
+    const Estimate ea = always->update(s), eb = below->update(s);
+    if (k > 0 && std::isfinite(s.ax)) {
+      // The utilisation the filter uses: a_x of this sample against the previous mu_hat.
+      if (std::abs(s.ax) / (g * pb.mu_max) > 0.25) {
+        ++above;
+        if (eb.radius_scale.value != pb.radius_scale.value) ++moved_below;
+        if (ea.radius_scale.value != pa.radius_scale.value) ++moved_always;
+      } else if (eb.radius_scale.value != pb.radius_scale.value) {
+        ++learnt_below;
+      }
+    }
+    pa = ea;
+    pb = eb;
+  }
+  EXPECT_GT(above, 1000);
+  EXPECT_EQ(moved_below, 0);
+  EXPECT_GT(moved_always, above / 2);
+  EXPECT_GT(learnt_below, 1000);
+  EXPECT_NEAR(pb.radius_scale.value / pa.radius_scale.value, 1.0, 0.003);
+  EXPECT_TRUE(pb.radius_scale.estimated);
 }
 
 }  // namespace

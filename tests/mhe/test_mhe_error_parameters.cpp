@@ -16,6 +16,7 @@
 #include "motomu/mhe/mhe.hpp"
 #include "motomu/mhe/motorcycle_model.hpp"
 #include "motomu/models/config.hpp"
+#include "motomu/models/error.hpp"
 #include "motomu/models/estimator_factory.hpp"
 
 namespace motomu::mhe {
@@ -119,6 +120,22 @@ Estimate runWithErrors(bool errors, Estimator* est) {
   Estimate e;
   for (const Sample& s : log.samples) e = est->update(s);
   return e;
+}
+
+TEST(MheErrors, LearnBelowIsAnEkfOptionTheMheRefuses) {
+  const auto error = [](const std::string& yaml) {
+    try {
+      MheOptions::fromConfig(ConfigMap(YAML::Load(yaml), "mhe.yaml"));
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(error("{radius_scale: {mode: estimate}}"), "");
+  EXPECT_NE(
+      error("{radius_scale: {mode: estimate, learn_below: 0.25}}").find("radius_scale.learn_below"),
+      std::string::npos);
+  EXPECT_NE(error("{grade: {learn_below: 0.5}}").find("grade.learn_below"), std::string::npos);
 }
 
 TEST(MheErrors, RadiusAndBrakeGainAreFoundAndMuMaxKept) {

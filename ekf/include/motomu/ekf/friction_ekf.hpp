@@ -196,8 +196,9 @@ class PaperEkf final : public FrictionEkfBase<SingleWheelModel> {
 /// walk is q); its prior is k = 1 with std sigma0. The sensor and road errors E follow
 /// (ErrorStates: none, the accelerometer offset b, or b, gamma, rho, c_1, c_2), each with prior
 /// mean at its nominal value, std sigma0 and random walk q of its option block; one that is
-/// `fixed` in the full layout is a consider state (std 1e-9, never updated). The loads come
-/// from the previous sample's a_x - b.
+/// `fixed` in the full layout is a consider state (std 1e-9, never updated); an estimated one
+/// with learn_below is a consider state in the samples whose utilisation |a_x| / (g mu_hat)
+/// exceeds it. The loads come from the previous sample's a_x - b.
 template <int NK, ErrorStates E = ErrorStates::kNone>
 class JointEkfT final : public FrictionEkfBase<JointModelT<NK, E>> {
  public:
@@ -226,6 +227,8 @@ class JointEkfT final : public FrictionEkfBase<JointModelT<NK, E>> {
   void wheelSpeeds(Estimate* e) const override;
 
   JointModelT<NK, E> model_;
+  /// The consider states of the options (fixed errors of the full layout): 1, else 0.
+  typename FrictionFilter<JointModelT<NK, E>>::State fixed_;
 };
 
 /// The error layout the options ask for: kAll when grade, radius_scale or torque_scale is

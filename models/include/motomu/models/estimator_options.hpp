@@ -156,9 +156,18 @@ const OptionTable<SlipStiffnessOptions>& slipStiffnessOptionTable();
 ///   torque_scale c_i: the torque at wheel i = c_i x the logged T_i (one per wheel), nominal 1
 /// With d/dt of each = w, E[w w] = q. The loads are computed from a_x - b.
 struct ErrorStateOptions {
+  /// `learn_below` that means always (the utilisation never gets there: a_x <= 50 m/s^2,
+  /// mu_max >= 0.05).
+  static constexpr double kAlwaysLearnt = 1e3;
   AxOffsetMode mode = AxOffsetMode::kFixed;  ///< `mode`: fixed | estimate
   double sigma0 = 0.3;                       ///< initial std (prior mean: the nominal value)
   double q = 1e-4;                           ///< spectral density of the random walk, unit^2 / s
+  /// Joint EKF only, in [0.01, 1e3]: the state is updated only while the utilisation
+  /// |a_x| / (g mu_hat) is at most this (a consider state otherwise, as the stiffness outside
+  /// linear_utilisation): an error seen best in free rolling and light riding is not traded
+  /// against mu_max near the peak. kAlwaysLearnt (default): always. The MHE refuses another
+  /// value.
+  double learn_below = kAlwaysLearnt;
 };
 
 /// The accelerometer offset's options (m/s^2; prior std 0.3, q 1e-4 (m/s^2)^2/s).
