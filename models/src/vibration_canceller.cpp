@@ -144,7 +144,8 @@ std::optional<double> VibrationCanceller::advanceSearch() {
     const double w =
         0.5 - 0.5 * std::cos(2.0 * kPi * static_cast<double>(m) / static_cast<double>(n - 1));
     const double angle = search_angle_[m] - search_angle_[0];
-    std::complex<double> z = std::polar(w * search_x_[m], -o * job_.lo * angle);
+    // (std::polar needs a magnitude >= 0: the signed weight multiplies a unit phasor.)
+    std::complex<double> z = (w * search_x_[m]) * std::polar(1.0, -o * job_.lo * angle);
     const std::complex<double> rotation = std::polar(1.0, -o * job_.step * angle);
     for (std::size_t k = 0; k < job_.candidates; ++k) {
       sum_[k] += z;
