@@ -19,6 +19,7 @@ scenarios:
 estimators:
   - ekf-paper
   - ekf
+  - ekf-fitted
   - {use: mhe, name: mhe, options: {budget_ms: 0}}
   - {use: mhe-fitted, name: mhe-fitted, options: {budget_ms: 0}}
 reference_excitation: 0.8

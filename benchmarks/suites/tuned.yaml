@@ -4,7 +4,7 @@
 # than the tuning suite's 2), and with `--part all` on everything.
 name: tuned
 description: >-
-  ekf-paper, ekf and mhe, shipped vs tuned on the training scenarios, scored on held-out robustness
+  ekf-paper, ekf, ekf-fitted and mhe, shipped vs tuned on the training scenarios, scored on held-out robustness
   scenarios and seeds.
 scenarios:
   - {file: ../scenarios/robustness/train_touring.yaml, role: train}
@@ -20,6 +20,8 @@ estimators:
   - ekf-paper-tuned
   - ekf
   - ekf-tuned
+  - ekf-fitted
+  - ekf-fitted-tuned
   - {use: mhe, name: mhe, options: {budget_ms: 0}}
   - {use: mhe-tuned, name: mhe-tuned, options: {budget_ms: 0}}
 reference_excitation: 0.8

@@ -19,6 +19,7 @@ scenarios:
 estimators:
   - ekf-paper
   - ekf
+  - ekf-fitted
   - {use: mhe, name: mhe, options: {budget_ms: 0}}
 reference_excitation: 0.7
 sweep: [0.5, 0.7, 0.9]
@@ -31,4 +32,5 @@ tuning:
   params:
     ekf-paper: [q_mu, q_omega, sigma_ax, sigma_omega1, sigma_omega2]
     ekf: [q_mu, q_omega, sigma_ax, sigma_omega1, sigma_omega2]
+    ekf-fitted: [q_mu, q_omega, sigma_ax, sigma_omega1, sigma_omega2]
     mhe: [q_mu, q_omega, sigma_ax, sigma_omega1, sigma_omega2]
