@@ -8,10 +8,11 @@ name: mhe-fitted-fused
 inner: mhe-fitted           # benchmarks/estimators/mhe-fitted.yaml
 fusion:
   classifier: ../../data/wetness/fender.yaml
-  prior: {dry: 1.3, damp: 1.1, wet: 0.85, ponding: 0.8}
+  prior: {dry: 1.3, damp: 1.1, wet: 0.85, ponding: 0.82}
   min_confidence: 0.9       # posterior a classifier window needs to count
   sigma: 0.2                # std of the prior
   confirm_windows: 2        # consecutive counting windows of a new class (25 ms apart)
+  min_prior_change: 0.1     # a change moving the prior by less than 10 % is no news (wet/ponding)
   # While the tyres are unexcited the class prior is the answer (restated at every confirming
   # window, status hold), until the filtered |a_x| / (g prior) reaches `below`; dry is not held
   # (a road that looks dry can be oily or sandy). below: 0 switches the hold off.

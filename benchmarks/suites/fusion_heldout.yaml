@@ -14,6 +14,8 @@ scenarios:
 estimators:
   - ekf
   - ekf-fused
+  - ekf-fitted
+  - ekf-fitted-fused
   - {use: mhe, name: mhe, options: {budget_ms: 0}}
   - {use: mhe-fused, name: mhe-fused, inner: {use: mhe, options: {budget_ms: 0}}}
   - {use: mhe-fitted, name: mhe-fitted, options: {budget_ms: 0}}

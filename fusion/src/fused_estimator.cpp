@@ -28,6 +28,9 @@ void FusionOptions::validate() const {
   }
   if (!(sigma > 0.0 && sigma <= 3.0)) throw std::invalid_argument("sigma must be in (0, 3]");
   if (confirm_windows < 1) throw std::invalid_argument("confirm_windows must be >= 1");
+  if (!(min_prior_change >= 0.0 && min_prior_change < 1.0)) {
+    throw std::invalid_argument("min_prior_change must be in [0, 1)");
+  }
   if (!(hold.below >= 0.0 && hold.below <= 1.0)) {
     throw std::invalid_argument("hold.below must be in [0, 1]");
   }
@@ -59,7 +62,7 @@ Estimate FusedEstimator::update(const Sample& sample) {
     }
     have_sample_ = true;
     last_t_ = sample.t;
-    if (!excited_ && condition_ != wetness::RoadClass::kUnknown &&
+    if (!excited_ && prior_class_ != wetness::RoadClass::kUnknown &&
         excitation() >= options_.hold.below) {
       excited_ = true;
     }
@@ -68,7 +71,7 @@ Estimate FusedEstimator::update(const Sample& sample) {
   if (holding()) {
     // The inner estimator runs on (restated at every confirming window); the answer is the
     // class's prior until the tyres are excited.
-    e.mu_max = options_.prior[static_cast<std::size_t>(condition_)];
+    e.mu_max = options_.prior[static_cast<std::size_t>(prior_class_)];
     e.mu_sigma = options_.sigma;
     if (e.status == EstimateStatus::kOk) e.status = EstimateStatus::kHold;
   }
@@ -76,15 +79,15 @@ Estimate FusedEstimator::update(const Sample& sample) {
 }
 
 bool FusedEstimator::holding() const {
-  return condition_ != wetness::RoadClass::kUnknown &&
-         options_.hold.classes[static_cast<std::size_t>(condition_)] && !excited_ &&
+  return prior_class_ != wetness::RoadClass::kUnknown &&
+         options_.hold.classes[static_cast<std::size_t>(prior_class_)] && !excited_ &&
          options_.hold.below > 0.0;
 }
 
 double FusedEstimator::excitation() const {
-  if (condition_ == wetness::RoadClass::kUnknown) return 0.0;
+  if (prior_class_ == wetness::RoadClass::kUnknown) return 0.0;
   return ax_filtered_ /
-         (options_.hold.gravity * options_.prior[static_cast<std::size_t>(condition_)]);
+         (options_.hold.gravity * options_.prior[static_cast<std::size_t>(prior_class_)]);
 }
 
 bool FusedEstimator::observe(const wetness::WetnessEstimate& w) {
@@ -103,7 +106,7 @@ bool FusedEstimator::observe(double t, int road_class, double confidence) {
     count_ = 0;
     // Still the same road and the tyres not yet excited: the prior is the better knowledge.
     if (!holding()) return false;
-    inner_->inform(t, options_.prior[static_cast<std::size_t>(road_class)], options_.sigma);
+    inner_->inform(t, options_.prior[static_cast<std::size_t>(prior_class_)], options_.sigma);
     ++restates_;
     return true;
   }
@@ -114,8 +117,17 @@ bool FusedEstimator::observe(double t, int road_class, double confidence) {
   if (++count_ < options_.confirm_windows) return false;
   condition_ = c;
   count_ = 0;
+  const double prior = options_.prior[static_cast<std::size_t>(c)];
+  if (prior_class_ != wetness::RoadClass::kUnknown) {
+    const double in_force = options_.prior[static_cast<std::size_t>(prior_class_)];
+    if (std::abs(prior - in_force) <= options_.min_prior_change * in_force) {
+      ++relabels_;  // the same mu_max to within min_prior_change: no news
+      return false;
+    }
+  }
+  prior_class_ = c;
   excited_ = false;
-  inner_->inform(t, options_.prior[static_cast<std::size_t>(road_class)], options_.sigma);
+  inner_->inform(t, prior, options_.sigma);
   ++informs_;
   return true;
 }
@@ -148,6 +160,7 @@ std::unique_ptr<Estimator> buildFused(const ConfigMap& config, const EstimatorRe
   o.min_confidence = f.number("min_confidence", o.min_confidence, 1e-6, 1.0);
   o.sigma = f.number("sigma", o.sigma, 1e-6, 3.0);
   o.confirm_windows = f.integer("confirm_windows", o.confirm_windows, 1, 1000);
+  o.min_prior_change = f.number("min_prior_change", o.min_prior_change, 0.0, 0.999);
   if (f.has("hold")) {
     const ConfigMap h = f.map("hold");
     o.hold.below = h.number("below", o.hold.below, 0.0, 1.0);

@@ -213,12 +213,64 @@ TEST(FusedEstimator, HoldCanBeSwitchedOffAndPerClass) {
   }
 }
 
+TEST(FusedEstimator, AChangeThatHardlyMovesThePriorIsNoNews) {
+  // wet 0.6 and ponding 0.57 are 5 % apart (within min_prior_change 0.1): after the data took
+  // over on a wet road, the classifier flipping to ponding neither re-informs nor re-holds.
+  const int wet = static_cast<int>(RoadClass::kWet),
+            ponding = static_cast<int>(RoadClass::kPonding),
+            damp = static_cast<int>(RoadClass::kDamp);
+  for (const double min_change : {0.1, 0.0}) {
+    auto inner = std::make_unique<Recorder>();
+    Recorder* rec = inner.get();
+    fusion::FusionOptions o;
+    o.prior = {1.0, 0.8, 0.6, 0.57};
+    o.min_prior_change = min_change;
+    fusion::FusedEstimator f(std::move(inner), o,
+                             wetness::WetnessModel::fromYamlFile(std::string(MOTOMU_DATA_DIR) +
+                                                                 "/data/wetness/fender.yaml"));
+    const double g = f.options().hold.gravity;
+    f.observe(0.0, wet, 0.99);
+    EXPECT_TRUE(f.observe(0.0, wet, 0.99));
+    double t = feed(f, 0.0, 1000, 0.8 * g * 0.6);  // excited: the data own the estimate
+    ASSERT_TRUE(f.excited());
+    t = feed(f, t, 1000, 0.0);  // then a coasting phase, as at a sawtooth's turn
+    rec->mu = 0.9;              // the data say the road is grippier than the class
+    f.observe(t, ponding, 0.99);
+    const bool informed = f.observe(t, ponding, 0.99);
+    EXPECT_EQ(f.condition(), RoadClass::kPonding);
+    t = feed(f, t, 100, 0.0);
+    if (min_change > 0.0) {
+      EXPECT_FALSE(informed);
+      EXPECT_EQ(f.informs(), 1);
+      EXPECT_EQ(f.relabels(), 1);
+      EXPECT_EQ(f.priorClass(), RoadClass::kWet);
+      EXPECT_TRUE(f.excited());
+      EXPECT_FALSE(f.holding());
+      EXPECT_FALSE(f.observe(t, ponding, 0.99));  // no restating either
+      EXPECT_DOUBLE_EQ(rec->mu, 0.9);
+      EXPECT_DOUBLE_EQ(f.update(Sample{t}).mu_max, 0.9);
+      // A change that moves the prior (damp 0.8: +33 %) is news again.
+      f.observe(t, damp, 0.99);
+      EXPECT_TRUE(f.observe(t, damp, 0.99));
+      EXPECT_DOUBLE_EQ(rec->mu, 0.8);
+      EXPECT_EQ(f.priorClass(), RoadClass::kDamp);
+      EXPECT_FALSE(f.excited());
+    } else {  // every change informs: the estimate is pulled back to the class prior
+      EXPECT_TRUE(informed);
+      EXPECT_EQ(f.informs(), 2);
+      EXPECT_DOUBLE_EQ(rec->mu, 0.57);
+      EXPECT_TRUE(f.holding());
+    }
+  }
+}
+
 TEST(FusedEstimator, ConfigReaderIsStrictAndNamesTheKey) {
   const EstimatorRegistry r = registry();
   const std::string good = tempPath("fused.yaml");
   std::ofstream(good)
       << "type: fused\nname: ekf+wet\ninner: ekf\n"
-         "fusion: {prior: {dry: 1.1, wet: 0.6}, min_confidence: 0.8, sigma: 0.1,\n"
+         "fusion: {prior: {dry: 1.1, wet: 0.6}, min_confidence: 0.8, sigma: 0.1, min_prior_change: "
+         "0.2,\n"
          "  hold: {below: 0.4, tau_s: 0.5, classes: {dry: true, ponding: false}}}\n";
   auto est = r.buildFromFile(good);
   auto* f = dynamic_cast<fusion::FusedEstimator*>(est.get());
@@ -228,6 +280,7 @@ TEST(FusedEstimator, ConfigReaderIsStrictAndNamesTheKey) {
   EXPECT_DOUBLE_EQ(f->options().prior[1], fusion::FusionOptions{}.prior[1]);
   EXPECT_EQ(f->inner().name(), "ekf");
   EXPECT_DOUBLE_EQ(f->options().hold.below, 0.4);
+  EXPECT_DOUBLE_EQ(f->options().min_prior_change, 0.2);
   EXPECT_DOUBLE_EQ(f->options().hold.tau_s, 0.5);
   EXPECT_TRUE(f->options().hold.classes[0]);
   EXPECT_TRUE(f->options().hold.classes[2]);  // default kept
@@ -245,6 +298,7 @@ TEST(FusedEstimator, ConfigReaderIsStrictAndNamesTheKey) {
         Case{"type: fused\ninner: {type: fused, inner: ekf}\n", "inner"},
         Case{"type: fused\ninner: ekf\nfusoin: {}\n", "fusoin"},
         Case{"type: fused\ninner: ekf\nfusion: {hold: {below: 1.5}}\n", "fusion.hold.below"},
+        Case{"type: fused\ninner: ekf\nfusion: {min_prior_change: 1}\n", "fusion.min_prior_change"},
         Case{"type: fused\ninner: ekf\nfusion: {hold: {tau_s: 0}}\n", "fusion.hold.tau_s"},
         Case{"type: fused\ninner: ekf\nfusion: {hold: {classes: {slush: true}}}\n",
              "fusion.hold.classes.slush"},

@@ -11,7 +11,11 @@
 /// (mu_max ~ N(prior[c], sigma^2), its old belief replaced), after which the effect-based
 /// estimator refines mu_max whenever the tyres are excited. A counting window of the current
 /// condition resets the count; non-counting windows leave it. The first confirmed class of a
-/// run also informs.
+/// run also informs. A change whose prior is within `min_prior_change` of the prior in force,
+///   |prior[c] - prior[p]| <= min_prior_change * prior[p]   (p: the class last informed),
+/// is no news about mu_max (e.g. the classifier's wet/ponding confusion on one road): the
+/// condition becomes c, but nothing is informed and the prior of p, its hold and its
+/// excitation stay in force.
 ///
 /// Hold: at low excitation the effect-based estimators cannot tell mu_max (their estimate
 /// drifts with the measurement noise), so while the tyres stay unexcited the sensor's
@@ -60,7 +64,10 @@ struct FusionOptions {
   double min_confidence = 0.9;  ///< a window counts from this posterior on, in (0, 1]
   double sigma = 0.15;          ///< std of the prior, > 0
   int confirm_windows = 2;      ///< consecutive counting windows of a new class, >= 1
-  FusionHold hold;              ///< restating the prior while unexcited
+  /// A confirmed change informs only when the new prior differs from the prior in force by
+  /// more than this fraction of it, in [0, 1); 0 = every change informs.
+  double min_prior_change = 0.1;
+  FusionHold hold;  ///< restating the prior while unexcited
   /// @throws std::invalid_argument naming the field for a value out of range (prior in
   /// [0.01, 3], finite).
   void validate() const;
@@ -93,8 +100,12 @@ class FusedEstimator final : public Estimator {
   const Estimator& inner() const { return *inner_; }
   /// The confirmed road condition (kUnknown before the first).
   wetness::RoadClass condition() const { return condition_; }
+  /// The class whose prior is in force (the last one informed; kUnknown before the first).
+  wetness::RoadClass priorClass() const { return prior_class_; }
   long informs() const { return informs_; }    ///< condition changes passed on so far
   long restates() const { return restates_; }  ///< priors restated while unexcited so far
+  /// Confirmed changes not passed on (prior within min_prior_change of the one in force).
+  long relabels() const { return relabels_; }
   /// The excitation u of the hold (filtered |a_x| / (g prior of the condition)); 0 before a
   /// condition is confirmed.
   double excitation() const;
@@ -109,9 +120,11 @@ class FusedEstimator final : public Estimator {
   wetness::WetnessModel model_;
   wetness::RoadClass condition_ = wetness::RoadClass::kUnknown;
   wetness::RoadClass candidate_ = wetness::RoadClass::kUnknown;
+  wetness::RoadClass prior_class_ = wetness::RoadClass::kUnknown;
   int count_ = 0;
   long informs_ = 0;
   long restates_ = 0;
+  long relabels_ = 0;
   double ax_filtered_ = 0.0;  ///< LP_tau(min(|a_x|, 2 g)), m/s^2
   double last_t_ = 0.0;
   bool have_sample_ = false;
@@ -122,7 +135,7 @@ class FusedEstimator final : public Estimator {
 /// benchmarks/estimators/NAME.yaml, a path ending in .yaml relative to the file,
 /// {use: NAME, model: {...}, options: {...}} (the shipped file, those keys replaced), or an
 /// inline estimator config mapping; not itself fused) and `fusion: {classifier, prior: {dry, damp,
-/// wet, ponding}, min_confidence, sigma, confirm_windows, hold: {below, tau_s, classes: {dry, damp,
+/// wet, ponding}, min_confidence, sigma, confirm_windows, min_prior_change, hold: {below, tau_s, classes: {dry, damp,
 /// wet, ponding}}}`. The inner estimator is built with `context` (e.g. the bike of a suite
 /// case). Strict; errors name file, line, key. @throws InputError.
 std::unique_ptr<Estimator> buildFused(const ConfigMap& config, const EstimatorRegistry& registry,

@@ -1,0 +1,19 @@
+# The joint EKF with the fitted simplified MF (ekf-fitted.yaml) fused with the fender wetness sensor (docs/fusion.md): on a confident
+# change of the road condition the EKF's mu_max is set to the class's prior with sigma, and the
+# EKF refines it whenever the tyres are excited.
+# Priors are mu_max (not lambda_mux) for the shipped tyres (mu_max = 1.3687 lambda_mux), at the
+# lower part of each class's range (over-estimation is the unsafe side); set them for your tyres.
+type: fused
+name: ekf-fitted-fused
+inner: ekf-fitted          # benchmarks/estimators/ekf-fitted.yaml (fitted simplified MF)
+fusion:
+  classifier: ../../data/wetness/fender.yaml
+  prior: {dry: 1.3, damp: 1.1, wet: 0.85, ponding: 0.82}
+  min_confidence: 0.9       # posterior a classifier window needs to count
+  sigma: 0.2                # std of the prior
+  confirm_windows: 2        # consecutive counting windows of a new class (25 ms apart)
+  min_prior_change: 0.1     # a change moving the prior by less than 10 % is no news (wet/ponding)
+  # While the tyres are unexcited the class prior is the answer (restated at every confirming
+  # window, status hold), until the filtered |a_x| / (g prior) reaches `below`; dry is not held
+  # (a road that looks dry can be oily or sandy). below: 0 switches the hold off.
+  hold: {below: 0.5, tau_s: 0.2, classes: {dry: false, damp: true, wet: true, ponding: true}}
