@@ -162,8 +162,24 @@ class ExtendedKalmanFilter {
     using RowsM = Eigen::Matrix<double, R, R, 0, MaxR, MaxR>;
     const Eigen::LLT<RowsM> llt(s);
     if (llt.info() != Eigen::Success) return false;
-    // K^T = S^-1 H P (P and S symmetric).
-    Eigen::Matrix<double, kN, R, 0, kN, MaxR> k = llt.solve(hp).transpose();
+    // K^T = S^-1 H P (P and S symmetric): S = L L^T, forward then back substitution per
+    // column of H P (a few rows: plain loops, cheaper than the general triangular solver).
+    const RowsM& l = llt.matrixLLT();  // L in the lower triangle
+    Eigen::Matrix<double, R, kN, 0, MaxR, kN> kt = hp;
+    const int rows = static_cast<int>(kt.rows());
+    for (int c = 0; c < kN; ++c) {
+      for (int i = 0; i < rows; ++i) {
+        double v = kt(i, c);
+        for (int j = 0; j < i; ++j) v -= l(i, j) * kt(j, c);
+        kt(i, c) = v / l(i, i);
+      }
+      for (int i = rows - 1; i >= 0; --i) {
+        double v = kt(i, c);
+        for (int j = i + 1; j < rows; ++j) v -= l(j, i) * kt(j, c);
+        kt(i, c) = v / l(i, i);
+      }
+    }
+    Eigen::Matrix<double, kN, R, 0, kN, MaxR> k = kt.transpose();
     for (int i = 0; i < kN; ++i) k.row(i) *= gain_mask(i);
     x += k * nu;
     const Cov a = Cov::Identity() - k * hs;

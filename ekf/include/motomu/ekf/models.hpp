@@ -225,10 +225,20 @@ class JointModelT {
     return dx;
   }
 
+  /// x(t + dt) by RK4: the parameter rows of x have a zero derivative, so every stage carries
+  /// the parameters (and their derivatives) of x itself; theta is formed once, not per stage.
   template <class T>
   StateT<T> transition(const StateT<T>& x, const Input& u) const {
-    return rungeKutta4([&](const StateT<T>& s) { return derivative<T>(s, u); }, x, u.dt,
-                       u.substeps);
+    const ModelParameters<T> th = parameters<T>(x);
+    return rungeKutta4(
+        [&](const StateT<T>& s) {
+          StateT<T> dx;
+          dx.template head<kPlantStates>() =
+              model_.derivative<T>(s.template head<kPlantStates>(), th, u.torques, u.op);
+          dx.template tail<kStates - kPlantStates>().setConstant(T(0.0));
+          return dx;
+        },
+        x, u.dt, u.substeps);
   }
 
   /// y = [a_x, omega_1, omega_2] of the shared model (a_x = dv_x/dt + gamma + b).
