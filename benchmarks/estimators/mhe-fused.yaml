@@ -12,6 +12,7 @@ fusion:
   min_confidence: 0.9       # posterior a classifier window needs to count
   sigma: 0.2                # std of the prior
   confirm_windows: 2        # consecutive counting windows of a new class (25 ms apart)
+  vote_windows: 8           # a change between water classes needs their majority (of 8 windows)
   min_prior_change: 0.1     # a change moving the prior by less than 10 % is no news (wet/ponding)
   # While the tyres are unexcited the class prior is the answer (restated at every confirming
   # window, status hold), until the filtered |a_x| / (g prior) reaches `below`; dry is not held

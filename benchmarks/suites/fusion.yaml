@@ -4,10 +4,11 @@
 # simulated alongside every run (same speed trace and water heights) and classified at 40 Hz.
 name: fusion
 description: >-
-  ekf, mhe, their fitted-model versions and the fused variants of all four on seen wet patches and sensor-blind patches, e = 0.2 ... 0.8
+  ekf, mhe, their fitted-model versions and the fused variants of all four on seen wet patches, sensor-blind patches and damp patches, e = 0.2 ... 0.8
 scenarios:
   - ../scenarios/fusion_wet_patches.yaml
   - ../scenarios/fusion_blind_patches.yaml
+  - ../scenarios/fusion_damp_patches.yaml
 estimators:
   - ekf
   - ekf-fused

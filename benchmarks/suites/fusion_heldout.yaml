@@ -9,6 +9,7 @@ description: >-
 scenarios:
   - {file: ../scenarios/fusion_wet_patches.yaml, role: train}
   - {file: ../scenarios/fusion_blind_patches.yaml, role: train}
+  - {file: ../scenarios/fusion_damp_patches.yaml, role: train}
   - {file: ../scenarios/fusion_heldout/test_touring_asphalt.yaml, role: test}
   - {file: ../scenarios/fusion_heldout/test_concrete_mixed.yaml, role: test}
 estimators:

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "motomu/models/config.hpp"
@@ -28,6 +29,10 @@ void FusionOptions::validate() const {
   }
   if (!(sigma > 0.0 && sigma <= 3.0)) throw std::invalid_argument("sigma must be in (0, 3]");
   if (confirm_windows < 1) throw std::invalid_argument("confirm_windows must be >= 1");
+  if (vote_windows < 1 || vote_windows > kMaxVoteWindows) {
+    throw std::invalid_argument("vote_windows must be in [1, " + std::to_string(kMaxVoteWindows) +
+                                "]");
+  }
   if (!(min_prior_change >= 0.0 && min_prior_change < 1.0)) {
     throw std::invalid_argument("min_prior_change must be in [0, 1)");
   }
@@ -102,6 +107,9 @@ bool FusedEstimator::observe(double t, int road_class, double confidence) {
     return false;  // no class, or not confident: neither confirms nor breaks a change
   }
   const auto c = static_cast<wetness::RoadClass>(road_class);
+  recent_[static_cast<std::size_t>(recent_next_)] = c;
+  recent_next_ = (recent_next_ + 1) % options_.vote_windows;
+  recent_count_ = std::min(recent_count_ + 1, options_.vote_windows);
   if (c == condition_) {
     count_ = 0;
     // Still the same road and the tyres not yet excited: the prior is the better knowledge.
@@ -115,6 +123,11 @@ bool FusedEstimator::observe(double t, int road_class, double confidence) {
     count_ = 0;
   }
   if (++count_ < options_.confirm_windows) return false;
+  const auto water = [](wetness::RoadClass r) {
+    return r != wetness::RoadClass::kDry && r != wetness::RoadClass::kUnknown;
+  };
+  // Neighbouring water classes are confused: such a change also needs the majority.
+  if (water(condition_) && water(c) && !majority(c)) return false;
   condition_ = c;
   count_ = 0;
   const double prior = options_.prior[static_cast<std::size_t>(c)];
@@ -130,6 +143,18 @@ bool FusedEstimator::observe(double t, int road_class, double confidence) {
   inner_->inform(t, prior, options_.sigma);
   ++informs_;
   return true;
+}
+
+bool FusedEstimator::majority(wetness::RoadClass c) const {
+  // Among the water windows only: just after leaving dry the ring still holds dry windows, and
+  // the first water classes seen settle without waiting for them to leave the ring.
+  int votes = 0, water = 0;
+  for (int i = 0; i < recent_count_; ++i) {
+    const wetness::RoadClass r = recent_[static_cast<std::size_t>(i)];
+    if (r == c) ++votes;
+    if (r != wetness::RoadClass::kDry) ++water;
+  }
+  return 2 * votes > water;
 }
 
 std::unique_ptr<Estimator> buildFused(const ConfigMap& config, const EstimatorRegistry& registry,
@@ -160,6 +185,8 @@ std::unique_ptr<Estimator> buildFused(const ConfigMap& config, const EstimatorRe
   o.min_confidence = f.number("min_confidence", o.min_confidence, 1e-6, 1.0);
   o.sigma = f.number("sigma", o.sigma, 1e-6, 3.0);
   o.confirm_windows = f.integer("confirm_windows", o.confirm_windows, 1, 1000);
+  o.vote_windows =
+      f.integer("vote_windows", o.vote_windows, 1, fusion::FusionOptions::kMaxVoteWindows);
   o.min_prior_change = f.number("min_prior_change", o.min_prior_change, 0.0, 0.999);
   if (f.has("hold")) {
     const ConfigMap h = f.map("hold");

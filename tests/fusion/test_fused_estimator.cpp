@@ -67,6 +67,7 @@ fusion::FusedEstimator makeFused(Recorder** rec, int confirm = 2) {
   o.min_confidence = 0.9;
   o.sigma = 0.2;
   o.confirm_windows = confirm;
+  o.vote_windows = 1;  // the consecutive windows alone (the vote has its own test)
   return fusion::FusedEstimator(std::move(inner), o,
                                 wetness::WetnessModel::fromYamlFile(std::string(MOTOMU_DATA_DIR) +
                                                                     "/data/wetness/fender.yaml"));
@@ -225,6 +226,7 @@ TEST(FusedEstimator, AChangeThatHardlyMovesThePriorIsNoNews) {
     fusion::FusionOptions o;
     o.prior = {1.0, 0.8, 0.6, 0.57};
     o.min_prior_change = min_change;
+    o.vote_windows = 1;
     fusion::FusedEstimator f(std::move(inner), o,
                              wetness::WetnessModel::fromYamlFile(std::string(MOTOMU_DATA_DIR) +
                                                                  "/data/wetness/fender.yaml"));
@@ -264,6 +266,48 @@ TEST(FusedEstimator, AChangeThatHardlyMovesThePriorIsNoNews) {
   }
 }
 
+TEST(FusedEstimator, AChangeBetweenWaterClassesNeedsTheMajority) {
+  // On a damp road the classifier says wet in about one window of four (neighbouring water
+  // classes are confused): with the vote the condition stays damp, without it every pair of
+  // wet windows is a change. Leaving dry stays fast (two windows).
+  const int dry = static_cast<int>(RoadClass::kDry), damp = static_cast<int>(RoadClass::kDamp),
+            wet = static_cast<int>(RoadClass::kWet);
+  for (const int vote : {8, 1}) {
+    auto inner = std::make_unique<Recorder>();
+    fusion::FusionOptions o;
+    o.prior = {1.3, 1.1, 0.85, 0.82};
+    o.vote_windows = vote;
+    fusion::FusedEstimator f(std::move(inner), o,
+                             wetness::WetnessModel::fromYamlFile(std::string(MOTOMU_DATA_DIR) +
+                                                                 "/data/wetness/fender.yaml"));
+    double t = 0.0;
+    for (int i = 0; i < 8; ++i) f.observe(t += 0.025, dry, 0.99);
+    f.observe(t += 0.025, damp, 0.99);
+    EXPECT_TRUE(f.observe(t += 0.025, damp, 0.99));  // from dry: two windows
+    EXPECT_EQ(f.condition(), RoadClass::kDamp);
+    for (int cycle = 0; cycle < 10; ++cycle) {  // damp damp damp damp damp damp wet wet
+      for (int i = 0; i < 6; ++i) f.observe(t += 0.025, damp, 0.99);
+      f.observe(t += 0.025, wet, 0.99);
+      f.observe(t += 0.025, wet, 0.99);
+    }
+    if (vote > 1) {
+      EXPECT_EQ(f.condition(), RoadClass::kDamp);
+      EXPECT_EQ(f.informs(), 2);  // dry, damp
+      // A wet road that stays wet takes the majority within a few windows.
+      int windows = 0;
+      while (f.condition() != RoadClass::kWet && windows < 20) {
+        f.observe(t += 0.025, wet, 0.99);
+        ++windows;
+      }
+      EXPECT_EQ(f.condition(), RoadClass::kWet);
+      EXPECT_LE(windows, 5);
+    } else {
+      EXPECT_EQ(f.condition(), RoadClass::kWet);
+      EXPECT_EQ(f.informs(), 2 + 2 * 10 - 1);  // every flip back and forth
+    }
+  }
+}
+
 TEST(FusedEstimator, ConfigReaderIsStrictAndNamesTheKey) {
   const EstimatorRegistry r = registry();
   const std::string good = tempPath("fused.yaml");
@@ -299,6 +343,7 @@ TEST(FusedEstimator, ConfigReaderIsStrictAndNamesTheKey) {
         Case{"type: fused\ninner: ekf\nfusoin: {}\n", "fusoin"},
         Case{"type: fused\ninner: ekf\nfusion: {hold: {below: 1.5}}\n", "fusion.hold.below"},
         Case{"type: fused\ninner: ekf\nfusion: {min_prior_change: 1}\n", "fusion.min_prior_change"},
+        Case{"type: fused\ninner: ekf\nfusion: {vote_windows: 0}\n", "fusion.vote_windows"},
         Case{"type: fused\ninner: ekf\nfusion: {hold: {tau_s: 0}}\n", "fusion.hold.tau_s"},
         Case{"type: fused\ninner: ekf\nfusion: {hold: {classes: {slush: true}}}\n",
              "fusion.hold.classes.slush"},

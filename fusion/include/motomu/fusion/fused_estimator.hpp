@@ -11,7 +11,11 @@
 /// (mu_max ~ N(prior[c], sigma^2), its old belief replaced), after which the effect-based
 /// estimator refines mu_max whenever the tyres are excited. A counting window of the current
 /// condition resets the count; non-counting windows leave it. The first confirmed class of a
-/// run also informs. A change whose prior is within `min_prior_change` of the prior in force,
+/// run also informs. A change between two water classes (damp, wet, ponding: the classifier
+/// confuses neighbouring ones, dry with none) needs, besides the consecutive windows, more than
+/// half of the water-class windows among the last `vote_windows` counting windows. A change
+/// whose prior is within
+/// `min_prior_change` of the prior in force,
 ///   |prior[c] - prior[p]| <= min_prior_change * prior[p]   (p: the class last informed),
 /// is no news about mu_max (e.g. the classifier's wet/ponding confusion on one road): the
 /// condition becomes c, but nothing is informed and the prior of p, its hold and its
@@ -64,6 +68,11 @@ struct FusionOptions {
   double min_confidence = 0.9;  ///< a window counts from this posterior on, in (0, 1]
   double sigma = 0.15;          ///< std of the prior, > 0
   int confirm_windows = 2;      ///< consecutive counting windows of a new class, >= 1
+  /// Counting windows over whose water-class windows a change between two water classes must
+  /// have the majority,
+  /// in [1, kMaxVoteWindows]; 1 = the consecutive windows alone.
+  int vote_windows = 8;
+  static constexpr int kMaxVoteWindows = 64;
   /// A confirmed change informs only when the new prior differs from the prior in force by
   /// more than this fraction of it, in [0, 1); 0 = every change informs.
   double min_prior_change = 0.1;
@@ -121,6 +130,12 @@ class FusedEstimator final : public Estimator {
   wetness::RoadClass condition_ = wetness::RoadClass::kUnknown;
   wetness::RoadClass candidate_ = wetness::RoadClass::kUnknown;
   wetness::RoadClass prior_class_ = wetness::RoadClass::kUnknown;
+  /// The classes of the last counting windows (a ring of vote_windows entries).
+  std::array<wetness::RoadClass, FusionOptions::kMaxVoteWindows> recent_{};
+  int recent_count_ = 0;
+  int recent_next_ = 0;
+  /// Whether c has more than half of the water-class windows among the last vote_windows.
+  bool majority(wetness::RoadClass c) const;
   int count_ = 0;
   long informs_ = 0;
   long restates_ = 0;
@@ -135,7 +150,7 @@ class FusedEstimator final : public Estimator {
 /// benchmarks/estimators/NAME.yaml, a path ending in .yaml relative to the file,
 /// {use: NAME, model: {...}, options: {...}} (the shipped file, those keys replaced), or an
 /// inline estimator config mapping; not itself fused) and `fusion: {classifier, prior: {dry, damp,
-/// wet, ponding}, min_confidence, sigma, confirm_windows, min_prior_change, hold: {below, tau_s, classes: {dry, damp,
+/// wet, ponding}, min_confidence, sigma, confirm_windows, vote_windows, min_prior_change, hold: {below, tau_s, classes: {dry, damp,
 /// wet, ponding}}}`. The inner estimator is built with `context` (e.g. the bike of a suite
 /// case). Strict; errors name file, line, key. @throws InputError.
 std::unique_ptr<Estimator> buildFused(const ConfigMap& config, const EstimatorRegistry& registry,
