@@ -2,7 +2,7 @@
 # train_* scenarios of robustness.yaml, seeds k = 0, 1, grid {0.5, 0.7, 0.9}) and the same
 # budget of objective evaluations; default and tuned options are scored on the held-out test_*
 # scenarios with held-out seeds (k = 2, 3). Run: motomu tune benchmarks/suites/tuning.yaml
-# --estimator NAME --out benchmarks/estimators/NAME-tuned.yaml (scripts/tune_all.sh: all three).
+# --estimator NAME --out benchmarks/estimators/NAME-tuned.yaml (scripts/tune_all.sh: all four).
 name: tuning
 description: >-
   Fair automatic tuning of ekf-paper, ekf and mhe: same training data, same evaluation budget,
