@@ -16,5 +16,6 @@ fusion:
   min_prior_change: 0.1     # a change moving the prior by less than 10 % is no news (wet/ponding)
   # While the tyres are unexcited the class prior is the answer (restated at every confirming
   # window, status hold), until the filtered |a_x| / (g prior) reaches `below`; dry is not held
-  # (a road that looks dry can be oily or sandy). below: 0 switches the hold off.
-  hold: {below: 0.5, tau_s: 0.2, classes: {dry: false, damp: true, wet: true, ponding: true}}
+  # (a road that looks dry can be oily or sandy), nor is damp (its films span mu_max 0.90-1.27,
+  # no single prior is within the band of all). below: 0 switches the hold off.
+  hold: {below: 0.5, tau_s: 0.2, classes: {dry: false, damp: false, wet: true, ponding: true}}

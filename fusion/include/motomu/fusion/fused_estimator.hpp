@@ -54,9 +54,11 @@ struct FusionHold {
   /// prior, in [0, 1]; 0 = never restate.
   double below = 0.5;
   double tau_s = 0.2;  ///< time constant of the |a_x| low-pass, s, in (0, 10]
-  /// The classes held (dry, damp, wet, ponding). Dry is not held by default: a road the sensor
-  /// sees as dry can still be oily or sandy, and the dry prior is the highest.
-  std::array<bool, wetness::kRoadClasses> classes{false, true, true, true};
+  /// The classes held (dry, damp, wet, ponding). Held by default are the classes whose prior
+  /// is within the band of mu_max over the class's whole water range on the reference road
+  /// (wet, ponding); not dry (a road the sensor sees as dry can still be oily or sandy) and not
+  /// damp (0.01-0.2 mm spans mu_max 0.90-1.27 on asphalt: its prior can be 17 % high).
+  std::array<bool, wetness::kRoadClasses> classes{false, false, true, true};
   double gravity = 9.81;  ///< m/s^2
 };
 
