@@ -16,6 +16,13 @@
 
 namespace motomu::fusion {
 
+namespace {
+/// Damp, wet or ponding (the classes the classifier confuses with their neighbours).
+bool isWater(wetness::RoadClass r) {
+  return r != wetness::RoadClass::kDry && r != wetness::RoadClass::kUnknown;
+}
+}  // namespace
+
 void FusionOptions::validate() const {
   for (std::size_t c = 0; c < prior.size(); ++c) {
     if (!(prior[c] >= 0.01 && prior[c] <= 3.0)) {
@@ -76,7 +83,7 @@ Estimate FusedEstimator::update(const Sample& sample) {
   if (holding()) {
     // The inner estimator runs on (restated at every confirming window); the answer is the
     // class's prior until the tyres are excited.
-    e.mu_max = options_.prior[static_cast<std::size_t>(prior_class_)];
+    e.mu_max = priorInForce();
     e.mu_sigma = options_.sigma;
     if (e.status == EstimateStatus::kOk) e.status = EstimateStatus::kHold;
   }
@@ -91,8 +98,7 @@ bool FusedEstimator::holding() const {
 
 double FusedEstimator::excitation() const {
   if (prior_class_ == wetness::RoadClass::kUnknown) return 0.0;
-  return ax_filtered_ /
-         (options_.hold.gravity * options_.prior[static_cast<std::size_t>(prior_class_)]);
+  return ax_filtered_ / (options_.hold.gravity * priorInForce());
 }
 
 bool FusedEstimator::observe(const wetness::WetnessEstimate& w) {
@@ -114,7 +120,7 @@ bool FusedEstimator::observe(double t, int road_class, double confidence) {
     count_ = 0;
     // Still the same road and the tyres not yet excited: the prior is the better knowledge.
     if (!holding()) return false;
-    inner_->inform(t, options_.prior[static_cast<std::size_t>(prior_class_)], options_.sigma);
+    inner_->inform(t, priorInForce(), options_.sigma);
     ++restates_;
     return true;
   }
@@ -123,16 +129,13 @@ bool FusedEstimator::observe(double t, int road_class, double confidence) {
     count_ = 0;
   }
   if (++count_ < options_.confirm_windows) return false;
-  const auto water = [](wetness::RoadClass r) {
-    return r != wetness::RoadClass::kDry && r != wetness::RoadClass::kUnknown;
-  };
   // Neighbouring water classes are confused: such a change also needs the majority.
-  if (water(condition_) && water(c) && !majority(c)) return false;
+  if (isWater(condition_) && isWater(c) && !majority(c)) return false;
   condition_ = c;
   count_ = 0;
   const double prior = options_.prior[static_cast<std::size_t>(c)];
   if (prior_class_ != wetness::RoadClass::kUnknown) {
-    const double in_force = options_.prior[static_cast<std::size_t>(prior_class_)];
+    const double in_force = priorInForce();
     if (std::abs(prior - in_force) <= options_.min_prior_change * in_force) {
       ++relabels_;  // the same mu_max to within min_prior_change: no news
       return false;
@@ -145,6 +148,10 @@ bool FusedEstimator::observe(double t, int road_class, double confidence) {
   return true;
 }
 
+double FusedEstimator::priorInForce() const {
+  return options_.prior[static_cast<std::size_t>(prior_class_)];
+}
+
 bool FusedEstimator::majority(wetness::RoadClass c) const {
   // Among the water windows only: just after leaving dry the ring still holds dry windows, and
   // the first water classes seen settle without waiting for them to leave the ring.
@@ -152,7 +159,7 @@ bool FusedEstimator::majority(wetness::RoadClass c) const {
   for (int i = 0; i < recent_count_; ++i) {
     const wetness::RoadClass r = recent_[static_cast<std::size_t>(i)];
     if (r == c) ++votes;
-    if (r != wetness::RoadClass::kDry) ++water;
+    if (isWater(r)) ++water;
   }
   return 2 * votes > water;
 }

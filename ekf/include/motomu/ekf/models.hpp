@@ -216,13 +216,7 @@ class JointModelT {
   /// The shared model's right-hand side on [v_x, omega_1, omega_2]; the parameters constant.
   template <class T>
   StateT<T> derivative(const StateT<T>& x, const Input& u, T* ax = nullptr) const {
-    const PlantState<T> dp =
-        model_.derivative<T>(x.template head<kPlantStates>(), parameters<T>(x), u.torques, u.op);
-    StateT<T> dx;
-    dx.template head<kPlantStates>() = dp;
-    dx.template tail<kStates - kPlantStates>().setConstant(T(0.0));
-    if (ax) *ax = dp(kVx);
-    return dx;
+    return derivative<T>(x, parameters<T>(x), u, ax);
   }
 
   /// x(t + dt) by RK4: the parameter rows of x have a zero derivative, so every stage carries
@@ -230,15 +224,8 @@ class JointModelT {
   template <class T>
   StateT<T> transition(const StateT<T>& x, const Input& u) const {
     const ModelParameters<T> th = parameters<T>(x);
-    return rungeKutta4(
-        [&](const StateT<T>& s) {
-          StateT<T> dx;
-          dx.template head<kPlantStates>() =
-              model_.derivative<T>(s.template head<kPlantStates>(), th, u.torques, u.op);
-          dx.template tail<kStates - kPlantStates>().setConstant(T(0.0));
-          return dx;
-        },
-        x, u.dt, u.substeps);
+    return rungeKutta4([&](const StateT<T>& s) { return derivative<T>(s, th, u); }, x, u.dt,
+                       u.substeps);
   }
 
   /// y = [a_x, omega_1, omega_2] of the shared model (a_x = dv_x/dt + gamma + b).
@@ -257,6 +244,19 @@ class JointModelT {
   }
 
  private:
+  /// derivative() with theta given (the plant rows; the parameter rows zero).
+  template <class T>
+  StateT<T> derivative(const StateT<T>& x, const ModelParameters<T>& th, const Input& u,
+                       T* ax = nullptr) const {
+    const PlantState<T> dp =
+        model_.derivative<T>(x.template head<kPlantStates>(), th, u.torques, u.op);
+    StateT<T> dx;
+    dx.template head<kPlantStates>() = dp;
+    dx.template tail<kStates - kPlantStates>().setConstant(T(0.0));
+    if (ax) *ax = dp(kVx);
+    return dx;
+  }
+
   FrictionModel model_;
   BoundedScale bounds_;
 };

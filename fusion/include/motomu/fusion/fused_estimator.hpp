@@ -14,8 +14,7 @@
 /// run also informs. A change between two water classes (damp, wet, ponding: the classifier
 /// confuses neighbouring ones, dry with none) needs, besides the consecutive windows, more than
 /// half of the water-class windows among the last `vote_windows` counting windows. A change
-/// whose prior is within
-/// `min_prior_change` of the prior in force,
+/// whose prior is within `min_prior_change` of the prior in force,
 ///   |prior[c] - prior[p]| <= min_prior_change * prior[p]   (p: the class last informed),
 /// is no news about mu_max (e.g. the classifier's wet/ponding confusion on one road): the
 /// condition becomes c, but nothing is informed and the prior of p, its hold and its
@@ -71,8 +70,7 @@ struct FusionOptions {
   double sigma = 0.15;          ///< std of the prior, > 0
   int confirm_windows = 2;      ///< consecutive counting windows of a new class, >= 1
   /// Counting windows over whose water-class windows a change between two water classes must
-  /// have the majority,
-  /// in [1, kMaxVoteWindows]; 1 = the consecutive windows alone.
+  /// have the majority, in [1, kMaxVoteWindows]; 1 = the consecutive windows alone.
   int vote_windows = 8;
   static constexpr int kMaxVoteWindows = 64;
   /// A confirmed change informs only when the new prior differs from the prior in force by
@@ -138,6 +136,8 @@ class FusedEstimator final : public Estimator {
   int recent_next_ = 0;
   /// Whether c has more than half of the water-class windows among the last vote_windows.
   bool majority(wetness::RoadClass c) const;
+  /// prior[prior_class_] (prior_class_ known).
+  double priorInForce() const;
   int count_ = 0;
   long informs_ = 0;
   long restates_ = 0;
@@ -152,8 +152,8 @@ class FusedEstimator final : public Estimator {
 /// benchmarks/estimators/NAME.yaml, a path ending in .yaml relative to the file,
 /// {use: NAME, model: {...}, options: {...}} (the shipped file, those keys replaced), or an
 /// inline estimator config mapping; not itself fused) and `fusion: {classifier, prior: {dry, damp,
-/// wet, ponding}, min_confidence, sigma, confirm_windows, vote_windows, min_prior_change, hold: {below, tau_s, classes: {dry, damp,
-/// wet, ponding}}}`. The inner estimator is built with `context` (e.g. the bike of a suite
+/// wet, ponding}, min_confidence, sigma, confirm_windows, vote_windows, min_prior_change,
+/// hold: {below, tau_s, classes: {dry, damp, wet, ponding}}}`. The inner estimator is built with `context` (e.g. the bike of a suite
 /// case). Strict; errors name file, line, key. @throws InputError.
 std::unique_ptr<Estimator> buildFused(const ConfigMap& config, const EstimatorRegistry& registry,
                                       const BuildContext& context = {});
