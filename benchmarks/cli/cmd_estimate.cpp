@@ -129,7 +129,7 @@ int run(const Options& o) {
     for (; next_condition < log.conditions.size() && log.conditions[next_condition].row == row;
          ++next_condition) {
       const motomu::ConditionSample& c = log.conditions[next_condition];
-      if (fused) fused->observe(s.t, c.wet_class, c.wet_confidence);
+      if (fused) fused->observe(s.t, c.wet_class, c.wet_confidence, c.wet_water_probability);
     }
     last = estimator->update(s);
     if (stiffness_columns < 0) header(last);

@@ -8,7 +8,7 @@
 ///   motomu wetness train RUN... --out MODEL.yaml   (RUN = SIGNAL[,TRUTH]; TRUTH defaults to
 ///       SIGNAL's name with .truth.csv)   or   motomu wetness train --suite SUITE.yaml --out ...
 ///   motomu wetness classify SIGNAL --model MODEL.yaml --out WET.csv (--speed M/S |
-///       --speed-log CSV)   WET.csv `t,band_power_db,class,water_height_mm,confidence,status`
+///       --speed-log CSV)   WET.csv `t,band_power_db,class,water_height_mm,confidence,status,water_probability`
 ///   motomu wetness evaluate SUITE.yaml --model MODEL.yaml [--out DIR] [--mount ...]
 #include <cmath>
 #include <cstdio>
@@ -233,7 +233,7 @@ int runClassify(const Options& o) {
   std::unique_ptr<mw::SpeedTrace> trace;
   if (!o.speed_log.empty()) trace = std::make_unique<mw::SpeedTrace>(o.speed_log);
   FILE* out = openOut(o.out);
-  std::fprintf(out, "t,band_power_db,class,water_height_mm,confidence,status\n");
+  std::fprintf(out, "t,band_power_db,class,water_height_mm,confidence,status,water_probability\n");
   std::vector<double> buf(1024);
   std::vector<mw::WetnessEstimate> est;
   est.reserve(64);
@@ -266,10 +266,10 @@ int runClassify(const Options& o) {
       else
         std::fprintf(out, "%.6f,nan,", e.t);
       if (mw::hasClass(e.status))
-        std::fprintf(out, "%s,%.4g,%.4f,%s\n", mw::toString(e.road_class), e.water_mm, e.confidence,
-                     mw::toString(e.status));
+        std::fprintf(out, "%s,%.4g,%.4f,%s,%.4f\n", mw::toString(e.road_class), e.water_mm,
+                     e.confidence, mw::toString(e.status), e.water_probability);
       else
-        std::fprintf(out, "unknown,nan,0,%s\n", mw::toString(e.status));
+        std::fprintf(out, "unknown,nan,0,%s,0\n", mw::toString(e.status));
     }
   }
   std::fclose(out);

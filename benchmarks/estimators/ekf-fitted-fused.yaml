@@ -9,7 +9,7 @@ inner: ekf-fitted          # benchmarks/estimators/ekf-fitted.yaml (fitted simpl
 fusion:
   classifier: ../../data/wetness/fender.yaml
   prior: {dry: 1.3, damp: 1.1, wet: 0.85, ponding: 0.82}
-  min_confidence: 0.9       # posterior a classifier window needs to count
+  min_confidence: 0.9       # posterior a window needs to count (off dry: of water, any class)
   sigma: 0.2                # std of the prior
   confirm_windows: 2        # consecutive counting windows of a new class (25 ms apart)
   vote_windows: 8           # a change between water classes needs their majority (of 8 windows)

@@ -103,16 +103,27 @@ double FusedEstimator::excitation() const {
 
 bool FusedEstimator::observe(const wetness::WetnessEstimate& w) {
   if (!wetness::hasClass(w.status)) return false;
-  return observe(w.t, static_cast<int>(w.road_class), w.confidence);
+  return observe(w.t, static_cast<int>(w.road_class), w.confidence, w.water_probability);
 }
 
 bool FusedEstimator::observe(double t, int road_class, double confidence) {
+  // Without the water posterior: the class's own is its lower bound on a water class.
+  return observe(t, road_class, confidence, confidence);
+}
+
+bool FusedEstimator::observe(double t, int road_class, double confidence,
+                             double water_probability) {
   if (!std::isfinite(t) || road_class < 0 ||
-      road_class >= static_cast<int>(wetness::kRoadClasses) ||
-      !(confidence >= options_.min_confidence)) {
-    return false;  // no class, or not confident: neither confirms nor breaks a change
+      road_class >= static_cast<int>(wetness::kRoadClasses)) {
+    return false;  // no class: neither confirms nor breaks a change
   }
   const auto c = static_cast<wetness::RoadClass>(road_class);
+  // Off a water road the question is "water or not": the classifier never confuses dry with
+  // wet or ponding, so a water window counts when water of any class is confident.
+  const bool counts =
+      confidence >= options_.min_confidence ||
+      (!isWater(condition_) && isWater(c) && water_probability >= options_.min_confidence);
+  if (!counts) return false;  // not confident: neither confirms nor breaks a change
   recent_[static_cast<std::size_t>(recent_next_)] = c;
   recent_next_ = (recent_next_ + 1) % options_.vote_windows;
   recent_count_ = std::min(recent_count_ + 1, options_.vote_windows);

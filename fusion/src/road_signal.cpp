@@ -104,6 +104,7 @@ std::vector<ConditionSample> conditionRows(const std::vector<double>& t,
     c.wet_class = cls ? static_cast<int>(w.road_class) : -1;
     c.water_height_mm = cls ? w.water_mm : 0.0;
     c.wet_confidence = cls ? w.confidence : 0.0;
+    c.wet_water_probability = cls ? w.water_probability : 0.0;
     if (!rows.empty() && rows.back().row == i) {
       rows.back() = c;
     } else {

@@ -57,7 +57,7 @@ void writeLogCsv(const MeasurementLog& log, const std::string& path) {
   if (truth) {
     for (const char* c : kTruthColumns) header += std::string(",") + c;
   }
-  if (conditions) header += ",wet_class,water_height_mm,wet_confidence";
+  if (conditions) header += ",wet_class,water_height_mm,wet_confidence,wet_water_probability";
   header += "\n";
   fmt::format_to(std::back_inserter(buf), "{}", header);
   for (std::size_t i = 0; i < log.samples.size(); ++i) {
@@ -73,10 +73,13 @@ void writeLogCsv(const MeasurementLog& log, const std::string& path) {
     if (conditions) {
       if (next_condition < log.conditions.size() && log.conditions[next_condition].row == i) {
         const ConditionSample& c = log.conditions[next_condition++];
-        fmt::format_to(std::back_inserter(buf), ",{},{:.17g},{:.17g}", c.wet_class,
+        fmt::format_to(std::back_inserter(buf), ",{},{:.17g},{:.17g},", c.wet_class,
                        c.water_height_mm, c.wet_confidence);
+        if (!std::isnan(c.wet_water_probability)) {
+          fmt::format_to(std::back_inserter(buf), "{:.17g}", c.wet_water_probability);
+        }
       } else {
-        fmt::format_to(std::back_inserter(buf), ",,,");
+        fmt::format_to(std::back_inserter(buf), ",,,,");
       }
     }
     buf.push_back('\n');
@@ -105,6 +108,7 @@ MeasurementLog readLogCsv(const std::string& path) {
   const int wet_col[3] = {csv.column("wet_class"), csv.column("water_height_mm"),
                           csv.column("wet_confidence")};
   const bool conditions = wet_col[0] >= 0 && wet_col[1] >= 0 && wet_col[2] >= 0;
+  const int water_col = csv.column("wet_water_probability");
   MeasurementLog log;
   log.samples.reserve(csv.rows.size());
   if (truth) log.truth.reserve(csv.rows.size());
@@ -151,6 +155,14 @@ MeasurementLog readLogCsv(const std::string& path) {
       }
       if (!(c.wet_confidence >= 0.0 && c.wet_confidence <= 1.0)) {
         throw InputError(path, csv.lines[r], "wet_confidence", "expected a number in [0, 1]");
+      }
+      if (water_col >= 0) {
+        c.wet_water_probability = row[water_col];
+        if (!std::isnan(c.wet_water_probability) &&
+            !(c.wet_water_probability >= 0.0 && c.wet_water_probability <= 1.0)) {
+          throw InputError(path, csv.lines[r], "wet_water_probability",
+                           "expected a number in [0, 1] or an empty field");
+        }
       }
       log.conditions.push_back(c);
     }

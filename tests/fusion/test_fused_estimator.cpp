@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -306,6 +307,40 @@ TEST(FusedEstimator, AChangeBetweenWaterClassesNeedsTheMajority) {
       EXPECT_EQ(f.informs(), 2 + 2 * 10 - 1);  // every flip back and forth
     }
   }
+}
+
+TEST(FusedEstimator, LeavingDryCountsTheWaterPosterior) {
+  // On the first windows of a ponding patch the classifier can split the posterior between
+  // ponding and wet (0.7 / 0.29) with dry at 0.01: off dry, water is the confident answer.
+  const int dry = static_cast<int>(RoadClass::kDry), wet = static_cast<int>(RoadClass::kWet),
+            ponding = static_cast<int>(RoadClass::kPonding);
+  Recorder* rec = nullptr;
+  fusion::FusedEstimator f = makeFused(&rec);
+  f.observe(0.025, dry, 0.99);
+  ASSERT_TRUE(f.observe(0.050, dry, 0.99));
+  EXPECT_FALSE(f.observe(0.075, ponding, 0.7, 0.6));   // water not confident either
+  EXPECT_FALSE(f.observe(0.100, ponding, 0.7, 0.99));  // 1 of 2
+  EXPECT_TRUE(f.observe(0.125, ponding, 0.7, 0.99));   // confirmed on the water posterior
+  EXPECT_EQ(f.condition(), RoadClass::kPonding);
+  EXPECT_DOUBLE_EQ(rec->mu, 0.5);
+  // Between water classes the class's own posterior counts, not the water posterior.
+  EXPECT_FALSE(f.observe(0.150, wet, 0.7, 0.99));
+  EXPECT_FALSE(f.observe(0.175, wet, 0.7, 0.99));
+  EXPECT_EQ(f.condition(), RoadClass::kPonding);
+  // Back to dry needs a confident dry window; the water posterior says nothing for it.
+  EXPECT_FALSE(f.observe(0.200, dry, 0.7, 0.3));
+  EXPECT_FALSE(f.observe(0.225, dry, 0.7, 0.3));
+  EXPECT_EQ(f.condition(), RoadClass::kPonding);
+  // Without the water posterior (a log without the column, NaN, or the three-argument form)
+  // the class's own posterior decides, as before.
+  Recorder* rec2 = nullptr;
+  fusion::FusedEstimator g = makeFused(&rec2);
+  g.observe(0.025, dry, 0.99);
+  ASSERT_TRUE(g.observe(0.050, dry, 0.99));
+  EXPECT_FALSE(g.observe(0.075, ponding, 0.7));
+  EXPECT_FALSE(g.observe(0.100, ponding, 0.7, std::numeric_limits<double>::quiet_NaN()));
+  EXPECT_FALSE(g.observe(0.125, ponding, 0.7));
+  EXPECT_EQ(g.condition(), RoadClass::kDry);
 }
 
 TEST(FusedEstimator, ConfigReaderIsStrictAndNamesTheKey) {

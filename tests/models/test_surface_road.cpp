@@ -139,7 +139,7 @@ namespace {
 TEST(LogConditions, RoundTripOptionalAndChecked) {
   MeasurementLog log;
   for (int k = 0; k < 5; ++k) log.samples.push_back({1e-3 * k, 0, 10, 0.1, 60, 61});
-  log.conditions = {{1, 0, 0.0, 0.97}, {3, 2, 0.45, 0.91}};
+  log.conditions = {{1, 0, 0.0, 0.97, 0.03}, {3, 2, 0.45, 0.91}};  // the second: no water posterior
   const std::string path = tempPath("cond.csv");
   writeLogCsv(log, path);
   const MeasurementLog back = readLogCsv(path);
@@ -148,6 +148,22 @@ TEST(LogConditions, RoundTripOptionalAndChecked) {
   EXPECT_EQ(back.conditions[1].wet_class, 2);
   EXPECT_DOUBLE_EQ(back.conditions[1].water_height_mm, 0.45);
   EXPECT_DOUBLE_EQ(back.conditions[0].wet_confidence, 0.97);
+  EXPECT_DOUBLE_EQ(back.conditions[0].wet_water_probability, 0.03);
+  EXPECT_TRUE(std::isnan(back.conditions[1].wet_water_probability));
+  // A log without the water-posterior column reads as unknown (NaN).
+  std::ofstream(path) << "t,T1,T2,ax,omega1,omega2,wet_class,water_height_mm,wet_confidence\n"
+                         "0,0,0,0,1,1,3,1.2,0.7\n";
+  ASSERT_EQ(readLogCsv(path).conditions.size(), 1u);
+  EXPECT_TRUE(std::isnan(readLogCsv(path).conditions[0].wet_water_probability));
+  std::ofstream(path)
+      << "t,T1,T2,ax,omega1,omega2,wet_class,water_height_mm,wet_confidence,wet_water_probability\n"
+         "0,0,0,0,1,1,3,1.2,0.7,1.2\n";
+  try {
+    readLogCsv(path);
+    ADD_FAILURE() << "wet_water_probability 1.2 accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("wet_water_probability"), std::string::npos) << e.what();
+  }
   // Without the columns: no conditions.
   log.conditions.clear();
   writeLogCsv(log, path);

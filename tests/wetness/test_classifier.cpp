@@ -120,7 +120,18 @@ TEST(WetnessClassifier, TrainedModelSeparatesClassesAndRoundTrips) {
     EXPECT_GT(d.confidence, 0.5);
     EXPECT_GE(d.water_mm, mw::classLowerMm(d.road_class));
     EXPECT_LE(d.water_mm, mw::classUpperMm(d.road_class));
+    // water of any class: 1 - P(dry); at least the class's own posterior on a water class
+    if (c == 0) {
+      EXPECT_NEAR(d.water_probability, 1.0 - d.confidence, 1e-12);
+    } else {
+      EXPECT_GE(d.water_probability, d.confidence);
+      EXPECT_LE(d.water_probability, 1.0);
+    }
   }
+  // Between the dry and the damp law the posterior mass moves from dry to water.
+  const double mid = 0.5 * (m.classes[0].intercept_db + m.classes[1].intercept_db);
+  EXPECT_LT(m.decide(m.classes[0].intercept_db, m.speed_ref_mps).water_probability,
+            m.decide(mid, m.speed_ref_mps).water_probability);
   EXPECT_EQ(m.decide(m.classes[0].intercept_db, 20).water_mm, 0.0);
   const auto dir = motomu::test_support::scratchDir("wetness_model");
   const std::string path = (dir / "m.yaml").string();

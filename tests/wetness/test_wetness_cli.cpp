@@ -69,7 +69,7 @@ TEST(WetnessCli, SimulatePsdClassifyRoundTrip) {
              " --speed-log " + q(dir() / "truth.csv"));
   ASSERT_EQ(r.exit_code, 0) << r.all();
   EXPECT_EQ(firstLine(dir() / "wet.csv"),
-            "t,band_power_db,class,water_height_mm,confidence,status");
+            "t,band_power_db,class,water_height_mm,confidence,status,water_probability");
   // steady parts: dry, wet/ponding, dry (after the drying tail)
   std::ifstream in(dir() / "wet.csv");
   std::string line;

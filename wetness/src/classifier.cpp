@@ -232,7 +232,10 @@ WetnessModel::Decision WetnessModel::decide(double p_db, double v) const {
   double sum = 0;
   for (std::size_t c = 0; c < kRoadClasses; ++c)
     if (classes[c].windows) sum += std::exp(logl[c] - best);
-  Decision d{static_cast<RoadClass>(arg), 1.0 / sum, 0.0};
+  // Posterior of water of any class: 1 - P(dry) (a class without windows has none).
+  const auto dry = static_cast<std::size_t>(RoadClass::kDry);
+  const double p_dry = classes[dry].windows ? std::exp(logl[dry] - best) / sum : 0.0;
+  Decision d{static_cast<RoadClass>(arg), 1.0 / sum, 0.0, 1.0 - p_dry};
   if (d.road_class != RoadClass::kDry) {
     const double lh = height_coeffs[0] + height_coeffs[1] * p_db + height_coeffs[2] * x;
     const double lo = classLowerMm(d.road_class), hi = classUpperMm(d.road_class);
@@ -383,6 +386,7 @@ void StreamingClassifier::push(const double* x, std::size_t n, double speed_mps,
     if (hasClass(e.status)) {
       const auto d = model_.decide(e.band_power_db, f.speed_mps);
       e.road_class = d.road_class, e.confidence = d.confidence, e.water_mm = d.water_mm;
+      e.water_probability = d.water_probability;
     }
     out.push_back(e);
   }

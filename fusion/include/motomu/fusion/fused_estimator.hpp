@@ -4,7 +4,8 @@
 /// road condition into a prior on mu_max (docs/fusion.md).
 ///
 /// Rule: a classifier window counts when it has a class (wetness::hasClass(status)) and
-/// confidence >= min_confidence. When `confirm_windows` consecutive counting windows agree on a
+/// confidence >= min_confidence, or, while the condition is not a water class, when its class
+/// is a water class and its water posterior (1 - P(dry)) >= min_confidence. When `confirm_windows` consecutive counting windows agree on a
 /// class c different from the current condition, the condition becomes c and the inner
 /// estimator is informed at the last window's time:
 ///   inner.inform(t, prior[c], sigma)
@@ -66,9 +67,11 @@ struct FusionOptions {
   std::string classifier;  ///< trained wetness model file (resolved path; `classifier:`)
   /// mu_max prior per class dry, damp, wet, ponding (`prior: {dry, damp, wet, ponding}`).
   std::array<double, wetness::kRoadClasses> prior{1.0, 0.85, 0.65, 0.55};
-  double min_confidence = 0.9;  ///< a window counts from this posterior on, in (0, 1]
-  double sigma = 0.15;          ///< std of the prior, > 0
-  int confirm_windows = 2;      ///< consecutive counting windows of a new class, >= 1
+  /// a window counts from this posterior of its class on (off a water road: of water, any
+  /// class), in (0, 1]
+  double min_confidence = 0.9;
+  double sigma = 0.15;      ///< std of the prior, > 0
+  int confirm_windows = 2;  ///< consecutive counting windows of a new class, >= 1
   /// Counting windows over whose water-class windows a change between two water classes must
   /// have the majority, in [1, kMaxVoteWindows]; 1 = the consecutive windows alone.
   int vote_windows = 8;
@@ -99,8 +102,11 @@ class FusedEstimator final : public Estimator {
   /// samples after w.t. Returns true when it informed the inner estimator (a change or a
   /// restated prior).
   bool observe(const wetness::WetnessEstimate& w);
-  /// Same from the log columns: class (wetness::RoadClass as int, -1 or NaN = none) and
-  /// confidence at time t.
+  /// Same from the log columns: class (wetness::RoadClass as int, -1 = none), its posterior
+  /// `confidence` and `water_probability` (1 - posterior of dry; NaN = unknown) at time t.
+  bool observe(double t, int road_class, double confidence, double water_probability);
+  /// Same without the water posterior (a log without that column): the class's own posterior
+  /// stands for it.
   bool observe(double t, int road_class, double confidence);
 
   const FusionOptions& options() const { return options_; }

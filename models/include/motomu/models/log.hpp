@@ -3,8 +3,9 @@
 /// Measurement logs: what `motomu simulate` writes and `motomu estimate` replays.
 /// CSV columns: t,T1,T2,ax,omega1,omega2 (what an estimator may see), then optional truth
 /// columns vx,omega1_true,omega2_true,mu_max,lambda_mux,kappa1,kappa2,Fx1,Fx2,Fz1,Fz2,mu1,mu2,
-/// then optional road-condition columns wet_class,water_height_mm,wet_confidence.
+/// then optional road-condition columns wet_class,water_height_mm,wet_confidence[,wet_water_probability].
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -30,6 +31,9 @@ struct ConditionSample {
   int wet_class = -1;            ///< 0 dry, 1 damp, 2 wet, 3 ponding, -1 no class
   double water_height_mm = 0.0;  ///< estimated water height, mm
   double wet_confidence = 0.0;   ///< posterior of the class, [0, 1]
+  /// posterior of water of any class (1 - posterior of dry), [0, 1]; NaN when the log has no
+  /// wet_water_probability column (or the field is empty)
+  double wet_water_probability = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct MeasurementLog {
@@ -41,13 +45,13 @@ struct MeasurementLog {
 };
 
 /// Writes the CSV (header + one row per sample, %.17g). Truth columns when present, then the
-/// road-condition columns when `conditions` is not empty.
+/// road-condition columns (with wet_water_probability) when `conditions` is not empty.
 /// @throws std::invalid_argument for a condition row out of range or not increasing.
 void writeLogCsv(const MeasurementLog& log, const std::string& path);
 /// Reads a log CSV. Required columns t,T1,T2,ax,omega1,omega2 (any order, extra columns
 /// ignored); truth columns read when all present; road-condition columns read when all three
 /// are present (rows with an empty wet_class carry no report; wet_class must be an integer in
-/// -1..3, wet_confidence in [0, 1]). Empty fields and "nan" are NaN (missing).
+/// -1..3, wet_confidence in [0, 1]), wet_water_probability when present (in [0, 1] or empty). Empty fields and "nan" are NaN (missing).
 /// Throws InputError naming file, line and column on malformed input (missing column,
 /// non-numeric field, wrong field count, non-increasing t).
 MeasurementLog readLogCsv(const std::string& path);

@@ -112,8 +112,9 @@ struct WetnessModel {
   /// Class laws, posteriors and the water height at band power P_db and speed v.
   struct Decision {
     RoadClass road_class;
-    double confidence;
-    double water_mm;
+    double confidence;         ///< posterior of road_class
+    double water_mm;           ///< water height estimate (0 when dry)
+    double water_probability;  ///< 1 - posterior of dry
   };
   Decision decide(double band_power_db, double speed_mps) const;
   /// @throws InputError naming the file/key for a bad model file.
@@ -128,6 +129,9 @@ struct WetnessEstimate {
   RoadClass road_class = RoadClass::kUnknown;
   double water_mm = 0;    ///< estimated water height (0 when dry or no class)
   double confidence = 0;  ///< posterior of the class, 0 when no class
+  /// posterior of water of any class (damp, wet or ponding) = 1 - posterior of dry, 0 when no
+  /// class
+  double water_probability = 0;
   double speed_mps = 0;
   SignalStatus status = SignalStatus::kOk;
 };
