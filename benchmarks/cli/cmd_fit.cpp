@@ -235,8 +235,31 @@ int runSimplified(const Options& o, const std::string& command) {
   if (o.scenario.empty())
     usage("--scenario", "expected --scenario SCENARIO.yaml with --simplified");
   if (o.out.empty()) usage("--out", "expected the output file (--out SIMPLIFIED.yaml)");
-  if (!o.tir.empty() || !o.data.empty() || !o.params.empty())
-    usage("--simplified", "takes the tyres from the scenario: no --tir, --data or --params");
+  if (!o.tir.empty() || !o.data.empty())
+    usage("--simplified", "takes the tyres from the scenario: no --tir or --data");
+  // --params with --simplified: the coefficients fitted (the others stay the .tir's).
+  id::SimplifiedFitOptions fit_options;
+  if (!o.params.empty()) {
+    fit_options.parameters.clear();
+    for (const std::string& name : o.params) {
+      bool known = false;
+      for (const id::SimplifiedParameter p :
+           {id::SimplifiedParameter::kC, id::SimplifiedParameter::kEDrive,
+            id::SimplifiedParameter::kEBrake, id::SimplifiedParameter::kKx1,
+            id::SimplifiedParameter::kKx2, id::SimplifiedParameter::kKx3}) {
+        if (name == id::toString(p)) fit_options.parameters.push_back(p), known = true;
+      }
+      if (!known)
+        usage(
+            "--params",
+            "with --simplified expected some of c,e_drive,e_brake,kx1,kx2,kx3, got '" + name + "'");
+    }
+    try {
+      fit_options.validate();
+    } catch (const std::invalid_argument& e) {
+      usage("--params", e.what());
+    }
+  }
   if (o.tyres != "same" && o.tyres != "own")
     usage("--tyres",
           "expected same (one simplified MF for both wheels, from the rear tyre) or "
@@ -286,15 +309,15 @@ int runSimplified(const Options& o, const std::string& command) {
   };
   if (o.tyres == "same") {
     const motomu::SimplifiedMf start = motomu::SimplifiedMf::fromTyre(sc.rear_tyre, mo);
-    const id::SimplifiedFitResult r = id::fitSimplifiedMf(start, {front, rear});
+    const id::SimplifiedFitResult r = id::fitSimplifiedMf(start, {front, rear}, fit_options);
     report("both wheels (same_tyres: true)", r);
     out << "same_tyres: true\nsimplified_mf:\n";
     writeSimplified(out, "  ", r.fitted);
   } else {
-    const id::SimplifiedFitResult rf =
-        id::fitSimplifiedMf(motomu::SimplifiedMf::fromTyre(sc.front_tyre, mo), {front});
+    const id::SimplifiedFitResult rf = id::fitSimplifiedMf(
+        motomu::SimplifiedMf::fromTyre(sc.front_tyre, mo), {front}, fit_options);
     const id::SimplifiedFitResult rr =
-        id::fitSimplifiedMf(motomu::SimplifiedMf::fromTyre(sc.rear_tyre, mo), {rear});
+        id::fitSimplifiedMf(motomu::SimplifiedMf::fromTyre(sc.rear_tyre, mo), {rear}, fit_options);
     report("front", rf);
     report("rear", rr);
     out << "same_tyres: false\nfront:\n";
@@ -315,7 +338,10 @@ motomu::cli::CommandRegistrar reg(15, [](CLI::App& app) {
   sub->add_option("--tir", o->tir, "base .tir file (the parameters not fitted)");
   sub->add_option("--data", o->data,
                   "points CSV: Fz,kappa and Fx or mu; optional gamma,Vx,P,weight");
-  sub->add_option("--params", o->params, "parameters to fit, e.g. LMUX,LKX,PKX1")->delimiter(',');
+  sub->add_option("--params", o->params,
+                  "parameters to fit, e.g. LMUX,LKX,PKX1 (--simplified: of "
+                  "c,e_drive,e_brake,kx1,kx2,kx3; default e_drive,e_brake,kx1,kx2,kx3)")
+      ->delimiter(',');
   sub->add_option("--out", o->out, "FITTED.tir (or SIMPLIFIED.yaml with --simplified)");
   sub->add_option("--report", o->report, "FIT.json: values, 95 % intervals, correlation, RMSE");
   sub->add_option("--loss", o->loss, "squared | huber")->capture_default_str();
@@ -348,6 +374,10 @@ motomu::cli::CommandRegistrar reg(15, [](CLI::App& app) {
       std::string c = "motomu fit --simplified --scenario " + o->scenario + " --tyres " + o->tyres +
                       " --law " + o->law + " --stride " + std::to_string(o->stride);
       if (o->excitation_option->count() > 0) c += " --excitation " + std::to_string(o->excitation);
+      if (!o->params.empty()) {
+        c += " --params ";
+        for (std::size_t i = 0; i < o->params.size(); ++i) c += (i ? "," : "") + o->params[i];
+      }
       return runSimplified(*o, c + " --out " + o->out);
     }
     return runFit(*o);

@@ -60,19 +60,27 @@ std::string tempPath(const std::string& name) {
       .string();
 }
 
-fusion::FusedEstimator makeFused(Recorder** rec, int confirm = 2) {
+/// A fused Recorder with options o and the shipped fender classifier; *rec is the inner.
+fusion::FusedEstimator makeFused(Recorder** rec, const fusion::FusionOptions& o) {
   auto inner = std::make_unique<Recorder>();
   *rec = inner.get();
-  fusion::FusionOptions o;
-  o.prior = {1.0, 0.8, 0.6, 0.5};
-  o.min_confidence = 0.9;
-  o.sigma = 0.2;
-  o.confirm_windows = confirm;
-  o.vote_windows = 1;  // the consecutive windows alone (the vote has its own test)
   return fusion::FusedEstimator(std::move(inner), o,
                                 wetness::WetnessModel::fromYamlFile(std::string(MOTOMU_DATA_DIR) +
                                                                     "/data/wetness/fender.yaml"));
 }
+
+/// The options most tests use: priors 1.0 / 0.8 / 0.6 / 0.5, sigma 0.2, no vote.
+fusion::FusionOptions testOptions() {
+  fusion::FusionOptions o;
+  o.prior = {1.0, 0.8, 0.6, 0.5};
+  o.min_confidence = 0.9;
+  o.sigma = 0.2;
+  o.confirm_windows = 2;
+  o.vote_windows = 1;  // the consecutive windows alone (the vote has its own test)
+  return o;
+}
+
+fusion::FusedEstimator makeFused(Recorder** rec) { return makeFused(rec, testOptions()); }
 
 TEST(FusedEstimator, ConfidentConfirmedChangeInformsWithTheClassPrior) {
   Recorder* rec = nullptr;
@@ -187,8 +195,6 @@ TEST(FusedEstimator, HoldRestatesThePriorUntilTheTyresAreExcited) {
 TEST(FusedEstimator, HoldCanBeSwitchedOffAndPerClass) {
   const int dry = static_cast<int>(RoadClass::kDry), wet = static_cast<int>(RoadClass::kWet);
   for (const bool off_by_threshold : {true, false}) {
-    auto inner = std::make_unique<Recorder>();
-    Recorder* rec = inner.get();
     fusion::FusionOptions o;
     o.prior = {1.0, 0.8, 0.6, 0.5};
     if (off_by_threshold) {
@@ -196,9 +202,8 @@ TEST(FusedEstimator, HoldCanBeSwitchedOffAndPerClass) {
     } else {
       o.hold.classes = {true, false, false, false};
     }
-    fusion::FusedEstimator f(std::move(inner), o,
-                             wetness::WetnessModel::fromYamlFile(std::string(MOTOMU_DATA_DIR) +
-                                                                 "/data/wetness/fender.yaml"));
+    Recorder* rec = nullptr;
+    fusion::FusedEstimator f = makeFused(&rec, o);
     f.observe(0.0, wet, 0.99);
     EXPECT_TRUE(f.observe(0.0, wet, 0.99));
     rec->mu = 0.3;
@@ -222,15 +227,12 @@ TEST(FusedEstimator, AChangeThatHardlyMovesThePriorIsNoNews) {
             ponding = static_cast<int>(RoadClass::kPonding),
             damp = static_cast<int>(RoadClass::kDamp);
   for (const double min_change : {0.1, 0.0}) {
-    auto inner = std::make_unique<Recorder>();
-    Recorder* rec = inner.get();
     fusion::FusionOptions o;
     o.prior = {1.0, 0.8, 0.6, 0.57};
     o.min_prior_change = min_change;
     o.vote_windows = 1;
-    fusion::FusedEstimator f(std::move(inner), o,
-                             wetness::WetnessModel::fromYamlFile(std::string(MOTOMU_DATA_DIR) +
-                                                                 "/data/wetness/fender.yaml"));
+    Recorder* rec = nullptr;
+    fusion::FusedEstimator f = makeFused(&rec, o);
     const double g = f.options().hold.gravity;
     f.observe(0.0, wet, 0.99);
     EXPECT_TRUE(f.observe(0.0, wet, 0.99));
@@ -274,13 +276,11 @@ TEST(FusedEstimator, AChangeBetweenWaterClassesNeedsTheMajority) {
   const int dry = static_cast<int>(RoadClass::kDry), damp = static_cast<int>(RoadClass::kDamp),
             wet = static_cast<int>(RoadClass::kWet);
   for (const int vote : {8, 1}) {
-    auto inner = std::make_unique<Recorder>();
     fusion::FusionOptions o;
     o.prior = {1.3, 1.1, 0.85, 0.82};
     o.vote_windows = vote;
-    fusion::FusedEstimator f(std::move(inner), o,
-                             wetness::WetnessModel::fromYamlFile(std::string(MOTOMU_DATA_DIR) +
-                                                                 "/data/wetness/fender.yaml"));
+    Recorder* rec = nullptr;
+    fusion::FusedEstimator f = makeFused(&rec, o);
     double t = 0.0;
     for (int i = 0; i < 8; ++i) f.observe(t += 0.025, dry, 0.99);
     f.observe(t += 0.025, damp, 0.99);

@@ -175,6 +175,25 @@ TEST(FitCli, SimplifiedWritesYamlAndReducesTheMismatch) {
       runCli("fit --simplified --scenario '" + scenario + "' --tyres both --out '" + out + "'");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("--tyres"), std::string::npos) << bad.err;
+
+  // --params: only E fitted, the slip stiffness stays the .tir's (PKX1 of the rear tyre).
+  const std::string anchored = (dir / "anchored.yaml").string();
+  const auto a = runCli("fit --simplified --scenario '" + scenario +
+                        "' --tyres own --params e_drive,e_brake --out '" + anchored + "'");
+  ASSERT_EQ(a.exit_code, 0) << a.all();
+  const std::string ayaml = test_support::readTextFile(anchored);
+  double kx1 = 0;
+  ASSERT_EQ(
+      std::sscanf(ayaml.c_str() + ayaml.find("kx1: ", ayaml.find("\nrear:\n")), "kx1: %lf", &kx1),
+      1)
+      << ayaml;
+  EXPECT_DOUBLE_EQ(kx1, 25.939);
+  EXPECT_NE(ayaml.find("--params e_drive,e_brake"), std::string::npos) << ayaml;
+  const auto unknown = runCli("fit --simplified --scenario '" + scenario +
+                              "' --params e_drive,LMUX --out '" + anchored + "'");
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.err.find("--params"), std::string::npos) << unknown.err;
+  EXPECT_NE(unknown.err.find("LMUX"), std::string::npos) << unknown.err;
 }
 
 TEST(FitCli, MissingOptions) {

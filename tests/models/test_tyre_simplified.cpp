@@ -8,6 +8,8 @@
 #include <cmath>
 #include <string>
 
+#include "derivative_check.hpp"
+#include "motomu/models/autodiff.hpp"
 #include "motomu/models/error.hpp"
 #include "motomu/models/tyre.hpp"
 
@@ -176,6 +178,35 @@ TEST(SimplifiedMf, MismatchToFullMfOfTheDefaultTyres) {
         r.file, toString(r.law), fz, m, 100 * m / (peakFriction(t, fz) * fz), at);
     EXPECT_NEAR(m, r.expected, 0.01) << r.file << " " << toString(r.law) << " " << r.fz_factor;
     EXPECT_GT(m, 1e-3) << "away from the reference load the models differ";
+  }
+}
+
+TEST(SimplifiedMf, AutoDiffDerivativesMatchDifferences) {
+  // The force's AD derivatives (the chain rule through d, B and kappa) against central
+  // differences in (F_z, kappa, mu_max, k), at zero slip, small slip, near the peak in drive
+  // and brake, a locked wheel (kappa = -1), with E != 0 on both sides.
+  SimplifiedMf s = SimplifiedMf::fromTyre(defaultTyre("rear_180_55_ZR17.tir"));
+  s.e_drive = 0.3;
+  s.e_brake = -0.4;
+  using Ad = AdScalar<4>;
+  const auto force = [&](const Eigen::VectorXd& v) {
+    Eigen::VectorXd f(1);
+    f(0) = s.fx(v(0), v(1), v(2), v(3));
+    return f;
+  };
+  for (const double kappa : {0.0, 0.01, -0.01, 0.08, -0.08, 0.3, -1.0}) {
+    for (const double mu : {0.3, 1.2}) {
+      for (const double k : {0.7, 1.3}) {
+        Eigen::VectorXd x(4);
+        x << 1700.0, kappa, mu, k;
+        const Ad f = s.fx(Ad(x(0), 4, 0), Ad(x(1), 4, 1), Ad(x(2), 4, 2), Ad(x(3), 4, 3));
+        EXPECT_DOUBLE_EQ(f.value(), s.fx(x(0), x(1), x(2), x(3)));
+        const Eigen::MatrixXd jac = f.derivatives().transpose();
+        test::expectJacobianMatchesDifferences(jac, force, x,
+                                               "kappa " + std::to_string(kappa) + " mu " +
+                                                   std::to_string(mu) + " k " + std::to_string(k));
+      }
+    }
   }
 }
 

@@ -119,6 +119,34 @@ T simplifiedMfFromB(const Coefficients& s, const T& d, const T& b, const T& kapp
   if (drive) return d * sin(T(s.c * detail::mfAtan(T(bk - s.e_drive * (bk - detail::mfAtan(bk))))));
   return d * sin(T(s.c * detail::mfAtan(T(bk - s.e_brake * (bk - detail::mfAtan(bk))))));
 }
+
+/// The same for Eigen::AutoDiffScalar: the value in double arithmetic (the same operations as
+/// above) and the derivatives by the chain rule through the three scalar inputs,
+///   dF = sin(C a_2) dd + (dF/d(B kappa)) (kappa dB + B dkappa),
+///   dF/d(B kappa) = d C cos(C a_2) / (1 + X^2) (1 - E + E / (1 + (B kappa)^2)),
+///   a_1 = atan(B kappa), X = B kappa - E (B kappa - a_1), a_2 = atan(X),
+/// three vector operations instead of one per arithmetic step (the EKF's hot path). For
+/// coefficient structs with double C and E (a fit differentiating them takes the form above).
+template <
+    class Coefficients, class D,
+    class = std::enable_if_t<std::is_same_v<std::decay_t<decltype(Coefficients::c)>, double> &&
+                             std::is_same_v<std::decay_t<decltype(Coefficients::e_drive)>, double>>>
+Eigen::AutoDiffScalar<typename Eigen::internal::remove_all<D>::type::PlainObject> simplifiedMfFromB(
+    const Coefficients& s, const Eigen::AutoDiffScalar<D>& d, const Eigen::AutoDiffScalar<D>& b,
+    const Eigen::AutoDiffScalar<D>& kappa) {
+  using Plain = typename Eigen::internal::remove_all<D>::type::PlainObject;
+  const double dv = d.value(), bv = b.value(), kv = kappa.value();
+  const double e = kv >= 0.0 ? s.e_drive : s.e_brake;
+  const double bk = bv * kv;
+  const double x = bk - e * (bk - std::atan(bk));
+  const double a2 = std::atan(x);
+  const double sin_ca = std::sin(s.c * a2), cos_ca = std::cos(s.c * a2);
+  const double df_dbk = dv * s.c * cos_ca / (1.0 + x * x) * (1.0 - e + e / (1.0 + bk * bk));
+  Plain der = sin_ca * d.derivatives();
+  der += (df_dbk * kv) * b.derivatives();
+  der += (df_dbk * bv) * kappa.derivatives();
+  return Eigen::AutoDiffScalar<Plain>(dv * sin_ca, der);
+}
 }  // namespace detail
 
 template <class T, class Coefficients>
