@@ -71,7 +71,7 @@ int run(const Options& o) {
   motomu::SimulationResult result = motomu::simulate(scenario);
   if (!o.wetness_model.empty()) {
     // The fender wetness sensor beside the run, classified: wet_class,water_height_mm,
-    // wet_confidence columns (docs/fusion.md).
+    // wet_confidence,wet_water_probability columns (docs/fusion.md).
     if (scenario.surface.empty()) {
       throw motomu::InputError(o.scenario, 0, "road.segments",
                                "--wetness needs a scenario with road segments (water heights)");
