@@ -15,6 +15,7 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -242,17 +243,12 @@ int runSimplified(const Options& o, const std::string& command) {
   if (!o.params.empty()) {
     fit_options.parameters.clear();
     for (const std::string& name : o.params) {
-      bool known = false;
-      for (const id::SimplifiedParameter p :
-           {id::SimplifiedParameter::kC, id::SimplifiedParameter::kEDrive,
-            id::SimplifiedParameter::kEBrake, id::SimplifiedParameter::kKx1,
-            id::SimplifiedParameter::kKx2, id::SimplifiedParameter::kKx3}) {
-        if (name == id::toString(p)) fit_options.parameters.push_back(p), known = true;
-      }
-      if (!known)
+      const std::optional<id::SimplifiedParameter> p = id::simplifiedParameterFromString(name);
+      if (!p)
         usage(
             "--params",
             "with --simplified expected some of c,e_drive,e_brake,kx1,kx2,kx3, got '" + name + "'");
+      fit_options.parameters.push_back(*p);
     }
     try {
       fit_options.validate();

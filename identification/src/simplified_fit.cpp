@@ -30,6 +30,15 @@ const char* toString(SimplifiedParameter p) {
   return "?";
 }
 
+std::optional<SimplifiedParameter> simplifiedParameterFromString(std::string_view name) {
+  for (const SimplifiedParameter p :
+       {SimplifiedParameter::kC, SimplifiedParameter::kEDrive, SimplifiedParameter::kEBrake,
+        SimplifiedParameter::kKx1, SimplifiedParameter::kKx2, SimplifiedParameter::kKx3}) {
+    if (name == toString(p)) return p;
+  }
+  return std::nullopt;
+}
+
 void SimplifiedFitOptions::validate() const {
   if (parameters.empty())
     throw std::invalid_argument("simplified fit: expected at least one parameter");

@@ -136,6 +136,16 @@ TEST(SurfaceRoad, BadKeysNameFileLineAndKey) {
 namespace motomu {
 namespace {
 
+/// The InputError message of reading the log at path ("" if it reads).
+std::string readError(const std::string& path) {
+  try {
+    readLogCsv(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
 TEST(LogConditions, RoundTripOptionalAndChecked) {
   MeasurementLog log;
   for (int k = 0; k < 5; ++k) log.samples.push_back({1e-3 * k, 0, 10, 0.1, 60, 61});
@@ -158,12 +168,9 @@ TEST(LogConditions, RoundTripOptionalAndChecked) {
   std::ofstream(path)
       << "t,T1,T2,ax,omega1,omega2,wet_class,water_height_mm,wet_confidence,wet_water_probability\n"
          "0,0,0,0,1,1,3,1.2,0.7,1.2\n";
-  try {
-    readLogCsv(path);
-    ADD_FAILURE() << "wet_water_probability 1.2 accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("wet_water_probability"), std::string::npos) << e.what();
-  }
+  const std::string water_error = readError(path);
+  EXPECT_NE(water_error.find("wet_water_probability"), std::string::npos)
+      << "wet_water_probability 1.2: " << water_error;
   // Without the columns: no conditions.
   log.conditions.clear();
   writeLogCsv(log, path);
@@ -171,13 +178,9 @@ TEST(LogConditions, RoundTripOptionalAndChecked) {
   // Bad class and confidence name the column; rows out of order are refused on writing.
   std::ofstream(path) << "t,T1,T2,ax,omega1,omega2,wet_class,water_height_mm,wet_confidence\n"
                          "0,0,0,0,1,1,,,\n0.001,0,0,0,1,1,7,0,0.9\n";
-  try {
-    readLogCsv(path);
-    ADD_FAILURE() << "wet_class 7 accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("wet_class"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find(":3"), std::string::npos) << e.what();
-  }
+  const std::string class_error = readError(path);
+  EXPECT_NE(class_error.find("wet_class"), std::string::npos) << "wet_class 7: " << class_error;
+  EXPECT_NE(class_error.find(":3"), std::string::npos) << "wet_class 7: " << class_error;
   std::ofstream(path) << "t,T1,T2,ax,omega1,omega2,wet_class,water_height_mm,wet_confidence\n"
                          "0,0,0,0,1,1,1,0.05,1.5\n";
   EXPECT_THROW(readLogCsv(path), InputError);

@@ -11,7 +11,9 @@
 /// (friction-coefficient units, so light and heavy loads count alike) by Levenberg-Marquardt on
 /// the exact AD Jacobian, within 1 < C < 2, E <= 1 and the bounds of SimplifiedFitOptions.
 
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "motomu/identification/least_squares.hpp"
@@ -38,6 +40,8 @@ struct SimplifiedFitSet {
 /// The fitted shape coefficients of SimplifiedMf.
 enum class SimplifiedParameter { kC, kEDrive, kEBrake, kKx1, kKx2, kKx3 };
 const char* toString(SimplifiedParameter p);  ///< "c", "e_drive", "e_brake", "kx1", "kx2", "kx3"
+/// The parameter named `name` (as toString writes it), or nullopt for another name.
+std::optional<SimplifiedParameter> simplifiedParameterFromString(std::string_view name);
 
 struct SimplifiedFitOptions {
   /// Fitted coefficients (kx2, kx3 are ignored for the proportional law and kx3 for the linear

@@ -3,7 +3,8 @@
 /// Measurement logs: what `motomu simulate` writes and `motomu estimate` replays.
 /// CSV columns: t,T1,T2,ax,omega1,omega2 (what an estimator may see), then optional truth
 /// columns vx,omega1_true,omega2_true,mu_max,lambda_mux,kappa1,kappa2,Fx1,Fx2,Fz1,Fz2,mu1,mu2,
-/// then optional road-condition columns wet_class,water_height_mm,wet_confidence[,wet_water_probability].
+/// then optional road-condition columns wet_class,water_height_mm,wet_confidence and
+/// wet_water_probability.
 
 #include <limits>
 #include <optional>
@@ -51,7 +52,8 @@ void writeLogCsv(const MeasurementLog& log, const std::string& path);
 /// Reads a log CSV. Required columns t,T1,T2,ax,omega1,omega2 (any order, extra columns
 /// ignored); truth columns read when all present; road-condition columns read when all three
 /// are present (rows with an empty wet_class carry no report; wet_class must be an integer in
-/// -1..3, wet_confidence in [0, 1]), wet_water_probability when present (in [0, 1] or empty). Empty fields and "nan" are NaN (missing).
+/// -1..3, wet_confidence in [0, 1]), wet_water_probability when present (in [0, 1] or
+/// empty). Empty fields and "nan" are NaN (missing).
 /// Throws InputError naming file, line and column on malformed input (missing column,
 /// non-numeric field, wrong field count, non-increasing t).
 MeasurementLog readLogCsv(const std::string& path);
