@@ -7,8 +7,8 @@
 /// confidence >= min_confidence, or, while the condition is not a water class, when its class
 /// is a water class and its water posterior (1 - P(dry)) >= min_confidence. When
 /// `confirm_windows` consecutive counting windows agree on a class c different from the
-/// current condition, the condition becomes c and the inner
-/// estimator is informed at the last window's time:
+/// current condition, the condition becomes c and the inner estimator is informed at the last
+/// window's time:
 ///   inner.inform(t, prior[c], sigma)
 /// (mu_max ~ N(prior[c], sigma^2), its old belief replaced), after which the effect-based
 /// estimator refines mu_max whenever the tyres are excited. A counting window of the current
