@@ -412,7 +412,8 @@ PYBIND11_MODULE(motomu, m) {
         "data_path('benchmarks/scenarios/paper_sawtooth.yaml').");
   m.def(
       "estimator_types", [] { return motomu::harness::estimatorRegistry().types(); },
-      "The registered estimator types (ekf-paper, ekf, mhe).");
+      "The registered estimator types (ekf-paper, ekf, mhe, full-information, aligned, "
+      "fused).");
 
   // ---------------------------------------------------------------------------------- Tyre
   py::class_<motomu::MfTyre>(m, "Tyre",
@@ -626,7 +627,9 @@ PYBIND11_MODULE(motomu, m) {
                " status=" + motomu::toString(e.status) + ">";
       });
 
-  py::class_<PyEstimator>(m, "Estimator", "A friction-potential estimator (ekf-paper, ekf, mhe).")
+  py::class_<PyEstimator>(m, "Estimator",
+                          "A friction-potential estimator of any registered type (ekf-paper, "
+                          "ekf, mhe, full-information, aligned, fused).")
       .def_static(
           "from_config",
           [](const py::object& path) { return PyEstimator::fromConfig(fsPath(path)); },

@@ -89,7 +89,8 @@ class Estimator {
  public:
   virtual ~Estimator() = default;
   virtual Estimate update(const Sample& sample) = 0;
-  /// The registered type ("ekf-paper", "ekf", "mhe"). A config's display name (`name:`) is
+  /// The registered type ("ekf-paper", "ekf", "mhe", "full-information", "aligned", "fused";
+  /// EstimatorRegistry::types() lists them). A config's display name (`name:`) is
   /// the caller's (suites, `motomu estimate`); it does not change the estimator.
   virtual std::string_view name() const = 0;
   /// External information about the friction potential at time `t` (s), e.g. the prior of a

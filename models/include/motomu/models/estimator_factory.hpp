@@ -1,8 +1,9 @@
 #pragma once
 /// @file estimator_factory.hpp
-/// Builds estimators by `type:` from a config node. Components register their types (ekf
-/// registers "ekf-paper" and "ekf", mhe registers "mhe"); the harness assembles the registry,
-/// so lower layers never include upper ones.
+/// Builds estimators by `type:` from a config node. Components register their types: ekf
+/// registers "ekf-paper" and "ekf", mhe "mhe" and "full-information" (offline), the wrappers
+/// "aligned" (models) and "fused" (fusion), each built around an inner estimator config. The
+/// harness assembles the registry, so lower layers never include upper ones.
 ///
 /// Estimator config file format:
 ///   type: ekf-paper          # required

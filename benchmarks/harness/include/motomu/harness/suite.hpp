@@ -20,7 +20,7 @@ namespace motomu::harness {
 /// (`{use: NAME, name, model, options}`), or an inline config mapping.
 struct EstimatorSpec {
   std::string name;    ///< display name, unique within the suite
-  std::string type;    ///< estimator type (ekf-paper, ekf, mhe, ...)
+  std::string type;    ///< estimator type (ekf-paper, ekf, mhe, full-information, aligned, fused)
   YAML::Node config;   ///< the whole estimator config (type/name/model/options)
   std::string file;    ///< the file the config is in (relative paths resolve against it)
   std::string prefix;  ///< key path of the config inside `file` ("" for a whole file)
