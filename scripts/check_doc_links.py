@@ -57,7 +57,8 @@ def headings(path, cache={}):
 
 def clean_title(title):
     """A heading as it is cited: without Markdown backticks and emphasis."""
-    return title.replace("`", "").replace("*", "").strip()
+    title = title.replace("`", "").replace("*", "").strip()
+    return re.sub(r"^\d+\.\s+", "", title)  # "2. Bikes (...)" is cited as "Bikes"
 
 
 def check_file(md, root, check_paths):
