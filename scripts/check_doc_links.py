@@ -24,7 +24,7 @@ import sys
 
 LINK = re.compile(r"\[([^\]]*)\]\(([^)\s]+)\)")
 DOC = re.compile(r"(?<![\w/.-])((?:\.\./shared/)?(?:docs/(?:results/)?[\w.-]+\.md|README\.md|ARCHITECTURE\.md))")
-SECTION = re.compile(r"((?:docs/(?:results/)?)?[\w.-]+\.md)(?:,\s*|\s*\(|\s*§\s*)\"([^\"]+)\"")
+SECTION = re.compile(r"((?:docs/(?:results/)?)?[\w.-]+\.md)\)?(?:,\s*|\s*\(|\s*§\s*)\"([^\"]+)\"")
 BACKTICK = re.compile(r"`([^`\s]+)`")
 CODE_FENCE = re.compile(r"^\s*(```|~~~)")
 
