@@ -11,6 +11,7 @@ Checked, in every Markdown file given (default: README.md and docs/**/*.md):
   outside the repository, is accepted as such);
 - a section cited as `docs/NAME.md, "Title"` or `docs/NAME.md ("Title")`: the document has a
   heading or a bold paragraph lead (`**Title.** ...`) that starts with Title;
+- without FILE arguments: every docs/**/*.md is linked from docs/index.md;
 - with --paths also every backticked repository path (`benchmarks/estimators/ekf.yaml`,
   `ekf/src/`): it exists. Paths with placeholders (capitals such as NAME, `*`, `{`, `<`) and
   paths under build/ or results/ are skipped.
@@ -123,6 +124,13 @@ def main():
     problems = []
     for md in files:
         problems += check_file(md, root, args.paths)
+    index = root / "docs" / "index.md"
+    if index.exists() and not args.files:
+        listed = {(index.parent / target.partition("#")[0]).resolve()
+                  for _, target in LINK.findall(index.read_text(encoding="utf-8"))}
+        for md in sorted((root / "docs").rglob("*.md")):
+            if md != index and md.resolve() not in listed:
+                problems.append(f"docs/index.md: {md.relative_to(root)} is not listed")
     for p in problems:
         print(p)
     print(f"{len(files)} files checked, {len(problems)} broken references", file=sys.stderr)
