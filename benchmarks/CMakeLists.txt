@@ -7,6 +7,9 @@ target_include_directories(motomu_harness
 # The harness is the config layer: its headers take YAML nodes (suite, tuning) and JSON results.
 target_link_libraries(motomu_harness PUBLIC motomu::models motomu::ekf motomu::mhe motomu::fusion
                                      motomu::config nlohmann_json::nlohmann_json PRIVATE fmt::fmt)
+# The identification (the simplified MF fitted at construction, installed in the registry) is
+# private too: the estimator libraries never link it.
+target_link_libraries(motomu_harness PRIVATE motomu::identification)
 # NLopt (the tuner's search) stays private: no harness header includes it.
 pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt_cxx)
 target_link_libraries(motomu_harness PRIVATE PkgConfig::NLOPT)

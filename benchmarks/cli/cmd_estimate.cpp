@@ -1,7 +1,8 @@
 /// @file cmd_estimate.cpp
-/// `motomu estimate --log LOG.csv (--estimator NAME | --config FILE) --out EST.csv`: replays a
-/// measurement log (columns t,T1,T2,ax,omega1,omega2; truth and extra columns ignored) through
-/// one estimator and writes one row per sample:
+/// `motomu estimate --log LOG.csv [--estimator NAME | --config FILE] [--bike BIKE.yaml]
+/// [--front-tyre F.tir] [--rear-tyre R.tir] --out EST.csv`: replays a measurement log (columns
+/// t,T1,T2,ax,omega1,omega2; truth and extra columns ignored) through one estimator and writes
+/// one row per sample:
 ///   t,mu_max,mu_sigma,vx,omega1,omega2,status,update_us
 /// and, for an estimator that estimates the slip stiffness scale(s) (slip_stiffness: {mode:
 /// estimate}), the trailing columns k,k_sigma,k_learned (one scale for both tyres) or
@@ -9,12 +10,18 @@
 /// the option learned_sigma).
 /// (%.17g, status a short word: ok, gated, hold, missing, failed, timeout; update_us the wall
 /// time of that update in microseconds). `--estimator NAME` loads
-/// benchmarks/estimators/NAME.yaml. Prints a short summary: samples, final mu_max, status
-/// counts, update time mean/p99/max and the real-time factor.
+/// benchmarks/estimators/NAME.yaml; without --estimator and --config the shipped default
+/// (harness::kDefaultEstimator). `--bike`, `--front-tyre`, `--rear-tyre` replace the bike and
+/// tyre files of the config's model (each alone too: a tyre without --bike is the config's
+/// bike on that tyre; a simplified_mf_file model is then fitted at construction,
+/// docs/identification.md). Before the replay it prints the model(s) the estimator uses (bike,
+/// tyres, simplified MF) to stderr, one `motomu estimate: model: ...` line each. Prints a short
+/// summary: samples, final mu_max, status counts, update time mean/p99/max and the real-time
+/// factor.
 /// `--format DESCRIPTION.yaml` reads a logger CSV as the description says (docs/log_import.md)
 /// instead of the canonical columns.
-/// Exit codes: 0 ok, 2 bad input (missing column, bad config: the message names file, line and
-/// key).
+/// Exit codes: 0 ok, 2 bad input (missing column, bad config, a missing or bad bike or tyre
+/// file: the message names file, line and key).
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
@@ -44,6 +51,7 @@ struct Options {
   std::string config;
   std::string out;
   std::string format;
+  std::string bike, front_tyre, rear_tyre;
   bool quiet = false;
 };
 
@@ -61,9 +69,29 @@ bool sameFile(const std::string& a, const std::string& b) {
   return fs::weakly_canonical(a, ec) == fs::weakly_canonical(b, ec);
 }
 
+/// The config file: --config, --estimator NAME's, or the shipped default's.
+std::string configPath(const Options& o) {
+  if (!o.config.empty()) return o.config;
+  if (!o.estimator.empty()) return motomu::harness::estimatorConfigPath(o.estimator);
+  return motomu::harness::defaultEstimatorConfigPath();
+}
+
+/// A --bike / --front-tyre / --rear-tyre file that cannot be read: an InputError naming it.
+void checkModelFile(const std::string& path, const char* option, const char* what) {
+  if (path.empty()) return;
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(path, ec)) return;
+  throw motomu::InputError(
+      path, 0, option,
+      std::string("cannot read the ") + what + " file (" +
+          (std::filesystem::exists(path, ec) ? "not a regular file" : "no such file") + ")");
+}
+
 int run(const Options& o) {
-  const std::string config_path =
-      o.config.empty() ? motomu::harness::estimatorConfigPath(o.estimator) : o.config;
+  checkModelFile(o.bike, "--bike", "bike");
+  checkModelFile(o.front_tyre, "--front-tyre", "front tyre");
+  checkModelFile(o.rear_tyre, "--rear-tyre", "rear tyre");
+  const std::string config_path = configPath(o);
   for (const auto& [input, option] :
        {std::pair{o.log, "--log"}, std::pair{config_path, "config"}}) {
     if (sameFile(o.out, input)) {
@@ -79,8 +107,18 @@ int run(const Options& o) {
       o.format.empty() ? motomu::readLogCsv(o.log)
                        : motomu::importLog(o.log, motomu::LogFormat::fromYamlFile(o.format));
   const YAML::Node config = motomu::loadYamlFile(config_path);
+  motomu::BuildContext context;
+  context.replace = {o.bike, o.front_tyre, o.rear_tyre};
+  std::vector<std::string> models;  // each distinct model once (a composite may build several)
+  context.on_model = [&models](const motomu::EstimatorModel& m) {
+    const std::string d = m.describe();
+    if (std::find(models.begin(), models.end(), d) == models.end()) models.push_back(d);
+  };
   auto estimator =
-      motomu::harness::estimatorRegistry().build(motomu::ConfigMap(config, config_path));
+      motomu::harness::estimatorRegistry().build(motomu::ConfigMap(config, config_path), context);
+  if (!o.quiet) {
+    for (const std::string& m : models) std::cerr << "motomu estimate: model: " << m << "\n";
+  }
   const std::string display_name =
       config["name"] ? config["name"].as<std::string>() : std::string(estimator->name());
 
@@ -228,21 +266,23 @@ motomu::cli::CommandRegistrar reg(30, [](CLI::App& app) {
   sub->add_option("--log,-l", opts->log, "measurement log CSV (t,T1,T2,ax,omega1,omega2)")
       ->required();
   auto* name = sub->add_option("--estimator,-e", opts->estimator,
-                               "shipped estimator by name (benchmarks/estimators/NAME.yaml)");
+                               std::string("shipped estimator by name (benchmarks/estimators/"
+                                           "NAME.yaml; default ") +
+                                   motomu::harness::kDefaultEstimator + ")");
   auto* config = sub->add_option("--config,-c", opts->config, "estimator config YAML file");
   name->excludes(config);
   config->excludes(name);
   sub->add_option("--out,-o", opts->out, "estimates CSV to write")->required();
   sub->add_option("--format,-f", opts->format,
                   "log description YAML: read --log as a logger CSV (docs/log_import.md)");
-  sub->add_flag("--quiet,-q", opts->quiet, "no summary");
-  return std::function<int()>([opts, name, config] {
-    if (name->count() == 0 && config->count() == 0) {
-      throw motomu::InputError("command line", 0, "--estimator",
-                               "one of --estimator NAME or --config FILE is required");
-    }
-    return run(*opts);
-  });
+  sub->add_option("--bike", opts->bike,
+                  "bike YAML the estimator models (replaces the config's model.bike)");
+  sub->add_option("--front-tyre", opts->front_tyre,
+                  "front tyre .tir the estimator models (replaces the config's front_tyre)");
+  sub->add_option("--rear-tyre", opts->rear_tyre,
+                  "rear tyre .tir the estimator models (replaces the config's rear_tyre)");
+  sub->add_flag("--quiet,-q", opts->quiet, "no model line, no summary");
+  return std::function<int()>([opts] { return run(*opts); });
 });
 
 }  // namespace

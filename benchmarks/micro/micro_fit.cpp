@@ -7,7 +7,10 @@
 #include <random>
 #include <string>
 
+#include "motomu/harness/registry.hpp"
+#include "motomu/identification/bike_simplified_fit.hpp"
 #include "motomu/identification/mf_fit.hpp"
+#include "motomu/models/config.hpp"
 #include "motomu/models/estimator_factory.hpp"
 
 namespace {
@@ -92,6 +95,66 @@ void BM_Residuals500Points6ParamsJacobian(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Residuals500Points6ParamsJacobian)->Unit(benchmark::kMicrosecond);
+
+SimplifiedMfFitRequest sportTourer() {
+  SimplifiedMfFitRequest r;
+  r.bike = BikeParameters::fromYamlFile(dataPath("data/bikes/sport_tourer.yaml"));
+  r.front = MfTyre::fromFile(dataPath("data/tyres/front_120_70_ZR17.tir"));
+  r.rear = baseTyre();
+  r.same_tyres = false;
+  return r;
+}
+
+void BM_SimplifiedFitGridPoints(benchmark::State& state) {
+  const SimplifiedMfFitRequest r = sportTourer();
+  for (auto _ : state) {
+    const auto front = bikeSlipPoints(r.bike, r.front, r.rear, 1);
+    const auto rear = bikeSlipPoints(r.bike, r.front, r.rear, 2);
+    benchmark::DoNotOptimize(front.data());
+    benchmark::DoNotOptimize(rear.data());
+  }
+}
+BENCHMARK(BM_SimplifiedFitGridPoints)->Unit(benchmark::kMillisecond);
+
+void BM_SimplifiedFitForBikeOwnTyres(benchmark::State& state) {
+  const SimplifiedMfFitRequest r = sportTourer();
+  for (auto _ : state) {
+    const BikeSimplifiedFit fit = fitSimplifiedMfForBike(r);
+    benchmark::DoNotOptimize(fit.outcome.front.kx1);
+  }
+}
+BENCHMARK(BM_SimplifiedFitForBikeOwnTyres)->Unit(benchmark::kMillisecond);
+
+void BM_SimplifiedFitCacheHit(benchmark::State& state) {
+  const SimplifiedMfFitRequest r = sportTourer();
+  const SimplifiedMfFitter fitter = cachedSimplifiedMfFitter();
+  fitter(r);
+  for (auto _ : state) {
+    const SimplifiedMfFitOutcome o = fitter(r);
+    benchmark::DoNotOptimize(o.front.kx1);
+  }
+}
+BENCHMARK(BM_SimplifiedFitCacheHit)->Unit(benchmark::kMillisecond);
+
+/// `mhe` with `simplified_mf: fit` built through the harness registry (cache warm after the
+/// first build) against the same config with the shipped fitted file.
+void buildMhe(benchmark::State& state, const char* model) {
+  const std::string path = dataPath("benchmarks/estimators/mhe.yaml");
+  YAML::Node config = YAML::Clone(loadYamlFile(path));
+  config["model"] = YAML::Load(model);
+  for (auto _ : state) {
+    auto e = harness::estimatorRegistry().build(ConfigMap(config, path));
+    benchmark::DoNotOptimize(e.get());
+  }
+}
+void BM_BuildMheSimplifiedMfFit(benchmark::State& state) {
+  buildMhe(state, "{simplified_mf: fit, same_tyres: false}");
+}
+BENCHMARK(BM_BuildMheSimplifiedMfFit)->Unit(benchmark::kMillisecond);
+void BM_BuildMheSimplifiedMfFile(benchmark::State& state) {
+  buildMhe(state, "{simplified_mf_file: ../../data/tyres/simplified_sport_tourer.yaml}");
+}
+BENCHMARK(BM_BuildMheSimplifiedMfFile)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -9,6 +9,7 @@
 #include <unsupported/Eigen/AutoDiff>
 
 #include "motomu/models/error.hpp"
+#include "motomu/models/simulation.hpp"
 
 namespace motomu::identification {
 

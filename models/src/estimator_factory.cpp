@@ -65,16 +65,62 @@ bool readSimplifiedMfFile(const std::string& path, EstimatorModel* model) {
 }
 }  // namespace
 
+const char* toString(SimplifiedMfSource source) {
+  switch (source) {
+    case SimplifiedMfSource::kRule:
+      return "rule";
+    case SimplifiedMfSource::kFile:
+      return "file";
+    case SimplifiedMfSource::kFit:
+      return "fit";
+  }
+  return "?";
+}
+
 EstimatorModel EstimatorModel::defaults() {
   return fromConfig(ConfigMap(YAML::Node(), "<defaults>"));
 }
 
 EstimatorModel EstimatorModel::fromConfig(const ConfigMap& map, const std::string& default_bike) {
+  return fromConfig(map, default_bike, ModelFiles{}, SimplifiedMfFitter{});
+}
+
+namespace {
+/// A replacing file (ModelFiles) that is not a readable file: an InputError naming it.
+void checkReplacement(const std::string& path, const char* what) {
+  if (path.empty() || std::filesystem::is_regular_file(path)) return;
+  throw InputError(
+      path, 0, "",
+      std::string("cannot read the ") + what + " file" +
+          (std::filesystem::exists(path) ? " (not a regular file)" : " (no such file)"));
+}
+}  // namespace
+
+EstimatorModel EstimatorModel::fromConfig(const ConfigMap& map, const std::string& default_bike,
+                                          const ModelFiles& replace,
+                                          const SimplifiedMfFitter& fitter) {
+  checkReplacement(replace.bike, "bike");
+  checkReplacement(replace.front_tyre, "front tyre");
+  checkReplacement(replace.rear_tyre, "rear tyre");
   EstimatorModel model;
-  const std::string bike_path = map.path(
+  const std::string config_bike = map.path(
       "bike", default_bike.empty() ? dataPath("data/bikes/sport_tourer.yaml") : default_bike);
-  model.bike = BikeParameters::fromYamlFile(bike_path);
+  model.bike_file = replace.bike.empty() ? config_bike : replace.bike;
   model.v_min = map.number("v_min", 1.0, 0.01, 10.0);
+  // `simplified_mf` is a mapping (options of the rule) or the word `fit`.
+  bool fit = false;
+  if (map.has("simplified_mf") && !map.node("simplified_mf").IsMap()) {
+    const YAML::Node n = map.node("simplified_mf");
+    if (!n.IsScalar() || n.Scalar() != "fit") {
+      map.fail("simplified_mf",
+               "expected a mapping {stiffness_law, sign_dependent_curvature, reference_load} or "
+               "'fit' (fitted to the full MF at construction)");
+    }
+    fit = true;
+  }
+  const std::string default_front = dataPath("data/tyres/front_120_70_ZR17.tir");
+  const std::string default_rear = dataPath("data/tyres/rear_180_55_ZR17.tir");
+  SimplifiedMfOptions options;
   if (map.has("simplified_mf_file")) {
     // Fitted tyres replace the rule from the .tir files (and say whether both are the same).
     for (const char* key : {"front_tyre", "rear_tyre", "simplified_mf"}) {
@@ -93,29 +139,91 @@ EstimatorModel EstimatorModel::fromConfig(const ConfigMap& map, const std::strin
     if (same_given && same != file_same) {
       map.fail("same_tyres", "contradicts same_tyres of '" + path + "'");
     }
+    model.same_tyres = file_same;
+    if (replace.empty()) {
+      model.bike = BikeParameters::fromYamlFile(model.bike_file);
+      model.simplified_source = SimplifiedMfSource::kFile;
+      model.simplified_mf_file = path;
+      return model;
+    }
+    // The file was fitted for the config's bike and tyres: another bike or tyre is fitted
+    // the same way at construction (the file's same_tyres and stiffness law kept).
+    fit = true;
+    model.fit_replaced_file = true;
+    options.stiffness_law = model.rear.stiffness_law;
+    model.front_tyre_file = replace.front_tyre.empty() ? default_front : replace.front_tyre;
+    model.rear_tyre_file = replace.rear_tyre.empty() ? default_rear : replace.rear_tyre;
+  } else {
+    const std::string front = map.path("front_tyre", default_front);
+    const std::string rear = map.path("rear_tyre", default_rear);
+    model.front_tyre_file = replace.front_tyre.empty() ? front : replace.front_tyre;
+    model.rear_tyre_file = replace.rear_tyre.empty() ? rear : replace.rear_tyre;
+    model.same_tyres = map.boolean("same_tyres", true);
+    if (!fit) {
+      const ConfigMap mf = map.map("simplified_mf");
+      options.stiffness_law = readLaw(mf);
+      options.sign_dependent_curvature = mf.boolean("sign_dependent_curvature", true);
+      options.reference_load = mf.number("reference_load", 0.0, 0.0, 1e5);
+      mf.finish();
+    }
+    map.finish();
+  }
+  if (fit && !fitter) {
+    map.fail(map.has("simplified_mf") ? "simplified_mf" : "simplified_mf_file",
+             "fitting the simplified MF at construction needs the identification's fit: build "
+             "through motomu::harness::estimatorRegistry() (motomu CLI, Python) or install one "
+             "with EstimatorRegistry::setSimplifiedMfFitter");
+  }
+  model.bike = BikeParameters::fromYamlFile(model.bike_file);
+  const MfTyre rear = loadTyre(map, "rear_tyre", model.rear_tyre_file);
+  // With the rule and same_tyres the front file is not read (the rear MF is on both wheels).
+  const bool front_needed = fit || !model.same_tyres;
+  const MfTyre front = front_needed ? loadTyre(map, "front_tyre", model.front_tyre_file) : rear;
+  if (fit) {
+    SimplifiedMfFitRequest request;
+    request.bike = model.bike;
+    request.front = front;
+    request.rear = rear;
+    request.same_tyres = model.same_tyres;
+    request.stiffness_law = options.stiffness_law;
+    SimplifiedMfFitOutcome outcome = fitter(request);
+    model.front = outcome.front;
+    model.rear = outcome.rear;
+    model.fit_summary = std::move(outcome.summary);
+    model.simplified_source = SimplifiedMfSource::kFit;
     return model;
   }
-  const std::string front_path =
-      map.path("front_tyre", dataPath("data/tyres/front_120_70_ZR17.tir"));
-  const std::string rear_path = map.path("rear_tyre", dataPath("data/tyres/rear_180_55_ZR17.tir"));
-  const bool same_tyres = map.boolean("same_tyres", true);
-  SimplifiedMfOptions options;
-  const ConfigMap mf = map.map("simplified_mf");
-  options.stiffness_law = readLaw(mf);
-  options.sign_dependent_curvature = mf.boolean("sign_dependent_curvature", true);
-  options.reference_load = mf.number("reference_load", 0.0, 0.0, 1e5);
-  mf.finish();
-  map.finish();
-
-  const MfTyre rear = loadTyre(map, "rear_tyre", rear_path);
   model.rear = SimplifiedMf::fromTyre(rear, options);
-  if (same_tyres) {
+  if (model.same_tyres) {
     // The paper presumes equal front and rear characteristics: one mu_max for both tyres.
     model.front = model.rear;
   } else {
-    model.front = SimplifiedMf::fromTyre(loadTyre(map, "front_tyre", front_path), options);
+    model.front = SimplifiedMf::fromTyre(front, options);
   }
   return model;
+}
+
+std::string EstimatorModel::describe() const {
+  std::string out = "bike " + bike.name + " (" + bike_file + "); ";
+  switch (simplified_source) {
+    case SimplifiedMfSource::kFile:
+      out += "tyres: simplified MF file " + simplified_mf_file;
+      break;
+    case SimplifiedMfSource::kRule:
+      out += same_tyres ? "tyres: rear " + rear_tyre_file + " on both wheels (same_tyres)"
+                        : "tyres: front " + front_tyre_file + ", rear " + rear_tyre_file;
+      out += "; simplified MF by the .tir rule";
+      break;
+    case SimplifiedMfSource::kFit:
+      out += "tyres: front " + front_tyre_file + ", rear " + rear_tyre_file;
+      out += same_tyres ? "; one simplified MF for both wheels" : "; simplified MF per tyre";
+      out += fit_replaced_file ? " fitted at construction (instead of the config's "
+                                 "simplified_mf_file, fitted for other files)"
+                               : " fitted at construction";
+      if (!fit_summary.empty()) out += " (" + fit_summary + ")";
+      break;
+  }
+  return out;
 }
 
 void EstimatorRegistry::add(const std::string& type, Builder builder,
@@ -177,7 +285,9 @@ std::unique_ptr<Estimator> EstimatorRegistry::build(const ConfigMap& config,
     config.fail("type", "unknown estimator type '" + type + "' (known: " + known + ")");
   }
   config.string("name", type);
-  const EstimatorModel model = EstimatorModel::fromConfig(config.map("model"), context.bike_file);
+  const EstimatorModel model =
+      EstimatorModel::fromConfig(config.map("model"), context.bike_file, context.replace, fitter_);
+  if (context.on_model) context.on_model(model);
   const ConfigMap options = config.map("options");
   config.finish();
   auto estimator = it->second(model, options);
@@ -185,8 +295,9 @@ std::unique_ptr<Estimator> EstimatorRegistry::build(const ConfigMap& config,
   return estimator;
 }
 
-std::unique_ptr<Estimator> EstimatorRegistry::buildFromFile(const std::string& path) const {
-  return build(ConfigMap(loadYamlFile(path), path));
+std::unique_ptr<Estimator> EstimatorRegistry::buildFromFile(const std::string& path,
+                                                            const BuildContext& context) const {
+  return build(ConfigMap(loadYamlFile(path), path), context);
 }
 
 /// The inner estimator's config node: a name, a .yaml path or an inline mapping.

@@ -140,11 +140,8 @@ Plant::Plant(const BikeParameters& bike, const MfTyre& front, const MfTyre& rear
   bike_.validate();
   options_.validate();
   // The reference mu_max uses the tyres at lambda = 1 whatever LMUX their files carry.
-  MfTyre f1 = front_, r1 = rear_;
-  f1.setScaling("LMUX", 1.0);
-  r1.setScaling("LMUX", 1.0);
   const WheelLoads<double> w = staticLoads();
-  mu_reference_ = 0.5 * (peakFriction(f1, w.front) + peakFriction(r1, w.rear));
+  mu_reference_ = referenceFriction(front_, rear_, w.front, w.rear);
   rolling_force_ = bike_.rolling_resistance * bike_.mass * bike_.gravity;
   reset(0.0);
 }

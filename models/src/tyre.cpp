@@ -36,6 +36,14 @@ double peakFriction(const MfTyre& tyre, double fz, double gamma) {
   return pureLongitudinalForce<double>(tyre, fz, 0.0, gamma, 1.0, 0.0).mux;
 }
 
+double referenceFriction(const MfTyre& front, const MfTyre& rear, double static_load_front,
+                         double static_load_rear) {
+  MfTyre f1 = front, r1 = rear;
+  f1.setScaling("LMUX", 1.0);
+  r1.setScaling("LMUX", 1.0);
+  return 0.5 * (peakFriction(f1, static_load_front) + peakFriction(r1, static_load_rear));
+}
+
 std::string MfTyre::firstNonFiniteOutput() const {
   const double fz0 = lfzo * fnomin;
   if (!std::isfinite(fz0) || !(fz0 > 0)) return "F'_z0 = LFZO FNOMIN is not a positive number";

@@ -171,17 +171,56 @@ struct PyEstimator {
   std::unique_ptr<motomu::Estimator> estimator;
   std::string display_name;
   std::string config_path;
+  std::vector<motomu::EstimatorModel> models;  ///< every model built, each distinct one once
 
-  static PyEstimator fromConfig(const std::string& path) {
+  /// Builds `path`; `replace` as `motomu estimate --bike/--front-tyre/--rear-tyre`.
+  static PyEstimator fromConfig(const std::string& path, const motomu::ModelFiles& replace = {}) {
     const YAML::Node config = motomu::loadYamlFile(path);
     PyEstimator e;
-    e.estimator = motomu::harness::estimatorRegistry().build(motomu::ConfigMap(config, path));
+    motomu::BuildContext context;
+    context.replace = replace;
+    context.on_model = [&e](const motomu::EstimatorModel& m) {
+      const std::string d = m.describe();
+      for (const motomu::EstimatorModel& seen : e.models) {
+        if (seen.describe() == d) return;
+      }
+      e.models.push_back(m);
+    };
+    e.estimator =
+        motomu::harness::estimatorRegistry().build(motomu::ConfigMap(config, path), context);
     e.display_name =
         config["name"] ? config["name"].as<std::string>() : std::string(e.estimator->name());
     e.config_path = path;
     return e;
   }
 };
+
+/// The bike=, front_tyre=, rear_tyre= arguments (path-like or None) as ModelFiles.
+motomu::ModelFiles modelFiles(const py::object& bike, const py::object& front_tyre,
+                              const py::object& rear_tyre) {
+  motomu::ModelFiles f;
+  if (!bike.is_none()) f.bike = py::str(py::module_::import("os").attr("fspath")(bike));
+  if (!front_tyre.is_none())
+    f.front_tyre = py::str(py::module_::import("os").attr("fspath")(front_tyre));
+  if (!rear_tyre.is_none())
+    f.rear_tyre = py::str(py::module_::import("os").attr("fspath")(rear_tyre));
+  return f;
+}
+
+/// One model as a dict: what `motomu estimate` prints in its model line.
+py::dict modelDict(const motomu::EstimatorModel& m) {
+  py::dict d;
+  d["bike"] = m.bike.name;
+  d["bike_file"] = m.bike_file;
+  d["front_tyre"] = m.front_tyre_file;
+  d["rear_tyre"] = m.rear_tyre_file;
+  d["same_tyres"] = m.same_tyres;
+  d["simplified_mf"] = motomu::toString(m.simplified_source);
+  d["simplified_mf_file"] = m.simplified_mf_file;
+  d["fit_summary"] = m.fit_summary;
+  d["description"] = m.describe();
+  return d;
+}
 
 void checkFinite(const motomu::Estimate& e, const PyEstimator& est) {
   const double values[] = {e.mu_max, e.mu_sigma, e.vx, e.omega1, e.omega2};
@@ -629,14 +668,38 @@ PYBIND11_MODULE(motomu, m) {
   py::class_<PyEstimator>(m, "Estimator", "A friction-potential estimator (ekf-paper, ekf, mhe).")
       .def_static(
           "from_config",
-          [](const py::object& path) { return PyEstimator::fromConfig(fsPath(path)); },
-          py::arg("path"), "Builds from an estimator config YAML (as `motomu estimate --config`).")
+          [](const py::object& path, const py::object& bike, const py::object& front_tyre,
+             const py::object& rear_tyre) {
+            return PyEstimator::fromConfig(fsPath(path), modelFiles(bike, front_tyre, rear_tyre));
+          },
+          py::arg("path"), py::kw_only(), py::arg("bike") = py::none(),
+          py::arg("front_tyre") = py::none(), py::arg("rear_tyre") = py::none(),
+          "Builds from an estimator config YAML (as `motomu estimate --config`); bike=,\n"
+          "front_tyre=, rear_tyre= replace the model's files (as --bike, --front-tyre, "
+          "--rear-tyre).")
       .def_static(
           "shipped",
-          [](const std::string& name) {
-            return PyEstimator::fromConfig(motomu::harness::estimatorConfigPath(name));
+          [](const std::optional<std::string>& name, const py::object& bike,
+             const py::object& front_tyre, const py::object& rear_tyre) {
+            const std::string path = name ? motomu::harness::estimatorConfigPath(*name)
+                                          : motomu::harness::defaultEstimatorConfigPath();
+            return PyEstimator::fromConfig(path, modelFiles(bike, front_tyre, rear_tyre));
           },
-          py::arg("name"), "A shipped config: benchmarks/estimators/NAME.yaml.")
+          py::arg("name") = py::none(), py::kw_only(), py::arg("bike") = py::none(),
+          py::arg("front_tyre") = py::none(), py::arg("rear_tyre") = py::none(),
+          "A shipped config: benchmarks/estimators/NAME.yaml (default: the recommended one);\n"
+          "bike=, front_tyre=, rear_tyre= as in from_config.")
+      .def_property_readonly("model",
+                             [](const PyEstimator& e) {
+                               return e.models.empty() ? py::object(py::none())
+                                                       : py::object(modelDict(e.models.front()));
+                             })
+      .def_property_readonly("models",
+                             [](const PyEstimator& e) {
+                               py::list out;
+                               for (const auto& m : e.models) out.append(modelDict(m));
+                               return out;
+                             })
       .def_property_readonly("name", [](const PyEstimator& e) { return e.display_name; })
       .def_property_readonly("type",
                              [](const PyEstimator& e) { return std::string(e.estimator->name()); })

@@ -8,6 +8,7 @@
 #include "motomu/identification/simplified_fit.hpp"
 #include "motomu/models/error.hpp"
 #include "motomu/models/scenario.hpp"
+#include "motomu/models/simulation.hpp"
 #include "synthetic.hpp"
 
 namespace motomu::identification {

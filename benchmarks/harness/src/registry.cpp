@@ -5,6 +5,7 @@
 
 #include "motomu/ekf/register.hpp"
 #include "motomu/fusion/fused_estimator.hpp"
+#include "motomu/identification/bike_simplified_fit.hpp"
 #include "motomu/mhe/register.hpp"
 #include "motomu/models/aligned_estimator.hpp"
 #include "motomu/models/error.hpp"
@@ -18,6 +19,8 @@ const EstimatorRegistry& estimatorRegistry() {
     mhe::registerEstimators(r);
     fusion::registerEstimators(r);
     registerAlignedEstimator(r);
+    // `model: {simplified_mf: fit}`: the identification's fit, once per bike and tyres.
+    r.setSimplifiedMfFitter(identification::cachedSimplifiedMfFitter());
     return r;
   }();
   return registry;
@@ -40,6 +43,18 @@ std::string estimatorConfigPath(const std::string& name) {
   throw InputError(file.string(), 0, "",
                    "no estimator named '" + name +
                        "' (available: " + (available.empty() ? "none" : available) + ")");
+}
+
+std::string defaultEstimatorConfigPath() {
+  try {
+    return estimatorConfigPath(kDefaultEstimator);
+  } catch (const InputError& e) {
+    // e.what() is "FILE: what": keep the file, say why this name was looked for.
+    const std::string what = std::string(e.what()).substr(e.file().size() + 2);
+    throw InputError(e.file(), 0, "",
+                     std::string("no estimator was named, and the default estimator '") +
+                         kDefaultEstimator + "' is not installed (" + what + ")");
+  }
 }
 
 }  // namespace motomu::harness

@@ -17,8 +17,11 @@
 #include <vector>
 
 #include "motomu/identification/least_squares.hpp"
-#include "motomu/models/simulation.hpp"
 #include "motomu/models/tyre.hpp"
+
+namespace motomu {
+struct SimulationResult;  // models/simulation.hpp: only visitedPoints reads one
+}  // namespace motomu
 
 namespace motomu::identification {
 

@@ -42,6 +42,13 @@ struct BuildContext {
   /// bike unless the config names one (`model.bike`); empty: the config's `model.bike` or the
   /// shipped sport tourer.
   std::string bike_file;
+  /// The user's bike and tyre files (`motomu estimate --bike/--front-tyre/--rear-tyre`, Python
+  /// `Estimator.shipped(bike=...)`): they replace the config's `model.bike`, `front_tyre`,
+  /// `rear_tyre` (and bike_file); a `simplified_mf_file` model is then fitted at construction
+  /// instead (EstimatorModel::fromConfig). A composite passes them to its inner estimators.
+  ModelFiles replace;
+  /// Called with every model built (a composite's inner ones included), e.g. to report it.
+  std::function<void(const EstimatorModel&)> on_model;
 };
 
 class EstimatorRegistry {
@@ -67,6 +74,10 @@ class EstimatorRegistry {
   /// Throws InputError as build() for an unknown type.
   EstimatorTraits traits(const ConfigMap& config) const;
   std::vector<std::string> types() const;
+  /// Installs the routine of `model: {simplified_mf: fit}` (the harness registry installs the
+  /// identification's cached fit); without one such a config is an InputError.
+  void setSimplifiedMfFitter(SimplifiedMfFitter fitter) { fitter_ = std::move(fitter); }
+  const SimplifiedMfFitter& simplifiedMfFitter() const { return fitter_; }
   /// The numeric option keys of `type` with their valid ranges and scales (for tuners).
   /// @throws std::invalid_argument for an unregistered type.
   const std::vector<NumericOption>& numericOptions(const std::string& type) const;
@@ -74,7 +85,8 @@ class EstimatorRegistry {
   /// what the config leaves out (the bike). Throws InputError.
   std::unique_ptr<Estimator> build(const ConfigMap& config, const BuildContext& context = {}) const;
   /// Loads an estimator config file and builds it.
-  std::unique_ptr<Estimator> buildFromFile(const std::string& path) const;
+  std::unique_ptr<Estimator> buildFromFile(const std::string& path,
+                                           const BuildContext& context = {}) const;
 
  private:
   std::map<std::string, Builder> builders_;
@@ -82,6 +94,7 @@ class EstimatorRegistry {
   std::map<std::string, std::vector<NumericOption>> numeric_options_;
   std::map<std::string, EstimatorTraits> traits_;
   std::map<std::string, CompositeTraits> composite_traits_;
+  SimplifiedMfFitter fitter_;
 };
 
 /// The config node of a wrapper's inner estimator (key `inner`): a shipped estimator's name,

@@ -149,6 +149,12 @@ LongitudinalForce<T> pureLongitudinalForceWith(const Coefficients& coefficients,
 /// LMUX. For C_x > 1 the peak of F_x0 is mu_x F_z + S_Vx.
 double peakFriction(const MfTyre& tyre, double fz, double gamma = 0.0);
 
+/// The friction potential mu_max at lambda = 1 (mu_ref, docs/plant.md): the mean peak friction
+/// of the two tyres at their static loads, each at LMUX = 1 whatever its file carries:
+///   mu_ref = (mu_x,front(F_z1,static) + mu_x,rear(F_z2,static)) / 2,  LMUX = 1.
+double referenceFriction(const MfTyre& front, const MfTyre& rear, double static_load_front,
+                         double static_load_rear);
+
 /// How the simplified MF's slip stiffness depends on load (a visible modelling choice that
 /// biases estimators relative to the full MF).
 enum class SlipStiffnessLaw {
