@@ -218,7 +218,7 @@ std::string EstimatorModel::describe() const {
       out += "tyres: front " + front_tyre_file + ", rear " + rear_tyre_file;
       out += same_tyres ? "; one simplified MF for both wheels" : "; simplified MF per tyre";
       out += fit_replaced_file ? " fitted at construction (instead of the config's "
-                                 "simplified_mf_file, fitted for other files)"
+                                 "simplified_mf_file, fitted for the config's bike and tyres)"
                                : " fitted at construction";
       if (!fit_summary.empty()) out += " (" + fit_summary + ")";
       break;

@@ -3,7 +3,6 @@ rear_tyre=) as `motomu estimate --bike/--front-tyre/--rear-tyre`, the model it r
 naming the file, and the default estimator (no name) picked up from the data directory."""
 
 import os
-import shutil
 
 import numpy as np
 import pytest
@@ -13,14 +12,12 @@ from conftest import read_csv_columns, run_cli
 
 
 @pytest.fixture(scope="module")
-def short_log(tmp_path_factory, cli, data_dir):
-    d = tmp_path_factory.mktemp("bike")
-    scenario = d / "s.yaml"
-    text = open(os.path.join(data_dir, "benchmarks/scenarios/paper_sawtooth.yaml")).read()
-    text = text.replace("duration: 96.0", "duration: 4.0").replace("../../", data_dir + "/")
-    scenario.write_text(text)
-    log = d / "log.csv"
-    run_cli("simulate", scenario, "--out", log)
+def short_log(tmp_path_factory, shipped_scenario):
+    """The first 4 s of the shipped sawtooth as a canonical log file."""
+    sc = motomu.Scenario(shipped_scenario)
+    sc.duration = 4.0
+    log = tmp_path_factory.mktemp("bike") / "log.csv"
+    motomu.write_log(sc.simulate(seed=1).log, str(log))
     return log
 
 

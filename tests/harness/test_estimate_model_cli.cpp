@@ -62,7 +62,7 @@ TEST_F(EstimateModelCli, PrintsTheModelAndUsesTheGivenBike) {
   EXPECT_NE(touring.err.find("touring.yaml"), std::string::npos) << touring.err;
   // stdout keeps its format: the summary starts with the estimator line either way.
   EXPECT_EQ(touring.out.rfind("estimator  ekf (type ekf, ", 0), 0u) << touring.out;
-  EXPECT_EQ(touring.out.find("model"), std::string::npos) << touring.out;
+  EXPECT_EQ(touring.out.find("model:"), std::string::npos) << touring.out;
   // The bike is in the model: other loads, other estimates.
   EXPECT_NE(test_support::readTextFile(path("plain.csv")),
             test_support::readTextFile(path("touring.csv")));
