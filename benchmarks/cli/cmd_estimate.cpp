@@ -73,7 +73,13 @@ bool sameFile(const std::string& a, const std::string& b) {
 std::string configPath(const Options& o) {
   if (!o.config.empty()) return o.config;
   if (!o.estimator.empty()) return motomu::harness::estimatorConfigPath(o.estimator);
-  return motomu::harness::defaultEstimatorConfigPath();
+  try {
+    return motomu::harness::defaultEstimatorConfigPath();
+  } catch (const motomu::InputError& e) {
+    // The same message, with the options that name an estimator as its key.
+    const std::string what = std::string(e.what()).substr(e.file().size() + 2);
+    throw motomu::InputError(e.file(), 0, "--estimator/--config", what);
+  }
 }
 
 /// A --bike / --front-tyre / --rear-tyre file that cannot be read: an InputError naming it.

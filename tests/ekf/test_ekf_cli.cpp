@@ -1,7 +1,7 @@
 /// @file test_ekf_cli.cpp
 /// `motomu estimate` end to end (the MOTOMU_CLI binary): output format, one row per sample,
 /// --estimator and --config, and clear errors for a log missing a column, an unknown
-/// estimator name, both or neither of --estimator/--config.
+/// estimator name, both --estimator and --config.
 
 #include <gtest/gtest.h>
 
@@ -131,11 +131,8 @@ TEST_F(EstimateCli, BadEstimatorArgumentsAreClearErrors) {
   EXPECT_NE(r.all().find("no-such-filter"), std::string::npos) << r.all();
   EXPECT_NE(r.all().find("ekf-paper"), std::string::npos) << r.all();  // lists the names
 
-  // Usage errors are bad input too: status 2 (not CLI11's own codes).
-  r = runCli("estimate --log " + path("log.csv") + " --out " + path("x.csv"));
-  EXPECT_EQ(r.exit_code, 2) << r.all();
-  EXPECT_NE(r.all().find("--estimator"), std::string::npos) << r.all();
-
+  // Usage errors are bad input too: status 2 (not CLI11's own codes). (Neither --estimator
+  // nor --config: the shipped default, tests/harness/test_estimate_model_cli.cpp.)
   r = runCli("estimate --log " + path("log.csv") + " --estimator ekf --config " + MOTOMU_DATA_DIR +
              "/benchmarks/estimators/ekf.yaml --out " + path("x.csv"));
   EXPECT_EQ(r.exit_code, 2) << r.all();

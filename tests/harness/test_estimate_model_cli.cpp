@@ -148,6 +148,8 @@ TEST_F(DefaultEstimatorCli, WithoutEstimatorTheDefaultIsUsedOrNamed) {
                        "' is not installed"),
             std::string::npos)
       << r.err;
+  EXPECT_NE(r.err.find("key '--estimator/--config'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find((root_ / "benchmarks" / "estimators").string()), std::string::npos) << r.err;
   std::string config = test_support::readTextFile(data("benchmarks/estimators/ekf.yaml"));
   config.replace(config.find("name: ekf"), 9, "name: default-under-test");
   std::ofstream(root_ / "benchmarks" / "estimators" /
