@@ -28,13 +28,13 @@
 #include <vector>
 
 #include "command.hpp"
-#include "motomu/fusion/fused_estimator.hpp"
-#include "motomu/harness/registry.hpp"
-#include "motomu/models/config.hpp"
-#include "motomu/models/error.hpp"
-#include "motomu/models/estimator.hpp"
-#include "motomu/models/log.hpp"
-#include "motomu/models/log_format.hpp"
+#include "motomu/core/config.hpp"
+#include "motomu/core/error.hpp"
+#include "motomu/estimation/estimator.hpp"
+#include "motomu/estimators/registry.hpp"
+#include "motomu/log/log.hpp"
+#include "motomu/log/log_format.hpp"
+#include "motomu/wrappers/fused_estimator.hpp"
 
 namespace {
 
@@ -63,7 +63,7 @@ bool sameFile(const std::string& a, const std::string& b) {
 
 int run(const Options& o) {
   const std::string config_path =
-      o.config.empty() ? motomu::harness::estimatorConfigPath(o.estimator) : o.config;
+      o.config.empty() ? motomu::estimatorConfigPath(o.estimator) : o.config;
   for (const auto& [input, option] :
        {std::pair{o.log, "--log"}, std::pair{config_path, "config"}}) {
     if (sameFile(o.out, input)) {
@@ -79,8 +79,7 @@ int run(const Options& o) {
       o.format.empty() ? motomu::readLogCsv(o.log)
                        : motomu::importLog(o.log, motomu::LogFormat::fromYamlFile(o.format));
   const YAML::Node config = motomu::loadYamlFile(config_path);
-  auto estimator =
-      motomu::harness::estimatorRegistry().build(motomu::ConfigMap(config, config_path));
+  auto estimator = motomu::estimatorRegistry().build(motomu::ConfigMap(config, config_path));
   const std::string display_name =
       config["name"] ? config["name"].as<std::string>() : std::string(estimator->name());
 

@@ -21,13 +21,13 @@
 #include <vector>
 
 #include "command.hpp"
+#include "motomu/core/error.hpp"
 #include "motomu/identification/fit_data.hpp"
 #include "motomu/identification/mf_fit.hpp"
 #include "motomu/identification/simplified_fit.hpp"
 #include "motomu/identification/tir_writer.hpp"
-#include "motomu/models/error.hpp"
-#include "motomu/models/scenario.hpp"
-#include "motomu/models/simulation.hpp"
+#include "motomu/simulation/scenario.hpp"
+#include "motomu/simulation/simulation.hpp"
 
 namespace {
 

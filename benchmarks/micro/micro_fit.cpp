@@ -7,8 +7,8 @@
 #include <random>
 #include <string>
 
+#include "motomu/estimation/estimator_factory.hpp"
 #include "motomu/identification/mf_fit.hpp"
-#include "motomu/models/estimator_factory.hpp"
 
 namespace {
 

@@ -8,7 +8,8 @@
 #include <stdexcept>
 #include <unsupported/Eigen/AutoDiff>
 
-#include "motomu/models/error.hpp"
+#include "motomu/core/error.hpp"
+#include "motomu/simulation/simulation.hpp"
 
 namespace motomu::identification {
 

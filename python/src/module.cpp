@@ -1,6 +1,6 @@
 /// @file module.cpp
 /// The Python module `motomu` (docs/python.md): pybind11 bindings over the public headers of
-/// models/ and the harness. Conversions only: every number comes from the same C++ code the
+/// the libraries (tyres, simulation, logs, the estimators) and the harness. Conversions only: every number comes from the same C++ code the
 /// CLI runs.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -17,19 +17,19 @@
 #include <string>
 #include <vector>
 
+#include "motomu/core/config.hpp"
+#include "motomu/core/error.hpp"
+#include "motomu/estimation/estimator.hpp"
+#include "motomu/estimation/estimator_factory.hpp"
+#include "motomu/estimators/registry.hpp"
 #include "motomu/harness/metrics.hpp"
-#include "motomu/harness/registry.hpp"
 #include "motomu/harness/runner.hpp"
 #include "motomu/harness/suite.hpp"
-#include "motomu/models/config.hpp"
-#include "motomu/models/error.hpp"
-#include "motomu/models/estimator.hpp"
-#include "motomu/models/estimator_factory.hpp"
-#include "motomu/models/log.hpp"
-#include "motomu/models/log_format.hpp"
-#include "motomu/models/scenario.hpp"
-#include "motomu/models/simulation.hpp"
-#include "motomu/models/tyre.hpp"
+#include "motomu/log/log.hpp"
+#include "motomu/log/log_format.hpp"
+#include "motomu/simulation/scenario.hpp"
+#include "motomu/simulation/simulation.hpp"
+#include "motomu/tyre/tyre.hpp"
 
 namespace py = pybind11;
 
@@ -175,7 +175,7 @@ struct PyEstimator {
   static PyEstimator fromConfig(const std::string& path) {
     const YAML::Node config = motomu::loadYamlFile(path);
     PyEstimator e;
-    e.estimator = motomu::harness::estimatorRegistry().build(motomu::ConfigMap(config, path));
+    e.estimator = motomu::estimatorRegistry().build(motomu::ConfigMap(config, path));
     e.display_name =
         config["name"] ? config["name"].as<std::string>() : std::string(e.estimator->name());
     e.config_path = path;
@@ -411,7 +411,7 @@ PYBIND11_MODULE(motomu, m) {
         "Absolute path of a shipped file, e.g. "
         "data_path('benchmarks/scenarios/paper_sawtooth.yaml').");
   m.def(
-      "estimator_types", [] { return motomu::harness::estimatorRegistry().types(); },
+      "estimator_types", [] { return motomu::estimatorRegistry().types(); },
       "The registered estimator types (ekf-paper, ekf, mhe).");
 
   // ---------------------------------------------------------------------------------- Tyre
@@ -634,7 +634,7 @@ PYBIND11_MODULE(motomu, m) {
       .def_static(
           "shipped",
           [](const std::string& name) {
-            return PyEstimator::fromConfig(motomu::harness::estimatorConfigPath(name));
+            return PyEstimator::fromConfig(motomu::estimatorConfigPath(name));
           },
           py::arg("name"), "A shipped config: benchmarks/estimators/NAME.yaml.")
       .def_property_readonly("name", [](const PyEstimator& e) { return e.display_name; })

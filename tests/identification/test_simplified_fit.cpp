@@ -5,9 +5,10 @@
 
 #include <cmath>
 
+#include "motomu/core/error.hpp"
 #include "motomu/identification/simplified_fit.hpp"
-#include "motomu/models/error.hpp"
-#include "motomu/models/scenario.hpp"
+#include "motomu/simulation/scenario.hpp"
+#include "motomu/simulation/simulation.hpp"
 #include "synthetic.hpp"
 
 namespace motomu::identification {

@@ -17,8 +17,11 @@
 #include <vector>
 
 #include "motomu/identification/least_squares.hpp"
-#include "motomu/models/simulation.hpp"
-#include "motomu/models/tyre.hpp"
+#include "motomu/tyre/tyre.hpp"
+
+namespace motomu {
+struct SimulationResult;  // simulation.hpp (the caller has it; no simulation header here)
+}  // namespace motomu
 
 namespace motomu::identification {
 

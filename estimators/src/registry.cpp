@@ -1,0 +1,45 @@
+/// @file registry.cpp
+#include "motomu/estimators/registry.hpp"
+
+#include <filesystem>
+
+#include "motomu/core/error.hpp"
+#include "motomu/ekf/register.hpp"
+#include "motomu/mhe/register.hpp"
+#include "motomu/wrappers/aligned_estimator.hpp"
+#include "motomu/wrappers/fused_estimator.hpp"
+
+namespace motomu {
+
+const EstimatorRegistry& estimatorRegistry() {
+  static const EstimatorRegistry registry = [] {
+    EstimatorRegistry r;
+    ekf::registerEstimators(r);
+    mhe::registerEstimators(r);
+    fusion::registerEstimators(r);
+    registerAlignedEstimator(r);
+    return r;
+  }();
+  return registry;
+}
+
+std::string estimatorConfigPath(const std::string& name) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(dataPath("benchmarks/estimators"));
+  const fs::path file = dir / (name + ".yaml");
+  if (fs::exists(file)) return file.string();
+  std::string available;
+  if (fs::is_directory(dir)) {
+    for (const auto& entry : fs::directory_iterator(dir)) {
+      if (entry.path().extension() == ".yaml") {
+        if (!available.empty()) available += ", ";
+        available += entry.path().stem().string();
+      }
+    }
+  }
+  throw InputError(file.string(), 0, "",
+                   "no estimator named '" + name +
+                       "' (available: " + (available.empty() ? "none" : available) + ")");
+}
+
+}  // namespace motomu
