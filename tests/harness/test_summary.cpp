@@ -332,8 +332,9 @@ TEST(Exporters, FiguresAreRenderedWithGnuplot) {
   std::string header, row;
   std::getline(delays, header);
   std::getline(delays, row);
-  EXPECT_EQ(header, "step \"fast\" \"slow\" \"information delay\"");
-  EXPECT_EQ(row, "\"10s:1.0→0.5\" 2 3 ?");  // no information delay in these results
+  EXPECT_EQ(header,
+            "step \"fast\" \"slow\" \"information delay\" \"information delay, tyre unknown\"");
+  EXPECT_EQ(row, "\"10s:1.0→0.5\" 2 3 ? ?");  // no information delays in these results
   fs::remove_all(dir);
 }
 
