@@ -248,15 +248,13 @@ UnknownTyreInformation unknownTyreBound(const FrictionModel& model, const Measur
       if (begin[next] == i) {
         // A new window: mu_max and the states restart from their priors; the slow unknowns
         // keep what the data before t_s said about them (or restart too).
-        Matrix q = crb.covariance();
-        out.sigma_k_at_step[next] = {std::sqrt(std::max(q(kStates, kStates), 0.0)),
-                                     std::sqrt(std::max(q(kStates + 1, kStates + 1), 0.0))};
+        const Matrix& p = crb.covariance();
+        out.sigma_k_at_step[next] = {std::sqrt(std::max(p(kStates, kStates), 0.0)),
+                                     std::sqrt(std::max(p(kStates + 1, kStates + 1), 0.0))};
+        Matrix q = prior_cov;
         if (options.carry_slow_unknowns) {
-          q = prior_cov;
           q.template bottomRightCorner<N - kStates, N - kStates>() = positiveDefinite<N - kStates>(
-              crb.covariance().template bottomRightCorner<N - kStates, N - kStates>());
-        } else {
-          q = prior_cov;
+              p.template bottomRightCorner<N - kStates, N - kStates>());
         }
         crb = CrbRecursion<N, measurement::kN>::fromCovariance(q);
         window = static_cast<int>(next);
