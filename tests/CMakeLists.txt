@@ -30,6 +30,11 @@ if(TARGET test_fusion)
   target_link_libraries(test_fusion PRIVATE motomu::ekf)
 endif()
 
+# The two-timescale tests wrap the shipped joint EKF as the fast estimator.
+if(TARGET test_mhe)
+  target_link_libraries(test_mhe PRIVATE motomu::ekf)
+endif()
+
 # `cmake --install` into a scratch prefix, then a program outside the tree built against the
 # installed package and the installed CLI (tests/package_test.cmake; label `package`). Not in
 # sanitizer/fuzz builds: their instrumented libraries need the sanitizer flags on the consumer.

@@ -6,6 +6,7 @@
 #include "motomu/ekf/register.hpp"
 #include "motomu/fusion/fused_estimator.hpp"
 #include "motomu/mhe/register.hpp"
+#include "motomu/mhe/two_timescale.hpp"
 #include "motomu/models/aligned_estimator.hpp"
 #include "motomu/models/error.hpp"
 
@@ -18,6 +19,7 @@ const EstimatorRegistry& estimatorRegistry() {
     mhe::registerEstimators(r);
     fusion::registerEstimators(r);
     registerAlignedEstimator(r);
+    mhe::registerTwoTimescaleEstimator(r);
     return r;
   }();
   return registry;
