@@ -18,7 +18,9 @@ add_compile_options(-Wall -Wextra)
 # Address + undefined-behaviour sanitizers for the whole build (a separate build directory,
 # scripts/test_sanitize.sh); any finding aborts the process, so a test with one fails.
 option(MOTOMU_SANITIZE "Build everything with -fsanitize=address,undefined" OFF)
-# libFuzzer targets in fuzz/ (clang only; instruments everything for coverage, scripts/fuzz.sh).
+# libFuzzer targets in fuzz/ (clang only; scripts/fuzz.sh): the sanitizers on everything, the
+# fuzzer's coverage instrumentation on the libraries and the fuzz targets only
+# (cmake/MotomuLibrary.cmake, fuzz/CMakeLists.txt).
 option(MOTOMU_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 if(MOTOMU_SANITIZE OR MOTOMU_FUZZ)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
@@ -29,7 +31,6 @@ if(MOTOMU_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "MOTOMU_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++)")
   endif()
-  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -44,7 +45,7 @@ pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
 
 include(GNUInstallDirs)
 # Shipped data (bikes, tyres, estimator configs, suites, scenarios, wetness models, plot
-# scripts) is found at run time (models/data_dir.hpp): share/motomu below a parent of the
+# scripts) is found at run time (core/data_dir.hpp): share/motomu below a parent of the
 # binary, else the install location. The build tree gets build/share/motomu -> the source tree.
 set(MOTOMU_DATA_SUBDIR "${CMAKE_INSTALL_DATADIR}/motomu")
 set(MOTOMU_INSTALL_DATA_DIR "${CMAKE_INSTALL_FULL_DATADIR}/motomu")
@@ -63,11 +64,20 @@ if(MOTOMU_BUILD_PYTHON)
   include(python/FindMotomuPython.cmake)
 endif()
 
-add_subdirectory(models)
+# The layers, lowest first (docs/architecture.md): each library links only the ones below it,
+# so a header of a room it does not link is not on its include path.
+include(cmake/MotomuLibrary.cmake)
+add_subdirectory(core)
+add_subdirectory(tyre)
+add_subdirectory(vehicle)
+add_subdirectory(estimation)
+add_subdirectory(log)
+add_subdirectory(wetness)
 add_subdirectory(ekf)
 add_subdirectory(mhe)
-add_subdirectory(wetness)
-add_subdirectory(fusion)
+add_subdirectory(wrappers)
+add_subdirectory(estimators)
+add_subdirectory(simulation)
 add_subdirectory(identification)
 add_subdirectory(benchmarks)
 if(MOTOMU_BUILD_PYTHON)

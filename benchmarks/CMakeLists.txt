@@ -1,15 +1,10 @@
-# Harness library (suite config, runner, metrics, exporters, figures).
-file(GLOB MOTOMU_HARNESS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/harness/src/*.cpp)
-add_library(motomu_harness ${MOTOMU_HARNESS_SOURCES})
-add_library(motomu::harness ALIAS motomu_harness)
-target_include_directories(motomu_harness
-  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/harness/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# Harness library (suite config, runner, metrics, exporters, figures): the top layer, above
+# the estimators and the simulation.
+motomu_add_library(harness DIR ${CMAKE_CURRENT_SOURCE_DIR}/harness)
 # The harness is the config layer: its headers take YAML nodes (suite, tuning) and JSON results.
-target_link_libraries(motomu_harness PUBLIC motomu::models motomu::ekf motomu::mhe motomu::fusion
-                                     motomu::config nlohmann_json::nlohmann_json PRIVATE fmt::fmt)
-# The identification (the simplified MF fitted at construction, installed in the registry) is
-# private too: the estimator libraries never link it.
-target_link_libraries(motomu_harness PRIVATE motomu::identification)
+target_link_libraries(motomu_harness PUBLIC motomu::estimators motomu::simulation motomu::config
+                                     nlohmann_json::nlohmann_json
+                                     PRIVATE motomu::wrappers fmt::fmt)
 # NLopt (the tuner's search) stays private: no harness header includes it.
 pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt_cxx)
 target_link_libraries(motomu_harness PRIVATE PkgConfig::NLOPT)
@@ -17,8 +12,8 @@ target_link_libraries(motomu_harness PRIVATE PkgConfig::NLOPT)
 # The motomu CLI: one cmd_*.cpp per subcommand.
 file(GLOB MOTOMU_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(motomu ${MOTOMU_CLI_SOURCES})
-target_link_libraries(motomu PRIVATE motomu::harness motomu::wetness motomu::identification CLI11::CLI11
-                                     fmt::fmt)
+target_link_libraries(motomu PRIVATE motomu::harness motomu::wrappers motomu::wetness
+                                     motomu::identification CLI11::CLI11 fmt::fmt)
 
 if(MOTOMU_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
@@ -26,7 +21,8 @@ if(MOTOMU_BUILD_BENCHMARKS)
   foreach(src ${MOTOMU_MICRO_SOURCES})
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
-    target_link_libraries(${name} PRIVATE motomu::harness motomu::wetness motomu::identification benchmark::benchmark)
+    target_link_libraries(${name} PRIVATE motomu::harness motomu::ekf motomu::mhe motomu::wrappers
+                                          motomu::wetness motomu::identification benchmark::benchmark)
   endforeach()
 endif()
 
@@ -35,5 +31,6 @@ file(GLOB MOTOMU_EXPERIMENT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR
 foreach(src ${MOTOMU_EXPERIMENT_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(experiment_${name} ${src})
-  target_link_libraries(experiment_${name} PRIVATE motomu::harness motomu::identification)
+  target_link_libraries(experiment_${name} PRIVATE motomu::harness motomu::ekf motomu::mhe
+                                                    motomu::identification)
 endforeach()

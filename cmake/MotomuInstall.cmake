@@ -5,24 +5,24 @@
 #   target_link_libraries(app PRIVATE motomu::ekf)
 include(CMakePackageConfigHelpers)
 
-set(MOTOMU_EXPORTED_LIBRARIES models config ekf mhe wetness fusion identification harness)
-foreach(name ${MOTOMU_EXPORTED_LIBRARIES})
-  set_target_properties(motomu_${name} PROPERTIES EXPORT_NAME ${name})
-  list(APPEND MOTOMU_EXPORTED_TARGETS motomu_${name})
-endforeach()
+# Every library of cmake/MotomuLibrary.cmake (core, config, tyre, vehicle, estimation, log,
+# wetness, ekf, mhe, wrappers, estimators, simulation, identification, harness) with its
+# headers: include/motomu/<room>/.
+get_property(MOTOMU_EXPORTED_TARGETS GLOBAL PROPERTY MOTOMU_LIBRARIES)
+get_property(MOTOMU_HEADER_DIRS GLOBAL PROPERTY MOTOMU_HEADER_DIRS)
 install(TARGETS ${MOTOMU_EXPORTED_TARGETS} EXPORT motomuTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT development
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT development
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
-foreach(dir models ekf mhe wetness fusion identification benchmarks/harness)
-  install(DIRECTORY ${PROJECT_SOURCE_DIR}/${dir}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
-          COMPONENT development FILES_MATCHING PATTERN "*.hpp")
+foreach(dir ${MOTOMU_HEADER_DIRS})
+  install(DIRECTORY ${dir}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT development
+          FILES_MATCHING PATTERN "*.hpp")
 endforeach()
 
 install(TARGETS motomu RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT runtime)
 
 # The shipped data keeps the source layout below share/motomu (configs refer to each other by
-# relative paths; models/data_dir.hpp finds the root).
+# relative paths; core/data_dir.hpp finds the root).
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/ DESTINATION ${MOTOMU_DATA_SUBDIR}/data
         COMPONENT data)
 foreach(dir estimators suites scenarios wetness)
@@ -36,8 +36,8 @@ install(FILES ${MOTOMU_PLOT_SCRIPTS} DESTINATION ${MOTOMU_DATA_SUBDIR}/scripts C
 set(MOTOMU_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/motomu)
 install(EXPORT motomuTargets NAMESPACE motomu:: DESTINATION ${MOTOMU_CMAKE_INSTALL_DIR}
         COMPONENT development)
-get_target_property(MOTOMU_MODELS_TYPE motomu_models TYPE)
-if(MOTOMU_MODELS_TYPE STREQUAL "STATIC_LIBRARY")
+get_target_property(MOTOMU_CORE_TYPE motomu_core TYPE)
+if(MOTOMU_CORE_TYPE STREQUAL "STATIC_LIBRARY")
   set(MOTOMU_STATIC_LIBRARIES ON)
 else()
   set(MOTOMU_STATIC_LIBRARIES OFF)

@@ -1,6 +1,5 @@
-file(GLOB MOTOMU_EKF_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(motomu_ekf ${MOTOMU_EKF_SOURCES})
-add_library(motomu::ekf ALIAS motomu_ekf)
-target_include_directories(motomu_ekf PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(motomu_ekf PUBLIC motomu::models PRIVATE motomu::config)
+# motomu::ekf -- the extended Kalman filters (ekf-paper: mu_max as a parameter; ekf: the joint
+# filter with mu_max, stiffness and sensor errors in the state). On the estimation contract
+# only: no simulation (CMake refuses its headers here).
+motomu_add_library(ekf)
+target_link_libraries(motomu_ekf PUBLIC motomu::estimation PRIVATE motomu::config)

@@ -1,10 +1,8 @@
 # Tyre identification: Magic Formula fits to mu-kappa data, the simplified MF fitted to the full
-# MF, FITTED.tir writing. NLopt (Debian's libnlopt-cxx-dev) is linked PRIVATE and never reaches
-# a public header.
+# MF over the points a run visits (a log's truth samples) or over a bike's quasi-static loads
+# (`simplified_mf: fit`), FITTED.tir writing. NLopt (Debian's libnlopt-cxx-dev) is linked
+# PRIVATE and never reaches a public header; the simulation is not linked at all.
 pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt_cxx)
-file(GLOB MOTOMU_IDENTIFICATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(motomu_identification ${MOTOMU_IDENTIFICATION_SOURCES})
-add_library(motomu::identification ALIAS motomu_identification)
-target_include_directories(motomu_identification
-  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(motomu_identification PUBLIC motomu::models PRIVATE PkgConfig::NLOPT)
+motomu_add_library(identification)
+target_link_libraries(motomu_identification PUBLIC motomu::tyre motomu::vehicle motomu::estimation motomu::core
+                                            PRIVATE motomu::log PkgConfig::NLOPT)

@@ -1,7 +1,4 @@
-file(GLOB MOTOMU_MHE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(motomu_mhe ${MOTOMU_MHE_SOURCES})
-add_library(motomu::mhe ALIAS motomu_mhe)
-target_include_directories(motomu_mhe PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(motomu_mhe PUBLIC motomu::models)
-target_link_libraries(motomu_mhe PRIVATE motomu::config PkgConfig::IPOPT)
+# motomu::mhe -- the moving-horizon estimator and the full-information reference over Ipopt.
+# On the estimation contract only: no simulation. Ipopt stays PRIVATE.
+motomu_add_library(mhe)
+target_link_libraries(motomu_mhe PUBLIC motomu::estimation PRIVATE motomu::config PkgConfig::IPOPT)

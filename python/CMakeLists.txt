@@ -3,7 +3,8 @@
 pybind11_add_module(motomu_python MODULE NO_EXTRAS src/module.cpp)
 set_target_properties(motomu_python PROPERTIES OUTPUT_NAME motomu
                                                LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(motomu_python PRIVATE motomu::harness)
+# The Estimator class needs the estimators only; suites and metrics are the harness's.
+target_link_libraries(motomu_python PRIVATE motomu::estimators motomu::harness)
 target_compile_definitions(motomu_python PRIVATE MOTOMU_VERSION="${PROJECT_VERSION}")
 
 # Installed into the interpreter's dist-packages below the install prefix

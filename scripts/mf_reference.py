@@ -5,7 +5,7 @@ A plain transcription of Pacejka, Tire and Vehicle Dynamics, 3rd ed. (2012), eqs
 (MF-Tyre 6.1; MF 5.2 = the same without the pressure terms), written from the equations and
 not from motomu's C++ (pure Python 3, standard library only). It evaluates F_x0, mu_x and K_xk
 on a grid of (Fz, kappa, gamma, Vx, P) points and scaling factors for every .tir file in a
-folder and writes a CSV that tests/models/test_tyre_reference.cpp compares with the C++ model.
+folder and writes a CSV that tests/tyre/test_tyre_mf.cpp compares with the C++ model.
 
 Conventions (as in MF-Tyre / MFeval): LMUV = 0 so lambda*_mux = lambda'_mux = LMUX (A_mu = 1);
 zeta_1 = 1; sgn(D_x) = +1 for D_x >= 0; sgn(kappa_x) = +1 for kappa_x >= 0; F_x0 changes sign

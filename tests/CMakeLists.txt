@@ -1,20 +1,26 @@
-# One test executable per component folder: tests/<component>/*.cpp (+ tests/common/*.cpp).
+# One test executable per component folder: tests/<component>/*.cpp, linked to motomu::<component>
+# and to the shared test code of tests/common (compiled once, an object library).
 include(GoogleTest)
 file(GLOB MOTOMU_TEST_COMMON CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp)
-foreach(component models ekf mhe harness wetness identification fusion)
+add_library(motomu_test_common OBJECT ${MOTOMU_TEST_COMMON})
+target_include_directories(motomu_test_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_link_libraries(motomu_test_common PUBLIC motomu::simulation motomu::config fmt::fmt
+                                                GTest::gtest)
+target_compile_definitions(motomu_test_common PUBLIC
+  MOTOMU_DATA_DIR="${MOTOMU_DATA_DIR}"
+  MOTOMU_SHARED_TYRES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/tyres"
+  MOTOMU_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  MOTOMU_CLI="$<TARGET_FILE:motomu>")
+
+foreach(component core tyre log simulation wetness ekf mhe wrappers identification harness)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/*.cpp)
   if(sources)
-    add_executable(test_${component} ${sources} ${MOTOMU_TEST_COMMON})
-    target_include_directories(test_${component} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/common)
-    target_link_libraries(test_${component} PRIVATE motomu::${component} motomu::config fmt::fmt
-                                                    GTest::gtest GTest::gtest_main)
-    target_compile_definitions(test_${component} PRIVATE
-      MOTOMU_DATA_DIR="${MOTOMU_DATA_DIR}"
-      MOTOMU_SHARED_TYRES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/tyres"
-      MOTOMU_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-      MOTOMU_CLI="$<TARGET_FILE:motomu>")
+    add_executable(test_${component} ${sources})
+    target_link_libraries(test_${component} PRIVATE motomu::${component} motomu_test_common
+                                                    GTest::gtest_main)
     add_dependencies(test_${component} motomu)
-    gtest_discover_tests(test_${component} DISCOVERY_TIMEOUT 60)
+    # The test list is read when ctest runs, not after every link.
+    gtest_discover_tests(test_${component} DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)
   endif()
 endforeach()
 
@@ -25,10 +31,11 @@ if(TARGET test_wetness)
   target_compile_definitions(test_wetness PRIVATE MOTOMU_SYSTEM_PYTHON="${MOTOMU_SYSTEM_PYTHON}")
 endif()
 
-# The fusion tests wrap the shipped EKF (conformance of a fused ekf).
-if(TARGET test_fusion)
-  target_link_libraries(test_fusion PRIVATE motomu::ekf)
-endif()
+# The EKF tests run it inside the wrappers; the wrappers' tests wrap the shipped EKF
+# (conformance of a fused ekf); the harness tests build estimators from the registry.
+target_link_libraries(test_ekf PRIVATE motomu::wrappers)
+target_link_libraries(test_wrappers PRIVATE motomu::ekf)
+target_link_libraries(test_harness PRIVATE motomu::estimators)
 
 # `cmake --install` into a scratch prefix, then a program outside the tree built against the
 # installed package and the installed CLI (tests/package_test.cmake; label `package`). Not in
@@ -42,3 +49,8 @@ if(NOT MOTOMU_SANITIZE AND NOT MOTOMU_FUZZ)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/package_test.cmake)
   set_tests_properties(package_consumer PROPERTIES LABELS package TIMEOUT 600)
 endif()
+
+# The layering rule table (docs/architecture.md): which room's headers each library includes.
+add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+                               -P ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.cmake)
+set_tests_properties(layering PROPERTIES LABELS layout)

@@ -1,6 +1,6 @@
 # ctest package_consumer: `cmake --install` of the whole build into PREFIX, then a program outside
-# the tree (tests/consumer) found through find_package(motomu) and linked to motomu::ekf and
-# motomu::mhe, and the installed `motomu` CLI run on shipped files from another directory.
+# the tree (tests/consumer) found through find_package(motomu) and linked to motomu::estimators,
+# and the installed `motomu` CLI run on shipped files from another directory.
 # Neither run sets MOTOMU_DATA_DIR: the data is found below the install prefix.
 # Arguments: BUILD_DIR, PREFIX, SOURCE_DIR, CONSUMER_DIR, CXX, [LAUNCHER].
 unset(ENV{MOTOMU_DATA_DIR})
@@ -19,7 +19,7 @@ set(WORK_DIR ${BUILD_DIR})
 run("cmake --install" ${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${PREFIX})
 foreach(f lib/cmake/motomu/motomuConfig.cmake lib/cmake/motomu/motomuConfigVersion.cmake
           lib/cmake/motomu/motomuTargets.cmake include/motomu/ekf/friction_ekf.hpp
-          include/motomu/models/data_dir.hpp bin/motomu
+          include/motomu/core/data_dir.hpp include/motomu/simulation/plant.hpp bin/motomu
           share/motomu/benchmarks/estimators/ekf.yaml share/motomu/benchmarks/suites/smoke.yaml
           share/motomu/data/tyres/rear_180_55_ZR17.tir share/motomu/data/wetness/fender.yaml
           share/motomu/scripts/plot_estimates.gp)

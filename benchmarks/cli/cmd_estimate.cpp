@@ -11,7 +11,7 @@
 /// (%.17g, status a short word: ok, gated, hold, missing, failed, timeout; update_us the wall
 /// time of that update in microseconds). `--estimator NAME` loads
 /// benchmarks/estimators/NAME.yaml; without --estimator and --config the shipped default
-/// (harness::kDefaultEstimator). `--bike`, `--front-tyre`, `--rear-tyre` replace the bike and
+/// (kDefaultEstimator). `--bike`, `--front-tyre`, `--rear-tyre` replace the bike and
 /// tyre files of the config's model (each alone too: a tyre without --bike is the config's
 /// bike on that tyre; a simplified_mf_file model is then fitted at construction,
 /// docs/identification.md). Before the replay it prints the model(s) the estimator uses (bike,
@@ -35,13 +35,13 @@
 #include <vector>
 
 #include "command.hpp"
-#include "motomu/fusion/fused_estimator.hpp"
-#include "motomu/harness/registry.hpp"
-#include "motomu/models/config.hpp"
-#include "motomu/models/error.hpp"
-#include "motomu/models/estimator.hpp"
-#include "motomu/models/log.hpp"
-#include "motomu/models/log_format.hpp"
+#include "motomu/core/config.hpp"
+#include "motomu/core/error.hpp"
+#include "motomu/estimation/estimator.hpp"
+#include "motomu/estimators/registry.hpp"
+#include "motomu/log/log.hpp"
+#include "motomu/log/log_format.hpp"
+#include "motomu/wrappers/fused_estimator.hpp"
 
 namespace {
 
@@ -72,9 +72,9 @@ bool sameFile(const std::string& a, const std::string& b) {
 /// The config file: --config, --estimator NAME's, or the shipped default's.
 std::string configPath(const Options& o) {
   if (!o.config.empty()) return o.config;
-  if (!o.estimator.empty()) return motomu::harness::estimatorConfigPath(o.estimator);
+  if (!o.estimator.empty()) return motomu::estimatorConfigPath(o.estimator);
   try {
-    return motomu::harness::defaultEstimatorConfigPath();
+    return motomu::defaultEstimatorConfigPath();
   } catch (const motomu::InputError& e) {
     // The same message, with the options that name an estimator as its key.
     const std::string what = std::string(e.what()).substr(e.file().size() + 2);
@@ -121,7 +121,7 @@ int run(const Options& o) {
     if (std::find(models.begin(), models.end(), d) == models.end()) models.push_back(d);
   };
   auto estimator =
-      motomu::harness::estimatorRegistry().build(motomu::ConfigMap(config, config_path), context);
+      motomu::estimatorRegistry().build(motomu::ConfigMap(config, config_path), context);
   if (!o.quiet) {
     for (const std::string& m : models) std::cerr << "motomu estimate: model: " << m << "\n";
   }
@@ -274,7 +274,7 @@ motomu::cli::CommandRegistrar reg(30, [](CLI::App& app) {
   auto* name = sub->add_option("--estimator,-e", opts->estimator,
                                std::string("shipped estimator by name (benchmarks/estimators/"
                                            "NAME.yaml; default ") +
-                                   motomu::harness::kDefaultEstimator + ")");
+                                   motomu::kDefaultEstimator + ")");
   auto* config = sub->add_option("--config,-c", opts->config, "estimator config YAML file");
   name->excludes(config);
   config->excludes(name);

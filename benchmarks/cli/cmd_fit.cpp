@@ -21,13 +21,13 @@
 #include <vector>
 
 #include "command.hpp"
+#include "motomu/core/error.hpp"
 #include "motomu/identification/fit_data.hpp"
 #include "motomu/identification/mf_fit.hpp"
 #include "motomu/identification/simplified_fit.hpp"
 #include "motomu/identification/tir_writer.hpp"
-#include "motomu/models/error.hpp"
-#include "motomu/models/scenario.hpp"
-#include "motomu/models/simulation.hpp"
+#include "motomu/simulation/scenario.hpp"
+#include "motomu/simulation/simulation.hpp"
 
 namespace {
 
@@ -282,9 +282,9 @@ int runSimplified(const Options& o, const std::string& command) {
   }
   const motomu::SimulationResult sim = motomu::simulateTruth(sc);
   id::SimplifiedFitSet front{"front", sc.front_tyre, sim.mu_reference,
-                             id::visitedPoints(sim, 1, o.stride)};
+                             id::visitedPoints(sim.log.truth, 1, o.stride)};
   id::SimplifiedFitSet rear{"rear", sc.rear_tyre, sim.mu_reference,
-                            id::visitedPoints(sim, 2, o.stride)};
+                            id::visitedPoints(sim.log.truth, 2, o.stride)};
   std::ofstream out(o.out);
   if (!out) throw motomu::InputError(o.out, 0, "", "cannot write the output file");
   out << "# " << command << "\n# simplified MF fitted to the full MF over the loads and slips of "

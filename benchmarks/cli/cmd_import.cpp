@@ -11,9 +11,9 @@
 #include <string>
 
 #include "command.hpp"
-#include "motomu/models/error.hpp"
-#include "motomu/models/log.hpp"
-#include "motomu/models/log_format.hpp"
+#include "motomu/core/error.hpp"
+#include "motomu/log/log.hpp"
+#include "motomu/log/log_format.hpp"
 
 namespace {
 

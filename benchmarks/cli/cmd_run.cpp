@@ -7,11 +7,11 @@
 #include <optional>
 
 #include "command.hpp"
+#include "motomu/core/error.hpp"
+#include "motomu/estimation/estimator_factory.hpp"
 #include "motomu/harness/report.hpp"
 #include "motomu/harness/runner.hpp"
 #include "motomu/harness/suite.hpp"
-#include "motomu/models/error.hpp"
-#include "motomu/models/estimator_factory.hpp"
 
 namespace motomu::cli {
 namespace {

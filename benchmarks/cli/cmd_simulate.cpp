@@ -14,10 +14,10 @@
 #include <vector>
 
 #include "command.hpp"
-#include "motomu/fusion/road_signal.hpp"
-#include "motomu/models/error.hpp"
-#include "motomu/models/simulation.hpp"
-#include "motomu/models/tyre.hpp"
+#include "motomu/core/error.hpp"
+#include "motomu/simulation/road_signal.hpp"
+#include "motomu/simulation/simulation.hpp"
+#include "motomu/tyre/tyre.hpp"
 
 namespace {
 
@@ -85,8 +85,8 @@ int run(const Options& o) {
       t.push_back(result.log.samples[i].t);
       v.push_back(result.log.truth[i].vx);
     }
-    result.log.conditions = motomu::fusion::conditionRows(
-        t, motomu::fusion::classifyRun(scenario.surface, t, v, model, scenario.seed * 7919u + 17u));
+    result.log.conditions = motomu::conditionRows(
+        t, motomu::classifyRun(scenario.surface, t, v, model, scenario.seed * 7919u + 17u));
   }
   if (o.no_truth) result.log.truth.clear();
   motomu::writeLogCsv(result.log, o.out);

@@ -10,10 +10,10 @@
 #include <iostream>
 
 #include "command.hpp"
+#include "motomu/core/config.hpp"
+#include "motomu/core/error.hpp"
 #include "motomu/harness/suite.hpp"
 #include "motomu/harness/tuning.hpp"
-#include "motomu/models/config.hpp"
-#include "motomu/models/error.hpp"
 
 namespace motomu::cli {
 namespace {

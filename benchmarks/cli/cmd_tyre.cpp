@@ -24,8 +24,8 @@
 #include <vector>
 
 #include "command.hpp"
-#include "motomu/models/error.hpp"
-#include "motomu/models/tyre.hpp"
+#include "motomu/core/error.hpp"
+#include "motomu/tyre/tyre.hpp"
 
 namespace {
 

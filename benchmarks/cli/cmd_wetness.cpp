@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "command.hpp"
-#include "motomu/models/error.hpp"
+#include "motomu/core/error.hpp"
 #include "motomu/wetness/classifier.hpp"
 #include "motomu/wetness/evaluation.hpp"
 #include "motomu/wetness/signal_io.hpp"

@@ -7,7 +7,7 @@
 #include <map>
 
 #include "command.hpp"
-#include "motomu/models/error.hpp"
+#include "motomu/core/error.hpp"
 
 namespace motomu::cli {
 

@@ -20,15 +20,15 @@
 #include <string>
 #include <vector>
 
+#include "motomu/core/config.hpp"
 #include "motomu/ekf/friction_ekf.hpp"
 #include "motomu/ekf/options.hpp"
-#include "motomu/harness/registry.hpp"
+#include "motomu/estimation/estimator_factory.hpp"
+#include "motomu/estimators/registry.hpp"
 #include "motomu/identification/simplified_fit.hpp"
 #include "motomu/mhe/mhe.hpp"
-#include "motomu/models/config.hpp"
-#include "motomu/models/estimator_factory.hpp"
-#include "motomu/models/scenario.hpp"
-#include "motomu/models/simulation.hpp"
+#include "motomu/simulation/scenario.hpp"
+#include "motomu/simulation/simulation.hpp"
 
 namespace {
 
@@ -106,9 +106,9 @@ int main(int argc, char** argv) {
       Scenario::fromYamlFile(dataPath("benchmarks/scenarios/paper_sawtooth.yaml"));
   const SimulationResult truth = simulateTruth(train);
   const id::SimplifiedFitSet front{"front", train.front_tyre, truth.mu_reference,
-                                   id::visitedPoints(truth, 1, 10)};
+                                   id::visitedPoints(truth.log.truth, 1, 10)};
   const id::SimplifiedFitSet rear{"rear", train.rear_tyre, truth.mu_reference,
-                                  id::visitedPoints(truth, 2, 10)};
+                                  id::visitedPoints(truth.log.truth, 2, 10)};
 
   struct Case {
     std::string label;
@@ -128,7 +128,7 @@ int main(int argc, char** argv) {
       "estimator | simplified MF | scenario | brake-ramp end bias mean [min, max] | "
       "drive-ramp end bias mean [min, max]\n");
   for (const std::string& name : estimators) {
-    const std::string path = harness::estimatorConfigPath(name);
+    const std::string path = estimatorConfigPath(name);
     const YAML::Node root = loadYamlFile(path);
     const ConfigMap config(root, path);
     const EstimatorModel shipped = EstimatorModel::fromConfig(config.map("model"));

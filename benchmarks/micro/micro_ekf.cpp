@@ -12,19 +12,18 @@
 #include <string>
 #include <vector>
 
+#include "motomu/core/config.hpp"
 #include "motomu/ekf/ekf_core.hpp"
 #include "motomu/ekf/models.hpp"
 #include "motomu/ekf/register.hpp"
-#include "motomu/harness/registry.hpp"
-#include "motomu/models/config.hpp"
-#include "motomu/models/estimator_factory.hpp"
+#include "motomu/estimation/estimator_factory.hpp"
+#include "motomu/estimators/registry.hpp"
 #include "sawtooth_stream.hpp"
 
 namespace {
 
 void estimatorUpdate(benchmark::State& state, const std::string& name) {
-  auto estimator = motomu::harness::estimatorRegistry().buildFromFile(
-      motomu::harness::estimatorConfigPath(name));
+  auto estimator = motomu::estimatorRegistry().buildFromFile(motomu::estimatorConfigPath(name));
   motomu::micro::LoopedStream stream;
   for (auto _ : state) benchmark::DoNotOptimize(estimator->update(stream.next()));
   state.SetItemsProcessed(state.iterations());
@@ -35,11 +34,11 @@ void BM_EkfJointUpdate(benchmark::State& state) { estimatorUpdate(state, "ekf");
 
 /// The shipped joint EKF with slip_stiffness {mode: estimate, per_tyre: PER_TYRE}.
 void jointStiffnessUpdate(benchmark::State& state, bool per_tyre) {
-  YAML::Node cfg = YAML::LoadFile(motomu::harness::estimatorConfigPath("ekf"));
+  YAML::Node cfg = YAML::LoadFile(motomu::estimatorConfigPath("ekf"));
   cfg["options"]["slip_stiffness"]["mode"] = "estimate";
   cfg["options"]["slip_stiffness"]["per_tyre"] = per_tyre;
-  auto estimator = motomu::harness::estimatorRegistry().build(
-      motomu::ConfigMap(cfg, motomu::harness::estimatorConfigPath("ekf")));
+  auto estimator =
+      motomu::estimatorRegistry().build(motomu::ConfigMap(cfg, motomu::estimatorConfigPath("ekf")));
   motomu::micro::LoopedStream stream;
   for (auto _ : state) benchmark::DoNotOptimize(estimator->update(stream.next()));
   state.SetItemsProcessed(state.iterations());
@@ -48,11 +47,11 @@ void BM_EkfJointStiffnessUpdate(benchmark::State& state) { jointStiffnessUpdate(
 
 /// The shipped joint EKF with the five sensor and road errors as states (ErrorStates::kAll).
 void BM_EkfJointErrorStatesUpdate(benchmark::State& state) {
-  YAML::Node cfg = YAML::LoadFile(motomu::harness::estimatorConfigPath("ekf"));
+  YAML::Node cfg = YAML::LoadFile(motomu::estimatorConfigPath("ekf"));
   for (const char* key : {"ax_offset", "grade", "radius_scale", "torque_scale"})
     cfg["options"][key]["mode"] = "estimate";
-  auto estimator = motomu::harness::estimatorRegistry().build(
-      motomu::ConfigMap(cfg, motomu::harness::estimatorConfigPath("ekf")));
+  auto estimator =
+      motomu::estimatorRegistry().build(motomu::ConfigMap(cfg, motomu::estimatorConfigPath("ekf")));
   motomu::micro::LoopedStream stream;
   for (auto _ : state) benchmark::DoNotOptimize(estimator->update(stream.next()));
   state.SetItemsProcessed(state.iterations());

@@ -7,11 +7,11 @@
 #include <random>
 #include <string>
 
-#include "motomu/harness/registry.hpp"
+#include "motomu/estimators/registry.hpp"
 #include "motomu/identification/bike_simplified_fit.hpp"
 #include "motomu/identification/mf_fit.hpp"
-#include "motomu/models/config.hpp"
-#include "motomu/models/estimator_factory.hpp"
+#include "motomu/core/config.hpp"
+#include "motomu/estimation/estimator_factory.hpp"
 
 namespace {
 
@@ -143,7 +143,7 @@ void buildMhe(benchmark::State& state, const char* model) {
   YAML::Node config = YAML::Clone(loadYamlFile(path));
   config["model"] = YAML::Load(model);
   for (auto _ : state) {
-    auto e = harness::estimatorRegistry().build(ConfigMap(config, path));
+    auto e = estimatorRegistry().build(ConfigMap(config, path));
     benchmark::DoNotOptimize(e.get());
   }
 }

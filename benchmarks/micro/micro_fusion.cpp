@@ -9,16 +9,15 @@
 #include <memory>
 #include <string>
 
-#include "motomu/fusion/fused_estimator.hpp"
-#include "motomu/harness/registry.hpp"
-#include "motomu/models/estimator_factory.hpp"
+#include "motomu/estimation/estimator_factory.hpp"
+#include "motomu/estimators/registry.hpp"
+#include "motomu/wrappers/fused_estimator.hpp"
 #include "sawtooth_stream.hpp"
 
 namespace {
 
 std::unique_ptr<motomu::Estimator> build(const std::string& name) {
-  return motomu::harness::estimatorRegistry().buildFromFile(
-      motomu::harness::estimatorConfigPath(name));
+  return motomu::estimatorRegistry().buildFromFile(motomu::estimatorConfigPath(name));
 }
 
 void BM_EkfUpdatePlain(benchmark::State& state) {

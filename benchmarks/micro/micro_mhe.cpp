@@ -21,9 +21,9 @@
 #include <string>
 #include <vector>
 
+#include "motomu/core/config.hpp"
+#include "motomu/estimation/estimator_factory.hpp"
 #include "motomu/mhe/mhe.hpp"
-#include "motomu/models/config.hpp"
-#include "motomu/models/estimator_factory.hpp"
 #include "sawtooth_stream.hpp"
 
 namespace {

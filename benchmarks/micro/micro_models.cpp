@@ -14,12 +14,12 @@
 #include <unsupported/Eigen/AutoDiff>
 #include <vector>
 
-#include "motomu/models/estimator_factory.hpp"
-#include "motomu/models/plant.hpp"
-#include "motomu/models/scenario.hpp"
-#include "motomu/models/simulation.hpp"
-#include "motomu/models/tyre.hpp"
-#include "motomu/models/vibration_canceller.hpp"
+#include "motomu/estimation/estimator_factory.hpp"
+#include "motomu/simulation/plant.hpp"
+#include "motomu/simulation/scenario.hpp"
+#include "motomu/simulation/simulation.hpp"
+#include "motomu/tyre/tyre.hpp"
+#include "motomu/wrappers/vibration_canceller.hpp"
 
 namespace {
 

@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "motomu/harness/registry.hpp"
-#include "motomu/models/estimator_factory.hpp"
-#include "motomu/models/scenario.hpp"
-#include "motomu/models/simulation.hpp"
+#include "motomu/estimation/estimator_factory.hpp"
+#include "motomu/estimators/registry.hpp"
+#include "motomu/simulation/scenario.hpp"
+#include "motomu/simulation/simulation.hpp"
 
 namespace {
 
@@ -32,8 +32,7 @@ void replay(benchmark::State& state, const std::string& name) {
   std::vector<double> mu(n), sigma(n), us(n);
   for (auto _ : state) {
     state.PauseTiming();
-    auto estimator = motomu::harness::estimatorRegistry().buildFromFile(
-        motomu::harness::estimatorConfigPath(name));
+    auto estimator = motomu::estimatorRegistry().buildFromFile(motomu::estimatorConfigPath(name));
     state.ResumeTiming();
     for (std::size_t i = 0; i < n; ++i) {
       const motomu::Estimate e = estimator->update(log[i]);

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "motomu/models/estimator_factory.hpp"
+#include "motomu/estimation/estimator_factory.hpp"
 #include "motomu/wetness/classifier.hpp"
 #include "motomu/wetness/signal_model.hpp"
 #include "motomu/wetness/spectrum.hpp"

@@ -6,10 +6,10 @@
 #include <cstddef>
 #include <vector>
 
-#include "motomu/models/estimator.hpp"
-#include "motomu/models/estimator_factory.hpp"
-#include "motomu/models/scenario.hpp"
-#include "motomu/models/simulation.hpp"
+#include "motomu/estimation/estimator.hpp"
+#include "motomu/estimation/estimator_factory.hpp"
+#include "motomu/simulation/scenario.hpp"
+#include "motomu/simulation/simulation.hpp"
 
 namespace motomu::micro {
 

@@ -2,7 +2,7 @@
 /// EkfOptions: defaults, option tables, checks and the config reader.
 #include "motomu/ekf/options.hpp"
 
-#include "motomu/models/option_reader.hpp"
+#include "motomu/estimation/estimator_options_reader.hpp"
 
 namespace motomu::ekf {
 

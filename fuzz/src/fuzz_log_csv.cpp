@@ -6,8 +6,8 @@
 #include <cstdlib>
 
 #include "fuzz_support.hpp"
-#include "motomu/models/error.hpp"
-#include "motomu/models/log.hpp"
+#include "motomu/core/error.hpp"
+#include "motomu/log/log.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string path = motomu::fuzz::writeInput(data, size, "fuzz_log.csv");

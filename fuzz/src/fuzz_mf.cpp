@@ -10,9 +10,9 @@
 #include <cstring>
 #include <string>
 
-#include "motomu/models/error.hpp"
-#include "motomu/models/tyre.hpp"
-#include "motomu/models/tyre_impl.hpp"
+#include "motomu/core/error.hpp"
+#include "motomu/tyre/tyre.hpp"
+#include "motomu/tyre/tyre_impl.hpp"
 
 namespace {
 constexpr size_t kPointBytes = 5 * 4 * 2;  // 5 points x 4 inputs x uint16

@@ -5,8 +5,8 @@
 #include <cstdlib>
 #include <string>
 
-#include "motomu/models/error.hpp"
-#include "motomu/models/tyre.hpp"
+#include "motomu/core/error.hpp"
+#include "motomu/tyre/tyre.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

@@ -7,13 +7,13 @@
 #include <cstdlib>
 
 #include "fuzz_support.hpp"
-#include "motomu/harness/registry.hpp"
+#include "motomu/core/config.hpp"
+#include "motomu/core/error.hpp"
+#include "motomu/estimators/registry.hpp"
 #include "motomu/harness/runner.hpp"
 #include "motomu/harness/suite.hpp"
-#include "motomu/models/config.hpp"
-#include "motomu/models/error.hpp"
-#include "motomu/models/motorcycle.hpp"
-#include "motomu/models/scenario.hpp"
+#include "motomu/simulation/scenario.hpp"
+#include "motomu/vehicle/motorcycle.hpp"
 
 namespace {
 template <class F>
@@ -30,7 +30,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   onlyInputErrors([&] { motomu::Scenario::fromYamlFile(path); });
   onlyInputErrors([&] { motomu::BikeParameters::fromYamlFile(path); });
   onlyInputErrors([&] {
-    motomu::harness::estimatorRegistry().build(motomu::ConfigMap(motomu::loadYamlFile(path), path));
+    motomu::estimatorRegistry().build(motomu::ConfigMap(motomu::loadYamlFile(path), path));
   });
   onlyInputErrors([&] {
     const motomu::harness::Suite suite = motomu::harness::Suite::fromFile(path);

@@ -11,7 +11,7 @@
 #include <stdexcept>
 
 #include "motomu/identification/mf_parameters.hpp"
-#include "motomu/models/error.hpp"
+#include "motomu/core/error.hpp"
 
 namespace motomu::identification {
 

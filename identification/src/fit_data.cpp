@@ -8,7 +8,7 @@
 #include <sstream>
 #include <string_view>
 
-#include "motomu/models/error.hpp"
+#include "motomu/core/error.hpp"
 
 namespace motomu::identification {
 

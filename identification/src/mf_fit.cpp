@@ -15,7 +15,7 @@
 #include <tuple>
 #include <unsupported/Eigen/AutoDiff>
 
-#include "motomu/models/error.hpp"
+#include "motomu/core/error.hpp"
 
 namespace motomu::identification {
 

@@ -8,8 +8,8 @@
 #include <stdexcept>
 #include <unsupported/Eigen/AutoDiff>
 
-#include "motomu/models/error.hpp"
-#include "motomu/models/simulation.hpp"
+#include "motomu/core/error.hpp"
+#include "motomu/log/log.hpp"
 
 namespace motomu::identification {
 
@@ -248,12 +248,11 @@ SimplifiedFitResult fitSimplifiedMf(const SimplifiedMf& start,
   return out;
 }
 
-std::vector<VisitedPoint> visitedPoints(const SimulationResult& simulation, int wheel, int stride,
+std::vector<VisitedPoint> visitedPoints(const std::vector<TruthSample>& truth, int wheel, int stride,
                                         double min_speed) {
   if (wheel != 1 && wheel != 2) throw std::invalid_argument("visitedPoints: wheel must be 1 or 2");
   if (stride < 1) throw std::invalid_argument("visitedPoints: stride must be >= 1");
   std::vector<VisitedPoint> out;
-  const auto& truth = simulation.log.truth;
   for (std::size_t i = 0; i < truth.size(); i += static_cast<std::size_t>(stride)) {
     const TruthSample& t = truth[i];
     if (t.vx < min_speed) continue;

@@ -10,8 +10,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "motomu/core/error.hpp"
 #include "motomu/identification/mf_parameters.hpp"
-#include "motomu/models/error.hpp"
 
 namespace motomu::identification {
 

@@ -7,8 +7,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "motomu/models/config.hpp"
-#include "motomu/models/option_reader.hpp"
+#include "motomu/core/config.hpp"
+#include "motomu/core/option_reader.hpp"
 
 namespace motomu::mhe {
 

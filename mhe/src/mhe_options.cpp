@@ -4,9 +4,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "motomu/estimation/estimator_options_reader.hpp"
 #include "motomu/mhe/mhe.hpp"
 #include "motomu/mhe/motorcycle_model.hpp"
-#include "motomu/models/option_reader.hpp"
 
 namespace motomu::mhe {
 

@@ -1,6 +1,6 @@
 /// @file module.cpp
 /// The Python module `motomu` (docs/python.md): pybind11 bindings over the public headers of
-/// models/ and the harness. Conversions only: every number comes from the same C++ code the
+/// the libraries (tyres, simulation, logs, the estimators) and the harness. Conversions only: every number comes from the same C++ code the
 /// CLI runs.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -17,19 +17,19 @@
 #include <string>
 #include <vector>
 
+#include "motomu/core/config.hpp"
+#include "motomu/core/error.hpp"
+#include "motomu/estimation/estimator.hpp"
+#include "motomu/estimation/estimator_factory.hpp"
+#include "motomu/estimators/registry.hpp"
 #include "motomu/harness/metrics.hpp"
-#include "motomu/harness/registry.hpp"
 #include "motomu/harness/runner.hpp"
 #include "motomu/harness/suite.hpp"
-#include "motomu/models/config.hpp"
-#include "motomu/models/error.hpp"
-#include "motomu/models/estimator.hpp"
-#include "motomu/models/estimator_factory.hpp"
-#include "motomu/models/log.hpp"
-#include "motomu/models/log_format.hpp"
-#include "motomu/models/scenario.hpp"
-#include "motomu/models/simulation.hpp"
-#include "motomu/models/tyre.hpp"
+#include "motomu/log/log.hpp"
+#include "motomu/log/log_format.hpp"
+#include "motomu/simulation/scenario.hpp"
+#include "motomu/simulation/simulation.hpp"
+#include "motomu/tyre/tyre.hpp"
 
 namespace py = pybind11;
 
@@ -187,7 +187,7 @@ struct PyEstimator {
       e.models.push_back(m);
     };
     e.estimator =
-        motomu::harness::estimatorRegistry().build(motomu::ConfigMap(config, path), context);
+        motomu::estimatorRegistry().build(motomu::ConfigMap(config, path), context);
     e.display_name =
         config["name"] ? config["name"].as<std::string>() : std::string(e.estimator->name());
     e.config_path = path;
@@ -450,7 +450,7 @@ PYBIND11_MODULE(motomu, m) {
         "Absolute path of a shipped file, e.g. "
         "data_path('benchmarks/scenarios/paper_sawtooth.yaml').");
   m.def(
-      "estimator_types", [] { return motomu::harness::estimatorRegistry().types(); },
+      "estimator_types", [] { return motomu::estimatorRegistry().types(); },
       "The registered estimator types (ekf-paper, ekf, mhe, full-information, aligned, "
       "fused).");
 
@@ -684,8 +684,8 @@ PYBIND11_MODULE(motomu, m) {
           "shipped",
           [](const std::optional<std::string>& name, const py::object& bike,
              const py::object& front_tyre, const py::object& rear_tyre) {
-            const std::string path = name ? motomu::harness::estimatorConfigPath(*name)
-                                          : motomu::harness::defaultEstimatorConfigPath();
+            const std::string path = name ? motomu::estimatorConfigPath(*name)
+                                          : motomu::defaultEstimatorConfigPath();
             return PyEstimator::fromConfig(path, modelFiles(bike, front_tyre, rear_tyre));
           },
           py::arg("name") = py::none(), py::kw_only(), py::arg("bike") = py::none(),

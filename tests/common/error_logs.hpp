@@ -4,9 +4,9 @@
 /// rolling-radius and a brake-torque error of the plant.
 #include <string>
 
-#include "motomu/models/log.hpp"
-#include "motomu/models/scenario.hpp"
-#include "motomu/models/simulation.hpp"
+#include "motomu/log/log.hpp"
+#include "motomu/simulation/scenario.hpp"
+#include "motomu/simulation/simulation.hpp"
 
 namespace motomu::test {
 

@@ -2,8 +2,8 @@
 /// @file estimator_conformance.hpp
 /// The conformance tests every motomu estimator must pass (ekf-paper, ekf, mhe, ...), as a
 /// value-parameterised GoogleTest fixture. It only uses the estimator contract
-/// (models/estimator.hpp), the factory format (type/name/model/options) and the plant
-/// simulation of models/, so any component's test executable can run it.
+/// (estimation/estimator.hpp), the factory format (type/name/model/options) and the plant
+/// simulation (simulation/), so any component's test executable can run it.
 ///
 /// How to plug an estimator in (in any test .cpp: the TEST_Ps live in estimator_conformance.cpp,
 /// which every test executable compiles, so several files of one executable may instantiate the
@@ -73,13 +73,13 @@
 #include <utility>
 #include <vector>
 
-#include "motomu/models/config.hpp"
-#include "motomu/models/error.hpp"
-#include "motomu/models/estimator.hpp"
-#include "motomu/models/estimator_factory.hpp"
-#include "motomu/models/log.hpp"
-#include "motomu/models/scenario.hpp"
-#include "motomu/models/simulation.hpp"
+#include "motomu/core/config.hpp"
+#include "motomu/core/error.hpp"
+#include "motomu/estimation/estimator.hpp"
+#include "motomu/estimation/estimator_factory.hpp"
+#include "motomu/log/log.hpp"
+#include "motomu/simulation/scenario.hpp"
+#include "motomu/simulation/simulation.hpp"
 
 namespace motomu::conformance {
 

@@ -8,7 +8,8 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 find_package(motomu 0.1 REQUIRED)
 
 add_executable(friction_app friction_app.cpp)
-target_link_libraries(friction_app PRIVATE motomu::ekf motomu::mhe)
+# The registry of every estimator; ekf and mhe for their headers (checked to stay parser-free).
+target_link_libraries(friction_app PRIVATE motomu::estimators motomu::ekf motomu::mhe)
 # The package's data location, for the run that points MOTOMU_DATA_DIR at it.
 target_compile_definitions(friction_app PRIVATE PACKAGE_DATA_DIR="${motomu_DATA_DIR}")
 install(TARGETS friction_app RUNTIME DESTINATION bin)

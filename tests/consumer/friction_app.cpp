@@ -1,18 +1,17 @@
 /// @file friction_app.cpp
-/// Builds the shipped `ekf` and `mhe` estimator configs through an installed motomu and runs a
-/// steady ride through them. Prints the data root it used and one line per estimator; exits 1
+/// Builds the shipped `ekf` and `mhe` estimator configs through an installed motomu's registry
+/// (motomu::estimators, no harness) and runs a steady ride through them. Prints the data root it used and one line per estimator; exits 1
 /// on a wrong answer.
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <string>
 
-#include "motomu/ekf/register.hpp"
+#include "motomu/core/data_dir.hpp"
+#include "motomu/ekf/friction_ekf.hpp"
+#include "motomu/estimation/estimator_factory.hpp"
+#include "motomu/estimators/registry.hpp"
 #include "motomu/mhe/mhe.hpp"
-#include "motomu/mhe/register.hpp"
-#include "motomu/models/data_dir.hpp"
-#include "motomu/models/estimator_factory.hpp"
-#include "motomu/models/scenario.hpp"
 
 // The estimator headers reach neither the parsers nor the solvers.
 #if defined(YAML_CPP_API) || defined(FMT_VERSION) || defined(__IPTNLP_HPP__) || \
@@ -23,9 +22,7 @@
 int main() {
   std::printf("data %s\n", motomu::dataDir().c_str());
   std::printf("package data %s\n", PACKAGE_DATA_DIR);
-  motomu::EstimatorRegistry registry;
-  motomu::ekf::registerEstimators(registry);
-  motomu::mhe::registerEstimators(registry);
+  const motomu::EstimatorRegistry& registry = motomu::estimatorRegistry();
   int failures = 0;
   for (const char* name : {"ekf", "mhe"}) {
     const std::string file =

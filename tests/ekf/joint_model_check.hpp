@@ -9,12 +9,12 @@
 #include <utility>
 
 #include "../common/derivative_check.hpp"
+#include "motomu/core/config.hpp"
+#include "motomu/core/error.hpp"
 #include "motomu/ekf/ekf_core.hpp"
 #include "motomu/ekf/models.hpp"
 #include "motomu/ekf/options.hpp"
-#include "motomu/models/config.hpp"
-#include "motomu/models/error.hpp"
-#include "motomu/models/estimator_factory.hpp"
+#include "motomu/estimation/estimator_factory.hpp"
 
 namespace motomu::ekf::test {
 

@@ -10,10 +10,10 @@
 #include <string>
 
 #include "joint_model_check.hpp"
+#include "motomu/core/error.hpp"
 #include "motomu/ekf/friction_ekf.hpp"
-#include "motomu/models/error.hpp"
-#include "motomu/models/scenario.hpp"
-#include "motomu/models/simulation.hpp"
+#include "motomu/simulation/scenario.hpp"
+#include "motomu/simulation/simulation.hpp"
 
 namespace motomu::ekf {
 namespace {

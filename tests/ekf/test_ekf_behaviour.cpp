@@ -9,11 +9,11 @@
 #include <limits>
 #include <vector>
 
+#include "motomu/core/config.hpp"
 #include "motomu/ekf/friction_ekf.hpp"
 #include "motomu/ekf/friction_filter.hpp"
 #include "motomu/ekf/options.hpp"
-#include "motomu/models/config.hpp"
-#include "motomu/models/estimator_factory.hpp"
+#include "motomu/estimation/estimator_factory.hpp"
 
 namespace motomu::ekf {
 namespace {

@@ -15,9 +15,9 @@
 #include <vector>
 
 #include "cli_runner.hpp"
-#include "motomu/models/log.hpp"
-#include "motomu/models/scenario.hpp"
-#include "motomu/models/simulation.hpp"
+#include "motomu/log/log.hpp"
+#include "motomu/simulation/scenario.hpp"
+#include "motomu/simulation/simulation.hpp"
 
 namespace motomu {
 namespace {

@@ -11,8 +11,8 @@
 #include <random>
 
 #include "derivative_check.hpp"
+#include "motomu/core/integration.hpp"
 #include "motomu/ekf/ekf_core.hpp"
-#include "motomu/models/integration.hpp"
 
 namespace motomu::ekf {
 namespace {

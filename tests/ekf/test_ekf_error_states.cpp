@@ -11,8 +11,8 @@
 
 #include "../common/error_logs.hpp"
 #include "joint_model_check.hpp"
+#include "motomu/core/error.hpp"
 #include "motomu/ekf/friction_ekf.hpp"
-#include "motomu/models/error.hpp"
 
 namespace motomu::ekf {
 namespace {

@@ -13,9 +13,9 @@
 #include "motomu/ekf/friction_ekf.hpp"
 #include "motomu/ekf/options.hpp"
 #include "motomu/ekf/register.hpp"
-#include "motomu/models/aligned_estimator.hpp"
-#include "motomu/models/scenario.hpp"
-#include "motomu/models/simulation.hpp"
+#include "motomu/simulation/scenario.hpp"
+#include "motomu/simulation/simulation.hpp"
+#include "motomu/wrappers/aligned_estimator.hpp"
 
 namespace motomu::conformance {
 namespace {

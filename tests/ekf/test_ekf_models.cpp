@@ -11,10 +11,10 @@
 #include <string>
 
 #include "derivative_check.hpp"
+#include "motomu/core/config.hpp"
 #include "motomu/ekf/ekf_core.hpp"
 #include "motomu/ekf/models.hpp"
-#include "motomu/models/config.hpp"
-#include "motomu/models/estimator_factory.hpp"
+#include "motomu/estimation/estimator_factory.hpp"
 
 namespace motomu::ekf {
 namespace {

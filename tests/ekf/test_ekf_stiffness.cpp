@@ -11,14 +11,14 @@
 
 #include "../common/derivative_check.hpp"
 #include "joint_model_check.hpp"
+#include "motomu/core/config.hpp"
+#include "motomu/core/error.hpp"
 #include "motomu/ekf/ekf_core.hpp"
 #include "motomu/ekf/friction_ekf.hpp"
 #include "motomu/ekf/models.hpp"
-#include "motomu/models/config.hpp"
-#include "motomu/models/error.hpp"
-#include "motomu/models/estimator_factory.hpp"
-#include "motomu/models/scenario.hpp"
-#include "motomu/models/simulation.hpp"
+#include "motomu/estimation/estimator_factory.hpp"
+#include "motomu/simulation/scenario.hpp"
+#include "motomu/simulation/simulation.hpp"
 
 namespace motomu::ekf {
 namespace {

@@ -2,7 +2,7 @@
 /// `motomu estimate --bike/--front-tyre/--rear-tyre` end to end: the model line on stderr
 /// (stdout unchanged), the model changing the estimates, a fitted-file model refitted on
 /// another bike, a tyre without --bike on the config's bike, errors naming the file (exit 2),
-/// and the default estimator (harness::kDefaultEstimator) picked up from the data directory.
+/// and the default estimator (kDefaultEstimator) picked up from the data directory.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -12,10 +12,10 @@
 #include <string>
 
 #include "cli_runner.hpp"
-#include "motomu/harness/registry.hpp"
-#include "motomu/models/log.hpp"
-#include "motomu/models/scenario.hpp"
-#include "motomu/models/simulation.hpp"
+#include "motomu/estimators/registry.hpp"
+#include "motomu/log/log.hpp"
+#include "motomu/simulation/scenario.hpp"
+#include "motomu/simulation/simulation.hpp"
 
 namespace motomu {
 namespace {
@@ -144,7 +144,7 @@ class DefaultEstimatorCli : public EstimateModelCli {
 TEST_F(DefaultEstimatorCli, WithoutEstimatorTheDefaultIsUsedOrNamed) {
   CliResult r = estimate("", "default.csv");
   EXPECT_EQ(r.exit_code, 2) << r.all();
-  EXPECT_NE(r.err.find(std::string("the default estimator '") + harness::kDefaultEstimator +
+  EXPECT_NE(r.err.find(std::string("the default estimator '") + kDefaultEstimator +
                        "' is not installed"),
             std::string::npos)
       << r.err;
@@ -153,7 +153,7 @@ TEST_F(DefaultEstimatorCli, WithoutEstimatorTheDefaultIsUsedOrNamed) {
   std::string config = test_support::readTextFile(data("benchmarks/estimators/ekf.yaml"));
   config.replace(config.find("name: ekf"), 9, "name: default-under-test");
   std::ofstream(root_ / "benchmarks" / "estimators" /
-                (std::string(harness::kDefaultEstimator) + ".yaml"))
+                (std::string(kDefaultEstimator) + ".yaml"))
       << config;
   r = estimate("--bike '" + data("data/bikes/touring.yaml") + "'", "default.csv");
   ASSERT_EQ(r.exit_code, 0) << r.all();

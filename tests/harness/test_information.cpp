@@ -8,9 +8,9 @@
 #include <cmath>
 
 #include "derivative_check.hpp"
+#include "motomu/estimation/estimator_model.hpp"
 #include "motomu/harness/information.hpp"
 #include "motomu/harness/results.hpp"
-#include "motomu/models/estimator_model.hpp"
 
 namespace motomu::harness {
 namespace {

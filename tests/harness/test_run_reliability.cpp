@@ -19,10 +19,10 @@
 #include <vector>
 
 #include "cli_runner.hpp"
+#include "motomu/core/error.hpp"
 #include "motomu/harness/report.hpp"
 #include "motomu/harness/runner.hpp"
 #include "motomu/harness/suite.hpp"
-#include "motomu/models/error.hpp"
 
 namespace motomu::harness {
 namespace {

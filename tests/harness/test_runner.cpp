@@ -11,15 +11,15 @@
 #include <sstream>
 
 #include "cli_runner.hpp"
+#include "motomu/core/config.hpp"
+#include "motomu/core/error.hpp"
+#include "motomu/estimators/registry.hpp"
 #include "motomu/harness/metrics.hpp"
-#include "motomu/harness/registry.hpp"
 #include "motomu/harness/report.hpp"
 #include "motomu/harness/runner.hpp"
 #include "motomu/harness/summary.hpp"
-#include "motomu/models/config.hpp"
-#include "motomu/models/error.hpp"
-#include "motomu/models/scenario.hpp"
-#include "motomu/models/simulation.hpp"
+#include "motomu/simulation/scenario.hpp"
+#include "motomu/simulation/simulation.hpp"
 
 namespace motomu::harness {
 namespace {

@@ -6,10 +6,10 @@
 #include <fstream>
 #include <string>
 
-#include "motomu/harness/registry.hpp"
+#include "motomu/core/error.hpp"
+#include "motomu/estimation/estimator_factory.hpp"
+#include "motomu/estimators/registry.hpp"
 #include "motomu/harness/suite.hpp"
-#include "motomu/models/error.hpp"
-#include "motomu/models/estimator_factory.hpp"
 
 namespace motomu::harness {
 namespace {

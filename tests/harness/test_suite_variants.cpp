@@ -7,9 +7,9 @@
 #include <fstream>
 #include <string>
 
+#include "motomu/core/error.hpp"
 #include "motomu/harness/suite.hpp"
-#include "motomu/models/error.hpp"
-#include "motomu/models/scenario.hpp"
+#include "motomu/simulation/scenario.hpp"
 
 namespace motomu::harness {
 namespace {

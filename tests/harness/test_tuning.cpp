@@ -7,12 +7,12 @@
 #include <fstream>
 
 #include "cli_runner.hpp"
-#include "motomu/harness/registry.hpp"
+#include "motomu/core/config.hpp"
+#include "motomu/core/error.hpp"
+#include "motomu/estimators/registry.hpp"
 #include "motomu/harness/runner.hpp"
 #include "motomu/harness/suite.hpp"
 #include "motomu/harness/tuning.hpp"
-#include "motomu/models/config.hpp"
-#include "motomu/models/error.hpp"
 
 namespace motomu::harness {
 namespace {

@@ -10,7 +10,7 @@
 #include "derivative_check.hpp"
 #include "motomu/identification/fit_data.hpp"
 #include "motomu/identification/least_squares.hpp"
-#include "motomu/models/tyre.hpp"
+#include "motomu/tyre/tyre.hpp"
 
 namespace motomu::test_support {
 

@@ -11,9 +11,9 @@
 
 #include "cli_runner.hpp"
 #include "motomu/identification/bike_simplified_fit.hpp"
-#include "motomu/models/config.hpp"
-#include "motomu/models/error.hpp"
-#include "motomu/models/estimator_model.hpp"
+#include "motomu/core/config.hpp"
+#include "motomu/core/error.hpp"
+#include "motomu/estimation/estimator_model.hpp"
 
 namespace motomu::identification {
 namespace {

@@ -7,10 +7,10 @@
 #include <string>
 
 #include "cli_runner.hpp"
+#include "motomu/core/config.hpp"
+#include "motomu/estimation/estimator_model.hpp"
 #include "motomu/identification/fit_data.hpp"
-#include "motomu/models/config.hpp"
-#include "motomu/models/estimator_model.hpp"
-#include "motomu/models/tyre.hpp"
+#include "motomu/tyre/tyre.hpp"
 #include "synthetic.hpp"
 
 namespace motomu {

@@ -8,10 +8,10 @@
 #include <string>
 
 #include "cli_runner.hpp"
+#include "motomu/core/error.hpp"
 #include "motomu/identification/fit_data.hpp"
 #include "motomu/identification/mf_fit.hpp"
 #include "motomu/identification/tir_writer.hpp"
-#include "motomu/models/error.hpp"
 #include "synthetic.hpp"
 
 namespace motomu::identification {

@@ -8,8 +8,8 @@
 #include <cstdio>
 #include <string>
 
+#include "motomu/core/error.hpp"
 #include "motomu/identification/mf_fit.hpp"
-#include "motomu/models/error.hpp"
 #include "synthetic.hpp"
 
 namespace motomu::identification {

@@ -5,10 +5,11 @@
 
 #include <cmath>
 
+#include "motomu/core/error.hpp"
 #include "motomu/identification/simplified_fit.hpp"
-#include "motomu/models/error.hpp"
-#include "motomu/models/scenario.hpp"
-#include "motomu/models/simulation.hpp"
+#include "motomu/core/error.hpp"
+#include "motomu/simulation/scenario.hpp"
+#include "motomu/simulation/simulation.hpp"
 #include "synthetic.hpp"
 
 namespace motomu::identification {
@@ -88,8 +89,8 @@ TEST(SimplifiedFit, ReducesTheMismatchOverAManoeuvre) {
   Scenario sc = Scenario::defaults();
   sc.duration = 24.0;
   const SimulationResult sim = simulateTruth(sc);
-  const std::vector<VisitedPoint> front = visitedPoints(sim, 1, 20);
-  const std::vector<VisitedPoint> rear = visitedPoints(sim, 2, 20);
+  const std::vector<VisitedPoint> front = visitedPoints(sim.log.truth, 1, 20);
+  const std::vector<VisitedPoint> rear = visitedPoints(sim.log.truth, 2, 20);
   ASSERT_GT(front.size(), 500u);
   const SimplifiedFitSet fs{"front", sc.front_tyre, sim.mu_reference, front};
   const SimplifiedFitSet rs{"rear", sc.rear_tyre, sim.mu_reference, rear};
@@ -100,7 +101,7 @@ TEST(SimplifiedFit, ReducesTheMismatchOverAManoeuvre) {
   EXPECT_GT(r.fitted.c, 1.0);
   EXPECT_LT(r.fitted.c, 2.0);
   EXPECT_LE(r.fitted.e_brake, 1.0);
-  EXPECT_THROW(visitedPoints(sim, 3), std::invalid_argument);
+  EXPECT_THROW(visitedPoints(sim.log.truth, 3), std::invalid_argument);
   SimplifiedFitSet bad = fs;
   bad.points = {{-1.0, 0.1, 1.0}};
   EXPECT_THROW(fitSimplifiedMf(start, {bad}), InputError);

@@ -11,10 +11,10 @@
 #include <vector>
 
 #include "estimator_conformance.hpp"  // simulateSawtooth
+#include "motomu/core/config.hpp"
+#include "motomu/core/error.hpp"
 #include "motomu/mhe/full_information.hpp"
 #include "motomu/mhe/register.hpp"
-#include "motomu/models/config.hpp"
-#include "motomu/models/error.hpp"
 
 namespace motomu {
 

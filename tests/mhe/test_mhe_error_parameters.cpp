@@ -13,11 +13,11 @@
 
 #include "../common/error_logs.hpp"
 #include "mhe_model_check.hpp"
+#include "motomu/core/config.hpp"
+#include "motomu/core/error.hpp"
+#include "motomu/estimation/estimator_factory.hpp"
 #include "motomu/mhe/mhe.hpp"
 #include "motomu/mhe/motorcycle_model.hpp"
-#include "motomu/models/config.hpp"
-#include "motomu/models/error.hpp"
-#include "motomu/models/estimator_factory.hpp"
 
 namespace motomu::mhe {
 namespace {

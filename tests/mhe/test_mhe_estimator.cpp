@@ -12,9 +12,9 @@
 #include <vector>
 
 #include "estimator_conformance.hpp"
+#include "motomu/core/error.hpp"
 #include "motomu/mhe/mhe.hpp"
 #include "motomu/mhe/register.hpp"
-#include "motomu/models/error.hpp"
 
 namespace motomu {
 

@@ -12,11 +12,11 @@
 #include <string>
 #include <vector>
 
+#include "motomu/core/config.hpp"
 #include "motomu/mhe/mhe.hpp"
 #include "motomu/mhe/register.hpp"
-#include "motomu/models/config.hpp"
-#include "motomu/models/scenario.hpp"
-#include "motomu/models/simulation.hpp"
+#include "motomu/simulation/scenario.hpp"
+#include "motomu/simulation/simulation.hpp"
 
 namespace motomu::mhe {
 namespace {

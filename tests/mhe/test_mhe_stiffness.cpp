@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "mhe_model_check.hpp"
+#include "motomu/core/config.hpp"
+#include "motomu/estimation/estimator_factory.hpp"
 #include "motomu/mhe/motorcycle_model.hpp"
-#include "motomu/models/config.hpp"
-#include "motomu/models/estimator_factory.hpp"
 
 namespace motomu::mhe {
 namespace {

@@ -9,10 +9,10 @@
 #include <vector>
 
 #include "derivative_check.hpp"
+#include "motomu/core/config.hpp"
+#include "motomu/estimation/estimator_factory.hpp"
 #include "motomu/mhe/motorcycle_model.hpp"
 #include "motomu/mhe/window_nlp.hpp"
-#include "motomu/models/config.hpp"
-#include "motomu/models/estimator_factory.hpp"
 
 namespace motomu::mhe {
 namespace {

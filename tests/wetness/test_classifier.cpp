@@ -8,7 +8,7 @@
 #include <random>
 
 #include "cli_runner.hpp"
-#include "motomu/models/error.hpp"
+#include "motomu/core/error.hpp"
 #include "motomu/wetness/classifier.hpp"
 #include "motomu/wetness/evaluation.hpp"
 #include "motomu/wetness/signal_model.hpp"

@@ -6,7 +6,7 @@
 #include <fstream>
 
 #include "cli_runner.hpp"
-#include "motomu/models/error.hpp"
+#include "motomu/core/error.hpp"
 #include "motomu/wetness/signal_model.hpp"
 #include "motomu/wetness/spectrum.hpp"
 

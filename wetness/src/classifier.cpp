@@ -10,8 +10,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "motomu/models/config.hpp"
-#include "motomu/models/error.hpp"
+#include "motomu/core/config.hpp"
+#include "motomu/core/error.hpp"
 
 namespace motomu::wetness {
 

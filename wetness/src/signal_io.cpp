@@ -11,7 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "motomu/models/error.hpp"
+#include "motomu/core/error.hpp"
 
 namespace motomu::wetness {
 

@@ -10,10 +10,10 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "motomu/models/config.hpp"
-#include "motomu/models/data_dir.hpp"
-#include "motomu/models/error.hpp"
-#include "motomu/models/motorcycle.hpp"
+#include "motomu/core/config.hpp"
+#include "motomu/core/data_dir.hpp"
+#include "motomu/core/error.hpp"
+#include "motomu/vehicle/motorcycle.hpp"
 
 namespace motomu::wetness {
 

@@ -12,9 +12,9 @@
 #include <map>
 #include <sstream>
 
+#include "motomu/core/error.hpp"
+#include "motomu/estimation/estimator_factory.hpp"
 #include "motomu/harness/report.hpp"
-#include "motomu/models/error.hpp"
-#include "motomu/models/estimator_factory.hpp"
 
 namespace motomu::harness {
 

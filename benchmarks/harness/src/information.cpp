@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "motomu/models/scenario.hpp"
+#include "motomu/simulation/scenario.hpp"
 
 namespace motomu::harness {
 

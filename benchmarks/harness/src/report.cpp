@@ -11,7 +11,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "motomu/models/error.hpp"
+#include "motomu/core/error.hpp"
 
 namespace motomu::harness {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <fstream>
 
-#include "motomu/models/error.hpp"
+#include "motomu/core/error.hpp"
 
 namespace motomu::harness {
 

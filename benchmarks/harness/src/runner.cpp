@@ -15,16 +15,16 @@
 #include <map>
 #include <set>
 
-#include "motomu/fusion/fused_estimator.hpp"
-#include "motomu/fusion/road_signal.hpp"
+#include "motomu/core/config.hpp"
+#include "motomu/core/error.hpp"
+#include "motomu/estimators/registry.hpp"
 #include "motomu/harness/information.hpp"
-#include "motomu/harness/registry.hpp"
 #include "motomu/harness/report.hpp"
 #include "motomu/harness/summary.hpp"
-#include "motomu/models/config.hpp"
-#include "motomu/models/error.hpp"
-#include "motomu/models/scenario.hpp"
-#include "motomu/models/simulation.hpp"
+#include "motomu/simulation/road_signal.hpp"
+#include "motomu/simulation/scenario.hpp"
+#include "motomu/simulation/simulation.hpp"
+#include "motomu/wrappers/fused_estimator.hpp"
 
 namespace motomu::harness {
 
@@ -194,7 +194,7 @@ std::vector<TraceRow> decimatedTrace(const SimulationResult& sim, const Scenario
 /// Per worker process: the noise-free truth of the last (scenario, excitation) and the log of
 /// the last group. Groups are numbered seed-fastest, so a worker's consecutive tasks mostly share
 /// the truth, and every seed costs only the sensor model (resample(), bit-identical to
-/// simulate(), models/simulation.hpp).
+/// simulate(), simulation/simulation.hpp).
 struct SuiteRunner::Cache {
   int truth_scenario = -1;
   int truth_excitation = -1;
@@ -422,9 +422,8 @@ const std::vector<wetness::WetnessEstimate>* SuiteRunner::wetnessWindows(
     // The sensor's noise seed differs from the vehicle's (same case seed).
     const std::uint64_t seed = static_cast<std::uint64_t>(first.seed) * 7919u + 17u;
     it = cache_->windows
-             .emplace(fused.options().classifier,
-                      fusion::classifyRun(scenarios_[first.scenario].surface, t, speed,
-                                          fused.classifierModel(), seed))
+             .emplace(fused.options().classifier, classifyRun(scenarios_[first.scenario].surface, t,
+                                                              speed, fused.classifierModel(), seed))
              .first;
   }
   return &it->second;

@@ -6,10 +6,10 @@
 #include <cmath>
 #include <set>
 
-#include "motomu/harness/registry.hpp"
-#include "motomu/models/config.hpp"
-#include "motomu/models/error.hpp"
-#include "motomu/models/scenario.hpp"
+#include "motomu/core/config.hpp"
+#include "motomu/core/error.hpp"
+#include "motomu/estimators/registry.hpp"
+#include "motomu/simulation/scenario.hpp"
 
 namespace motomu::harness {
 

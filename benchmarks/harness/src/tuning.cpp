@@ -14,10 +14,10 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "motomu/harness/registry.hpp"
+#include "motomu/core/config.hpp"
+#include "motomu/core/error.hpp"
+#include "motomu/estimators/registry.hpp"
 #include "motomu/harness/runner.hpp"
-#include "motomu/models/config.hpp"
-#include "motomu/models/error.hpp"
 
 namespace motomu::harness {
 

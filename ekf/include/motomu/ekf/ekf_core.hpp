@@ -20,7 +20,7 @@
 #include <Eigen/Core>
 #include <cmath>
 
-#include "motomu/models/autodiff.hpp"
+#include "motomu/core/autodiff.hpp"
 
 namespace motomu::ekf {
 

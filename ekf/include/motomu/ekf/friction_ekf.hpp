@@ -14,8 +14,8 @@
 #include "motomu/ekf/friction_filter.hpp"
 #include "motomu/ekf/models.hpp"
 #include "motomu/ekf/options.hpp"
-#include "motomu/models/estimator.hpp"
-#include "motomu/models/estimator_factory.hpp"
+#include "motomu/estimation/estimator.hpp"
+#include "motomu/estimation/estimator_factory.hpp"
 
 namespace motomu::ekf {
 

@@ -14,8 +14,8 @@
 #include "motomu/ekf/ekf_core.hpp"
 #include "motomu/ekf/models.hpp"
 #include "motomu/ekf/options.hpp"
-#include "motomu/models/estimator.hpp"
-#include "motomu/models/motorcycle.hpp"
+#include "motomu/estimation/estimator.hpp"
+#include "motomu/vehicle/motorcycle.hpp"
 
 namespace motomu::ekf {
 

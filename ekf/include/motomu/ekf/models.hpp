@@ -1,7 +1,7 @@
 #pragma once
 /// @file models.hpp
 /// The two friction EKFs' state layouts on the shared estimator model (FrictionModel,
-/// models/friction_model.hpp: derivative, loads, frozen tyres, sub-step rule, RK4), templates on
+/// estimation/friction_model.hpp: derivative, loads, frozen tyres, sub-step rule, RK4), templates on
 /// the scalar (double or AdScalar) (Klinger et al., Fig. 2):
 ///   m dv_x/dt       = F_x1 + F_x2 - F_res(v_x),     I_i domega_i/dt = T_i - r_i F_xi,
 ///   F_xi = F_x(F_zi, kappa_i, mu_max)  (simplified MF, one mu_max for both tyres),
@@ -17,10 +17,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include "motomu/models/estimator_model.hpp"
-#include "motomu/models/friction_model.hpp"
-#include "motomu/models/integration.hpp"
-#include "motomu/models/motorcycle.hpp"
+#include "motomu/core/integration.hpp"
+#include "motomu/estimation/estimator_model.hpp"
+#include "motomu/estimation/friction_model.hpp"
+#include "motomu/vehicle/motorcycle.hpp"
 
 namespace motomu::ekf {
 

@@ -1,7 +1,7 @@
 #pragma once
 /// @file options.hpp
 /// Tuning options of the friction EKFs (`ekf-paper`, `ekf`): the options every estimator
-/// shares (EstimatorOptions, models/estimator_options.hpp) and the filters' own. Every value
+/// shares (EstimatorOptions, estimation/estimator_options.hpp) and the filters' own. Every value
 /// has a default (the shipped benchmarks/estimators/*.yaml repeat them) and a range in the
 /// option tables; `validate()` checks ranges and cross-field rules. docs/ekf.md explains each
 /// option. No YAML here: the reader is ekf/src/options.cpp.
@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "motomu/models/estimator_options.hpp"
+#include "motomu/estimation/estimator_options.hpp"
 
 namespace motomu {
 class ConfigMap;

@@ -23,9 +23,9 @@
 #include <vector>
 
 #include "motomu/identification/simplified_fit.hpp"
-#include "motomu/models/estimator_model.hpp"
-#include "motomu/models/motorcycle.hpp"
-#include "motomu/models/tyre.hpp"
+#include "motomu/estimation/estimator_model.hpp"
+#include "motomu/vehicle/motorcycle.hpp"
+#include "motomu/tyre/tyre.hpp"
 
 namespace motomu::identification {
 

@@ -22,7 +22,7 @@
 #include "motomu/identification/fit_data.hpp"
 #include "motomu/identification/least_squares.hpp"
 #include "motomu/identification/mf_parameters.hpp"
-#include "motomu/models/tyre.hpp"
+#include "motomu/tyre/tyre.hpp"
 
 namespace motomu::identification {
 

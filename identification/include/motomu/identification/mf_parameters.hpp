@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "motomu/models/tyre.hpp"
+#include "motomu/tyre/tyre.hpp"
 
 namespace motomu::identification {
 

@@ -17,10 +17,10 @@
 #include <vector>
 
 #include "motomu/identification/least_squares.hpp"
-#include "motomu/models/tyre.hpp"
+#include "motomu/tyre/tyre.hpp"
 
 namespace motomu {
-struct SimulationResult;  // models/simulation.hpp: only visitedPoints reads one
+struct TruthSample;  // log/log.hpp: only visitedPoints reads them
 }  // namespace motomu
 
 namespace motomu::identification {
@@ -116,10 +116,10 @@ SimplifiedFitResult fitSimplifiedMf(const SimplifiedMf& start,
                                     const std::vector<SimplifiedFitSet>& sets,
                                     const SimplifiedFitOptions& options = {});
 
-/// The (F_z, kappa, lambda_mux) of wheel 1 (front) or 2 (rear) at every `stride`-th logged
-/// sample of a simulation with v_x >= min_speed (the truth columns of the log).
+/// The (F_z, kappa, lambda_mux) of wheel 1 (front) or 2 (rear) at every `stride`-th sample of
+/// a log's truth columns (a simulation's `log.truth`) with v_x >= min_speed.
 /// @throws std::invalid_argument for a wheel other than 1, 2 or stride < 1.
-std::vector<VisitedPoint> visitedPoints(const SimulationResult& simulation, int wheel,
+std::vector<VisitedPoint> visitedPoints(const std::vector<TruthSample>& truth, int wheel,
                                         int stride = 10, double min_speed = 2.0);
 
 }  // namespace motomu::identification

@@ -11,7 +11,7 @@
 #include <map>
 #include <string>
 
-#include "motomu/models/tyre.hpp"
+#include "motomu/tyre/tyre.hpp"
 
 namespace motomu::identification {
 

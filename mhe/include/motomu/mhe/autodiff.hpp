@@ -1,13 +1,13 @@
 #pragma once
 /// @file autodiff.hpp
-/// Forward-mode AD types for the MHE: the estimators' AdScalar (models/autodiff.hpp; first
+/// Forward-mode AD types for the MHE: the estimators' AdScalar (core/autodiff.hpp; first
 /// derivatives: Jacobians, Gauss-Newton Hessian) and Jet2, a second-order forward jet (exact
 /// Hessian).
 
 #include <Eigen/Core>
 #include <cmath>
 
-#include "motomu/models/autodiff.hpp"
+#include "motomu/core/autodiff.hpp"
 
 namespace motomu::mhe {
 

@@ -17,10 +17,10 @@
 #include <string_view>
 #include <vector>
 
+#include "motomu/estimation/estimator.hpp"
+#include "motomu/estimation/estimator_model.hpp"
+#include "motomu/estimation/estimator_options.hpp"
 #include "motomu/mhe/mhe.hpp"
-#include "motomu/models/estimator.hpp"
-#include "motomu/models/estimator_model.hpp"
-#include "motomu/models/estimator_options.hpp"
 
 namespace motomu {
 class ConfigMap;

@@ -13,11 +13,11 @@
 #include <string_view>
 #include <vector>
 
+#include "motomu/estimation/estimator.hpp"
+#include "motomu/estimation/estimator_model.hpp"
+#include "motomu/estimation/estimator_options.hpp"
 #include "motomu/mhe/modes.hpp"
 #include "motomu/mhe/nlp.hpp"
-#include "motomu/models/estimator.hpp"
-#include "motomu/models/estimator_model.hpp"
-#include "motomu/models/estimator_options.hpp"
 
 namespace motomu {
 class ConfigMap;

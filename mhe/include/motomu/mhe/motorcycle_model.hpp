@@ -1,7 +1,7 @@
 #pragma once
 /// @file motorcycle_model.hpp
 /// The MHE's process and measurement model (a Model for WindowNlp / MovingHorizon) on the
-/// estimators' shared friction model (models/friction_model.hpp: derivative, load policy,
+/// estimators' shared friction model (estimation/friction_model.hpp: derivative, load policy,
 /// frozen tyres, sub-step rule, RK4), one mu_max for both tyres as the EKF (Klinger et al.,
 /// Fig. 2):
 ///   m dv_x/dt = F_x1 + F_x2 - F_res(v_x),   I_i domega_i/dt = T_i - r_i F_xi,
@@ -33,11 +33,11 @@
 #include <utility>
 #include <vector>
 
+#include "motomu/estimation/estimator_model.hpp"
+#include "motomu/estimation/estimator_options.hpp"
+#include "motomu/estimation/friction_model.hpp"
 #include "motomu/mhe/nlp.hpp"
-#include "motomu/models/estimator_model.hpp"
-#include "motomu/models/estimator_options.hpp"
-#include "motomu/models/friction_model.hpp"
-#include "motomu/models/motorcycle.hpp"
+#include "motomu/vehicle/motorcycle.hpp"
 
 namespace motomu::mhe {
 

@@ -1,6 +1,6 @@
 #pragma once
 /// @file register.hpp
-#include "motomu/models/estimator_factory.hpp"
+#include "motomu/estimation/estimator_factory.hpp"
 
 namespace motomu::mhe {
 /// Registers "mhe" with its option parser.

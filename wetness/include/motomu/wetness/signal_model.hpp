@@ -163,7 +163,7 @@ struct TrackFile {
   std::string sensor_path, powertrain_path;
 };
 TrackFile loadTrackFile(const std::string& path);
-/// Where the shipped data lives: motomu::dataDir() (models/data_dir.hpp).
+/// Where the shipped data lives: motomu::dataDir() (core/data_dir.hpp).
 std::string shippedDataDir();
 
 /// Generates the sensor voltage block by block (memory independent of the track length).

@@ -11,9 +11,9 @@
 #include <stdexcept>
 #include <vector>
 
-#include "motomu/models/friction_model.hpp"
-#include "motomu/models/log.hpp"
-#include "motomu/models/sensors.hpp"
+#include "motomu/estimation/friction_model.hpp"
+#include "motomu/log/log.hpp"
+#include "motomu/simulation/sensors.hpp"
 
 namespace motomu {
 struct Scenario;

@@ -1,0 +1,25 @@
+#pragma once
+/// @file registry.hpp
+/// Every estimator type motomu ships, assembled in one registry: ekf-paper and ekf (ekf/), mhe
+/// and full-information (mhe/), fused and aligned (wrappers/), and the simplified MF fit of
+/// `model: {simplified_mf: fit}` (identification/). Link motomu::estimators to build any of them
+/// from a config without the harness.
+#include <string>
+
+#include "motomu/estimation/estimator_factory.hpp"
+
+namespace motomu {
+/// The shipped estimator used when none is named (`motomu estimate` without --estimator or
+/// --config, Python `Estimator.shipped()`): benchmarks/estimators/recommended.yaml.
+inline constexpr const char* kDefaultEstimator = "recommended";
+/// The registry with every estimator type motomu ships (ekf-paper, ekf, mhe,
+/// full-information, aligned, fused), with the identification's simplified MF fit installed
+/// for `model: {simplified_mf: fit}`.
+const EstimatorRegistry& estimatorRegistry();
+/// Path of a shipped estimator config by name: benchmarks/estimators/NAME.yaml. Throws
+/// InputError listing the available names when it does not exist.
+std::string estimatorConfigPath(const std::string& name);
+/// estimatorConfigPath(kDefaultEstimator). Throws InputError naming the missing file, saying
+/// that no estimator was named and the default is not installed, with the available names.
+std::string defaultEstimatorConfigPath();
+}  // namespace motomu

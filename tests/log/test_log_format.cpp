@@ -1,0 +1,95 @@
+/// @file test_log_format.cpp
+/// Log descriptions and the zero-order-hold import (docs/log_import.md); the Python tests add
+/// the end-to-end checks against simulated logs and the CLI.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "motomu/core/error.hpp"
+#include "motomu/log/log_format.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path writeFile(const std::string& name, const std::string& text) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("motomu_log_format_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path p = dir / name;
+  std::ofstream(p) << text;
+  return p;
+}
+
+const char* kDescription = R"(rate: 1000
+max_hold: 0.004
+time: {column: ms, unit: ms}
+signals:
+  ax: {column: a, unit: g}
+  omega1: {column: v, unit: km/h, radius: 0.25}
+  omega2: {column: n, unit: rpm}
+  T1: {brake_pressure: p, unit: bar, gain: 20}
+  T2: {column: tq, unit: kN m}
+)";
+
+TEST(LogFormat, ConvertsUnitsAndHoldsWithoutLookingAhead) {
+  const auto fmt = motomu::LogFormat::fromYamlFile(writeFile("f.yaml", kDescription).string());
+  const auto csv =
+      writeFile("r.csv", "ms,a,v,n,p,tq\n10,1,9,60,2,0.5\n13,,18,,,\n13.5,2,,,,\n20,,,,1,1\n");
+  motomu::ImportReport report;
+  const auto log = motomu::importLog(csv.string(), fmt, &report);
+  ASSERT_EQ(log.samples.size(), 11u);
+  EXPECT_EQ(report.rows, 4);
+  const double g = 9.80665, pi = 3.14159265358979323846;
+  // t = 10..20 ms -> 0..10 ms after the first row.
+  for (int k = 0; k < 11; ++k) EXPECT_DOUBLE_EQ(log.samples[k].t, k * 1e-3);
+  EXPECT_DOUBLE_EQ(log.samples[0].ax, g);
+  EXPECT_DOUBLE_EQ(log.samples[3].ax, g);      // 13.5 ms is not used at 13 ms
+  EXPECT_DOUBLE_EQ(log.samples[4].ax, 2 * g);  // ... from 14 ms on
+  EXPECT_DOUBLE_EQ(log.samples[7].ax, 2 * g);  // held 13.5 -> 17.5 ms
+  EXPECT_TRUE(std::isnan(log.samples[8].ax));  // older than max_hold: missing
+  EXPECT_TRUE(std::isnan(log.samples[10].ax));
+  EXPECT_DOUBLE_EQ(log.samples[0].omega1, 9 / 3.6 / 0.25);
+  EXPECT_DOUBLE_EQ(log.samples[3].omega1, 18 / 3.6 / 0.25);
+  EXPECT_DOUBLE_EQ(log.samples[0].omega2, 2 * pi);
+  EXPECT_DOUBLE_EQ(log.samples[0].T1, -40.0);
+  EXPECT_DOUBLE_EQ(log.samples[10].T1, -20.0);
+  EXPECT_DOUBLE_EQ(log.samples[0].T2, 500.0);
+  EXPECT_EQ(report.missing[2], 3);  // ax: 18, 19, 20 ms
+}
+
+void expectError(const std::string& description, const std::string& csv, const std::string& where,
+                 const std::string& key) {
+  const auto f = writeFile("bad.yaml", description);
+  const auto c = writeFile("bad.csv", csv);
+  try {
+    motomu::importLog(c.string(), motomu::LogFormat::fromYamlFile(f.string()));
+    FAIL() << "no error for " << where << " " << key;
+  } catch (const motomu::InputError& e) {
+    const std::string file = where.substr(0, where.find(':'));
+    EXPECT_EQ(fs::path(e.file()).filename().string(), file) << e.what();
+    EXPECT_EQ(e.line(), std::stoi(where.substr(where.find(':') + 1))) << e.what();
+    EXPECT_EQ(e.key(), key) << e.what();
+  }
+}
+
+TEST(LogFormat, BadInputNamesFileLineAndKey) {
+  const std::string good_csv = "ms,a,v,n,p,tq\n0,1,9,60,2,0.5\n1,1,9,60,2,0.5\n";
+  std::string d = kDescription;
+  expectError(std::string(d).replace(d.find("unit: g"), 7, "unit: G"), good_csv, "bad.yaml:5",
+              "signals.ax.unit");
+  expectError(std::string(d).replace(d.find("column: n,"), 10, "column: m,"), good_csv,
+              "bad.yaml:7", "signals.omega2.column");
+  expectError(std::string(d).replace(d.find("  T2:"), std::string::npos, ""), good_csv,
+              "bad.yaml:4", "signals.T2");
+  expectError(std::string(d).replace(d.find(", radius: 0.25"), 14, ""), good_csv, "bad.yaml:6",
+              "signals.omega1.radius");
+  expectError(d, "ms,a,v,n,p,tq\n0,1,9,60,2,0.5\n0,1,9,60,2,0.5\n", "bad.csv:3", "ms");
+  expectError(d, "ms,a,v,n,p,tq\n0,1,9,60,2,0.5\n1,x,9,60,2,0.5\n", "bad.csv:3", "a");
+}
+
+}  // namespace
