@@ -2,7 +2,8 @@
 # converged) -- the paper's Fig. 2, top right -- with the information delay (median over seeds,
 # docs/information.md) as a black marker per step (none: no marker). Variables: datafile,
 # outfile, nest. Estimator k (column k+1) has colour k+1 in every motomu figure; column nest+2
-# is the information delay.
+# is the information delay, column nest+3 the information delay with the tyre unknown (an open
+# marker).
 set terminal pngcairo size 1000,550 enhanced font ",11"
 set output outfile
 set datafile missing "?"
@@ -19,4 +20,6 @@ set xtics rotate by -30
 set key outside right top autotitle columnhead
 plot for [i=2:nest+1] datafile using i:xtic(1) lc i, \
      datafile using ($0):(column(nest+2)) with points pt 9 ps 2 lc rgb "black" \
-     title "information delay"
+     title "information delay", \
+     datafile using ($0):(column(nest+3)) with points pt 8 ps 2 lc rgb "black" \
+     title "information delay, tyre unknown"

@@ -1,8 +1,9 @@
 # Converged fraction of all friction steps (all seeds) against the excitation intensity, with
 # the fraction of the steps that have an information delay (docs/information.md) and the
-# information threshold (vertical line; info_threshold < 0: none). Variables: datafile, outfile,
-# nest, required, info_threshold. Estimator k (column k+1) has line colour k+1 in every motomu
-# figure; column nest+2 is the information fraction.
+# information threshold (vertical line; info_threshold < 0: none), and the same with the tyre
+# unknown (column nest+3, info_threshold_tyre). Variables: datafile, outfile, nest, required,
+# info_threshold, info_threshold_tyre. Estimator k (column k+1) has line colour k+1 in every
+# motomu figure; column nest+2 is the information fraction.
 set terminal pngcairo size 900,550 enhanced font ",11"
 set output outfile
 set datafile missing "?"
@@ -16,7 +17,14 @@ if (info_threshold >= 0) {
   set arrow from info_threshold, graph 0 to info_threshold, graph 1 nohead lc rgb "black" dt 3 lw 2
   set label sprintf("information threshold %.2f", info_threshold) at info_threshold, graph 0.05 offset 0.5, 0
 }
+if (!exists("info_threshold_tyre")) info_threshold_tyre = -1
+if (info_threshold_tyre >= 0) {
+  set arrow from info_threshold_tyre, graph 0 to info_threshold_tyre, graph 1 nohead lc rgb "gray40" dt 4 lw 2
+  set label sprintf("tyre unknown %.2f", info_threshold_tyre) at info_threshold_tyre, graph 0.12 offset 0.5, 0 tc rgb "gray40"
+}
 plot for [i=2:nest+1] datafile using 1:i with linespoints lw 2 lc i pt i+4 dt i-1, \
      datafile using 1:(column(nest+2)) with linespoints lw 2 lc rgb "black" pt 9 dt 3 \
      title "information (steps with an information delay)", \
+     datafile using 1:(column(nest+3)) with linespoints lw 2 lc rgb "gray40" pt 8 dt 4 \
+     title "information, tyre unknown", \
      required with lines lc rgb "black" dt 2 title sprintf("%.0f %% (threshold rule)", 100*required)

@@ -56,6 +56,7 @@ void SawtoothOptions::validate() const {
   check(in(max_compensation, 0, 1), "max_compensation", "0 <= fraction <= 1", max_compensation);
   check(in(tolerance, 1e-6, 0.1), "tolerance", "1e-6 <= tolerance <= 0.1", tolerance);
   check(max_iterations >= 1 && max_iterations <= 50, "max_iterations", "1..50", max_iterations);
+  check(in(start_delay, 0, 1e5), "start_delay", "0 <= start_delay <= 1e5 s", start_delay);
 }
 
 void BrakingOptions::validate() const {
@@ -121,6 +122,10 @@ ManoeuvreOptions ManoeuvreOptions::fromConfig(const ConfigMap& map) {
     s.max_compensation = map.number("max_compensation", s.max_compensation, 0, 1);
     s.tolerance = map.number("tolerance", s.tolerance, 1e-6, 0.1);
     s.max_iterations = map.integer("max_iterations", s.max_iterations, 1, 50);
+    s.start_delay = map.number("start_delay", s.start_delay, 0, 1e5);
+    s.ramp_friction = map.choice("ramp_friction", "end", {"end", "lowest"}) == "lowest"
+                          ? RampFriction::kLowest
+                          : RampFriction::kEnd;
   } else if (type == "braking") {
     o.type = ManoeuvreType::kBraking;
     BrakingOptions& b = o.braking;
@@ -437,7 +442,7 @@ void recordEnd(const Plant& plant, const PlantEvaluation& e, double cap, Segment
   const double mu2 = tractionCoefficient(e.forces.fx2, e.fz2);
   rec->achieved_mu = rec->wheel == 1 ? mu1 : mu2;
   rec->tyre_mu_max = plant.tyrePeakFriction(rec->wheel, rec->wheel == 1 ? e.fz1 : e.fz2);
-  const double uncapped = rec->requested * rec->tyre_mu_max;
+  const double uncapped = rec->requested * rec->friction_ratio * rec->tyre_mu_max;
   rec->capped = uncapped > cap;
   rec->target_mu = std::min(uncapped, cap);
   rec->excitation = std::abs(rec->achieved_mu) / rec->tyre_mu_max;
@@ -453,8 +458,12 @@ class SawtoothController : public ManoeuvreController {
       : o_(options), e_(excitation), v_ref_(v_ref), end_time_(end_time) {}
 
   TorqueCommand command(const Plant& plant) override {
-    if (n_ == 0) n_ = std::max<std::int64_t>(2, std::llround(o_.segment / plant.step()));
-    const std::int64_t k = plant.stepIndex();
+    if (n_ == 0) {
+      n_ = std::max<std::int64_t>(2, std::llround(o_.segment / plant.step()));
+      k0_ = std::llround(o_.start_delay / plant.step());
+    }
+    const std::int64_t k = plant.stepIndex() - k0_;
+    if (k < 0) return leadIn(plant);
     const std::int64_t seg = k / n_;
     if (seg != planned_) {
       // No segment starts at or after the end of the run.
@@ -465,8 +474,8 @@ class SawtoothController : public ManoeuvreController {
   }
 
   void observe(const Plant& plant, const TorqueCommand&, const PlantEvaluation& e) override {
-    const std::int64_t k = plant.stepIndex();
-    if (n_ == 0 || records_.empty() || k / n_ != planned_ || k % n_ != n_ - 1) return;
+    const std::int64_t k = plant.stepIndex() - k0_;
+    if (n_ == 0 || k < 0 || records_.empty() || k / n_ != planned_ || k % n_ != n_ - 1) return;
     SegmentResult& rec = records_.back();
     recordEnd(plant, e, o_.wheelie_margin * rec.limit_mu, &rec);
   }
@@ -474,6 +483,30 @@ class SawtoothController : public ManoeuvreController {
   std::vector<SegmentResult> segments() const override { return records_; }
 
  private:
+  /// The lead-in before the first ramp: T_2 = r_2 max(0, F_res(v) + m_eff k_v (v_ref - v))
+  /// with drag compensation, no torque without.
+  TorqueCommand leadIn(const Plant& plant) const {
+    TorqueCommand u;
+    if (!o_.drag_compensation) return u;
+    const BikeParameters& b = plant.bike();
+    const double v = plant.state()(kVx);
+    u.rear = b.radius_rear *
+             std::max(0.0, resistiveForce(b, v) + effectiveMass(b) * o_.speed_gain * (v_ref_ - v));
+    return u;
+  }
+
+  /// lambda_mux a ramp over [t_start, t_end] aims at: the value at its end, or with
+  /// RampFriction::kLowest the lowest value the plant applies at any of its samples.
+  double aimedFriction(const Plant& plant, double t_end, double lambda_end) const {
+    if (o_.ramp_friction != RampFriction::kLowest) return lambda_end;
+    const double eps = 1e-9 * plant.step();
+    double lowest = std::min(lambda_end, plant.friction().at(plant.time() + eps));
+    for (const FrictionStep& f : plant.friction().steps()) {
+      if (f.t > plant.time() + eps && f.t <= t_end + eps) lowest = std::min(lowest, f.lambda_mux);
+    }
+    return lowest;
+  }
+
   TorqueCommand law(std::int64_t j, double peak, double vx, const BikeParameters& b) const {
     TorqueCommand u;
     const double ramp = peak * static_cast<double>(j) / static_cast<double>(n_ - 1);
@@ -502,9 +535,13 @@ class SawtoothController : public ManoeuvreController {
     const double cap = o_.wheelie_margin * limit;
     const double t_end = plant.time() + static_cast<double>(n_ - 1) * plant.step();
     const double lambda_end = plant.friction().at(t_end + 1e-9 * plant.step());
+    // The end-of-ramp target is e * ratio * mu_peak(end): ratio = 1 unless the ramp aims at a
+    // lower friction than its end's.
+    const double ratio = aimedFriction(plant, t_end, lambda_end) / lambda_end;
+    const double e_aim = e_ * ratio;
     const BikeParameters& b = plant.bike();
     // Quasi-static guess of the end-of-ramp torque, minus the drag compensation there.
-    const QuasiStatic q = quasiStaticEnd(plant, wheel, e_, cap, lambda_end, v_start_);
+    const QuasiStatic q = quasiStaticEnd(plant, wheel, e_aim, cap, lambda_end, v_start_);
     comp_limit_ = o_.max_compensation * q.force;
     double p_qs = q.torque;
     if (kind_ == SegmentKind::kDrive) p_qs -= law(n_ - 1, 0.0, v_start_, b).rear;
@@ -518,12 +555,14 @@ class SawtoothController : public ManoeuvreController {
       return law(j, peak, vx, b);
     };
     const ShootResult s =
-        shootPeak(plant, ramp_law, n_, wheel, e_, cap, p0, o_.tolerance, o_.max_iterations);
+        shootPeak(plant, ramp_law, n_, wheel, e_aim, cap, p0, o_.tolerance, o_.max_iterations);
     peak_ = s.peak;
-    if (s.converged && p_qs > 0 && s.peak > 0) {
+    // A ramp across a step (ratio < 1) does not teach the correction of its friction level.
+    if (s.converged && p_qs > 0 && s.peak > 0 && ratio == 1.0) {
       correction_[key] = last_correction_[kind] = s.peak / p_qs;
     }
     SegmentResult rec = plannedSegment(kind_, wheel, plant.time(), t_end, e_, limit, s, v_start_);
+    rec.friction_ratio = ratio;
     rec.index = static_cast<int>(seg);
     records_.push_back(rec);
   }
@@ -532,7 +571,8 @@ class SawtoothController : public ManoeuvreController {
   double e_;
   double v_ref_;
   double end_time_;
-  std::int64_t n_ = 0;  ///< samples per segment
+  std::int64_t n_ = 0;   ///< samples per segment
+  std::int64_t k0_ = 0;  ///< plant step of the first ramp (start_delay)
   std::int64_t planned_ = -1;
   SegmentKind kind_ = SegmentKind::kDrive;
   double peak_ = 0.0;

@@ -179,9 +179,10 @@ std::string truthKey(const Scenario& s) {
     k += fmt::format("|tyre {:.17g}:{}:{}:{:.17g}", p.t, p.tyre, p.factor, p.value);
   }
   const SawtoothOptions& w = s.manoeuvre.sawtooth;
-  k += fmt::format("|saw {:.17g},{:.17g},{},{:.17g},{:.17g},{:.17g},{:.17g},{}", w.segment,
-                   w.wheelie_margin, w.drag_compensation, w.drag_factor, w.speed_gain,
-                   w.max_compensation, w.tolerance, w.max_iterations);
+  k += fmt::format("|saw {:.17g},{:.17g},{},{:.17g},{:.17g},{:.17g},{:.17g},{},{:.17g},{}",
+                   w.segment, w.wheelie_margin, w.drag_compensation, w.drag_factor, w.speed_gain,
+                   w.max_compensation, w.tolerance, w.max_iterations, w.start_delay,
+                   w.ramp_friction == RampFriction::kLowest ? "lowest" : "end");
   const BrakingOptions& br = s.manoeuvre.braking;
   k += fmt::format("|brake {:.17g},{:.17g},{:.17g}", br.start, br.ramp, br.torque);
   k += fmt::format("|speed {:.17g},{:.17g}", s.manoeuvre.constant_speed.speed,
@@ -329,6 +330,12 @@ std::string formatSummary(const Scenario& s, const SimulationResult& r) {
   if (s.manoeuvre.usesExcitation()) man += fmt::format(", e = {:.3f}", s.manoeuvre.excitation);
   if (s.manoeuvre.type == ManoeuvreType::kSawtooth) {
     man += fmt::format(", {:g} s segments", s.manoeuvre.sawtooth.segment);
+    if (s.manoeuvre.sawtooth.start_delay > 0.0) {
+      man += fmt::format(", first ramp after a {:g} s lead-in", s.manoeuvre.sawtooth.start_delay);
+    }
+    if (s.manoeuvre.sawtooth.ramp_friction == RampFriction::kLowest) {
+      man += ", ramps aim at their lowest friction";
+    }
   }
   line(man);
   if (!r.segments.empty()) {

@@ -295,7 +295,9 @@ TEST(Exporters, SummaryRoundTripAndTables) {
   const std::string tex = comparisonLatex(s);
   EXPECT_NE(tex.find("\\toprule"), std::string::npos);
   EXPECT_NE(tex.find("slow & mhe & -- & 3.00 & 3.00 & 50 \\% &"), std::string::npos) << tex;
-  EXPECT_NE(tex.find("1 & 10 & $1.00 \\to 0.50$ & 2.00 (2.50) & 3.00 (3.00) & -- (--) \\\\"),
+  // Delays of both estimators, then the information delay with the tyre known and unknown.
+  EXPECT_NE(tex.find("1 & 10 & $1.00 \\to 0.50$ & 2.00 (2.50) & 3.00 (3.00) & -- (--) & -- (--) "
+                     "\\\\"),
             std::string::npos)
       << tex;
   for (const char* f : {"comparison.csv", "comparison.md", "comparison.tex", "comparison_steps.csv",
@@ -330,8 +332,9 @@ TEST(Exporters, FiguresAreRenderedWithGnuplot) {
   std::string header, row;
   std::getline(delays, header);
   std::getline(delays, row);
-  EXPECT_EQ(header, "step \"fast\" \"slow\" \"information delay\"");
-  EXPECT_EQ(row, "\"10s:1.0→0.5\" 2 3 ?");  // no information delay in these results
+  EXPECT_EQ(header,
+            "step \"fast\" \"slow\" \"information delay\" \"information delay, tyre unknown\"");
+  EXPECT_EQ(row, "\"10s:1.0→0.5\" 2 3 ? ?");  // no information delays in these results
   fs::remove_all(dir);
 }
 

@@ -112,7 +112,7 @@ std::string plotDelays(const FigureContext& f, const RunInfo& /*info*/, const js
   std::ostringstream out;
   out << "step";
   for (const auto& n : f.names) out << " \"" << n << "\"";
-  out << " \"information delay\"\n";
+  out << " \"information delay\" \"information delay, tyre unknown\"\n";
   const json& first = summary.at("estimators").begin().value();
   for (std::size_t j = 0; j < first.at("steps").size(); ++j) {
     const json& st = first.at("steps")[j];
@@ -123,6 +123,10 @@ std::string plotDelays(const FigureContext& f, const RunInfo& /*info*/, const js
     }
     // The information delay (median over seeds; "?" = none), drawn as a marker.
     out << " " << num(st.contains("info_delay_s") ? st.at("info_delay_s").at("median") : json());
+    out << " "
+        << num(st.contains("info_delay_unknown_tyre_s")
+                   ? st.at("info_delay_unknown_tyre_s").at("median")
+                   : json());
     out << "\n";
   }
   writeText(f.data / "delays.dat", out.str());
@@ -165,28 +169,38 @@ std::string plotSweep(const FigureContext& f, const RunInfo& info, const json& s
   std::ostringstream out;
   out << "excitation";
   for (const auto& n : f.names) out << " \"" << n << "\"";
-  out << " \"information\"\n";
+  out << " \"information\" \"information, tyre unknown\"\n";
   const json& first = summary.at("estimators").begin().value();
   const json info_block = summary.contains("information") ? summary.at("information") : json();
+  const auto sweep_field = [&](std::size_t x, const char* key) {
+    return info_block.is_object() && x < info_block.at("sweep").size() &&
+                   info_block.at("sweep")[x].contains(key)
+               ? info_block.at("sweep")[x].at(key)
+               : json();
+  };
   for (std::size_t x = 0; x < first.at("sweep").size(); ++x) {
     out << num(first.at("sweep")[x].at("excitation"));
     for (const auto& [name, e] : summary.at("estimators").items()) {
       out << " " << num(e.at("sweep")[x].at("converged_fraction"));
     }
     // Fraction of the steps with an information delay.
-    out << " "
-        << num(info_block.is_object() && x < info_block.at("sweep").size()
-                   ? info_block.at("sweep")[x].at("info_delay_fraction")
-                   : json());
+    out << " " << num(sweep_field(x, "info_delay_fraction"));
+    out << " " << num(sweep_field(x, "info_delay_unknown_tyre_fraction"));
     out << "\n";
   }
   writeText(f.data / "sweep.dat", out.str());
   const json threshold = info_block.is_object() ? info_block.at("information_threshold") : json();
+  const json threshold_tyre =
+      info_block.is_object() && info_block.contains("information_threshold_unknown_tyre")
+          ? info_block.at("information_threshold_unknown_tyre")
+          : json();
   const std::string vars =
       "datafile=" + gpString((f.data / "sweep.dat").string()) +
       "; outfile=" + gpString((f.fig / "sweep.png").string()) +
-      fmt::format("; nest={}; required={:.4f}; info_threshold={:.4f}", f.names.size(),
-                  info.required_fraction, threshold.is_number() ? threshold.get<double>() : -1.0);
+      fmt::format("; nest={}; required={:.4f}; info_threshold={:.4f}; info_threshold_tyre={:.4f}",
+                  f.names.size(), info.required_fraction,
+                  threshold.is_number() ? threshold.get<double>() : -1.0,
+                  threshold_tyre.is_number() ? threshold_tyre.get<double>() : -1.0);
   return runGnuplot(vars, f.script("sweep"), f.log);
 }
 

@@ -134,7 +134,8 @@ std::string comparisonCsv(const json& s) {
          "update_us_p99,update_us_max,iterations_median,iterations_max,real_time_factor,"
          "failed_cases,solve_update_us_median,solve_update_us_p99,compute_s,"
          "overestimate_median_s,overestimate_mean_s,overestimate_max_s,information_threshold,"
-         "delay_ratio,below_bound_fraction\n";
+         "delay_ratio,below_bound_fraction,information_threshold_unknown_tyre,"
+         "delay_ratio_unknown_tyre\n";
   const json& info = informationBlock(s);
   for (const auto& [name, e] : estimators(s).items()) {
     out << csvText(name) << "," << csvText(e.at("type").get<std::string>()) << ","
@@ -153,7 +154,9 @@ std::string comparisonCsv(const json& s) {
         << csvNum(e.at("overestimate_s").at("max")) << ","
         << csvNum(field(info, "information_threshold")) << ","
         << csvNum(field(field(e, "information"), "delay_ratio")) << ","
-        << csvNum(field(field(e, "information"), "below_bound_fraction")) << "\n";
+        << csvNum(field(field(e, "information"), "below_bound_fraction")) << ","
+        << csvNum(field(info, "information_threshold_unknown_tyre")) << ","
+        << csvNum(field(field(e, "information"), "delay_ratio_unknown_tyre")) << "\n";
   }
   return out.str();
 }
@@ -163,7 +166,7 @@ std::string stepsCsv(const json& s) {
   out << "estimator,scenario,step,t,lambda_before,lambda_after,mu_before,mu_after,runs,"
          "converged_fraction,delay_median_s,delay_max_s,first_entry_median_s,"
          "first_entry_max_s,overestimate_median_s,overestimate_max_s,info_delay_median_s,"
-         "info_delay_max_s\n";
+         "info_delay_max_s,info_delay_unknown_tyre_median_s,info_delay_unknown_tyre_max_s\n";
   for (const auto& [name, e] : estimators(s).items()) {
     for (const char* key : {"initial", "steps"}) {
       for (const auto& st : e.at(key)) {
@@ -178,7 +181,9 @@ std::string stepsCsv(const json& s) {
             << csvNum(st.at("overestimate_s").at("median")) << ","
             << csvNum(st.at("overestimate_s").at("max")) << ","
             << csvNum(field(field(st, "info_delay_s"), "median")) << ","
-            << csvNum(field(field(st, "info_delay_s"), "max")) << "\n";
+            << csvNum(field(field(st, "info_delay_s"), "max")) << ","
+            << csvNum(field(field(st, "info_delay_unknown_tyre_s"), "median")) << ","
+            << csvNum(field(field(st, "info_delay_unknown_tyre_s"), "max")) << "\n";
       }
     }
   }
@@ -189,7 +194,8 @@ std::string sweepCsv(const json& s) {
   std::ostringstream out;
   out << "estimator,excitation,steps,converged,converged_fraction,delay_median_s,"
          "first_entry_median_s,achieved_excitation_median,overestimate_median_s,"
-         "overestimate_max_s,info_delay_steps,info_delay_median_s\n";
+         "overestimate_max_s,info_delay_steps,info_delay_median_s,info_delay_unknown_tyre_steps,"
+         "info_delay_unknown_tyre_median_s\n";
   for (const auto& [name, e] : estimators(s).items()) {
     for (const auto& p : e.at("sweep")) {
       out << csvText(name) << "," << csvNum(p.at("excitation")) << "," << p.at("steps").get<long>()
@@ -198,7 +204,9 @@ std::string sweepCsv(const json& s) {
           << "," << csvNum(p.at("achieved_excitation_median")) << ","
           << csvNum(p.at("overestimate_median_s")) << "," << csvNum(p.at("overestimate_max_s"))
           << "," << csvNum(field(p, "info_delay_steps")) << ","
-          << csvNum(field(p, "info_delay_median_s")) << "\n";
+          << csvNum(field(p, "info_delay_median_s")) << ","
+          << csvNum(field(p, "info_delay_unknown_tyre_steps")) << ","
+          << csvNum(field(p, "info_delay_unknown_tyre_median_s")) << "\n";
     }
   }
   return out.str();
@@ -216,8 +224,9 @@ std::string comparisonMarkdown(const json& s) {
       s.at("cases").at("total").get<int>());
   out << "| estimator | type | excitation threshold | delay median [s] | delay max [s] | "
          "converged | over-estimation median / max [s] | RMSE | update median [µs] | "
-         "update p99 [µs] | failed | delay / information delay | below bound |\n";
-  out << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+         "update p99 [µs] | failed | delay / information delay | below bound | "
+         "delay / information delay, tyre unknown |\n";
+  out << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& [name, e] : estimators(s).items()) {
     const bool offline = e.contains("real_time") && !e.at("real_time").get<bool>();
     out << "| " << name << " | " << e.at("type").get<std::string>() << (offline ? " (offline)" : "")
@@ -229,7 +238,8 @@ std::string comparisonMarkdown(const json& s) {
         << " | " << fix(e.at("update_us").at("median"), 1, "-") << " | "
         << fix(e.at("update_us").at("p99"), 1, "-") << " | " << e.at("failed_cases").size() << " | "
         << fix(field(field(e, "information"), "delay_ratio"), 1, "-") << " | "
-        << percent(field(field(e, "information"), "below_bound_fraction")) << " |\n";
+        << percent(field(field(e, "information"), "below_bound_fraction")) << " | "
+        << fix(field(field(e, "information"), "delay_ratio_unknown_tyre"), 1, "-") << " |\n";
   }
   const json& info = informationBlock(s);
   if (!info.is_null()) {
@@ -241,6 +251,15 @@ std::string comparisonMarkdown(const json& s) {
         << " s). Delay / information delay: median delay over median information delay at the "
            "reference excitation; below bound: converged steps (all excitations) whose delay is "
            "below the information delay by more than the trace resolution, or that have none.\n";
+    if (info.contains("information_threshold_unknown_tyre")) {
+      out << "\nWith the tyre unknown (slip stiffness scales k_1, k_2 unknown constants, prior std "
+          << fix(field(info, "unknown_tyre_prior_sigma_k"), 2, "?")
+          << ", learnt from the whole run): information threshold "
+          << fix(info.at("information_threshold_unknown_tyre"), 2, "none")
+          << ", information delay at the reference excitation median "
+          << fix(info.at("info_delay_unknown_tyre_s").at("median"), 3, "none") << " s (max "
+          << fix(info.at("info_delay_unknown_tyre_s").at("max"), 3, "none") << " s).\n";
+    }
   }
   // Cost.
   out << "\nCost at the reference excitation: wall time per update; solver updates are those "
@@ -268,10 +287,10 @@ std::string comparisonMarkdown(const json& s) {
          "converged seeds [s], converged fraction.\n\n";
   out << "| step | t [s] | λμx |";
   for (const auto& [name, e] : estimators(s).items()) out << " " << name << " |";
-  out << " information |";
+  out << " information | information, tyre unknown |";
   out << "\n|---:|---|---|";
   for (std::size_t i = 0; i < estimators(s).size(); ++i) out << "---:|";
-  out << "---:|";
+  out << "---:|---:|";
   out << "\n";
   const json& first = estimators(s).begin().value();
   for (std::size_t j = 0; j < first.at("steps").size(); ++j) {
@@ -290,18 +309,23 @@ std::string comparisonMarkdown(const json& s) {
       out << " " << fix(field(d, "median"), 3, "none") << " (" << fix(field(d, "max"), 3, "none")
           << "), " << (r.is_null() ? std::string("-") : std::to_string(r.get<int>())) << "/"
           << st.at("runs").get<int>() << " |";
+      const json& du = field(st, "info_delay_unknown_tyre_s");
+      const json& ru = field(st, "info_delay_unknown_tyre_runs");
+      out << " " << fix(field(du, "median"), 3, "none") << " (" << fix(field(du, "max"), 3, "none")
+          << "), " << (ru.is_null() ? std::string("-") : std::to_string(ru.get<int>())) << "/"
+          << st.at("runs").get<int>() << " |";
     }
     out << "\n";
   }
   // Sweep table.
   out << "\nExcitation sweep: converged fraction of all steps over all seeds (median delay "
          "[s]); information: fraction of the steps with an information delay (its median "
-         "[s]).\n\n| excitation |";
+         "[s]), with the tyre known and unknown.\n\n| excitation |";
   for (const auto& [name, e] : estimators(s).items()) out << " " << name << " |";
-  out << " information |";
+  out << " information | information, tyre unknown |";
   out << "\n|---:|";
   for (std::size_t i = 0; i < estimators(s).size(); ++i) out << "---:|";
-  out << "---:|";
+  out << "---:|---:|";
   out << "\n";
   for (std::size_t x = 0; x < first.at("sweep").size(); ++x) {
     out << "| " << fix(first.at("sweep")[x].at("excitation"), 2) << " |";
@@ -315,6 +339,8 @@ std::string comparisonMarkdown(const json& s) {
       const json& p = sw.is_array() && x < sw.size() ? sw[x] : json(nullptr);
       out << " " << percent(field(p, "info_delay_fraction")) << " ("
           << fix(field(p, "info_delay_median_s"), 3) << ") |";
+      out << " " << percent(field(p, "info_delay_unknown_tyre_fraction")) << " ("
+          << fix(field(p, "info_delay_unknown_tyre_median_s"), 3) << ") |";
     }
     out << "\n";
   }
@@ -379,11 +405,11 @@ std::string comparisonLatex(const json& s) {
   // Per-step delays.
   const std::size_t m = estimators(s).size();
   const bool multi = multiScenario(s);
-  out << "\\begin{tabular}{" << (multi ? "l" : "") << "rrc" << std::string(m + 1, 'r')
+  out << "\\begin{tabular}{" << (multi ? "l" : "") << "rrc" << std::string(m + 2, 'r')
       << "}\n\\toprule\n";
   out << (multi ? "Scenario & " : "") << "Step & $t$ [s] & $\\lambda_{\\mu x}$";
   for (const auto& [name, e] : estimators(s).items()) out << " & " << texEscape(name);
-  out << " & Information";
+  out << " & Information & Inf., tyre unknown";
   out << " \\\\\n\\midrule\n";
   const json& first = estimators(s).begin().value();
   for (std::size_t j = 0; j < first.at("steps").size(); ++j) {
@@ -401,12 +427,17 @@ std::string comparisonLatex(const json& s) {
     const json& id = field(st, "info_delay_s");
     out << " & " << fix(field(id, "median"), 3, "--") << " (" << fix(field(id, "max"), 3, "--")
         << ")";
+    const json& iu = field(st, "info_delay_unknown_tyre_s");
+    out << " & " << fix(field(iu, "median"), 3, "--") << " (" << fix(field(iu, "max"), 3, "--")
+        << ")";
     out << " \\\\\n";
   }
   out << "\\bottomrule\n\\end{tabular}\n";
   const json& info = informationBlock(s);
   if (!info.is_null()) {
     out << "% Information threshold: " << fix(info.at("information_threshold"), 2, "none")
+        << ", with the tyre unknown "
+        << fix(field(info, "information_threshold_unknown_tyre"), 2, "none")
         << " (docs/information.md)\n";
   }
   return out.str();

@@ -66,6 +66,7 @@ json RunInfo::toJson() const {
   j["required_fraction"] = required_fraction;
   j["trace_rate_hz"] = trace_rate_hz;
   j["estimator_bike"] = estimator_bike;
+  j["random_start_phase"] = random_start_phase;
   j["input_hashes"] = input_hashes;
   json tc = json::array();
   for (const auto& c : tyre_curves) {
@@ -112,6 +113,7 @@ RunInfo RunInfo::fromJson(const json& j) {
   r.trace_rate_hz = j.at("trace_rate_hz").get<double>();
   // Shards written before the key existed modelled the estimator config's bike.
   r.estimator_bike = j.value("estimator_bike", std::string("estimator"));
+  r.random_start_phase = j.value("random_start_phase", false);
   if (j.contains("input_hashes")) {
     r.input_hashes = j.at("input_hashes").get<std::map<std::string, std::string>>();
   }
@@ -172,7 +174,8 @@ json toJson(const CaseResult& r) {
                  {"first_entry_s", optNum(x.first_entry_s)},
                  {"samples", x.samples},
                  {"overestimate_s", x.overestimate_s},
-                 {"info_delay_s", optNum(x.info_delay_s)}});
+                 {"info_delay_s", optNum(x.info_delay_s)},
+                 {"info_delay_unknown_tyre_s", optNum(x.info_delay_unknown_tyre_s)}});
   }
   j["windows"] = w;
   j["rmse"] = optNum(r.metrics.rmse);
@@ -234,6 +237,10 @@ CaseResult caseResultFromJson(const json& j) {
     w.samples = x.at("samples").get<int>();
     w.overestimate_s = x.at("overestimate_s").get<double>();
     w.info_delay_s = numOpt(x.at("info_delay_s"));
+    // Shards written before the unknown-tyre bound have none.
+    if (x.contains("info_delay_unknown_tyre_s")) {
+      w.info_delay_unknown_tyre_s = numOpt(x.at("info_delay_unknown_tyre_s"));
+    }
     r.metrics.windows.push_back(w);
   }
   r.metrics.rmse = numOpt(j.at("rmse"));

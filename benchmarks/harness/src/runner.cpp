@@ -211,6 +211,7 @@ struct SuiteRunner::Cache {
   /// depends on the truth and the noise sigmas, not on the noise draw), else by group.
   int info_scenario = -1, info_excitation = -1, info_group = -1;
   std::vector<std::optional<double>> info_delays;
+  std::vector<std::optional<double>> info_delays_unknown_tyre;  ///< the same, tyre unknown
   double info_s = 0.0;  ///< wall time of the last bound computation
   /// Wetness classifier windows of the group's run, per classifier model file.
   std::map<std::string, std::vector<wetness::WetnessEstimate>> windows;
@@ -247,6 +248,11 @@ SuiteRunner::SuiteRunner(const Suite& suite) : suite_(suite), cache_(new Cache) 
       }
     }
     sc.validate();
+    if (suite.random_start_phase && sc.manoeuvre.type != ManoeuvreType::kSawtooth) {
+      throw InputError(suite.file, suite.lineOf("random_start_phase"), "random_start_phase",
+                       "scenario " + path + ": the manoeuvre '" + toString(sc.manoeuvre.type) +
+                           "' has no sawtooth phase to randomise");
+    }
     // Every excitation of the suite must be one the scenario's manoeuvre can run, or every
     // case at it would fail: refuse before any case runs.
     for (std::size_t i = 0; i < excitations.size(); ++i) {
@@ -276,6 +282,7 @@ SuiteRunner::SuiteRunner(const Suite& suite) : suite_(suite), cache_(new Cache) 
   info_.required_fraction = suite.required_fraction;
   info_.trace_rate_hz = suite.trace_rate_hz;
   info_.estimator_bike = toString(suite.estimator_bike);
+  info_.random_start_phase = suite.random_start_phase;
   info_.tyre_curves = tyreCurves(scenarios_.front(), info_.scenarios.front());
   std::set<std::string> inputs;
   if (!suite.file.empty()) inputs.insert(suite.file);
@@ -301,7 +308,8 @@ void SuiteRunner::precomputeTruths() {
       const std::pair<int, int> key(static_cast<int>(s), static_cast<int>(x));
       Scenario sc = scenarios_[s];
       sc.setExcitation(info_.excitations[x]);
-      if (!resamplingIsExact(sc)) continue;  // simulated per seed in runTask
+      // Simulated per seed in runTask: torque noise on a closed loop, or a phase per seed.
+      if (!resamplingIsExact(sc) || suite_.random_start_phase) continue;
       try {
         cache_->truths[key] = std::make_shared<const SimulationResult>(simulateTruth(sc));
       } catch (const std::exception& e) {
@@ -330,15 +338,15 @@ double SuiteRunner::simulateGroup(const CaseSpec& first) {
   cache_->windows.clear();
   cache_->error.clear();
   try {
-    Scenario sc = scenarios_[first.scenario];
-    sc.setExcitation(first.excitation);
-    sc.seed = static_cast<std::uint64_t>(first.seed);
+    Scenario sc = caseScenario(first);
     const std::pair<int, int> key(first.scenario, first.excitation_index);
-    if (resamplingIsExact(sc) && (cache_->truths.count(key) || cache_->truth_errors.count(key))) {
+    // One truth for all seeds of a (scenario, excitation) unless the seed changes it.
+    const bool shared = resamplingIsExact(sc) && !suite_.random_start_phase;
+    if (shared && (cache_->truths.count(key) || cache_->truth_errors.count(key))) {
       if (!cache_->truths.count(key)) throw std::runtime_error(cache_->truth_errors.at(key));
       cache_->sim = std::make_shared<const SimulationResult>(
           resample(sc, *cache_->truths.at(key), static_cast<std::uint64_t>(first.seed)));
-    } else if (resamplingIsExact(sc)) {
+    } else if (shared) {
       if (cache_->truth_scenario != first.scenario ||
           cache_->truth_excitation != first.excitation_index) {
         cache_->truth.reset();
@@ -373,11 +381,25 @@ double SuiteRunner::simulateGroup(const CaseSpec& first) {
   return secondsSince(sim_t0);
 }
 
-/// The information bound: once per (scenario, excitation) on the noise-free truth, or per
-/// group when the seed changes the truth. Returns the wall time (0 when kept).
+Scenario SuiteRunner::caseScenario(const CaseSpec& c) const {
+  Scenario sc = scenarios_[c.scenario];
+  sc.setExcitation(c.excitation);
+  sc.seed = static_cast<std::uint64_t>(c.seed);
+  if (suite_.random_start_phase) {
+    SawtoothOptions& saw = sc.manoeuvre.sawtooth;
+    saw.start_delay = randomStartDelay(c.seed, saw.segment, sc.plant.step);
+    saw.ramp_friction = RampFriction::kLowest;
+  }
+  return sc;
+}
+
+/// The information bounds (known tyre, tyre unknown): once per (scenario, excitation) on the
+/// noise-free truth, or per group when the seed changes the truth. Returns the wall time (0
+/// when kept).
 double SuiteRunner::updateInformationBound(const CaseSpec& first) {
   const std::pair<int, int> truth_key(first.scenario, first.excitation_index);
-  const SimulationResult* truth = cache_->truths.count(truth_key)
+  const SimulationResult* truth = suite_.random_start_phase ? nullptr
+                                  : cache_->truths.count(truth_key)
                                       ? cache_->truths.at(truth_key).get()
                                   : cache_->truth && cache_->truth_scenario == first.scenario &&
                                           cache_->truth_excitation == first.excitation_index
@@ -393,12 +415,22 @@ double SuiteRunner::updateInformationBound(const CaseSpec& first) {
     const Scenario& sc = scenarios_[first.scenario];
     InformationOptions iopt;
     iopt.band = suite_.metrics.band;
+    const std::vector<double>& steps = info_.scenarios[first.scenario].step_times;
+    const MeasurementLog& log = by_truth ? truth->log : cache_->sim->log;
+    const FrictionModel model = informationModel(sc);
+    const StiffnessTruth stiffness = informationStiffness(sc);
     try {
       cache_->info_delays =
-          informationDelays(informationModel(sc), by_truth ? truth->log : cache_->sim->log,
-                            info_.scenarios[first.scenario].step_times, informationNoise(sc), iopt);
+          informationDelays(model, log, steps, informationNoise(sc), iopt, stiffness);
     } catch (const std::exception&) {
-      cache_->info_delays.assign(info_.scenarios[first.scenario].step_times.size(), std::nullopt);
+      cache_->info_delays.assign(steps.size(), std::nullopt);
+    }
+    try {
+      cache_->info_delays_unknown_tyre =
+          informationDelaysUnknownTyre(model, log, steps, informationNoise(sc), iopt, stiffness)
+              .delay_s;
+    } catch (const std::exception&) {
+      cache_->info_delays_unknown_tyre.assign(steps.size(), std::nullopt);
     }
     cache_->info_scenario = first.scenario;
     cache_->info_excitation = first.excitation_index;
@@ -509,6 +541,9 @@ void SuiteRunner::replayCase(const CaseSpec& c, const CaseSpec& first, CaseResul
   for (WindowMetrics& w : r.metrics.windows) {
     if (w.index >= 1 && w.index <= static_cast<int>(cache_->info_delays.size())) {
       w.info_delay_s = cache_->info_delays[w.index - 1];
+    }
+    if (w.index >= 1 && w.index <= static_cast<int>(cache_->info_delays_unknown_tyre.size())) {
+      w.info_delay_unknown_tyre_s = cache_->info_delays_unknown_tyre[w.index - 1];
     }
   }
   if (c.trace) {

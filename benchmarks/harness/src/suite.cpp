@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <set>
 
 #include "motomu/core/config.hpp"
@@ -289,6 +290,20 @@ YAML::Node innermostEstimatorConfig(const YAML::Node& config) {
   return n;
 }
 
+double randomStartDelay(long long seed, double segment, double step) {
+  if (!(segment > 0.0 && step > 0.0) || !std::isfinite(segment) || !std::isfinite(step)) {
+    throw std::invalid_argument("randomStartDelay: segment and step must be > 0");
+  }
+  // splitmix64 (Steele, Lea and Flood 2014) of the seed, off the sensor noise's stream.
+  std::uint64_t z = static_cast<std::uint64_t>(seed) ^ 0x5374617274506861ULL;
+  z += 0x9e3779b97f4a7c15ULL;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  z ^= z >> 31;
+  const auto n = static_cast<std::uint64_t>(std::max(1.0, std::round(2.0 * segment / step)));
+  return static_cast<double>(z % n) * step;
+}
+
 std::vector<double> gridRange(double from, double to, double step) {
   std::vector<double> out;
   const int n = static_cast<int>(std::floor((to - from) / step + kGridTol));
@@ -348,6 +363,7 @@ Suite Suite::fromFile(const std::string& path) {
       map.choice("estimator_bike", "scenario", {"scenario", "estimator"}) == "scenario"
           ? EstimatorBike::kScenario
           : EstimatorBike::kEstimator;
+  s.random_start_phase = map.boolean("random_start_phase", false);
   map.finish();
   return s;
 }

@@ -21,6 +21,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "motomu/harness/information.hpp"
+
 namespace motomu::harness {
 
 using json = nlohmann::ordered_json;
@@ -37,7 +39,7 @@ json stats(const std::vector<double>& v) {
 /// Accumulates one window over runs.
 struct WindowAcc {
   int runs = 0, converged = 0;
-  std::vector<double> delays, first_entries, overestimates, info_delays;
+  std::vector<double> delays, first_entries, overestimates, info_delays, info_delays_unknown_tyre;
   std::optional<double> mu_before, mu_after;
   void addFailed() { ++runs; }
   void add(const WindowMetrics* w) {
@@ -54,6 +56,9 @@ struct WindowAcc {
     if (w->first_entry_s) first_entries.push_back(*w->first_entry_s);
     overestimates.push_back(w->overestimate_s);
     if (w->info_delay_s) info_delays.push_back(*w->info_delay_s);
+    if (w->info_delay_unknown_tyre_s) {
+      info_delays_unknown_tyre.push_back(*w->info_delay_unknown_tyre_s);
+    }
   }
   json toJson() const {
     return {{"runs", runs},
@@ -66,7 +71,9 @@ struct WindowAcc {
             {"first_entry_s", stats(first_entries)},
             {"overestimate_s", stats(overestimates)},
             {"info_delay_s", stats(info_delays)},
-            {"info_delay_runs", static_cast<int>(info_delays.size())}};
+            {"info_delay_runs", static_cast<int>(info_delays.size())},
+            {"info_delay_unknown_tyre_s", stats(info_delays_unknown_tyre)},
+            {"info_delay_unknown_tyre_runs", static_cast<int>(info_delays_unknown_tyre.size())}};
   }
 };
 
@@ -120,61 +127,84 @@ static json informationSummary(const RunInfo& info, const std::vector<CaseResult
     }
     if (!groups[c.group] && results[c.id].ok) groups[c.group] = &results[c.id];
   }
-  std::vector<SweepCount> counts(n_exc);
-  std::vector<std::vector<double>> sweep_info(n_exc);
-  for (int x = 0; x < n_exc; ++x) counts[x].excitation = info.excitations[x];
-  std::vector<std::vector<std::vector<double>>> per_step(info.scenarios.size());
+  // Index 0: the known-tyre bound (info_delay_s), 1: the tyre unknown.
+  std::vector<SweepCount> counts[2] = {std::vector<SweepCount>(n_exc),
+                                       std::vector<SweepCount>(n_exc)};
+  std::vector<std::vector<double>> sweep_info[2] = {std::vector<std::vector<double>>(n_exc),
+                                                    std::vector<std::vector<double>>(n_exc)};
+  for (int b = 0; b < 2; ++b) {
+    for (int x = 0; x < n_exc; ++x) counts[b][x].excitation = info.excitations[x];
+  }
+  std::vector<std::vector<std::vector<double>>> per_step[2];
   std::vector<std::vector<int>> per_step_runs(info.scenarios.size());
+  for (int b = 0; b < 2; ++b) per_step[b].resize(info.scenarios.size());
   for (std::size_t s = 0; s < info.scenarios.size(); ++s) {
-    per_step[s].resize(info.scenarios[s].step_times.size());
+    for (int b = 0; b < 2; ++b) per_step[b][s].resize(info.scenarios[s].step_times.size());
     per_step_runs[s].assign(info.scenarios[s].step_times.size(), 0);
   }
   for (const auto& [g, r] : groups) {
     const CaseSpec& c = *group_spec[g];
     const int n_steps = static_cast<int>(info.scenarios[c.scenario].step_times.size());
-    counts[c.excitation_index].total += n_steps;
+    for (int b = 0; b < 2; ++b) counts[b][c.excitation_index].total += n_steps;
     const bool ref = c.excitation_index == info.reference_index;
     if (ref) {
       for (int j = 0; j < n_steps; ++j) ++per_step_runs[c.scenario][j];
     }
     if (!r) continue;
     for (const auto& w : r->metrics.windows) {
-      if (w.index < 1 || !w.info_delay_s) continue;
-      ++counts[c.excitation_index].converged;
-      sweep_info[c.excitation_index].push_back(*w.info_delay_s);
-      if (ref && w.index <= n_steps) per_step[c.scenario][w.index - 1].push_back(*w.info_delay_s);
+      if (w.index < 1) continue;
+      for (int b = 0; b < 2; ++b) {
+        const std::optional<double>& d = b == 0 ? w.info_delay_s : w.info_delay_unknown_tyre_s;
+        if (!d) continue;
+        ++counts[b][c.excitation_index].converged;
+        sweep_info[b][c.excitation_index].push_back(*d);
+        if (ref && w.index <= n_steps) per_step[b][c.scenario][w.index - 1].push_back(*d);
+      }
     }
   }
   json steps = json::array();
-  std::vector<double> all;
+  std::vector<double> all[2];
   for (std::size_t s = 0; s < info.scenarios.size(); ++s) {
-    for (std::size_t j = 0; j < per_step[s].size(); ++j) {
-      const auto& v = per_step[s][j];
-      all.insert(all.end(), v.begin(), v.end());
+    for (std::size_t j = 0; j < per_step[0][s].size(); ++j) {
+      const auto& v = per_step[0][s][j];
+      const auto& u = per_step[1][s][j];
+      all[0].insert(all[0].end(), v.begin(), v.end());
+      all[1].insert(all[1].end(), u.begin(), u.end());
       steps.push_back({{"scenario", info.scenarios[s].name},
                        {"index", static_cast<int>(j + 1)},
                        {"t", info.scenarios[s].step_times[j]},
                        {"runs", per_step_runs[s][j]},
                        {"info_delay_runs", static_cast<int>(v.size())},
-                       {"info_delay_s", stats(v)}});
+                       {"info_delay_s", stats(v)},
+                       {"info_delay_unknown_tyre_runs", static_cast<int>(u.size())},
+                       {"info_delay_unknown_tyre_s", stats(u)}});
     }
   }
+  const auto fraction = [](const SweepCount& n) {
+    return n.total > 0 ? json(static_cast<double>(n.converged) / n.total) : json(nullptr);
+  };
   json sweep = json::array();
   for (int x = 0; x < info.sweep_size; ++x) {
-    sweep.push_back(
-        {{"excitation", info.excitations[x]},
-         {"steps", counts[x].total},
-         {"info_delay_steps", counts[x].converged},
-         {"info_delay_fraction",
-          counts[x].total > 0 ? json(static_cast<double>(counts[x].converged) / counts[x].total)
-                              : json(nullptr)},
-         {"info_delay_median_s", optNum(median(sweep_info[x]))}});
+    sweep.push_back({{"excitation", info.excitations[x]},
+                     {"steps", counts[0][x].total},
+                     {"info_delay_steps", counts[0][x].converged},
+                     {"info_delay_fraction", fraction(counts[0][x])},
+                     {"info_delay_median_s", optNum(median(sweep_info[0][x]))},
+                     {"info_delay_unknown_tyre_steps", counts[1][x].converged},
+                     {"info_delay_unknown_tyre_fraction", fraction(counts[1][x])},
+                     {"info_delay_unknown_tyre_median_s", optNum(median(sweep_info[1][x]))}});
   }
-  const std::vector<SweepCount> grid(counts.begin(), counts.begin() + info.sweep_size);
+  const auto threshold = [&](int b) {
+    const std::vector<SweepCount> grid(counts[b].begin(), counts[b].begin() + info.sweep_size);
+    return optNum(excitationThreshold(grid, info.required_fraction));
+  };
   return {{"steps", steps},
-          {"info_delay_s", stats(all)},
+          {"info_delay_s", stats(all[0])},
           {"sweep", sweep},
-          {"information_threshold", optNum(excitationThreshold(grid, info.required_fraction))}};
+          {"information_threshold", threshold(0)},
+          {"info_delay_unknown_tyre_s", stats(all[1])},
+          {"information_threshold_unknown_tyre", threshold(1)},
+          {"unknown_tyre_prior_sigma_k", InformationOptions{}.prior_sigma_k}};
 }
 
 json stripTiming(const json& summary) { return stripRec(summary); }
@@ -216,6 +246,7 @@ json settingsJson(const RunInfo& info) {
           {"rmse_skip_s", info.rmse_skip_s},
           {"required_fraction", info.required_fraction},
           {"estimator_bike", info.estimator_bike},
+          {"random_start_phase", info.random_start_phase},
           {"reference_excitation", info.excitations[info.reference_index]},
           {"sweep", std::vector<double>(info.excitations.begin(),
                                         info.excitations.begin() + info.sweep_size)},
@@ -260,6 +291,7 @@ class EstimatorSummary {
         achieved_(info.excitations.size()),
         sweep_over_(info.excitations.size()),
         sweep_info_(info.excitations.size()),
+        sweep_info_tyre_(info.excitations.size()),
         resolution_(1.0 / info.trace_rate_hz) {
     for (std::size_t s = 0; s < info.scenarios.size(); ++s) {
       acc_[s].resize(info.scenarios[s].step_times.size() + 1);
@@ -314,6 +346,11 @@ class EstimatorSummary {
       if (w.first_entry_s) sweep_first_[x].push_back(*w.first_entry_s);
       if (w.downward()) sweep_over_[x].push_back(w.overestimate_s);
       if (w.info_delay_s) sweep_info_[x].push_back(*w.info_delay_s);
+      if (w.info_delay_unknown_tyre_s) sweep_info_tyre_[x].push_back(*w.info_delay_unknown_tyre_s);
+      if (w.converged && w.info_delay_unknown_tyre_s &&
+          *w.delay_s < *w.info_delay_unknown_tyre_s - resolution_) {
+        ++below_tyre_;
+      }
       if (w.converged) {
         ++compared_;
         if (!w.info_delay_s || *w.delay_s < *w.info_delay_s - resolution_) {
@@ -324,6 +361,10 @@ class EstimatorSummary {
       if (x == info_.reference_index && w.info_delay_s) {
         ref_info_delays_.push_back(*w.info_delay_s);
         if (w.converged) ref_delays_informed_.push_back(*w.delay_s);
+      }
+      if (x == info_.reference_index && w.info_delay_unknown_tyre_s) {
+        ref_info_tyre_.push_back(*w.info_delay_unknown_tyre_s);
+        if (w.converged) ref_delays_informed_tyre_.push_back(*w.delay_s);
       }
     }
     for (double a : r.achieved_excitation) achieved_[x].push_back(a);
@@ -427,7 +468,9 @@ class EstimatorSummary {
            {"overestimate_max_s", optNum(maxOf(sweep_over_[x]))},
            {"info_delay_steps", static_cast<int>(sweep_info_[x].size())},
            {"info_delay_median_s", optNum(median(sweep_info_[x]))},
-           {"achieved_excitation_median", optNum(median(achieved_[x]))}});
+           {"achieved_excitation_median", optNum(median(achieved_[x]))},
+           {"info_delay_unknown_tyre_steps", static_cast<int>(sweep_info_tyre_[x].size())},
+           {"info_delay_unknown_tyre_median_s", optNum(median(sweep_info_tyre_[x]))}});
     }
     e["sweep"] = sweep;
     const std::vector<SweepCount> grid(counts_.begin(), counts_.begin() + info_.sweep_size);
@@ -437,6 +480,8 @@ class EstimatorSummary {
   void writeInformation(json& e) const {
     const auto md = median(ref_delays_informed_);
     const auto mi = median(ref_info_delays_);
+    const auto mdt = median(ref_delays_informed_tyre_);
+    const auto mit = median(ref_info_tyre_);
     e["information"] = {
         {"converged_steps", compared_},
         {"below_bound", below_},
@@ -446,7 +491,9 @@ class EstimatorSummary {
         {"below_bound_fraction_after_step",
          compared_ > 0 ? json(static_cast<double>(below_ - below_at_step_) / compared_)
                        : json(nullptr)},
-        {"delay_ratio", md && mi && *mi > 0.0 ? json(*md / *mi) : json(nullptr)}};
+        {"delay_ratio", md && mi && *mi > 0.0 ? json(*md / *mi) : json(nullptr)},
+        {"below_bound_unknown_tyre", below_tyre_},
+        {"delay_ratio_unknown_tyre", mdt && mit && *mit > 0.0 ? json(*mdt / *mit) : json(nullptr)}};
   }
 
   const RunInfo& info_;
@@ -463,11 +510,13 @@ class EstimatorSummary {
   json failed_ = json::array();
   // Per excitation index.
   std::vector<SweepCount> counts_;
-  std::vector<std::vector<double>> sweep_delays_, sweep_first_, achieved_, sweep_over_, sweep_info_;
+  std::vector<std::vector<double>> sweep_delays_, sweep_first_, achieved_, sweep_over_, sweep_info_,
+      sweep_info_tyre_;
   // The information-bound check.
   double resolution_;
-  int compared_ = 0, below_ = 0, below_at_step_ = 0;
+  int compared_ = 0, below_ = 0, below_at_step_ = 0, below_tyre_ = 0;
   std::vector<double> ref_delays_informed_, ref_info_delays_;
+  std::vector<double> ref_delays_informed_tyre_, ref_info_tyre_;
 };
 
 }  // namespace

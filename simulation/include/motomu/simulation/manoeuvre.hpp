@@ -23,9 +23,25 @@ class ConfigMap;
 enum class ManoeuvreType { kSawtooth, kConstantSpeed, kCoastDown, kBraking, kTorqueCsv };
 const char* toString(ManoeuvreType type);  ///< the YAML name ("sawtooth", ...)
 
+/// Which friction level a sawtooth ramp aims its end-of-ramp |mu_i| at.
+enum class RampFriction {
+  kEnd,  ///< lambda_mux at the end of the ramp (the paper's sawtooth)
+  /// The lowest lambda_mux the ramp meets: a ramp across an upward friction step never asks
+  /// the low-friction part for more than e of its grip (identical to kEnd for a ramp without a
+  /// step inside it).
+  kLowest
+};
+
 /// The paper's sawtooth (Klinger et al., Fig. 2).
 struct SawtoothOptions {
   double segment = 2.0;  ///< s, duration of each drive and each brake ramp
+  /// s, a constant-speed lead-in before the first ramp (0: the first drive ramp starts at
+  /// t = 0). During it T_2 = r_2 max(0, F_res(v) + m_eff speed_gain (v_ref - v)) with drag
+  /// compensation on, no torque without; the ramps then start at start_delay + k segment
+  /// (rounded to the plant step), which shifts the sawtooth against the friction schedule
+  /// (the harness's `random_start_phase`).
+  double start_delay = 0.0;
+  RampFriction ramp_friction = RampFriction::kEnd;  ///< the friction a ramp aims at
   /// The target is capped at margin * the wheelie (mu_2 = b/h) or stoppie (mu_1 = a/h) limit.
   double wheelie_margin = 0.95;
   bool drag_compensation = true;
@@ -101,7 +117,8 @@ struct ManoeuvreOptions {
   void validate() const;
   /// Keys: type (sawtooth | constant_speed | coast_down | braking | torque_csv) and the keys of
   /// that type only: sawtooth {excitation, segment, wheelie_margin, drag_compensation,
-  /// drag_factor, speed_gain, max_compensation, tolerance, max_iterations}; braking {excitation,
+  /// drag_factor, speed_gain, max_compensation, tolerance, max_iterations, start_delay,
+  /// ramp_friction (end | lowest)}; braking {excitation,
   /// start, ramp, torque}; constant_speed {speed, gain}; torque_csv {file}.
   static ManoeuvreOptions fromConfig(const ConfigMap& map);
 };
@@ -119,10 +136,13 @@ enum class SegmentKind { kDrive, kBrake };
 struct SegmentResult {
   int index = 0;
   SegmentKind kind = SegmentKind::kDrive;
-  int wheel = 2;                ///< excited wheel (2 for drive, 1 for brake)
-  double t_start = 0.0;         ///< s, first sample
-  double t_end = 0.0;           ///< s, last sample (end of the ramp)
-  double requested = 0.0;       ///< e requested
+  int wheel = 2;           ///< excited wheel (2 for drive, 1 for brake)
+  double t_start = 0.0;    ///< s, first sample
+  double t_end = 0.0;      ///< s, last sample (end of the ramp)
+  double requested = 0.0;  ///< e requested
+  /// lambda_mux the ramp aimed at over lambda_mux at its end (1, or below 1 for a ramp across an
+  /// upward step with RampFriction::kLowest).
+  double friction_ratio = 1.0;
   double target_mu = 0.0;       ///< |mu_i| aimed at (after the cap), at the end-of-ramp load
   double achieved_mu = 0.0;     ///< mu_i = F_xi/F_zi at the end of the ramp (signed)
   double tyre_mu_max = 0.0;     ///< lambda mu_peak,i(F_zi) at the end of the ramp

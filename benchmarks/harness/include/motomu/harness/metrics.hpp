@@ -36,6 +36,9 @@ struct WindowMetrics {
   /// band mu_max; nullopt = "none" in the window (or not computed: the initial window).
   /// Set by the runner from the simulated truth, the same for every estimator of a group.
   std::optional<double> info_delay_s;
+  /// The same with the tyre unknown (docs/information.md, "The tyre unknown"): the slip
+  /// stiffness scales k_1, k_2 unknown constants of the log, learnt from every sample.
+  std::optional<double> info_delay_unknown_tyre_s;
   /// True for a friction step to a lower mu_max (mu_after < mu_before): the steps after which
   /// an over-estimate lets a rider or a controller ask for grip that is not there.
   bool downward() const { return index >= 1 && mu_after < mu_before; }

@@ -51,6 +51,8 @@ struct RunInfo {
   double band = 0.10, rmse_skip_s = 1.0, required_fraction = 0.95, trace_rate_hz = 100.0;
   /// The suite's `estimator_bike` ("scenario" | "estimator"; shards without it: "estimator").
   std::string estimator_bike = "scenario";
+  /// The suite's `random_start_phase` (shards without it: false).
+  bool random_start_phase = false;
   std::vector<TyreCurve> tyre_curves;
   /// Content hash (FNV-1a 64, hex) of every input file, by absolute path: the suite, each
   /// scenario with its bike, tyre and torque files, each estimator config and the files it

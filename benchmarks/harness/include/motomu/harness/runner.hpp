@@ -79,6 +79,10 @@ class SuiteRunner {
   /// Replaces the config of estimator `index` (suite order) for the following runTask calls.
   /// @throws std::out_of_range for a bad index.
   void setEstimatorConfig(int index, const YAML::Node& config);
+  /// The scenario a case simulates: the suite's scenario with the case's excitation and seed
+  /// and, with random_start_phase, the sawtooth's start delay of the seed
+  /// (randomStartDelay) and ramps aimed at their lowest friction.
+  Scenario caseScenario(const CaseSpec& c) const;
 
  private:
   struct Cache;

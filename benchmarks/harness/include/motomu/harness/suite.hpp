@@ -81,6 +81,11 @@ struct Suite {
   double trace_rate_hz = 100.0;        ///< decimation of the exported reference traces
   /// `estimator_bike: scenario | estimator` (default scenario).
   EstimatorBike estimator_bike = EstimatorBike::kScenario;
+  /// `random_start_phase` (default false): every case starts the sawtooth after a lead-in of
+  /// randomStartDelay(seed, segment, step), each ramp aiming at the lowest friction it meets
+  /// (RampFriction::kLowest); the friction schedule stays the scenario's. Needs sawtooth
+  /// scenarios.
+  bool random_start_phase = false;
   std::map<std::string, int> lines;  ///< line of each top-level key in `file` (for errors)
 
   /// Line of top-level key `key` in `file`, 0 if absent.
@@ -117,6 +122,13 @@ struct Suite {
   /// Builds every estimator once, so that bad options fail before any case runs.
   void validateEstimators() const;
 };
+
+/// The sawtooth's start delay of a case with seed `seed` under `random_start_phase`: a whole
+/// number of plant steps, uniform over one drive + brake period,
+///   delay = (splitmix64(seed XOR c) mod n) h,   n = round(2 segment / h),
+/// (c a fixed constant, so the delay is not the sensor noise's stream): the same seed always
+/// gives the same delay. @throws std::invalid_argument unless segment > 0 and step > 0.
+double randomStartDelay(long long seed, double segment, double step);
 
 /// Generates from, from + step, ... <= to (+1e-9), each rounded to 1e-9.
 std::vector<double> gridRange(double from, double to, double step);
