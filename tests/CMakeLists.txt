@@ -37,6 +37,11 @@ target_link_libraries(test_ekf PRIVATE motomu::wrappers)
 target_link_libraries(test_wrappers PRIVATE motomu::ekf)
 target_link_libraries(test_harness PRIVATE motomu::estimators)
 
+# The two-timescale tests wrap the shipped joint EKF as the fast estimator.
+if(TARGET test_mhe)
+  target_link_libraries(test_mhe PRIVATE motomu::ekf)
+endif()
+
 # `cmake --install` into a scratch prefix, then a program outside the tree built against the
 # installed package and the installed CLI (tests/package_test.cmake; label `package`). Not in
 # sanitizer/fuzz builds: their instrumented libraries need the sanitizer flags on the consumer.

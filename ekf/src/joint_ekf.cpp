@@ -68,11 +68,49 @@ void JointEkfT<NK, E>::initialise(const Sample& s) {
     const ErrorStateOptions& eo = o.errorOptions(i);
     // A fixed error of the full layout: a consider state with a negligible variance (kept
     // positive so that P stays positive definite).
-    const double sd = eo.mode == AxOffsetMode::kEstimate ? eo.sigma0 : 1e-9;
-    x(b + i) = nominalError(i);
+    const bool estimated = eo.mode == AxOffsetMode::kEstimate;
+    const double sd = estimated ? eo.sigma0 : 1e-9;
+    // A consider state at its known value (nominal unless setSlowParameters gave one).
+    x(b + i) = estimated ? nominalError(i) : model_.knownParameters()(theta::kAxOffset + i);
     p(b + i, b + i) = sd * sd;
   }
   this->startFilter(s, x, p);
+}
+
+namespace {
+/// The theta entry of SlowParameters entry j.
+constexpr int kSlowTheta[SlowParameters::kCount] = {
+    theta::kStiffnessFront, theta::kStiffnessRear,    theta::kAxOffset,
+    theta::kRadiusScale,    theta::kTorqueScaleFront, theta::kTorqueScaleRear};
+}  // namespace
+
+template <int NK, ErrorStates E>
+bool JointEkfT<NK, E>::setSlowParameters(const SlowParameters& p) {
+  this->checkSlowParameters(p);
+  if (NK > 0 &&
+      (p.given[SlowParameters::kStiffnessFront] || p.given[SlowParameters::kStiffnessRear])) {
+    return false;  // this filter estimates the stiffness itself
+  }
+  constexpr int b = JointModelT<NK, E>::kOffsetIndex;
+  for (int j = SlowParameters::kAxOffset; j < SlowParameters::kCount; ++j) {
+    const int i = kSlowTheta[j] - theta::kAxOffset;
+    if (p.given[j] && i < JointModelT<NK, E>::kErrorStates && fixed_(b + i) == 0.0) return false;
+  }
+  ModelParameters<double> known = model_.knownParameters();
+  for (int j = 0; j < SlowParameters::kCount; ++j) {
+    if (p.given[j]) known(kSlowTheta[j]) = p.value[j];
+  }
+  model_.setKnownParameters(known);
+  // The full layout carries a fixed error as a consider state: it takes the value there.
+  if (this->initialised_) {
+    auto& f = this->filter_;
+    for (int j = SlowParameters::kAxOffset; j < SlowParameters::kCount; ++j) {
+      const int i = kSlowTheta[j] - theta::kAxOffset;
+      if (p.given[j] && i < JointModelT<NK, E>::kErrorStates) f.ekf.x(b + i) = p.value[j];
+    }
+    f.markGood();
+  }
+  return true;
 }
 
 template <int NK, ErrorStates E>

@@ -301,10 +301,10 @@ std::unique_ptr<Estimator> EstimatorRegistry::buildFromFile(const std::string& p
 }
 
 /// The inner estimator's config node: a name, a .yaml path or an inline mapping.
-ConfigMap innerEstimatorConfig(const ConfigMap& config) {
-  if (!config.has("inner")) config.fail("inner", "required: an estimator name, file or mapping");
-  const YAML::Node node = config.node("inner");
-  const std::string where = config.qualified("inner");
+ConfigMap innerEstimatorConfig(const ConfigMap& config, const std::string& key) {
+  if (!config.has(key)) config.fail(key, "required: an estimator name, file or mapping");
+  const YAML::Node node = config.node(key);
+  const std::string where = config.qualified(key);
   if (node.IsMap() && node["use"]) {
     // {use: NAME, model: {...}, options: {...}}: a shipped config with overrides.
     const ConfigMap use(node, config.file(), where);

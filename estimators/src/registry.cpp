@@ -7,6 +7,7 @@
 #include "motomu/ekf/register.hpp"
 #include "motomu/identification/bike_simplified_fit.hpp"
 #include "motomu/mhe/register.hpp"
+#include "motomu/mhe/two_timescale.hpp"
 #include "motomu/wrappers/aligned_estimator.hpp"
 #include "motomu/wrappers/fused_estimator.hpp"
 
@@ -19,6 +20,7 @@ const EstimatorRegistry& estimatorRegistry() {
     mhe::registerEstimators(r);
     fusion::registerEstimators(r);
     registerAlignedEstimator(r);
+    mhe::registerTwoTimescaleEstimator(r);
     // `model: {simplified_mf: fit}`: the identification's fit, once per bike and tyres.
     r.setSimplifiedMfFitter(identification::cachedSimplifiedMfFitter());
     return r;

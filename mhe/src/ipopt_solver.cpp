@@ -183,6 +183,8 @@ void IpoptOptions::validate() const {
   if (bound_mult_init_method != "constant" && bound_mult_init_method != "mu-based")
     throw std::invalid_argument("ipopt option bound_mult_init_method must be constant or mu-based");
   if (mumps_mem_percent < 0) throw std::invalid_argument("ipopt option mumps_mem_percent < 0");
+  if (nlp_scaling_method != "gradient-based" && nlp_scaling_method != "none")
+    throw std::invalid_argument("ipopt option nlp_scaling_method must be gradient-based or none");
   if (print_level < 0 || print_level > 12)
     throw std::invalid_argument("ipopt option print_level must be in [0, 12]");
 }
@@ -211,6 +213,7 @@ IpoptSolver::IpoptSolver(const IpoptOptions& options) : options_(options), impl_
   o.SetNumericValue("bound_push", options_.bound_push);
   o.SetIntegerValue("mumps_mem_percent", options_.mumps_mem_percent);
   o.SetStringValue("bound_mult_init_method", options_.bound_mult_init_method);
+  o.SetStringValue("nlp_scaling_method", options_.nlp_scaling_method);
   // The NLPs supply an exact (or Gauss-Newton) Hessian; never let Ipopt fall back to BFGS.
   o.SetStringValue("hessian_approximation", "exact");
   // An empty options stream: never read a stray ipopt.opt from the working directory.

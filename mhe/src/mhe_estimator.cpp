@@ -23,6 +23,7 @@ struct MheEstimator::Impl {
   virtual ~Impl() = default;
   virtual Estimate update(const Sample& s) = 0;
   virtual void inform(double prior_mean, double prior_sigma) = 0;
+  virtual bool setSlowParameters(const SlowParameters& p) = 0;
   MheStatistics stats;
 };
 
@@ -169,6 +170,29 @@ class Runner : public MheEstimator::Impl {
     mu_ = std::clamp(prior_mean, o_.mu_lower, o_.mu_upper);
     mu_var_ = prior_sigma * prior_sigma;
     if (horizon_) start(prev_, mu_var_);
+  }
+
+  bool setSlowParameters(const SlowParameters& p) override {
+    using S = SlowParameters;
+    if (NK > 0 && (p.given[S::kStiffnessFront] || p.given[S::kStiffnessRear])) return false;
+    // The errors of SlowParameters from b on, as indices of theta's errors (b, gamma, rho, c).
+    constexpr int kError[S::kCount] = {-1, -1, 0, 2, 3, 4};
+    for (int j = S::kAxOffset; j < S::kCount; ++j) {
+      if (p.given[j] && NE > 0 && model_.errorOptions(kError[j]).mode == AxOffsetMode::kEstimate)
+        return false;  // estimated by this MHE
+    }
+    if constexpr (NK == 0) {
+      if (p.given[S::kStiffnessFront]) k_[0] = p.value[S::kStiffnessFront];
+      if (p.given[S::kStiffnessRear]) k_[1] = p.value[S::kStiffnessRear];
+    }
+    for (int j = S::kAxOffset; j < S::kCount; ++j) {
+      if (p.given[j]) e_[kError[j]] = p.value[j];
+    }
+    ModelParameters<double> known = modelParameters<double>(1.0, k_[0], k_[1]);
+    for (int i = 0; i < theta::kErrorCount; ++i) known(theta::kAxOffset + i) = e_[i];
+    model_.setKnownTheta(known);
+    if (horizon_) horizon_->model().setKnownTheta(known);
+    return true;
   }
 
  private:
@@ -360,11 +384,13 @@ class Runner : public MheEstimator::Impl {
     }
   }
 
-  /// The estimate of the accelerometer offset b (0 when not estimated).
-  double offset() const { return NE > 0 ? e_[0] : 0.0; }
+  /// The estimate of the accelerometer offset b (its known value when not estimated: 0
+  /// unless setSlowParameters gave one).
+  double offset() const { return e_[0]; }
 
-  double kFront() const { return NK > 0 ? k_[0] : 1.0; }
-  double kRear() const { return NK > 1 ? k_[1] : kFront(); }
+  /// The stiffness scales (estimated, or known: 1 unless setSlowParameters gave them).
+  double kFront() const { return k_[0]; }
+  double kRear() const { return NK == 1 ? k_[0] : k_[1]; }
 
   Estimate estimate(double t, EstimateStatus status, const std::string& detail) const {
     Estimate e;
@@ -463,6 +489,11 @@ Estimate MheEstimator::update(const Sample& sample) {
 void MheEstimator::inform(double t, double prior_mean, double prior_sigma) {
   checkPrior(t, prior_mean, prior_sigma);
   impl_->inform(prior_mean, prior_sigma);
+}
+
+bool MheEstimator::setSlowParameters(const SlowParameters& p) {
+  checkSlowParameters(p);
+  return impl_->setSlowParameters(p);
 }
 
 const MheStatistics& MheEstimator::statistics() const { return impl_->stats; }

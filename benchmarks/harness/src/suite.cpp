@@ -208,7 +208,8 @@ std::vector<EstimatorSpec> readEstimators(const ConfigMap& map) {
       spec.file = estimatorConfigPath(e.Scalar());
       spec.config = loadYamlFile(spec.file);
       const ConfigMap cfg(spec.config, spec.file);
-      for (const char* k : {"model", "options", "inner", "fusion", "alignment"}) cfg.allow(k);
+      for (const char* k : {"model", "options", "inner", "fusion", "alignment", "fast", "slow", "adopt"})
+        cfg.allow(k);
       spec.type = cfg.string("type");
       spec.name = cfg.string("name", e.Scalar());
       cfg.finish();
@@ -223,15 +224,17 @@ std::vector<EstimatorSpec> readEstimators(const ConfigMap& map) {
       const ConfigMap base_cfg(base, spec.file);
       spec.type = base_cfg.string("type");
       spec.name = cfg.string("name", use);
-      // A wrapper's inner estimator is replaced as a whole.
-      if (cfg.has("inner")) {
-        base["inner"] = cfg.node("inner");
-      } else {
-        cfg.allow("inner");
+      // A wrapper's inner (a two-timescale estimator's fast) estimator is replaced as a whole.
+      for (const char* k : {"inner", "fast"}) {
+        if (cfg.has(k)) {
+          base[k] = cfg.node(k);
+        } else {
+          cfg.allow(k);
+        }
       }
       // model and options go to the estimator that has them: a wrapper's inline inner one.
       YAML::Node estimator = innermostEstimatorConfig(base);
-      for (const char* k : {"model", "options", "fusion", "alignment"}) {
+      for (const char* k : {"model", "options", "fusion", "alignment", "slow", "adopt"}) {
         if (!cfg.has(k)) {
           cfg.allow(k);
           continue;
@@ -255,7 +258,8 @@ std::vector<EstimatorSpec> readEstimators(const ConfigMap& map) {
       spec.prefix = key;
       spec.config = e;
       const ConfigMap cfg(e, map.file(), key);
-      for (const char* k : {"model", "options", "inner", "fusion", "alignment"}) cfg.allow(k);
+      for (const char* k : {"model", "options", "inner", "fusion", "alignment", "fast", "slow", "adopt"})
+        cfg.allow(k);
       spec.type = cfg.string("type");
       spec.name = cfg.string("name", spec.type);
       cfg.finish();

@@ -220,6 +220,11 @@ class JointEkfT final : public FrictionEkfBase<JointModelT<NK, E>> {
   /// the nominal value and 0 when not in the state.
   double error(int i) const;
   double errorSigma(int i) const;
+  /// Estimator::setSlowParameters: the given k_1, k_2 (only with the presumed stiffness, NK =
+  /// 0) and errors b, rho, c_i (those the options do not estimate: in the full layout the
+  /// consider state takes the value) become the model's known values. False, changing
+  /// nothing, when a given entry is estimated by this filter.
+  bool setSlowParameters(const SlowParameters& p) override;
 
  private:
   using Base = FrictionEkfBase<JointModelT<NK, E>>;

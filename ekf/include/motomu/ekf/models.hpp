@@ -202,8 +202,25 @@ class JointModelT {
                               bounds_.scale<T>(x(joint::kStiffness + 1)));
     }
     for (int i = 0; i < kErrorStates; ++i) th(theta::kAxOffset + i) = x(kOffsetIndex + i);
+    if (has_known_) {  // setKnownParameters(): the entries that are not states
+      if constexpr (NK == 0) {
+        th(theta::kStiffnessFront) = T(known_(theta::kStiffnessFront));
+        th(theta::kStiffnessRear) = T(known_(theta::kStiffnessRear));
+      }
+      for (int i = kErrorStates; i < theta::kErrorCount; ++i)
+        th(theta::kAxOffset + i) = T(known_(theta::kAxOffset + i));
+    }
     return th;
   }
+
+  /// Known values of the theta entries that are not states of this layout (the stiffness
+  /// scales when NK = 0, the errors after the layout's), e.g. a slow estimator's; mu_max and
+  /// the entries that are states are ignored. Default: nominal (modelParameters(1.0)).
+  void setKnownParameters(const ModelParameters<double>& known) {
+    known_ = known;
+    has_known_ = true;
+  }
+  const ModelParameters<double>& knownParameters() const { return known_; }
 
   /// The faster of the two wheels' slip modes at speed vx, presumed stiffness (k = 1).
   double slipRate(const Input& u, double vx) const { return model_.slipRate(u.op, vx); }
@@ -240,7 +257,7 @@ class JointModelT {
   /// Sensor or road error i (theta::kAxOffset + i) of the state x, or its nominal value.
   double error([[maybe_unused]] const StateT<double>& x, int i) const {
     if (i < kErrorStates) return x(kOffsetIndex + i);
-    return nominalError(i);
+    return known_(theta::kAxOffset + i);  // nominal unless setKnownParameters()
   }
 
  private:
@@ -259,6 +276,8 @@ class JointModelT {
 
   FrictionModel model_;
   BoundedScale bounds_;
+  ModelParameters<double> known_ = modelParameters<double>(1.0);
+  bool has_known_ = false;
 };
 
 /// The joint structure with the presumed slip stiffness (four states).

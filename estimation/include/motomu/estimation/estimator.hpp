@@ -76,6 +76,34 @@ struct Estimate {
   }
 };
 
+/// The slow unknowns of the shared estimator model (models/friction_model.hpp, theta entries
+/// k_1, k_2, b, rho, c_1, c_2) as a slow estimator hands them to a fast one
+/// (Estimator::setSlowParameters; docs/two_timescale.md). An entry not `given` is left to the
+/// fast estimator's own configuration.
+struct SlowParameters {
+  enum Index : int {
+    kStiffnessFront = 0,    ///< k_1: front tyre slip stiffness / presumed (theta::kStiffnessFront)
+    kStiffnessRear = 1,     ///< k_2: rear tyre slip stiffness / presumed
+    kAxOffset = 2,          ///< b, m/s^2: a_x = dv_x/dt + gamma + b
+    kRadiusScale = 3,       ///< rho: rear rolling radius / presumed
+    kTorqueScaleFront = 4,  ///< c_1: front wheel torque / logged
+    kTorqueScaleRear = 5,   ///< c_2: rear wheel torque / logged
+    kCount = 6
+  };
+  /// The values, nominal by default (k = rho = c = 1, b = 0).
+  double value[kCount] = {1.0, 1.0, 0.0, 1.0, 1.0, 1.0};
+  /// Which entries are given (the others keep the estimator's own handling).
+  bool given[kCount] = {false, false, false, false, false, false};
+
+  /// Sets entry i to v and marks it given.
+  void set(int i, double v) {
+    value[i] = v;
+    given[i] = true;
+  }
+  /// The nominal value of entry i (0 for the offset, 1 for the scales).
+  static double nominal(int i) { return i == kAxOffset ? 0.0 : 1.0; }
+};
+
 /// One instance per run; not shared between threads. `update` is causal.
 class Estimator {
  public:
@@ -98,6 +126,17 @@ class Estimator {
   virtual void inform(double t, double prior_mean, double prior_sigma) {
     checkPrior(t, prior_mean, prior_sigma);
   }
+  /// Takes the given entries of `p` as known constants of its model from the next update on
+  /// (a two-timescale wrapper's slow estimate; before the first sample it replaces the
+  /// nominal values). Entries not given keep their handling. Returns false, changing nothing,
+  /// when the estimator cannot take them: its model has no such entry, or its own options
+  /// estimate a given entry (e.g. `slip_stiffness: {mode: estimate}` and k given).
+  /// Default: false (unsupported). The joint EKF (`ekf`) and the MHE (`mhe`) support it.
+  /// @throws std::invalid_argument if a given value is not finite, a scale not > 0.
+  virtual bool setSlowParameters(const SlowParameters& p) {
+    checkSlowParameters(p);
+    return false;
+  }
 
  protected:
   /// The argument check of inform(); every override calls it first.
@@ -108,6 +147,17 @@ class Estimator {
       throw std::invalid_argument(
           "Estimator::inform: t and prior_mean must be finite and "
           "prior_sigma finite and > 0");
+    }
+  }
+  /// The argument check of setSlowParameters(); every override calls it first.
+  /// @throws std::invalid_argument as setSlowParameters().
+  static void checkSlowParameters(const SlowParameters& p) {
+    for (int i = 0; i < SlowParameters::kCount; ++i) {
+      if (!p.given[i]) continue;
+      if (!std::isfinite(p.value[i]) || (i != SlowParameters::kAxOffset && !(p.value[i] > 0.0))) {
+        throw std::invalid_argument(
+            "Estimator::setSlowParameters: values must be finite and the scales > 0");
+      }
     }
   }
 };

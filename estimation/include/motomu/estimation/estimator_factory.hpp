@@ -98,10 +98,11 @@ class EstimatorRegistry {
   SimplifiedMfFitter fitter_;
 };
 
-/// The config node of a wrapper's inner estimator (key `inner`): a shipped estimator's name,
-/// a .yaml path (relative to the config file) or an inline mapping, or {use: NAME, model:
-/// {...}, options: {...}} (a shipped config with those keys overridden).
+/// The config node of a wrapper's inner estimator (key `key`, default `inner`; the
+/// two-timescale wrapper's is `fast`): a shipped estimator's name, a .yaml path (relative to
+/// the config file) or an inline mapping, or {use: NAME, model: {...}, options: {...}} (a
+/// shipped config with those keys overridden).
 /// @throws InputError naming file and key when it is missing or names no file.
-ConfigMap innerEstimatorConfig(const ConfigMap& config);
+ConfigMap innerEstimatorConfig(const ConfigMap& config, const std::string& key = "inner");
 
 }  // namespace motomu

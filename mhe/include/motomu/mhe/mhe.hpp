@@ -87,6 +87,11 @@ class MheEstimator : public Estimator {
   /// running window restarts at the last sample with this prior (the earlier samples belong
   /// to the road before the information); before the first sample it replaces mu0/mu_sigma0.
   void inform(double t, double prior_mean, double prior_sigma) override;
+  /// Estimator::setSlowParameters: the given k_1, k_2 (only with the presumed stiffness) and
+  /// errors b, rho, c_i (those the options do not estimate) become the model's known values,
+  /// in the running window too (its intervals keep the sub-steps and loads they were built
+  /// with). False, changing nothing, when a given entry is estimated by this MHE.
+  bool setSlowParameters(const SlowParameters& p) override;
   const MheStatistics& statistics() const;
   const MheOptions& options() const { return options_; }
 

@@ -157,6 +157,16 @@ class MotorcycleMheModel {
       theta = modelParameters<T>(mu, p(kStiffnessParam), p(kStiffnessParam + 1));
     }
     for (int i = 0; i < kErrors; ++i) theta(theta::kAxOffset + i) = p(kErrorParam + i);
+    if (has_known_) {  // setKnownTheta(): the entries that are not estimated here
+      if constexpr (NK == 0) {
+        theta(theta::kStiffnessFront) = T(known_(theta::kStiffnessFront));
+        theta(theta::kStiffnessRear) = T(known_(theta::kStiffnessRear));
+      }
+      for (int i = 0; i < theta::kErrorCount; ++i) {
+        if (i >= kErrors || errorOptions(i).mode != AxOffsetMode::kEstimate)
+          theta(theta::kAxOffset + i) = T(known_(theta::kAxOffset + i));
+      }
+    }
     const EstimatorOptions& o = s_.shared;
     const T inv_ax(1.0 / o.sigma_ax), inv_w1(1.0 / o.sigma_omega1), inv_w2(1.0 / o.sigma_omega2);
     int r = 0;
@@ -198,6 +208,14 @@ class MotorcycleMheModel {
     }
     return s;
   }
+  /// Known values of the theta entries this model does not estimate (the stiffness scales
+  /// when NK = 0, the errors that are not window parameters or whose option is fixed), e.g. a
+  /// slow estimator's; mu_max and the estimated entries are ignored. Default: nominal.
+  void setKnownTheta(const ModelParameters<double>& known) {
+    known_ = known;
+    has_known_ = true;
+  }
+  const ModelParameters<double>& knownTheta() const { return known_; }
   /// The option block of error i (b, gamma, rho, c_1, c_2; both torque scales share one).
   const ErrorStateOptions& errorOptions(int i) const { return s_.shared.errorOptions(i); }
   /// Which parameters are known constants: the errors whose option is fixed.
@@ -252,6 +270,8 @@ class MotorcycleMheModel {
  private:
   FrictionModel friction_;
   MotorcycleModelSettings s_;
+  ModelParameters<double> known_ = modelParameters<double>(1.0);
+  bool has_known_ = false;
 };
 
 }  // namespace motomu::mhe

@@ -91,6 +91,10 @@ struct IpoptOptions {
   int mumps_mem_percent = 1000;
   /// Ipopt's `print_level` (0 = silent). The banner is always suppressed (`sb yes`).
   int print_level = 0;
+  /// Ipopt's `nlp_scaling_method`: "gradient-based" (Ipopt's default: the objective scaled by
+  /// 100 / its largest initial gradient entry, so that tol depends on the starting point) or
+  /// "none" (tol is on the NLP's own gradient).
+  std::string nlp_scaling_method = "gradient-based";
   /// Throws std::invalid_argument naming the first bad field.
   void validate() const;
 };

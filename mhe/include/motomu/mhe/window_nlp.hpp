@@ -13,7 +13,10 @@
 ///        + sum_k 1/2 |S_k^-1 (x_{k+1} - F(x_k, p; d_k))|^2   process noise, S_k = diag(sigma)
 ///
 /// rho(e) = e^2, or the Huber function rho(e) = e^2 for |e| <= delta, 2 delta |e| - delta^2
-/// beyond (so it equals the quadratic inside). Derivatives are exact by forward AD of the
+/// beyond (so it equals the quadratic inside). setProcessLoss() gives selected components of
+/// the whitened process noise r_k = S_k^-1 (x_{k+1} - F) a Huber loss of their own (e.g. the
+/// increments of a random-walk state, so that a step stays a step):
+///   sum_k 1/2 sum_i rho_i(r_ki)   instead of   sum_k 1/2 |r_k|^2   (rho_i = square when delta_i = 0). Derivatives are exact by forward AD of the
 /// model (autodiff.hpp): the gradient from first derivatives; the Hessian either Gauss-Newton
 /// (sum J^T W J, with the IRLS weight W = min(1, delta/|e|) for Huber) or exact (GN with the
 /// true rho'' plus sum_i rho'(e_i)/2 grad^2 e_i, by second-order jets, Jet2). The sparsity pattern depends
@@ -31,6 +34,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <optional>
@@ -182,6 +186,23 @@ class WindowNlp : public Nlp {
     }
     param_lower_ = lo, param_upper_ = hi;
   }
+  /// Huber thresholds delta_i of the whitened process-noise components (0: quadratic, the
+  /// default for every component). Any delta_i > 0 makes the cost, gradient and Hessian use
+  /// rho_i (Gauss-Newton: IRLS weight min(1, delta_i/|r_i|)).
+  /// @throws std::invalid_argument if a delta is negative or not finite.
+  void setProcessLoss(const VecX& delta) {
+    if (!delta.allFinite() || (delta.array() < 0.0).any())
+      throw std::invalid_argument("WindowNlp::setProcessLoss: delta must be finite and >= 0");
+    for (int i = 0; i < NX; ++i) process_loss_[i].delta = delta(i);
+    process_robust_ = (delta.array() > 0.0).any();
+    have_values_ = have_jacobians_ = false;
+  }
+  /// The Gauss-Newton Hessian's weight of a robust process-loss component: the IRLS weight
+  /// psi(r)/r = min(1, delta/|r|) (default; positive definite, as for the measurements) or the
+  /// loss's own curvature rho''/2 (1 inside delta, 0 beyond: Newton on the piecewise
+  /// quadratic, which moves a step between nodes in a few iterations where the IRLS weights
+  /// converge only linearly; singular where only such terms bind a variable).
+  void setProcessLossCurvature(bool exact) { process_exact_curvature_ = exact; }
   /// Whether objective() evaluates the Jacobians too (default true; see objective()).
   void setJacobianWithObjective(bool on) { jacobian_with_objective_ = on; }
   void setStartMultipliers(const Eigen::VectorXd& z_l, const Eigen::VectorXd& z_u) {
@@ -234,7 +255,8 @@ class WindowNlp : public Nlp {
       for (int i = 0; i < psi.size(); ++i) psi(i) = loss_.psi(b.residuals(i));
       VecA gl = b.jac.transpose() * psi;
       // Process noise r = S^-1 (x_{k+1} - F): d/dx_{k+1} = S^-1 r, d/d(x_k,p) = -A^T S^-1 r
-      const VecX sr = b.inv_sigma.cwiseProduct(b.inv_sigma).cwiseProduct(b.defect);
+      // (S^-1 psi(r) with a robust process loss)
+      const VecX sr = processScaledResidual(b);
       gl -= b.a.transpose() * sr;
       addLocal(gl, k, &g);
       for (int i = 0; i < NX; ++i) g(nodeIndex(k + 1, i)) += sr(i);
@@ -263,8 +285,9 @@ class WindowNlp : public Nlp {
         w(i) = hessian_mode_ == HessianMode::kExact ? loss_.curvature(b.residuals(i))
                                                     : loss_.weight(b.residuals(i));
       MatA hl = b.jac.transpose() * w.asDiagonal() * b.jac;
-      // Process-noise part: r = S^-1 (x_{k+1} - F); J_r = [-S^-1 A | S^-1].
-      const VecX s2 = b.inv_sigma.cwiseProduct(b.inv_sigma);
+      // Process-noise part: r = S^-1 (x_{k+1} - F); J_r = [-S^-1 A | S^-1] (weighted by the
+      // IRLS weight or the curvature of a robust process loss).
+      const VecX s2 = processHessianWeight(b);
       hl += b.a.transpose() * s2.asDiagonal() * b.a;
       if (hessian_mode_ == HessianMode::kExact) {
         if (!secondOrder(k, &hl)) return false;
@@ -371,6 +394,34 @@ class WindowNlp : public Nlp {
       }
   }
 
+  /// 1/2 sum_i rho_i(r_i) of the block's whitened process noise r = S^-1 defect.
+  double processCost(const Block& b) const {
+    if (!process_robust_) return 0.5 * b.inv_sigma.cwiseProduct(b.defect).squaredNorm();
+    double f = 0.0;
+    for (int i = 0; i < NX; ++i) f += 0.5 * process_loss_[i].rho(b.inv_sigma(i) * b.defect(i));
+    return f;
+  }
+  /// S^-1 psi(r): the gradient of processCost() with respect to x_{k+1}.
+  VecX processScaledResidual(const Block& b) const {
+    if (!process_robust_) return b.inv_sigma.cwiseProduct(b.inv_sigma).cwiseProduct(b.defect);
+    VecX v;
+    for (int i = 0; i < NX; ++i)
+      v(i) = b.inv_sigma(i) * process_loss_[i].psi(b.inv_sigma(i) * b.defect(i));
+    return v;
+  }
+  /// S^-2 times the IRLS weight (Gauss-Newton) or the curvature (exact) of rho_i at r_i.
+  VecX processHessianWeight(const Block& b) const {
+    const VecX s2 = b.inv_sigma.cwiseProduct(b.inv_sigma);
+    if (!process_robust_) return s2;
+    VecX w;
+    for (int i = 0; i < NX; ++i) {
+      const double r = b.inv_sigma(i) * b.defect(i);
+      const bool exact = hessian_mode_ == HessianMode::kExact || process_exact_curvature_;
+      w(i) = s2(i) * (exact ? process_loss_[i].curvature(r) : process_loss_[i].weight(r));
+    }
+    return w;
+  }
+
   bool loadX(const double* x, bool new_x) {
     if (!new_x && have_x_) return false;
     z_ = Eigen::Map<const Eigen::VectorXd>(x, n_);
@@ -402,7 +453,7 @@ class WindowNlp : public Nlp {
       model_.evaluate(node(k), p, *intervals_[k], &next, b.residuals.data());
       b.defect = node(k + 1) - next;
       for (int i = 0; i < b.residuals.size(); ++i) f += 0.5 * loss_.rho(b.residuals(i));
-      f += 0.5 * b.inv_sigma.cwiseProduct(b.defect).squaredNorm();
+      f += processCost(b);
     }
     f_ = f;
     have_values_ = true;
@@ -433,7 +484,7 @@ class WindowNlp : public Nlp {
         b.next = seeds_[k].next;
         b.defect = node(k + 1) - b.next;
         for (int i = 0; i < b.residuals.size(); ++i) f += 0.5 * loss_.rho(b.residuals(i));
-        f += 0.5 * b.inv_sigma.cwiseProduct(b.defect).squaredNorm();
+        f += processCost(b);
         ok = ok && b.jac.allFinite() && b.a.allFinite();
         continue;
       }
@@ -453,7 +504,7 @@ class WindowNlp : public Nlp {
         b.a.row(i) = derivativesOf(next(i)).transpose();
       }
       for (int i = 0; i < b.residuals.size(); ++i) f += 0.5 * loss_.rho(b.residuals(i));
-      f += 0.5 * b.inv_sigma.cwiseProduct(b.defect).squaredNorm();
+      f += processCost(b);
       ok = ok && b.jac.allFinite() && b.a.allFinite();
     }
     f_ = f;
@@ -486,7 +537,7 @@ class WindowNlp : public Nlp {
     model_.evaluate(xa, pa, *intervals_[k], &next, res.data());
     MatA h = MatA::Zero();
     for (int i = 0; i < b.residuals.size(); ++i) h += loss_.psi(b.residuals(i)) * res[i].H;
-    const VecX s2d = b.inv_sigma.cwiseProduct(b.inv_sigma).cwiseProduct(b.defect);
+    const VecX s2d = processScaledResidual(b);
     for (int j = 0; j < NX; ++j) h -= s2d(j) * next(j).H;
     if (!h.allFinite()) return false;
     *hl += 0.5 * (h + h.transpose());
@@ -498,6 +549,9 @@ class WindowNlp : public Nlp {
   VecA arrival_mean_;
   MatA arrival_weight_, arrival_info_;
   RobustLoss loss_;
+  std::array<RobustLoss, NX> process_loss_{};  ///< setProcessLoss(); quadratic by default
+  bool process_robust_ = false;
+  bool process_exact_curvature_ = false;  ///< setProcessLossCurvature()
   HessianMode hessian_mode_;
   std::optional<VecP> param_lower_, param_upper_;  ///< setParameterBounds(), else the model's
   int n_ = 0;

@@ -99,6 +99,8 @@ class FusedEstimator final : public Estimator {
   void inform(double t, double prior_mean, double prior_sigma) override {
     inner_->inform(t, prior_mean, prior_sigma);
   }
+  /// Passed on to the inner estimator.
+  bool setSlowParameters(const SlowParameters& p) override { return inner_->setSlowParameters(p); }
   /// One classifier window (wetness::StreamingClassifier output), in time order, before the
   /// samples after w.t. Returns true when it informed the inner estimator (a change or a
   /// restated prior).

@@ -1,0 +1,86 @@
+#pragma once
+/// @file two_timescale.hpp
+/// The two-timescale estimator (`type: two-timescale`, docs/two_timescale.md): a fast
+/// estimator of mu_max (the joint EKF or the MHE, any config) runs at every sample with the
+/// slow unknowns theta_s (k_1, k_2, and where asked b, rho, c_1, c_2) taken as known; a slow
+/// estimator (slow_parameters.hpp) estimates theta_s from a long window at a low rate. When a
+/// slow solve finishes (synchronously, inside the update of the sample where its period
+/// elapsed, after the fast update of that sample), each estimated entry whose std is at or
+/// below its adoption threshold is handed to the fast estimator
+/// (Estimator::setSlowParameters) for the following samples:
+///   theta_s,j -> fast   when   sigma_j <= adopt_j,
+/// so a stiffness the data have not taught (low excitation) never moves the fast estimator.
+/// The estimate is the fast one's, with the slow k_1, k_2 (std, learned) and errors in the
+/// stiffness and error fields. Causal and deterministic.
+
+#include <memory>
+#include <string_view>
+
+#include "motomu/mhe/slow_parameters.hpp"
+#include "motomu/estimation/estimator.hpp"
+#include "motomu/estimation/estimator_factory.hpp"
+
+namespace motomu {
+class ConfigMap;
+}
+
+namespace motomu::mhe {
+
+/// When the slow estimate is handed to the fast estimator (YAML `adopt:`).
+struct AdoptionOptions {
+  double stiffness = 0.02;      ///< `stiffness`: largest std of k_i that is adopted
+  double ax_offset = 0.05;      ///< `ax_offset`: m/s^2, of b
+  double radius_scale = 0.002;  ///< `radius_scale`: of rho
+  double torque_scale = 0.02;   ///< `torque_scale`: of c_i
+  /// The threshold of SlowParameters entry j.
+  double threshold(int j) const;
+  /// @throws std::invalid_argument naming the field unless every threshold is in (0, 10].
+  void validate() const;
+};
+
+/// The wrapper (registered type "two-timescale").
+class TwoTimescaleEstimator final : public Estimator {
+ public:
+  /// @throws std::invalid_argument if fast or slow is null, the adoption options are invalid
+  /// or the fast estimator cannot take the slow estimator's entries (setSlowParameters false).
+  TwoTimescaleEstimator(std::unique_ptr<Estimator> fast,
+                        std::unique_ptr<SlowParameterEstimator> slow, AdoptionOptions adopt);
+  /// The fast update of this sample, then the slow one (a solve there applies from the next
+  /// sample on); the stiffness and error fields from the slow estimate.
+  Estimate update(const Sample& sample) override;
+  std::string_view name() const override { return "two-timescale"; }
+  /// Passed on to the fast estimator (the slow one has no mu_max belief to replace).
+  void inform(double t, double prior_mean, double prior_sigma) override {
+    fast_->inform(t, prior_mean, prior_sigma);
+  }
+
+  const Estimator& fast() const { return *fast_; }
+  const SlowParameterEstimator& slow() const { return *slow_; }
+  const AdoptionOptions& adoption() const { return adopt_; }
+  /// What the fast estimator runs with now (the entries adopted so far given).
+  const SlowParameters& adopted() const { return adopted_; }
+  long adoptions() const { return adoptions_; }  ///< slow solves that handed an entry on
+
+ private:
+  std::unique_ptr<Estimator> fast_;
+  std::unique_ptr<SlowParameterEstimator> slow_;
+  AdoptionOptions adopt_;
+  SlowParameters adopted_;
+  long adoptions_ = 0;
+};
+
+/// Reads a `type: two-timescale` config: `name`, `fast` (an estimator name -> the shipped
+/// benchmarks/estimators/NAME.yaml, a .yaml path relative to the file, {use: NAME, model:
+/// {...}, options: {...}}, or an inline config mapping; built by `registry` with `context`;
+/// not itself two-timescale), `slow: {...}` (SlowParameterOptions, docs/two_timescale.md) and
+/// `adopt: {stiffness, ax_offset, radius_scale, torque_scale}`. The slow estimator models the
+/// bike and tyres of the fast config's `model:`. Strict; errors name file, line, key.
+/// @throws InputError.
+std::unique_ptr<Estimator> buildTwoTimescale(const ConfigMap& config,
+                                             const EstimatorRegistry& registry,
+                                             const BuildContext& context = {});
+
+/// Registers "two-timescale" (a composite type: its fast estimator comes from the registry).
+void registerTwoTimescaleEstimator(EstimatorRegistry& registry);
+
+}  // namespace motomu::mhe

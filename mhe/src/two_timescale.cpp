@@ -1,0 +1,171 @@
+/// @file two_timescale.cpp
+/// TwoTimescaleEstimator (rule in two_timescale.hpp) and its `type: two-timescale` reader.
+
+#include "motomu/mhe/two_timescale.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "motomu/core/config.hpp"
+#include "motomu/core/error.hpp"
+
+namespace motomu::mhe {
+
+namespace {
+/// The index among theta's errors (0 b, 1 gamma, 2 rho, 3 c_1, 4 c_2) of SlowParameters entry
+/// j >= kAxOffset.
+constexpr int kErrorOf[SlowParameters::kCount] = {-1, -1, 0, 2, 3, 4};
+}  // namespace
+
+double AdoptionOptions::threshold(int j) const {
+  switch (j) {
+    case SlowParameters::kStiffnessFront:
+    case SlowParameters::kStiffnessRear:
+      return stiffness;
+    case SlowParameters::kAxOffset:
+      return ax_offset;
+    case SlowParameters::kRadiusScale:
+      return radius_scale;
+    default:
+      return torque_scale;
+  }
+}
+
+void AdoptionOptions::validate() const {
+  const std::pair<const char*, double> fields[] = {{"adopt.stiffness", stiffness},
+                                                   {"adopt.ax_offset", ax_offset},
+                                                   {"adopt.radius_scale", radius_scale},
+                                                   {"adopt.torque_scale", torque_scale}};
+  for (const auto& [name, v] : fields) {
+    if (!(v > 0.0 && v <= 10.0))
+      throw std::invalid_argument(std::string(name) + " must be in (0, 10]");
+  }
+}
+
+TwoTimescaleEstimator::TwoTimescaleEstimator(std::unique_ptr<Estimator> fast,
+                                             std::unique_ptr<SlowParameterEstimator> slow,
+                                             AdoptionOptions adopt)
+    : fast_(std::move(fast)), slow_(std::move(slow)), adopt_(adopt) {
+  if (!fast_ || !slow_)
+    throw std::invalid_argument("TwoTimescaleEstimator: no fast or slow estimator");
+  adopt_.validate();
+  // The fast estimator must take every entry the slow one estimates (nominal until learnt).
+  const SlowParameterEstimate& prior = slow_->latest();
+  for (int j = 0; j < SlowParameters::kCount; ++j) {
+    if (prior.parameters.given[j]) adopted_.set(j, SlowParameters::nominal(j));
+  }
+  if (!fast_->setSlowParameters(adopted_)) {
+    throw std::invalid_argument(
+        "the fast estimator '" + std::string(fast_->name()) +
+        "' cannot take the slow estimator's parameters (it estimates one of them itself, e.g. "
+        "slip_stiffness or an error block in mode estimate, or it has no such model entries)");
+  }
+}
+
+Estimate TwoTimescaleEstimator::update(const Sample& sample) {
+  const auto start = std::chrono::steady_clock::now();
+  Estimate e = fast_->update(sample);
+  if (slow_->update(sample)) {
+    const SlowParameterEstimate& est = slow_->latest();
+    SlowParameters next = adopted_;
+    bool any = false;
+    for (int j = 0; est.available && j < SlowParameters::kCount; ++j) {
+      if (est.parameters.given[j] && est.sigma[j] <= adopt_.threshold(j)) {
+        next.set(j, est.parameters.value[j]);
+        any = true;
+      }
+    }
+    if (any && fast_->setSlowParameters(next)) {
+      adopted_ = next;
+      ++adoptions_;
+    }
+  }
+  // The slow estimate in the stiffness and error fields (the prior before the first solve).
+  const SlowParameterEstimate& est = slow_->latest();
+  if (est.parameters.given[SlowParameters::kStiffnessFront]) {
+    e.stiffness_count = 2;
+    const double learned = slow_->options().slip_stiffness.learned_sigma;
+    e.stiffness_learned = true;
+    for (int i = 0; i < 2; ++i) {
+      e.stiffness[i] = est.parameters.value[i];
+      e.stiffness_sigma[i] = est.sigma[i];
+      e.stiffness_learned = e.stiffness_learned && est.sigma[i] <= learned;
+    }
+  }
+  for (int j = SlowParameters::kAxOffset; j < SlowParameters::kCount; ++j) {
+    if (est.parameters.given[j])
+      e.setEstimatedError(kErrorOf[j], est.parameters.value[j], est.sigma[j]);
+  }
+  e.update_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+  return e;
+}
+
+std::unique_ptr<Estimator> buildTwoTimescale(const ConfigMap& config,
+                                             const EstimatorRegistry& registry,
+                                             const BuildContext& context) {
+  config.string("type");
+  config.string("name", "two-timescale");
+  const ConfigMap fast_config = innerEstimatorConfig(config, "fast");
+  if (fast_config.has("type") && fast_config.string("type") == "two-timescale") {
+    config.fail("fast", "the fast estimator of a two-timescale estimator cannot be one itself");
+  }
+  // The slow estimator models the bike and tyres of `model:` here, else of the fast config.
+  EstimatorModel model;
+  if (config.has("model")) {
+    model = EstimatorModel::fromConfig(config.map("model"), context.bike_file);
+  } else {
+    config.allow("model");
+    const YAML::Node node = fast_config.yaml()["model"];
+    model =
+        EstimatorModel::fromConfig(ConfigMap(node.IsDefined() ? node : YAML::Node(),
+                                             fast_config.file(), fast_config.qualified("model")),
+                                   context.bike_file);
+  }
+  SlowParameterOptions slow_options;
+  if (config.has("slow")) {
+    slow_options = SlowParameterOptions::fromConfig(config.map("slow"));
+  } else {
+    config.allow("slow");
+  }
+  AdoptionOptions adopt;
+  if (config.has("adopt")) {
+    const ConfigMap a = config.map("adopt");
+    adopt.stiffness = a.number("stiffness", adopt.stiffness, 1e-6, 10.0);
+    adopt.ax_offset = a.number("ax_offset", adopt.ax_offset, 1e-6, 10.0);
+    adopt.radius_scale = a.number("radius_scale", adopt.radius_scale, 1e-6, 10.0);
+    adopt.torque_scale = a.number("torque_scale", adopt.torque_scale, 1e-6, 10.0);
+    a.finish();
+  } else {
+    config.allow("adopt");
+  }
+  config.finish();
+  std::unique_ptr<Estimator> fast = registry.build(fast_config, context);
+  auto slow = std::make_unique<SlowParameterEstimator>(model, slow_options);
+  try {
+    return std::make_unique<TwoTimescaleEstimator>(std::move(fast), std::move(slow), adopt);
+  } catch (const std::invalid_argument& e) {
+    config.fail("fast", e.what());
+  }
+}
+
+void registerTwoTimescaleEstimator(EstimatorRegistry& registry) {
+  registry.addComposite(
+      "two-timescale",
+      [](const ConfigMap& config, const EstimatorRegistry& r, const BuildContext& context) {
+        return buildTwoTimescale(config, r, context);
+      },
+      // The fast estimator's traits; the slow solves add about as much as an MHE's replay.
+      [](const ConfigMap& config, const EstimatorRegistry& r) {
+        EstimatorTraits t = r.traits(innerEstimatorConfig(config, "fast"));
+        t.relative_cost += 50.0;
+        return t;
+      });
+}
+
+}  // namespace motomu::mhe

@@ -1,0 +1,478 @@
+/// @file test_two_timescale.cpp
+/// The slow estimator (slow_parameters.hpp) and the two-timescale wrapper (two_timescale.hpp):
+/// k_1, k_2 and the a_x offset recovered on simulated logs with known answers, a friction step
+/// inside the window that leaves k where it was, a consistent covariance (NEES over seeds on
+/// logs of the estimator's own model), a robust process loss whose derivatives match finite
+/// differences and whose default is the quadratic, Estimator::setSlowParameters of the joint
+/// EKF and the MHE, the fast part seeing only past samples, strict options, and the shared
+/// conformance fixture.
+#include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "../common/derivative_check.hpp"
+#include "cli_runner.hpp"
+#include "estimator_conformance.hpp"
+#include "motomu/ekf/friction_ekf.hpp"
+#include "motomu/ekf/register.hpp"
+#include "motomu/mhe/mhe.hpp"
+#include "motomu/mhe/motorcycle_model.hpp"
+#include "motomu/mhe/register.hpp"
+#include "motomu/mhe/slow_parameters.hpp"
+#include "motomu/mhe/two_timescale.hpp"
+#include "motomu/mhe/window_nlp.hpp"
+#include "motomu/core/config.hpp"
+#include "motomu/core/error.hpp"
+#include "motomu/simulation/scenario.hpp"
+#include "motomu/simulation/simulation.hpp"
+
+namespace motomu {
+
+namespace {
+
+const EstimatorRegistry& registry() {
+  static const EstimatorRegistry r = [] {
+    EstimatorRegistry reg;
+    ekf::registerEstimators(reg);
+    mhe::registerEstimators(reg);
+    mhe::registerTwoTimescaleEstimator(reg);
+    return reg;
+  }();
+  return r;
+}
+
+/// The fitted simplified MF (the model of ekf-fitted and mhe-fitted).
+const EstimatorModel& fittedModel() {
+  static const EstimatorModel m =
+      EstimatorModel::fromConfig(ConfigMap(YAML::Load("{simplified_mf_file: " MOTOMU_DATA_DIR
+                                                      "/data/tyres/simplified_sport_tourer.yaml}"),
+                                           "<test>"));
+  return m;
+}
+
+/// paper_sawtooth shortened, with per-tyre LKX, an a_x bias and a friction schedule.
+SimulationResult simulatePlant(double duration, double lkx_front, double lkx_rear, double ax_bias,
+                               const std::vector<FrictionStep>& friction, std::uint64_t seed,
+                               double excitation = 0.8) {
+  Scenario sc = Scenario::fromYamlFile(std::string(MOTOMU_DATA_DIR) +
+                                       "/benchmarks/scenarios/paper_sawtooth.yaml");
+  sc.duration = duration;
+  sc.setTyreScaling("front", "LKX", lkx_front);
+  sc.setTyreScaling("rear", "LKX", lkx_rear);
+  sc.sensors.bias.ax = ax_bias;
+  sc.friction = friction;
+  sc.seed = seed;
+  sc.setExcitation(excitation);
+  sc.validate();
+  return simulate(sc);
+}
+
+mhe::SlowParameterOptions slowOptions(const std::string& yaml) {
+  return mhe::SlowParameterOptions::fromConfig(ConfigMap(YAML::Load(yaml), "<slow>"));
+}
+
+/// The estimates after each solve of `slow` over `samples`.
+std::vector<mhe::SlowParameterEstimate> runSlow(mhe::SlowParameterEstimator* slow,
+                                                const std::vector<Sample>& samples) {
+  std::vector<mhe::SlowParameterEstimate> out;
+  for (const Sample& s : samples) {
+    if (slow->update(s) && slow->latest().available) out.push_back(slow->latest());
+  }
+  return out;
+}
+
+TEST(SlowParameters, RecoversPerTyreStiffnessAndTheAccelerometerOffset) {
+  // The plant's front tyre 15 % softer, the rear 15 % stiffer than the .tir files, an a_x
+  // offset of 0.2 m/s^2: after 24 s the slow estimate is within 3 % and 0.05 m/s^2.
+  const SimulationResult sim = simulatePlant(24.0, 0.85, 1.15, 0.2, {{0.0, 1.0}}, 5);
+  mhe::SlowParameterEstimator slow(
+      fittedModel(),
+      slowOptions("{window_s: 12, period_s: 4, ax_offset: {mode: estimate, sigma0: 0.3}}"));
+  const auto est = runSlow(&slow, sim.log.samples);
+  ASSERT_GE(est.size(), 4u);
+  const mhe::SlowParameterEstimate& e = est.back();
+  EXPECT_NEAR(e.parameters.value[SlowParameters::kStiffnessFront] / 0.85, 1.0, 0.03);
+  EXPECT_NEAR(e.parameters.value[SlowParameters::kStiffnessRear] / 1.15, 1.0, 0.03);
+  EXPECT_NEAR(e.parameters.value[SlowParameters::kAxOffset], 0.2, 0.05);
+  EXPECT_TRUE(e.parameters.given[SlowParameters::kAxOffset]);
+  EXPECT_FALSE(e.parameters.given[SlowParameters::kRadiusScale]);
+  for (int j : {0, 1, 2}) {
+    EXPECT_GT(e.sigma[j], 0.0);
+    EXPECT_LT(e.sigma[j], 0.02);
+  }
+  EXPECT_EQ(slow.statistics().failures, 0);
+}
+
+TEST(SlowParameters, AFrictionStepInsideTheWindowLeavesTheStiffness) {
+  // mu_max 1.0 -> 0.4 at 14 s; the solves at 14 s (before) and while the step lies inside the
+  // 10 s window agree to 1 %: the Huber increments of mu_max keep the step a step.
+  const SimulationResult sim = simulatePlant(24.0, 1.0, 1.0, 0.0, {{0.0, 1.0}, {14.0, 0.4}}, 7);
+  mhe::SlowParameterEstimator slow(fittedModel(), slowOptions("{window_s: 10, period_s: 2}"));
+  const auto est = runSlow(&slow, sim.log.samples);
+  const mhe::SlowParameterEstimate* before = nullptr;
+  int after = 0;
+  for (const auto& e : est) {
+    if (std::abs(e.t - 14.0) < 0.06) before = &e;
+    if (before && e.t > 14.5 && e.t - e.span_s < 14.0) {
+      ++after;
+      for (int i = 0; i < 2; ++i) {
+        EXPECT_NEAR(e.parameters.value[i] / before->parameters.value[i], 1.0, 0.01)
+            << "k" << i + 1 << " at t = " << e.t;
+      }
+    }
+  }
+  ASSERT_NE(before, nullptr);
+  EXPECT_GE(after, 4);
+}
+
+/// A log of the slow estimator's own model (the shared friction model with the fitted MF):
+/// a drive/brake torque sawtooth at about 20 m/s, constant mu_max, the stiffness scales k_1,
+/// k_2, white noise of the estimator's sigmas on a_x and the wheel speeds, and the process
+/// noise of its q densities on v_x and the wheel speeds at its node times (the estimator
+/// integrates deterministically between nodes).
+std::vector<Sample> ownModelLog(double k1, double k2, double mu, double duration,
+                                const mhe::SlowParameterOptions& o, std::mt19937* rng) {
+  const FrictionModel fm(fittedModel(), o.modelSettings());
+  std::normal_distribution<double> n01(0.0, 1.0);
+  const double h = 1e-3;
+  const int kNodeSamples = static_cast<int>(std::lround(1.0 / (o.rate * h)));
+  PlantState<double> x;
+  x << 20.0, 20.0 / fittedModel().bike.radius_front, 20.0 / fittedModel().bike.radius_rear;
+  const ModelParameters<double> theta = modelParameters<double>(mu, k1, k2);
+  std::vector<Sample> out;
+  double ax_prev = 0.0;
+  for (int j = 0; j * h < duration; ++j) {
+    const double t = j * h, phase = std::fmod(t, 4.0);
+    WheelTorques u;
+    // 1 s drive ramp up and down, then 1 s brake ramp up and down, 1 s coasting each.
+    if (phase < 1.0) u.rear = 500.0 * (1.0 - std::abs(2.0 * phase - 1.0)) + 60.0;
+    if (phase >= 2.0 && phase < 3.0) u.front = -400.0 * (1.0 - std::abs(2.0 * (phase - 2.0) - 1.0));
+    if (phase >= 1.0 && phase < 2.0) u.rear = 60.0;  // about the drag
+    const OperatingPoint op = fm.operatingPoint(ax_prev, x(kVx));
+    const PlantState<double> dx = fm.derivative<double>(x, theta, u, op);
+    Sample s;
+    s.t = t;
+    s.T1 = u.front;
+    s.T2 = u.rear;
+    s.ax = dx(kVx) + o.sigma_ax * n01(*rng);
+    s.omega1 = x(kOmega1) + o.sigma_omega1 * n01(*rng);
+    s.omega2 = x(kOmega2) + o.sigma_omega2 * n01(*rng);
+    out.push_back(s);
+    ax_prev = dx(kVx);
+    x = fm.step<double>(x, theta, u, op, h, fm.substeps(h, fm.slipRate(op, x(kVx), k1, k2)), &dx);
+    if ((j + 1) % kNodeSamples == 0) {  // the process noise at the window's nodes, as modelled
+      const double dt = kNodeSamples * h;
+      x(kVx) += std::sqrt(o.q_vx * dt) * n01(*rng);
+      x(kOmega1) += std::sqrt(o.q_omega * dt) * n01(*rng);
+      x(kOmega2) += std::sqrt(o.q_omega * dt) * n01(*rng);
+    }
+  }
+  return out;
+}
+
+TEST(SlowParameters, CovarianceIsConsistentOnItsOwnModel) {
+  // k_1, k_2 drawn from the prior N(1, sigma0^2); NEES of the final estimate summed over the
+  // seeds against the two-sided 95 % band of chi^2 with 2 x seeds degrees of freedom.
+  const std::string yaml =
+      "{window_s: 8, period_s: 8, min_window_s: 8, sigma_ax: 0.1, sigma_omega1: 0.05, "
+      "sigma_omega2: 0.05, q_vx: 1.0e-3, q_omega: 1.0e-2, mu_huber_delta: 0, "
+      "slip_stiffness: {sigma0: 0.1}}";
+  const mhe::SlowParameterOptions o = slowOptions(yaml);
+  std::mt19937 rng(2024);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  constexpr int kSeeds = 40;
+  double nees = 0.0;
+  for (int seed = 0; seed < kSeeds; ++seed) {
+    const double k1 = 1.0 + 0.1 * n01(rng), k2 = 1.0 + 0.1 * n01(rng);
+    const std::vector<Sample> log = ownModelLog(k1, k2, 0.9, 8.01, o, &rng);
+    mhe::SlowParameterEstimator slow(fittedModel(), o);
+    const auto est = runSlow(&slow, log);
+    ASSERT_EQ(est.size(), 1u) << "seed " << seed << ": " << slow.statistics().solves
+                              << " solves, " << slow.statistics().segments << " segments, "
+                              << slow.statistics().last_status << ", last t " << log.back().t
+                              << ", v " << log.back().omega1 * fittedModel().bike.radius_front;
+    const mhe::SlowParameterEstimate& e = est.back();
+    Eigen::Matrix2d p;
+    p << e.covariance[0], e.covariance[1], e.covariance[SlowParameters::kCount],
+        e.covariance[SlowParameters::kCount + 1];
+    const Eigen::Vector2d err(e.parameters.value[0] - k1, e.parameters.value[1] - k2);
+    nees += err.dot(p.llt().solve(err));
+  }
+  std::printf("NEES %.3f\n", nees);
+  // chi^2(12): 2.5 % and 97.5 % quantiles.
+  EXPECT_GT(nees, 4.404);
+  EXPECT_LT(nees, 23.337);
+}
+
+TEST(SlowParameters, OptionsAreStrict) {
+  const auto fails = [](const std::string& yaml, const std::string& key) {
+    try {
+      slowOptions(yaml);
+      ADD_FAILURE() << yaml << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  };
+  fails("{window_s: 0.1}", "window_s");
+  fails("{window_s: 5, min_window_s: 6}", "min_window_s");
+  fails("{window_s: 5, period_s: 6}", "period_s");
+  fails("{stride: 0}", "stride");
+  fails("{mu_huber_delta: -1}", "mu_huber_delta");
+  fails("{grade: {mode: estimate}}", "grade.mode");
+  fails("{slip_stiffness: {per_tyre: false}}", "slip_stiffness.per_tyre");
+  fails("{slip_stiffness: {linear_utilisation: 0.3}}", "slip_stiffness.linear_utilisation");
+  fails("{slip_stiffness: {mode: fixed}}", "slip_stiffness.mode");
+  fails("{ipopt: {budget_ms: 3}}", "budget_ms");
+  fails("{window_s: 60, rate: 100}", "window_s");
+  fails("{bogus: 1}", "bogus");
+}
+
+/// The window NLP of a tiny linear random walk with a Huber loss on its increments.
+struct RandomWalkModel {
+  static constexpr int kStates = 2, kParams = 1;
+  using Interval = double;  // the measurement of the interval's first node
+  int residualCount(const Interval&) const { return 1; }
+  template <class T>
+  void evaluate(const Eigen::Matrix<T, 2, 1>& x, const Eigen::Matrix<T, 1, 1>& p, const Interval& y,
+                Eigen::Matrix<T, 2, 1>* next, T* res) const {
+    (*next)(0) = x(0) + T(0.1) * x(1) * p(0);
+    (*next)(1) = x(1);
+    res[0] = (T(y) - x(0)) / T(0.2);
+  }
+  Eigen::Vector2d processSigma(const Interval&) const { return {0.05, 0.1}; }
+  Eigen::Matrix<double, 1, 1> parameterSigma(const Interval&) const {
+    return Eigen::Matrix<double, 1, 1>::Constant(0.01);
+  }
+  Eigen::Vector2d stateLower() const { return Eigen::Vector2d::Constant(-mhe::kNoBound); }
+  Eigen::Vector2d stateUpper() const { return Eigen::Vector2d::Constant(mhe::kNoBound); }
+  Eigen::Matrix<double, 1, 1> paramLower() const { return Eigen::Matrix<double, 1, 1>::Zero(); }
+  Eigen::Matrix<double, 1, 1> paramUpper() const {
+    return Eigen::Matrix<double, 1, 1>::Constant(10.0);
+  }
+};
+
+TEST(SlowParameters, RobustProcessLossDerivativesMatchFiniteDifferencesAndItsDefaultIsQuadratic) {
+  const RandomWalkModel m;
+  const std::vector<double> ys = {0.0, 0.1, 0.3, 1.5, 1.6, 1.4};
+  std::vector<const double*> ptrs;
+  for (const double& y : ys) ptrs.push_back(&y);
+  using Nlp = mhe::WindowNlp<RandomWalkModel>;
+  const Nlp::VecA mean(0.0, 0.5, 1.0);
+  const Nlp::MatA weight = Nlp::MatA::Identity();
+  Eigen::VectorXd z(7 * 2 + 1);
+  // A step in x(1) between nodes 3 and 4 (an increment far beyond delta).
+  // (No increment of x(1) at the kink |r| = delta, where the Hessian jumps.)
+  z << 0.0, 0.5, 0.05, 0.57, 0.2, 0.5, 0.35, 3.0, 1.4, 3.13, 1.6, 2.92, 1.5, 3.04, 1.1;
+  for (const mhe::HessianMode mode : {mhe::HessianMode::kGaussNewton, mhe::HessianMode::kExact}) {
+    Nlp plain(m, ptrs, mean, weight, mhe::RobustLoss{}, mode);
+    Nlp robust(m, ptrs, mean, weight, mhe::RobustLoss{}, mode);
+    Nlp zero(m, ptrs, mean, weight, mhe::RobustLoss{}, mode);
+    robust.setProcessLoss(Eigen::Vector2d(0.0, 1.0));
+    zero.setProcessLoss(Eigen::Vector2d::Zero());
+    const int n = robust.numVariables();
+    double f_plain = 0.0, f_robust = 0.0, f_zero = 0.0;
+    ASSERT_TRUE(plain.objective(z.data(), true, &f_plain));
+    ASSERT_TRUE(robust.objective(z.data(), true, &f_robust));
+    ASSERT_TRUE(zero.objective(z.data(), true, &f_zero));
+    EXPECT_EQ(f_zero, f_plain);  // delta 0: bit-identical to the quadratic
+    EXPECT_LT(f_robust, f_plain);
+    // The gradient against central differences of the cost.
+    Eigen::VectorXd g(n);
+    ASSERT_TRUE(robust.gradient(z.data(), true, g.data()));
+    const auto cost = [&](const Eigen::VectorXd& v) {
+      Eigen::VectorXd out(1);
+      robust.objective(v.data(), true, &out(0));
+      return out;
+    };
+    test::expectJacobianMatchesDifferences(Eigen::MatrixXd(g.transpose()), cost, z,
+                                           "robust process loss gradient", 1e-6);
+    if (mode == mhe::HessianMode::kExact) {
+      // Away from the kink the exact Hessian is the derivative of the gradient.
+      const auto grad = [&](const Eigen::VectorXd& v) {
+        Eigen::VectorXd out(n);
+        robust.gradient(v.data(), true, out.data());
+        return out;
+      };
+      test::expectJacobianMatchesDifferences(robust.denseHessian(z), grad, z,
+                                             "robust process loss Hessian", 1e-5);
+    }
+  }
+}
+
+TEST(SlowParameters, JointEkfAndMheTakeSlowParametersAsKnown) {
+  // A plant with 20 % softer tyres: the joint EKF and the MHE with k = 0.8 given follow the
+  // truth where the presumed k = 1 leaves them off; the paper EKF and an estimator that
+  // estimates k itself refuse.
+  const SimulationResult sim = simulatePlant(10.0, 0.8, 0.8, 0.0, {{0.0, 1.0}}, 3);
+  SlowParameters soft;
+  soft.set(SlowParameters::kStiffnessFront, 0.8);
+  soft.set(SlowParameters::kStiffnessRear, 0.8);
+  const double mu_true = sim.log.truth.back().mu_max;
+  for (const char* name : {"ekf-fitted", "mhe-fitted"}) {
+    const std::string file =
+        std::string(MOTOMU_DATA_DIR) + "/benchmarks/estimators/" + name + ".yaml";
+    YAML::Node root = loadYamlFile(file);
+    if (std::string(name) == "mhe-fitted") root["options"]["budget_ms"] = 0;
+    auto presumed = registry().build(ConfigMap(root, file));
+    auto given = registry().build(ConfigMap(root, file));
+    ASSERT_TRUE(given->setSlowParameters(soft)) << name;
+    Estimate ep, eg;
+    for (const Sample& s : sim.log.samples) {
+      ep = presumed->update(s);
+      eg = given->update(s);
+    }
+    EXPECT_NEAR(eg.mu_max, mu_true, 0.08 * mu_true) << name;
+    EXPECT_GT(std::abs(ep.mu_max - mu_true), std::abs(eg.mu_max - mu_true)) << name;
+  }
+  const std::string dir = std::string(MOTOMU_DATA_DIR) + "/benchmarks/estimators/";
+  EXPECT_FALSE(registry().buildFromFile(dir + "ekf-paper.yaml")->setSlowParameters(soft));
+  YAML::Node k = loadYamlFile(dir + "ekf.yaml");
+  k["options"]["slip_stiffness"]["mode"] = "estimate";
+  EXPECT_FALSE(registry().build(ConfigMap(k, dir + "ekf.yaml"))->setSlowParameters(soft));
+  // ekf-fitted estimates the offset itself: it takes k but not b.
+  SlowParameters offset;
+  offset.set(SlowParameters::kAxOffset, 0.1);
+  EXPECT_FALSE(registry().buildFromFile(dir + "ekf-fitted.yaml")->setSlowParameters(offset));
+  SlowParameters nan;
+  nan.set(SlowParameters::kRadiusScale, std::nan(""));
+  EXPECT_THROW(registry().buildFromFile(dir + "ekf.yaml")->setSlowParameters(nan),
+               std::invalid_argument);
+}
+
+/// A two-timescale config (YAML text) as a ConfigMap of file `name`.
+ConfigMap config(const std::string& yaml, const std::string& name = "tts.yaml") {
+  return ConfigMap(YAML::Load(yaml), name);
+}
+
+constexpr const char* kTwoTimescale =
+    "type: two-timescale\n"
+    "fast: {use: ekf-fitted}\n"
+    "slow: {window_s: 8, period_s: 2}\n"
+    "adopt: {stiffness: 0.02}\n";
+
+TEST(TwoTimescale, TheFastPartSeesOnlyPastSamples) {
+  // The same log with everything after 9 s replaced by garbage: every estimate up to 9 s is
+  // bit-identical, including the adopted stiffness (solves at 2, 4, 6, 8 s).
+  const SimulationResult sim = simulatePlant(12.0, 0.85, 0.85, 0.0, {{0.0, 1.0}}, 9);
+  std::vector<Sample> poisoned = sim.log.samples;
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> junk(-1e4, 1e4);
+  std::size_t cut = 0;
+  for (std::size_t j = 0; j < poisoned.size(); ++j) {
+    if (poisoned[j].t <= 9.0) {
+      cut = j + 1;
+      continue;
+    }
+    Sample& s = poisoned[j];
+    s.T1 = junk(rng), s.T2 = junk(rng), s.ax = junk(rng), s.omega1 = junk(rng);
+    s.omega2 = std::nan("");
+  }
+  auto a = registry().build(config(kTwoTimescale));
+  auto b = registry().build(config(kTwoTimescale));
+  for (std::size_t j = 0; j < poisoned.size(); ++j) {
+    const Estimate ea = a->update(sim.log.samples[j]);
+    const Estimate eb = b->update(poisoned[j]);
+    if (j >= cut) continue;
+    ASSERT_EQ(ea.mu_max, eb.mu_max) << "t = " << sim.log.samples[j].t;
+    ASSERT_EQ(ea.mu_sigma, eb.mu_sigma);
+    ASSERT_EQ(ea.vx, eb.vx);
+    ASSERT_EQ(ea.stiffness[0], eb.stiffness[0]);
+    ASSERT_EQ(ea.stiffness[1], eb.stiffness[1]);
+  }
+  const auto& tts = dynamic_cast<const mhe::TwoTimescaleEstimator&>(*a);
+  EXPECT_GE(tts.slow().statistics().solves, 4);
+  EXPECT_GE(tts.adoptions(), 1);  // the fast filter did take a slow estimate before the cut
+}
+
+TEST(TwoTimescale, ReportsTheSlowStiffnessAndAdoptsOnlyWhatIsLearnt) {
+  const SimulationResult sim = simulatePlant(12.0, 0.85, 1.1, 0.0, {{0.0, 1.0}}, 4);
+  auto est = registry().build(config(kTwoTimescale));
+  Estimate first = est->update(sim.log.samples.front());
+  EXPECT_EQ(first.stiffness_count, 2);
+  EXPECT_EQ(first.stiffness[0], 1.0);  // the prior before the first solve
+  EXPECT_FALSE(first.stiffness_learned);
+  Estimate e;
+  for (const Sample& s : sim.log.samples) e = est->update(s);
+  EXPECT_NEAR(e.stiffness[0], 0.85, 0.03);
+  EXPECT_NEAR(e.stiffness[1], 1.1, 0.035);
+  EXPECT_TRUE(e.stiffness_learned);
+  EXPECT_TRUE(e.ax_offset_estimated);  // ekf-fitted's own offset state
+  const auto& tts = dynamic_cast<const mhe::TwoTimescaleEstimator&>(*est);
+  EXPECT_TRUE(tts.adopted().given[0]);
+  EXPECT_EQ(tts.adopted().value[0], tts.slow().latest().parameters.value[0]);
+  // At low excitation with a strict threshold nothing is adopted: the fast filter keeps k = 1.
+  const SimulationResult low = simulatePlant(6.0, 0.85, 0.85, 0.0, {{0.0, 1.0}}, 4, 0.15);
+  auto strict = registry().build(
+      config("type: two-timescale\nfast: ekf-fitted\nslow: {window_s: 4, period_s: 2}\n"
+             "adopt: {stiffness: 1.0e-4}\n"));
+  for (const Sample& s : low.log.samples) strict->update(s);
+  const auto& st = dynamic_cast<const mhe::TwoTimescaleEstimator&>(*strict);
+  EXPECT_GE(st.slow().statistics().solves, 2);
+  EXPECT_EQ(st.adoptions(), 0);
+  EXPECT_EQ(st.adopted().value[0], 1.0);
+}
+
+TEST(TwoTimescale, BadConfigsNameFileLineAndKey) {
+  const auto fails = [](const std::string& yaml, const std::string& key, int line) {
+    try {
+      registry().build(config(yaml));
+      ADD_FAILURE() << yaml << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.key(), key) << e.what();
+      EXPECT_EQ(e.line(), line) << e.what();
+      EXPECT_NE(std::string(e.what()).find("tts.yaml:" + std::to_string(line)), std::string::npos)
+          << e.what();
+    }
+  };
+  fails("type: two-timescale\nfast: ekf\nslow:\n  window_s: -1\n", "slow.window_s", 4);
+  fails("type: two-timescale\nfast: ekf\nslow:\n  bogus: 1\n", "slow.bogus", 4);
+  fails("type: two-timescale\nfast: ekf\nslow:\n  grade: {mode: estimate}\n", "slow.grade.mode", 4);
+  fails("type: two-timescale\nfast: ekf\nadopt:\n  stiffness: 0\n", "adopt.stiffness", 4);
+  fails("type: two-timescale\n\nfast: ekf-paper\n", "fast", 3);  // cannot take k
+  fails("type: two-timescale\nfast:\n  type: ekf\n  options:\n    q_mu: -1\n", "fast.options.q_mu",
+        5);
+  fails("type: two-timescale\nslow: {}\n", "fast", 1);
+  fails("type: two-timescale\nfast: ekf\nwhat: 1\n", "what", 3);
+  // The CLI exits with 2 and names the key.
+  const std::string path = ::testing::TempDir() + "/bad_tts.yaml";
+  std::ofstream(path) << "type: two-timescale\nfast: ekf\nslow:\n  period_s: 0\n";
+  const std::string log = ::testing::TempDir() + "/tts_log.csv";
+  std::ofstream(log) << "t,T1,T2,ax,omega1,omega2\n0,0,0,0,66,66\n0.001,0,0,0,66,66\n";
+  const test_support::CliResult r = test_support::runCli("estimate --config " + path + " --log " +
+                                                         log + " --out " + ::testing::TempDir() +
+                                                         "/out.csv");
+  EXPECT_EQ(r.exit_code, 2) << r.all();
+  EXPECT_NE(r.all().find("slow.period_s"), std::string::npos) << r.all();
+}
+
+}  // namespace
+
+namespace conformance {
+/// The shipped two-timescale config with a short slow window (the contract does not depend on
+/// its length; the fixture's logs are 10-24 s).
+ConformanceCase twoTimescaleCase() {
+  ConformanceCase c;
+  c.name = "two_timescale";
+  c.config_file = MOTOMU_DATA_DIR "/benchmarks/estimators/two-timescale-ekf.yaml";
+  c.options_path = {"slow"};
+  c.build = [](const ConfigMap& cfg) {
+    YAML::Node root = cfg.yaml();
+    if (root["slow"]["window_s"].as<double>() > 6.0) root["slow"]["window_s"] = 6.0;
+    if (root["slow"]["period_s"].as<double>() > 2.0) root["slow"]["period_s"] = 2.0;
+    return registry().build(ConfigMap(root, cfg.file()));
+  };
+  c.bad_options = {{"window_s", "-3"},       {"period_s", "0"},      {"stride", "0"},
+                   {"mu_huber_delta", "-1"}, {"mu_lower", "2.0"},    {"q_mu", "-1"},
+                   {"ipopt", "{tol: -1}"},   {"ipopt", "{bogus: 1}"}};
+  return c;
+}
+INSTANTIATE_TEST_SUITE_P(TwoTimescale, EstimatorConformance, ::testing::Values(twoTimescaleCase()),
+                         conformanceCaseName);
+}  // namespace conformance
+
+}  // namespace motomu
