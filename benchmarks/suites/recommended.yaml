@@ -13,8 +13,8 @@
 # random_start_phase: each seed starts the sawtooth at its own phase against the friction
 # steps and the estimators' node grids (docs/harness.md).
 #
-# Estimators: the best shipped configs so far; the recommended one is one line more
-# (`- recommended`, benchmarks/estimators/recommended.yaml).
+# Estimators: the recommended one (benchmarks/estimators/recommended.yaml) against the best
+# shipped configs.
 name: recommended
 description: >-
   Matched, tyre-mismatch (symmetric, warm-up, per-tyre asymmetric), robustness and low-grip
@@ -65,6 +65,7 @@ scenarios:
   - {file: ../scenarios/low_grip/test_b.yaml, name: low_grip.test_b, role: test}
 estimators:
   # The MHEs without the wall-clock budget (deterministic results, as in paper.yaml).
+  - {use: recommended, name: recommended, fast: {use: mhe-fitted, options: {budget_ms: 0}}}
   - {use: mhe, name: mhe, options: {budget_ms: 0}}
   - {use: mhe-fitted, name: mhe-fitted, options: {budget_ms: 0}}
   - {use: mhe-fitted, name: mhe-fitted-k, options: {budget_ms: 0, slip_stiffness: {mode: estimate}}}

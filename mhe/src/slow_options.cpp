@@ -4,10 +4,11 @@
 #include <cmath>
 #include <string>
 
+#include "motomu/core/option_reader.hpp"
+#include "motomu/estimation/estimator_options_reader.hpp"
 #include "motomu/mhe/mhe.hpp"
 #include "motomu/mhe/motorcycle_model.hpp"
 #include "motomu/mhe/slow_parameters.hpp"
-#include "motomu/core/option_reader.hpp"
 
 namespace motomu::mhe {
 

@@ -181,15 +181,24 @@ class SlowRunner final : public SlowParameterEstimator::Impl {
     s.ax = plausible(in.ax, o_.ax_limit);
     s.omega1 = plausible(in.omega1, o_.omega_limit);
     s.omega2 = plausible(in.omega2, o_.omega_limit);
-    // Data the model cannot explain end the segment: an unknown torque (none valid for longer
-    // than max_gap), no wheel speed or a bike slower than v_hold, a sample gap.
+    // Data the model cannot explain end the segment: an unknown torque or wheel speed (none
+    // valid for longer than max_gap: a CAN bus's wheel speeds between its frames are only
+    // missing measurements), a bike slower than v_hold, a sample gap. A segment starts at a
+    // sample with a wheel speed.
+    const double speed = measuredSpeed(s);
+    if (std::isfinite(speed)) {
+      last_speed_ = speed;
+      last_speed_time_ = in.t;
+    }
     const bool torque_unknown =
         in.t - last_t1_time_ > o_.max_gap || in.t - last_t2_time_ > o_.max_gap;
-    if (torque_unknown || !(measuredSpeed(s) >= std::max(o_.v_hold, 1e-3))) {
+    const bool speed_unknown = in.t - last_speed_time_ > o_.max_gap;
+    if (torque_unknown || speed_unknown || !(last_speed_ >= std::max(o_.v_hold, 1e-3))) {
       endSegment();
       return false;
     }
     if (gap) endSegment();
+    if (samples_.empty() && !std::isfinite(speed)) return false;
     if (samples_.empty()) {
       ++stats.segments;
       segment_start_ = s.t;
@@ -599,6 +608,7 @@ class SlowRunner final : public SlowParameterEstimator::Impl {
   double prev_t_ = 0.0, segment_start_ = 0.0, last_node_t_ = -kInf, last_solve_t_ = -kInf;
   double last_ax_ = 0.0;
   double last_t1_ = 0.0, last_t2_ = 0.0, last_t1_time_ = -kInf, last_t2_time_ = -kInf;
+  double last_speed_ = 0.0, last_speed_time_ = -kInf;  ///< latest measured wheel speed (m/s)
 };
 
 template <MheErrors E, bool Trend>

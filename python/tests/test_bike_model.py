@@ -86,3 +86,9 @@ def test_shipped_without_a_name_is_the_default(tmp_path, data_dir, monkeypatch):
     est = motomu.Estimator.shipped(bike=touring(data_dir))
     assert est.name == "default-under-test" and est.type == "ekf"
     assert est.model["bike"] == "touring"
+
+
+def test_the_shipped_default_is_the_two_timescale_recommended(data_dir):
+    est = motomu.Estimator.shipped(bike=touring(data_dir))
+    assert est.name == "recommended" and est.type == "two-timescale"
+    assert est.model["bike"] == "touring" and est.model["simplified_mf"] == "fit"

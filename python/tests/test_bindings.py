@@ -229,8 +229,10 @@ def test_metrics_score_exactly_as_the_suite(tmp_path, data_dir):
             est = motomu.Estimator.shipped(name).run(log)
             metrics = motomu.metrics.run_metrics(log["t"], log["mu_max"], est["mu_max"],
                                                  band=run["band"], step_times=sc.step_times)
-            # The information delay comes from the truth, not from the trace: not a trace metric.
-            windows = [{k: v for k, v in w.items() if k != "info_delay_s"} for w in case["windows"]]
+            # The information delays (tyre known and unknown) come from the truth, not from the
+            # trace: not trace metrics.
+            windows = [{k: v for k, v in w.items() if not k.startswith("info_delay")}
+                       for w in case["windows"]]
             assert metrics["windows"] == windows
             assert metrics["rmse"] == case["rmse"]
             delays = motomu.metrics.adaption_delays(log["t"], log["mu_max"], est["mu_max"],

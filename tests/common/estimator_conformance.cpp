@@ -166,8 +166,9 @@ TEST_P(EstimatorConformance, BadOptionsNameTheKey) {
 TEST_P(EstimatorConformance, OptionErrorsHaveFileLineAndFullKey) {
   // Both a range error and a cross-field error name the file, the line of the key and the
   // whole key path.
-  if (GetParam().options_path.size() != 1) {
-    GTEST_SKIP() << "a wrapper: its options live in the inner config (BadOptionsNameTheKey)";
+  if (GetParam().options_path != std::vector<std::string>{"options"}) {
+    GTEST_SKIP() << "options not under `options:` (a wrapper's inner config, a two-timescale "
+                    "estimator's `slow:`): BadOptionsNameTheKey covers them";
   }
   const std::string type = loadYamlFile(GetParam().config_file)["type"].as<std::string>();
   for (const auto& [yaml, key, line] :

@@ -95,6 +95,24 @@ TEST_F(EstimateModelCli, ATyreWithoutBikeKeepsTheConfigsBike) {
   EXPECT_NE(r.err.find("tyres: front " + front + ", rear "), std::string::npos) << r.err;
 }
 
+TEST_F(EstimateModelCli, WithoutAnEstimatorTheShippedRecommendedRunsOnTheGivenBike) {
+  // The shipped default (benchmarks/estimators/recommended.yaml): the two-timescale estimator,
+  // its fast MHE refitted for another bike, the learnt stiffness columns in the CSV.
+  const CliResult r =
+      estimate("--bike '" + data("data/bikes/touring.yaml") + "'", "recommended.csv");
+  ASSERT_EQ(r.exit_code, 0) << r.all();
+  EXPECT_EQ(r.out.rfind(std::string("estimator  ") + kDefaultEstimator + " (type two-timescale, ",
+                        0),
+            0u)
+      << r.out;
+  EXPECT_NE(r.err.find("bike touring"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("simplified MF per tyre fitted at construction"), std::string::npos)
+      << r.err;
+  const std::string csv = test_support::readTextFile(path("recommended.csv"));
+  EXPECT_EQ(csv.rfind("t,mu_max,mu_sigma,vx,omega1,omega2,status,update_us,k1,k2,", 0), 0u)
+      << csv.substr(0, 200);
+}
+
 TEST_F(EstimateModelCli, BadBikeOrTyreFilesNameTheFile) {
   const std::string missing = path("no_such_bike.yaml");
   CliResult r = estimate("--estimator ekf --bike '" + missing + "'");

@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -106,6 +107,30 @@ TEST(SlowParameters, RecoversPerTyreStiffnessAndTheAccelerometerOffset) {
     EXPECT_LT(e.sigma[j], 0.02);
   }
   EXPECT_EQ(slow.statistics().failures, 0);
+}
+
+TEST(SlowParameters, WheelSpeedsOnlyEveryTenthSampleAreMissingMeasurementsNotGaps) {
+  // A CAN bus's wheel speeds: one frame every 10 ms, NaN between (the aligned wrapper's
+  // samples on a production bike). The segment must not end at each missing speed: the
+  // estimate still learns both tyres. A speed missing for longer than max_gap ends it.
+  const SimulationResult sim = simulatePlant(24.0, 0.85, 1.15, 0.0, {{0.0, 1.0}}, 5);
+  std::vector<Sample> can = sim.log.samples;
+  for (std::size_t i = 0; i < can.size(); ++i) {
+    if (i % 10 != 0) can[i].omega1 = can[i].omega2 = std::numeric_limits<double>::quiet_NaN();
+  }
+  mhe::SlowParameterEstimator slow(fittedModel(), slowOptions("{window_s: 12, period_s: 4}"));
+  const auto est = runSlow(&slow, can);
+  ASSERT_GE(est.size(), 4u);
+  EXPECT_EQ(slow.statistics().segments, 1);
+  EXPECT_NEAR(est.back().parameters.value[SlowParameters::kStiffnessFront] / 0.85, 1.0, 0.03);
+  EXPECT_NEAR(est.back().parameters.value[SlowParameters::kStiffnessRear] / 1.15, 1.0, 0.03);
+  // Wheel speeds lost for 0.2 s (> max_gap 0.05 s) at 10 s: a second segment.
+  for (Sample& s : can) {
+    if (s.t > 10.0 && s.t < 10.2) s.omega1 = s.omega2 = std::numeric_limits<double>::quiet_NaN();
+  }
+  mhe::SlowParameterEstimator broken(fittedModel(), slowOptions("{window_s: 12, period_s: 4}"));
+  runSlow(&broken, can);
+  EXPECT_EQ(broken.statistics().segments, 2);
 }
 
 TEST(SlowParameters, AFrictionStepInsideTheWindowLeavesTheStiffness) {
@@ -204,9 +229,10 @@ TEST(SlowParameters, CovarianceIsConsistentOnItsOwnModel) {
     nees += err.dot(p.llt().solve(err));
   }
   std::printf("NEES %.3f\n", nees);
-  // chi^2(12): 2.5 % and 97.5 % quantiles.
-  EXPECT_GT(nees, 4.404);
-  EXPECT_LT(nees, 23.337);
+  // chi^2(2 kSeeds) = chi^2(80): 2.5 % and 97.5 % quantiles.
+  static_assert(kSeeds == 40, "the band below is chi^2(80)'s");
+  EXPECT_GT(nees, 57.153);
+  EXPECT_LT(nees, 106.629);
 }
 
 TEST(SlowParameters, OptionsAreStrict) {

@@ -1,0 +1,35 @@
+# The recommended estimator: start here when nobody has measured your bike's tyres
+# (docs/two_timescale.md; chosen on the training part of benchmarks/suites/recommended.yaml,
+# scored on its held-out part). Used by `motomu estimate` without --estimator/--config and by
+# Python `Estimator.shipped()`.
+#
+# Two time scales: the fast part, the MHE with each tyre's simplified MF fitted to its .tir
+# file (mhe-fitted), estimates mu_max at every sample with the per-tyre slip-stiffness scales
+# k_1, k_2 taken as known; the slow part fits k_1, k_2 over the last 20 s of riding every 5 s
+# and hands each to the fast part once its std is at or below 0.02. Where the tyre is the
+# .tir file this is mhe-fitted; where it is softer or stiffer (wear, temperature, pressure,
+# another tyre of the size) it learns the tyre within seconds of riding.
+#
+# Your bike: `motomu estimate --bike BIKE.yaml --front-tyre F.tir --rear-tyre R.tir` (Python
+# `Estimator.shipped(bike=..., front_tyre=..., rear_tyre=...)`): the simplified MF is refitted
+# to those files at construction. A production bike's CAN wheel speeds and drive-torque lag
+# need `type: aligned` around it (docs/sensors.md; recommended_production.yaml shows how).
+type: two-timescale
+name: recommended
+# mhe-fitted keeps its 20 ms wall-clock budget per solve (a hard real-time bound; a solve
+# stopped by the clock depends on the machine's load, so the suites replace the fast part by
+# {use: mhe-fitted, options: {budget_ms: 0}} for results identical across runs).
+fast: mhe-fitted
+slow:
+  window_s: 20              # s, data span of one solve
+  period_s: 5               # s, between two solves
+  rate: 10                  # Hz, nodes in the window (random walk of mu_max)
+  stride: 2                 # every 2nd 1 kHz sample enters the model
+  min_window_s: 2           # s, shortest span solved (start, after a gap or a hold)
+  mu_huber_delta: 1.0       # Huber threshold of the whitened mu_max increment
+  # Random walk of k_i between windows (1/s): the chain of windows forgets a warming tyre's
+  # old stiffness within about a window (training: 97 % converged at e = 0.8 on the
+  # tyre-mismatch scenarios against 93 % with the default 1e-5).
+  slip_stiffness: {q: 1.0e-4}
+adopt:
+  stiffness: 0.02           # largest std of k_i handed to the fast estimator
