@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <set>
 
 #include "motomu/core/config.hpp"
@@ -207,7 +208,8 @@ std::vector<EstimatorSpec> readEstimators(const ConfigMap& map) {
       spec.file = estimatorConfigPath(e.Scalar());
       spec.config = loadYamlFile(spec.file);
       const ConfigMap cfg(spec.config, spec.file);
-      for (const char* k : {"model", "options", "inner", "fusion", "alignment"}) cfg.allow(k);
+      for (const char* k : {"model", "options", "inner", "fusion", "alignment", "fast", "slow", "adopt"})
+        cfg.allow(k);
       spec.type = cfg.string("type");
       spec.name = cfg.string("name", e.Scalar());
       cfg.finish();
@@ -222,15 +224,17 @@ std::vector<EstimatorSpec> readEstimators(const ConfigMap& map) {
       const ConfigMap base_cfg(base, spec.file);
       spec.type = base_cfg.string("type");
       spec.name = cfg.string("name", use);
-      // A wrapper's inner estimator is replaced as a whole.
-      if (cfg.has("inner")) {
-        base["inner"] = cfg.node("inner");
-      } else {
-        cfg.allow("inner");
+      // A wrapper's inner (a two-timescale estimator's fast) estimator is replaced as a whole.
+      for (const char* k : {"inner", "fast"}) {
+        if (cfg.has(k)) {
+          base[k] = cfg.node(k);
+        } else {
+          cfg.allow(k);
+        }
       }
       // model and options go to the estimator that has them: a wrapper's inline inner one.
       YAML::Node estimator = innermostEstimatorConfig(base);
-      for (const char* k : {"model", "options", "fusion", "alignment"}) {
+      for (const char* k : {"model", "options", "fusion", "alignment", "slow", "adopt"}) {
         if (!cfg.has(k)) {
           cfg.allow(k);
           continue;
@@ -254,7 +258,8 @@ std::vector<EstimatorSpec> readEstimators(const ConfigMap& map) {
       spec.prefix = key;
       spec.config = e;
       const ConfigMap cfg(e, map.file(), key);
-      for (const char* k : {"model", "options", "inner", "fusion", "alignment"}) cfg.allow(k);
+      for (const char* k : {"model", "options", "inner", "fusion", "alignment", "fast", "slow", "adopt"})
+        cfg.allow(k);
       spec.type = cfg.string("type");
       spec.name = cfg.string("name", spec.type);
       cfg.finish();
@@ -287,6 +292,20 @@ YAML::Node innermostEstimatorConfig(const YAML::Node& config) {
     n.reset(inner);
   }
   return n;
+}
+
+double randomStartDelay(long long seed, double segment, double step) {
+  if (!(segment > 0.0 && step > 0.0) || !std::isfinite(segment) || !std::isfinite(step)) {
+    throw std::invalid_argument("randomStartDelay: segment and step must be > 0");
+  }
+  // splitmix64 (Steele, Lea and Flood 2014) of the seed, off the sensor noise's stream.
+  std::uint64_t z = static_cast<std::uint64_t>(seed) ^ 0x5374617274506861ULL;
+  z += 0x9e3779b97f4a7c15ULL;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  z ^= z >> 31;
+  const auto n = static_cast<std::uint64_t>(std::max(1.0, std::round(2.0 * segment / step)));
+  return static_cast<double>(z % n) * step;
 }
 
 std::vector<double> gridRange(double from, double to, double step) {
@@ -348,6 +367,7 @@ Suite Suite::fromFile(const std::string& path) {
       map.choice("estimator_bike", "scenario", {"scenario", "estimator"}) == "scenario"
           ? EstimatorBike::kScenario
           : EstimatorBike::kEstimator;
+  s.random_start_phase = map.boolean("random_start_phase", false);
   map.finish();
   return s;
 }
