@@ -19,10 +19,10 @@
 #include <string>
 #include <vector>
 
-#include "motomu/identification/bike_simplified_fit.hpp"
 #include "motomu/core/config.hpp"
 #include "motomu/core/data_dir.hpp"
 #include "motomu/estimation/estimator_model.hpp"
+#include "motomu/identification/bike_simplified_fit.hpp"
 #include "motomu/simulation/scenario.hpp"
 #include "motomu/simulation/simulation.hpp"
 
@@ -80,7 +80,8 @@ struct Visited {
 Visited visited(const std::string& scenario) {
   const Scenario sc = Scenario::fromYamlFile(dataPath(scenario));
   const SimulationResult sim = simulateTruth(sc);
-  return {id::visitedPoints(sim.log.truth, 1, 10), id::visitedPoints(sim.log.truth, 2, 10), sim.mu_reference};
+  return {id::visitedPoints(sim.log.truth, 1, 10), id::visitedPoints(sim.log.truth, 2, 10),
+          sim.mu_reference};
 }
 
 }  // namespace

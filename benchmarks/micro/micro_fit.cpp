@@ -7,11 +7,11 @@
 #include <random>
 #include <string>
 
+#include "motomu/core/config.hpp"
+#include "motomu/estimation/estimator_factory.hpp"
 #include "motomu/estimators/registry.hpp"
 #include "motomu/identification/bike_simplified_fit.hpp"
 #include "motomu/identification/mf_fit.hpp"
-#include "motomu/core/config.hpp"
-#include "motomu/estimation/estimator_factory.hpp"
 
 namespace {
 

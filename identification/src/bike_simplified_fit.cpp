@@ -10,8 +10,8 @@
 #include <mutex>
 #include <stdexcept>
 
-#include "motomu/identification/mf_parameters.hpp"
 #include "motomu/core/error.hpp"
+#include "motomu/identification/mf_parameters.hpp"
 
 namespace motomu::identification {
 

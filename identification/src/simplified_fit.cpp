@@ -248,8 +248,8 @@ SimplifiedFitResult fitSimplifiedMf(const SimplifiedMf& start,
   return out;
 }
 
-std::vector<VisitedPoint> visitedPoints(const std::vector<TruthSample>& truth, int wheel, int stride,
-                                        double min_speed) {
+std::vector<VisitedPoint> visitedPoints(const std::vector<TruthSample>& truth, int wheel,
+                                        int stride, double min_speed) {
   if (wheel != 1 && wheel != 2) throw std::invalid_argument("visitedPoints: wheel must be 1 or 2");
   if (stride < 1) throw std::invalid_argument("visitedPoints: stride must be >= 1");
   std::vector<VisitedPoint> out;

@@ -186,8 +186,7 @@ struct PyEstimator {
       }
       e.models.push_back(m);
     };
-    e.estimator =
-        motomu::estimatorRegistry().build(motomu::ConfigMap(config, path), context);
+    e.estimator = motomu::estimatorRegistry().build(motomu::ConfigMap(config, path), context);
     e.display_name =
         config["name"] ? config["name"].as<std::string>() : std::string(e.estimator->name());
     e.config_path = path;
@@ -684,8 +683,8 @@ PYBIND11_MODULE(motomu, m) {
           "shipped",
           [](const std::optional<std::string>& name, const py::object& bike,
              const py::object& front_tyre, const py::object& rear_tyre) {
-            const std::string path = name ? motomu::estimatorConfigPath(*name)
-                                          : motomu::defaultEstimatorConfigPath();
+            const std::string path =
+                name ? motomu::estimatorConfigPath(*name) : motomu::defaultEstimatorConfigPath();
             return PyEstimator::fromConfig(path, modelFiles(bike, front_tyre, rear_tyre));
           },
           py::arg("name") = py::none(), py::kw_only(), py::arg("bike") = py::none(),

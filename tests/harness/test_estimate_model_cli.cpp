@@ -101,9 +101,8 @@ TEST_F(EstimateModelCli, WithoutAnEstimatorTheShippedRecommendedRunsOnTheGivenBi
   const CliResult r =
       estimate("--bike '" + data("data/bikes/touring.yaml") + "'", "recommended.csv");
   ASSERT_EQ(r.exit_code, 0) << r.all();
-  EXPECT_EQ(r.out.rfind(std::string("estimator  ") + kDefaultEstimator + " (type two-timescale, ",
-                        0),
-            0u)
+  EXPECT_EQ(
+      r.out.rfind(std::string("estimator  ") + kDefaultEstimator + " (type two-timescale, ", 0), 0u)
       << r.out;
   EXPECT_NE(r.err.find("bike touring"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("simplified MF per tyre fitted at construction"), std::string::npos)
@@ -162,16 +161,15 @@ class DefaultEstimatorCli : public EstimateModelCli {
 TEST_F(DefaultEstimatorCli, WithoutEstimatorTheDefaultIsUsedOrNamed) {
   CliResult r = estimate("", "default.csv");
   EXPECT_EQ(r.exit_code, 2) << r.all();
-  EXPECT_NE(r.err.find(std::string("the default estimator '") + kDefaultEstimator +
-                       "' is not installed"),
-            std::string::npos)
+  EXPECT_NE(
+      r.err.find(std::string("the default estimator '") + kDefaultEstimator + "' is not installed"),
+      std::string::npos)
       << r.err;
   EXPECT_NE(r.err.find("key '--estimator/--config'"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find((root_ / "benchmarks" / "estimators").string()), std::string::npos) << r.err;
   std::string config = test_support::readTextFile(data("benchmarks/estimators/ekf.yaml"));
   config.replace(config.find("name: ekf"), 9, "name: default-under-test");
-  std::ofstream(root_ / "benchmarks" / "estimators" /
-                (std::string(kDefaultEstimator) + ".yaml"))
+  std::ofstream(root_ / "benchmarks" / "estimators" / (std::string(kDefaultEstimator) + ".yaml"))
       << config;
   r = estimate("--bike '" + data("data/bikes/touring.yaml") + "'", "default.csv");
   ASSERT_EQ(r.exit_code, 0) << r.all();

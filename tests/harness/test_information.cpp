@@ -13,7 +13,6 @@
 #include "motomu/estimation/estimator_model.hpp"
 #include "motomu/harness/information.hpp"
 #include "motomu/harness/results.hpp"
-#include "motomu/estimation/estimator_model.hpp"
 #include "motomu/simulation/scenario.hpp"
 
 namespace motomu::harness {

@@ -11,11 +11,11 @@
 #include <fstream>
 #include <set>
 
+#include "motomu/core/config.hpp"
+#include "motomu/core/error.hpp"
 #include "motomu/estimators/registry.hpp"
 #include "motomu/harness/runner.hpp"
 #include "motomu/harness/summary.hpp"
-#include "motomu/core/config.hpp"
-#include "motomu/core/error.hpp"
 #include "motomu/simulation/scenario.hpp"
 #include "motomu/simulation/simulation.hpp"
 

@@ -10,10 +10,10 @@
 #include <string>
 
 #include "cli_runner.hpp"
-#include "motomu/identification/bike_simplified_fit.hpp"
 #include "motomu/core/config.hpp"
 #include "motomu/core/error.hpp"
 #include "motomu/estimation/estimator_model.hpp"
+#include "motomu/identification/bike_simplified_fit.hpp"
 
 namespace motomu::identification {
 namespace {

@@ -7,7 +7,6 @@
 
 #include "motomu/core/error.hpp"
 #include "motomu/identification/simplified_fit.hpp"
-#include "motomu/core/error.hpp"
 #include "motomu/simulation/scenario.hpp"
 #include "motomu/simulation/simulation.hpp"
 #include "synthetic.hpp"

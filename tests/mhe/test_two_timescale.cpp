@@ -19,6 +19,8 @@
 #include "../common/derivative_check.hpp"
 #include "cli_runner.hpp"
 #include "estimator_conformance.hpp"
+#include "motomu/core/config.hpp"
+#include "motomu/core/error.hpp"
 #include "motomu/ekf/friction_ekf.hpp"
 #include "motomu/ekf/register.hpp"
 #include "motomu/mhe/mhe.hpp"
@@ -27,8 +29,6 @@
 #include "motomu/mhe/slow_parameters.hpp"
 #include "motomu/mhe/two_timescale.hpp"
 #include "motomu/mhe/window_nlp.hpp"
-#include "motomu/core/config.hpp"
-#include "motomu/core/error.hpp"
 #include "motomu/simulation/scenario.hpp"
 #include "motomu/simulation/simulation.hpp"
 
@@ -217,8 +217,8 @@ TEST(SlowParameters, CovarianceIsConsistentOnItsOwnModel) {
     const std::vector<Sample> log = ownModelLog(k1, k2, 0.9, 8.01, o, &rng);
     mhe::SlowParameterEstimator slow(fittedModel(), o);
     const auto est = runSlow(&slow, log);
-    ASSERT_EQ(est.size(), 1u) << "seed " << seed << ": " << slow.statistics().solves
-                              << " solves, " << slow.statistics().segments << " segments, "
+    ASSERT_EQ(est.size(), 1u) << "seed " << seed << ": " << slow.statistics().solves << " solves, "
+                              << slow.statistics().segments << " segments, "
                               << slow.statistics().last_status << ", last t " << log.back().t
                               << ", v " << log.back().omega1 * fittedModel().bike.radius_front;
     const mhe::SlowParameterEstimate& e = est.back();
@@ -469,9 +469,9 @@ TEST(TwoTimescale, BadConfigsNameFileLineAndKey) {
   std::ofstream(path) << "type: two-timescale\nfast: ekf\nslow:\n  period_s: 0\n";
   const std::string log = ::testing::TempDir() + "/tts_log.csv";
   std::ofstream(log) << "t,T1,T2,ax,omega1,omega2\n0,0,0,0,66,66\n0.001,0,0,0,66,66\n";
-  const test_support::CliResult r = test_support::runCli("estimate --config " + path + " --log " +
-                                                         log + " --out " + ::testing::TempDir() +
-                                                         "/out.csv");
+  const test_support::CliResult r =
+      test_support::runCli("estimate --config " + path + " --log " + log + " --out " +
+                           ::testing::TempDir() + "/out.csv");
   EXPECT_EQ(r.exit_code, 2) << r.all();
   EXPECT_NE(r.all().find("slow.period_s"), std::string::npos) << r.all();
 }

@@ -208,7 +208,8 @@ std::vector<EstimatorSpec> readEstimators(const ConfigMap& map) {
       spec.file = estimatorConfigPath(e.Scalar());
       spec.config = loadYamlFile(spec.file);
       const ConfigMap cfg(spec.config, spec.file);
-      for (const char* k : {"model", "options", "inner", "fusion", "alignment", "fast", "slow", "adopt"})
+      for (const char* k :
+           {"model", "options", "inner", "fusion", "alignment", "fast", "slow", "adopt"})
         cfg.allow(k);
       spec.type = cfg.string("type");
       spec.name = cfg.string("name", e.Scalar());
@@ -258,7 +259,8 @@ std::vector<EstimatorSpec> readEstimators(const ConfigMap& map) {
       spec.prefix = key;
       spec.config = e;
       const ConfigMap cfg(e, map.file(), key);
-      for (const char* k : {"model", "options", "inner", "fusion", "alignment", "fast", "slow", "adopt"})
+      for (const char* k :
+           {"model", "options", "inner", "fusion", "alignment", "fast", "slow", "adopt"})
         cfg.allow(k);
       spec.type = cfg.string("type");
       spec.name = cfg.string("name", spec.type);

@@ -6,8 +6,8 @@
 #include <functional>
 #include <string>
 
-#include "motomu/vehicle/motorcycle.hpp"
 #include "motomu/tyre/tyre.hpp"
+#include "motomu/vehicle/motorcycle.hpp"
 
 namespace motomu {
 

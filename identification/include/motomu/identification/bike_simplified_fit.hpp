@@ -22,10 +22,10 @@
 #include <string>
 #include <vector>
 
-#include "motomu/identification/simplified_fit.hpp"
 #include "motomu/estimation/estimator_model.hpp"
-#include "motomu/vehicle/motorcycle.hpp"
+#include "motomu/identification/simplified_fit.hpp"
 #include "motomu/tyre/tyre.hpp"
+#include "motomu/vehicle/motorcycle.hpp"
 
 namespace motomu::identification {
 

@@ -27,10 +27,10 @@
 #include <string>
 #include <vector>
 
-#include "motomu/mhe/nlp.hpp"
 #include "motomu/estimation/estimator.hpp"
 #include "motomu/estimation/estimator_model.hpp"
 #include "motomu/estimation/estimator_options.hpp"
+#include "motomu/mhe/nlp.hpp"
 
 namespace motomu {
 class ConfigMap;

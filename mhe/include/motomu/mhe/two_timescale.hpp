@@ -16,9 +16,9 @@
 #include <memory>
 #include <string_view>
 
-#include "motomu/mhe/slow_parameters.hpp"
 #include "motomu/estimation/estimator.hpp"
 #include "motomu/estimation/estimator_factory.hpp"
+#include "motomu/mhe/slow_parameters.hpp"
 
 namespace motomu {
 class ConfigMap;
