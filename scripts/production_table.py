@@ -11,26 +11,10 @@ fraction, compared in integers). Prints Markdown; standard library only.
 
 usage: production_table.py RESULTS_DIR [--baseline SCENARIO_NAME]
 """
-import glob
-import json
 import statistics
 import sys
 
-
-def load(directory):
-    run, cases = None, {}
-    for path in sorted(glob.glob(directory + "/cases/*.jsonl")):
-        with open(path) as f:
-            lines = f.read().splitlines()
-        header = json.loads(lines[0])
-        run = run or header["run"]
-        for line in lines[1:]:
-            if line.strip():
-                c = json.loads(line)
-                cases[c["id"]] = c
-    if run is None:
-        sys.exit("no cases/*.jsonl in " + directory)
-    return run, cases
+from case_files import load
 
 
 def main():

@@ -19,26 +19,10 @@ known-tyre median at 0.8 in brackets. Prints Markdown; standard library only.
 
 usage: recommended_table.py RESULTS_DIR [RESULTS_DIR ...]
 """
-import glob
-import json
 import statistics
 import sys
 
-
-def load(directory):
-    run, cases = None, {}
-    for path in sorted(glob.glob(directory + "/cases/*.jsonl")):
-        with open(path) as f:
-            lines = f.read().splitlines()
-        header = json.loads(lines[0])
-        run = run or header["run"]
-        for line in lines[1:]:
-            if line.strip():
-                c = json.loads(line)
-                cases[c["id"]] = c
-    if run is None:
-        sys.exit("no cases/*.jsonl in " + directory)
-    return run, cases
+from case_files import load
 
 
 def condition(name):
