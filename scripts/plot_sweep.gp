@@ -12,7 +12,7 @@ set xlabel "excitation intensity e (sweep value: target |{/Symbol m}_i| / {/Symb
 set ylabel "converged fraction of steps [-]"
 set grid
 set yrange [0:1.05]
-set key outside right top autotitle columnhead
+set key outside below center autotitle columnhead
 if (info_threshold >= 0) {
   set arrow from info_threshold, graph 0 to info_threshold, graph 1 nohead lc rgb "black" dt 3 lw 2
   set label sprintf("information threshold %.2f", info_threshold) at info_threshold, graph 0.05 offset 0.5, 0
