@@ -59,6 +59,7 @@ const OptionTable<SlowParameterOptions>& SlowParameterOptions::table() {
       realOption<O>("trend_sigma0", &O::trend_sigma0, 1e-6, 1.0, kLog),
       realOption<O>("trend_q", &O::trend_q, 1e-14, 1.0, kLog),
       realOption<O>("trend_bound", &O::trend_bound, 1e-5, 0.1, kLog),
+      realOption<O>("forgetting_s", &O::forgetting_s, 0.0, 1e3, kLin),
       realOption<O>("vx_min", &O::vx_min, 1e-6, 10.0, kLog),
   };
   return t;

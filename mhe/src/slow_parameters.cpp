@@ -53,15 +53,18 @@ int paramOf(int j) {
 }
 
 /// An interval of the window with its time relative to the end of the window (tau <= 0, at its
-/// middle).
+/// middle) and the square root of its measurements' age weight, sqrt(w) = exp(tau / (2
+/// forgetting_s)) (1 without forgetting).
 struct SlowInterval {
   MheInterval d;
-  double tau = 0.0;  ///< s
+  double tau = 0.0;          ///< s
+  double sqrt_weight = 1.0;  ///< scales the whitened measurement residuals
 };
 
 /// The window model: the MHE's model (Inner) with, when Trend, the stiffness scales linear in
 /// time over the window, k_i(tau) = k_i + r_i tau (p = [inner p; r_1, r_2], k_i the value at the
-/// window's end), fed into the shared model as they are.
+/// window's end), fed into the shared model as they are; the whitened measurement residuals
+/// of an interval scaled by its sqrt_weight (the process terms are not weighted).
 template <class Inner, bool Trend>
 class WindowModel {
  public:
@@ -90,6 +93,10 @@ class WindowModel {
       q(1) += p(kRate + 1) * T(d.tau);
     }
     inner_.evaluate(x, q, d.d, next, res);
+    if (d.sqrt_weight != 1.0) {
+      const int n = inner_.residualCount(d.d);
+      for (int i = 0; i < n; ++i) res[i] *= T(d.sqrt_weight);
+    }
   }
   Eigen::Matrix<double, kStates, 1> processSigma(const Interval& d) const {
     return inner_.processSigma(d.d);
@@ -290,11 +297,16 @@ class SlowRunner final : public SlowParameterEstimator::Impl {
     *mean = phi * best->mean;
     *cov = phi * best->cov * phi.transpose();
     for (int i = 0; i < NP; ++i) {
-      if (pinned_[i]) {
-        (*cov)(i, i) = 1.0;
-      } else {
-        (*cov)(i, i) += q_(i) * dt;
-      }
+      if (!pinned_[i]) (*cov)(i, i) += q_(i) * dt;
+    }
+    // With forgetting, the data behind the posterior are at least dt old: their information
+    // weighs exp(-dt / forgetting_s) as the window's own samples of that age do.
+    if (o_.forgetting_s > 0.0) *cov *= std::exp(dt / o_.forgetting_s);
+    for (int i = 0; i < NP; ++i) {
+      if (!pinned_[i]) continue;
+      cov->row(i).setZero();
+      cov->col(i).setZero();
+      (*cov)(i, i) = 1.0;
     }
     return best->t_end;
   }
@@ -337,6 +349,7 @@ class SlowRunner final : public SlowParameterEstimator::Impl {
     d.samples = std::move(ms);
     SlowInterval w;
     w.tau = 0.5 * (samples_[first].t + samples_[last].t) - now;
+    if (o_.forgetting_s > 0.0) w.sqrt_weight = std::exp(0.5 * w.tau / o_.forgetting_s);
     w.d = std::move(d);
     return w;
   }

@@ -36,6 +36,10 @@ double AdoptionOptions::threshold(int j) const {
   }
 }
 
+bool AdoptionOptions::significant(int j, double value, double sigma) const {
+  return std::abs(value - SlowParameters::nominal(j)) > significance * sigma;
+}
+
 void AdoptionOptions::validate() const {
   const std::pair<const char*, double> fields[] = {{"adopt.stiffness", stiffness},
                                                    {"adopt.ax_offset", ax_offset},
@@ -45,6 +49,8 @@ void AdoptionOptions::validate() const {
     if (!(v > 0.0 && v <= 10.0))
       throw std::invalid_argument(std::string(name) + " must be in (0, 10]");
   }
+  if (!(significance >= 0.0 && significance <= 10.0))
+    throw std::invalid_argument("adopt.significance must be in [0, 10]");
 }
 
 TwoTimescaleEstimator::TwoTimescaleEstimator(std::unique_ptr<Estimator> fast,
@@ -76,7 +82,8 @@ Estimate TwoTimescaleEstimator::update(const Sample& sample) {
     bool any = false;
     for (int j = 0; est.available && j < SlowParameters::kCount; ++j) {
       if (est.parameters.given[j] && est.sigma[j] <= adopt_.threshold(j)) {
-        next.set(j, est.parameters.value[j]);
+        const double v = est.parameters.value[j];
+        next.set(j, adopt_.significant(j, v, est.sigma[j]) ? v : SlowParameters::nominal(j));
         any = true;
       }
     }
@@ -140,6 +147,7 @@ std::unique_ptr<Estimator> buildTwoTimescale(const ConfigMap& config,
     adopt.ax_offset = a.number("ax_offset", adopt.ax_offset, 1e-6, 10.0);
     adopt.radius_scale = a.number("radius_scale", adopt.radius_scale, 1e-6, 10.0);
     adopt.torque_scale = a.number("torque_scale", adopt.torque_scale, 1e-6, 10.0);
+    adopt.significance = a.number("significance", adopt.significance, 0.0, 10.0);
     a.finish();
   } else {
     config.allow("adopt");

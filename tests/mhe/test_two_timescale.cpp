@@ -157,22 +157,26 @@ TEST(SlowParameters, AFrictionStepInsideTheWindowLeavesTheStiffness) {
 
 /// A log of the slow estimator's own model (the shared friction model with the fitted MF):
 /// a drive/brake torque sawtooth at about 20 m/s, constant mu_max, the stiffness scales k_1,
-/// k_2, white noise of the estimator's sigmas on a_x and the wheel speeds, and the process
+/// k_2 (both k_after from t_switch on), white noise of the estimator's sigmas on a_x and the wheel speeds, and the process
 /// noise of its q densities on v_x and the wheel speeds at its node times (the estimator
 /// integrates deterministically between nodes).
 std::vector<Sample> ownModelLog(double k1, double k2, double mu, double duration,
-                                const mhe::SlowParameterOptions& o, std::mt19937* rng) {
+                                const mhe::SlowParameterOptions& o, std::mt19937* rng,
+                                double t_switch = std::numeric_limits<double>::infinity(),
+                                double k_after = 1.0) {
   const FrictionModel fm(fittedModel(), o.modelSettings());
   std::normal_distribution<double> n01(0.0, 1.0);
   const double h = 1e-3;
   const int kNodeSamples = static_cast<int>(std::lround(1.0 / (o.rate * h)));
   PlantState<double> x;
   x << 20.0, 20.0 / fittedModel().bike.radius_front, 20.0 / fittedModel().bike.radius_rear;
-  const ModelParameters<double> theta = modelParameters<double>(mu, k1, k2);
+  const ModelParameters<double> before = modelParameters<double>(mu, k1, k2);
+  const ModelParameters<double> after = modelParameters<double>(mu, k_after, k_after);
   std::vector<Sample> out;
   double ax_prev = 0.0;
   for (int j = 0; j * h < duration; ++j) {
     const double t = j * h, phase = std::fmod(t, 4.0);
+    const ModelParameters<double>& theta = t < t_switch ? before : after;
     WheelTorques u;
     // 1 s drive ramp up and down, then 1 s brake ramp up and down, 1 s coasting each.
     if (phase < 1.0) u.rear = 500.0 * (1.0 - std::abs(2.0 * phase - 1.0)) + 60.0;
@@ -233,6 +237,36 @@ TEST(SlowParameters, CovarianceIsConsistentOnItsOwnModel) {
   static_assert(kSeeds == 40, "the band below is chi^2(80)'s");
   EXPECT_GT(nees, 57.153);
   EXPECT_LT(nees, 106.629);
+}
+
+TEST(SlowParameters, ForgettingFollowsAStiffnessThatMoved) {
+  // A log of the estimator's own model whose tyres stiffen from k = 0.9 to 1.1 at 8 s; the
+  // solve at 16 s spans 4 ... 16 s (window 12 s). Weighting every sample alike gives a k
+  // between the two (about a third of the span is the old tyre); age weights of time constant
+  // 2 s (the old tyre's samples weigh e^-4 and less, and so does the earlier posterior) give
+  // the new tyre's, with a larger std (fewer effective samples).
+  const std::string base =
+      "{window_s: 12, period_s: 4, min_window_s: 4, sigma_ax: 0.1, sigma_omega1: 0.05, "
+      "sigma_omega2: 0.05, q_vx: 1.0e-3, q_omega: 1.0e-2, slip_stiffness: {sigma0: 0.1}";
+  const mhe::SlowParameterOptions o = slowOptions(base + "}");
+  std::mt19937 rng(7);
+  const std::vector<Sample> log = ownModelLog(0.9, 0.9, 0.9, 16.01, o, &rng, 8.0, 1.1);
+  mhe::SlowParameterEstimator alike(fittedModel(), o);
+  mhe::SlowParameterEstimator recent(fittedModel(), slowOptions(base + ", forgetting_s: 2}"));
+  const auto a = runSlow(&alike, log);
+  const auto r = runSlow(&recent, log);
+  ASSERT_FALSE(a.empty());
+  ASSERT_FALSE(r.empty());
+  ASSERT_NEAR(a.back().t, 16.0, 0.1);
+  ASSERT_NEAR(r.back().t, 16.0, 0.1);
+  for (int i = 0; i < 2; ++i) {
+    const double k_alike = a.back().parameters.value[i], k_recent = r.back().parameters.value[i];
+    std::printf("k%d: alike %.4f (std %.4f), recent %.4f (std %.4f)\n", i + 1, k_alike,
+                a.back().sigma[i], k_recent, r.back().sigma[i]);
+    EXPECT_LT(k_alike, 1.07) << "k" << i + 1;
+    EXPECT_NEAR(k_recent, 1.1, 0.02) << "k" << i + 1;
+    EXPECT_GT(r.back().sigma[i], a.back().sigma[i]) << "k" << i + 1;
+  }
 }
 
 TEST(SlowParameters, OptionsAreStrict) {
@@ -443,6 +477,41 @@ TEST(TwoTimescale, ReportsTheSlowStiffnessAndAdoptsOnlyWhatIsLearnt) {
   EXPECT_EQ(st.adopted().value[0], 1.0);
 }
 
+TEST(TwoTimescale, SignificanceKeepsThePresumedStiffnessWhereTheDataCannotTellItApart) {
+  mhe::AdoptionOptions rule;
+  rule.significance = 2.0;
+  EXPECT_FALSE(rule.significant(SlowParameters::kStiffnessFront, 0.99, 0.006));
+  EXPECT_TRUE(rule.significant(SlowParameters::kStiffnessFront, 0.98, 0.006));
+  EXPECT_TRUE(rule.significant(SlowParameters::kAxOffset, -0.2, 0.05));  // nominal 0
+  EXPECT_FALSE(rule.significant(SlowParameters::kAxOffset, 0.05, 0.05));
+  rule.significance = 0.0;
+  EXPECT_TRUE(rule.significant(SlowParameters::kStiffnessRear, 1.0001, 0.01));
+  // On the files' tyres the learnt k stays within 3 std of 1: the fast filter keeps exactly
+  // 1 (it was handed on, as nominal); on a 15 % softer front tyre it takes the learnt value.
+  const std::string yaml =
+      "type: two-timescale\nfast: {use: ekf-fitted}\nslow: {window_s: 8, period_s: 2}\n"
+      "adopt: {stiffness: 0.02, significance: 3}\n";
+  for (const double lkx : {1.0, 0.85}) {
+    const SimulationResult sim = simulatePlant(12.0, lkx, 1.0, 0.0, {{0.0, 1.0}}, 4);
+    auto est = registry().build(config(yaml));
+    for (const Sample& s : sim.log.samples) est->update(s);
+    const auto& tts = dynamic_cast<const mhe::TwoTimescaleEstimator&>(*est);
+    const mhe::SlowParameterEstimate& slow = tts.slow().latest();
+    ASSERT_TRUE(slow.available);
+    ASSERT_LE(slow.sigma[0], 0.02);
+    EXPECT_GE(tts.adoptions(), 1);
+    EXPECT_TRUE(tts.adopted().given[0]);
+    if (lkx == 1.0) {
+      EXPECT_NE(slow.parameters.value[0], 1.0);
+      EXPECT_LE(std::abs(slow.parameters.value[0] - 1.0), 3.0 * slow.sigma[0]);
+      EXPECT_EQ(tts.adopted().value[0], 1.0);
+    } else {
+      EXPECT_EQ(tts.adopted().value[0], slow.parameters.value[0]);
+      EXPECT_NEAR(tts.adopted().value[0], 0.85, 0.03);
+    }
+  }
+}
+
 TEST(TwoTimescale, BadConfigsNameFileLineAndKey) {
   const auto fails = [](const std::string& yaml, const std::string& key, int line) {
     try {
@@ -459,6 +528,8 @@ TEST(TwoTimescale, BadConfigsNameFileLineAndKey) {
   fails("type: two-timescale\nfast: ekf\nslow:\n  bogus: 1\n", "slow.bogus", 4);
   fails("type: two-timescale\nfast: ekf\nslow:\n  grade: {mode: estimate}\n", "slow.grade.mode", 4);
   fails("type: two-timescale\nfast: ekf\nadopt:\n  stiffness: 0\n", "adopt.stiffness", 4);
+  fails("type: two-timescale\nfast: ekf\nadopt:\n  significance: -1\n", "adopt.significance", 4);
+  fails("type: two-timescale\nfast: ekf\nslow:\n  forgetting_s: -2\n", "slow.forgetting_s", 4);
   fails("type: two-timescale\n\nfast: ekf-paper\n", "fast", 3);  // cannot take k
   fails("type: two-timescale\nfast:\n  type: ekf\n  options:\n    q_mu: -1\n", "fast.options.q_mu",
         5);

@@ -9,9 +9,10 @@
 /// solves the MHE's window NLP (WindowNlp on MotorcycleMheModel<random walk, 2, E>, all
 /// samples or every `stride`-th) over the span (t_a, t] of the current contiguous segment:
 ///   min  1/2 |x_0 - x̄_0|^2_{P_x^-1} + 1/2 |p - p̄|^2_{P_a^-1}                 broad node prior, arrival cost
-///      + sum_k 1/2 sum_i e_ki(x_k, p)^2                                       measurements
+///      + sum_k 1/2 w_k sum_i e_ki(x_k, p)^2                                   measurements
 ///      + sum_k 1/2 |S^-1 (x_{k+1} - F(x_k, p))|^2_{v_x, omega}                 process noise
 ///      + sum_k 1/2 rho_H(S_mu^-1 (mu_{k+1} - mu_k))                           mu_max increments
+///   w_k = exp(tau_k / forgetting_s)   (tau_k <= 0 the middle of interval k less the span's end; w_k = 1 without forgetting)
 /// with x_k = [v_x, omega_1, omega_2, mu_max] per node, p = theta_s constant over the window,
 /// rho_H the Huber function (threshold mu_huber_delta; 0: quadratic), true bounds on every
 /// variable. The arrival cost is a chain without double counting: (p̄, P̄) is the posterior of
@@ -65,8 +66,13 @@ struct SlowParameterOptions : EstimatorOptions {
   double trend_sigma0 = 0.005;  ///< 1/s, prior std of r_i
   double trend_q = 1e-6;        ///< 1/s^3, random walk of r_i (its std grows by sqrt(q t))
   double trend_bound = 0.015;   ///< 1/s, |r_i| <= trend_bound (a true bound)
-  double vx_min = 0.1;          ///< m/s, lower bound of v_x (a true NLP bound)
-  IpoptOptions ipopt;           ///< max_iter bounds the cost of a solve (no wall-clock budget)
+  /// > 0: s, time constant of the measurements' age weights w = exp(tau / forgetting_s)
+  /// (tau <= 0 the age of an interval's middle at the span's end): the window's theta_s is
+  /// the recent one's (a warming tyre), at the price of fewer effective samples. 0: every
+  /// sample counts alike.
+  double forgetting_s = 0.0;
+  double vx_min = 0.1;  ///< m/s, lower bound of v_x (a true NLP bound)
+  IpoptOptions ipopt;   ///< max_iter bounds the cost of a solve (no wall-clock budget)
 
   SlowParameterOptions();
   /// The numeric keys of the slow estimator's own options with their ranges.

@@ -8,8 +8,11 @@
 /// elapsed, after the fast update of that sample), each estimated entry whose std is at or
 /// below its adoption threshold is handed to the fast estimator
 /// (Estimator::setSlowParameters) for the following samples:
-///   theta_s,j -> fast   when   sigma_j <= adopt_j,
-/// so a stiffness the data have not taught (low excitation) never moves the fast estimator.
+///   theta_s,j -> fast         when   sigma_j <= adopt_j  and  |theta_s,j - nominal_j| > z sigma_j,
+///   nominal_j -> fast         when   sigma_j <= adopt_j  and  |theta_s,j - nominal_j| <= z sigma_j,
+/// (z = adopt.significance; 0: every learnt value is handed on), so a stiffness the data have
+/// not taught (low excitation) never moves the fast estimator, and one that the data cannot
+/// tell from the presumed tyre's keeps the presumed value.
 /// The estimate is the fast one's, with the slow k_1, k_2 (std, learned) and errors in the
 /// stiffness and error fields. Causal and deterministic.
 
@@ -32,9 +35,16 @@ struct AdoptionOptions {
   double ax_offset = 0.05;      ///< `ax_offset`: m/s^2, of b
   double radius_scale = 0.002;  ///< `radius_scale`: of rho
   double torque_scale = 0.02;   ///< `torque_scale`: of c_i
+  /// `significance`: z of the test |theta_j - nominal_j| > z sigma_j that hands a learnt
+  /// value on (else the nominal value); 0: no test. In [0, 10].
+  double significance = 0.0;
   /// The threshold of SlowParameters entry j.
   double threshold(int j) const;
-  /// @throws std::invalid_argument naming the field unless every threshold is in (0, 10].
+  /// Whether a learnt entry j with this value and std is handed on as it is (true) or as its
+  /// nominal value (false); only asked when sigma <= threshold(j).
+  bool significant(int j, double value, double sigma) const;
+  /// @throws std::invalid_argument naming the field unless every threshold is in (0, 10] and
+  /// significance in [0, 10].
   void validate() const;
 };
 
@@ -73,7 +83,7 @@ class TwoTimescaleEstimator final : public Estimator {
 /// benchmarks/estimators/NAME.yaml, a .yaml path relative to the file, {use: NAME, model:
 /// {...}, options: {...}}, or an inline config mapping; built by `registry` with `context`;
 /// not itself two-timescale), `slow: {...}` (SlowParameterOptions, docs/two_timescale.md) and
-/// `adopt: {stiffness, ax_offset, radius_scale, torque_scale}`. The slow estimator models the
+/// `adopt: {stiffness, ax_offset, radius_scale, torque_scale, significance}`. The slow estimator models the
 /// bike and tyres of the fast config's `model:`. Strict; errors name file, line, key.
 /// @throws InputError.
 std::unique_ptr<Estimator> buildTwoTimescale(const ConfigMap& config,
