@@ -37,6 +37,8 @@
 #include "command.hpp"
 #include "motomu/core/config.hpp"
 #include "motomu/core/error.hpp"
+#include "motomu/core/output_file.hpp"
+#include "motomu/core/output_guard.hpp"
 #include "motomu/estimation/estimator.hpp"
 #include "motomu/estimators/registry.hpp"
 #include "motomu/log/log.hpp"
@@ -60,14 +62,6 @@ const motomu::EstimateStatus kStatuses[kStatusCount] = {
     motomu::EstimateStatus::kOk,     motomu::EstimateStatus::kGated,
     motomu::EstimateStatus::kHold,   motomu::EstimateStatus::kMissing,
     motomu::EstimateStatus::kFailed, motomu::EstimateStatus::kTimeout};
-
-/// True if `a` and `b` name the same file (an existing file, or the same normalised path).
-bool sameFile(const std::string& a, const std::string& b) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  if (fs::exists(a, ec) && fs::exists(b, ec)) return fs::equivalent(a, b, ec);
-  return fs::weakly_canonical(a, ec) == fs::weakly_canonical(b, ec);
-}
 
 /// The config file: --config, --estimator NAME's, or the shipped default's.
 std::string configPath(const Options& o) {
@@ -98,17 +92,13 @@ int run(const Options& o) {
   checkModelFile(o.front_tyre, "--front-tyre", "front tyre");
   checkModelFile(o.rear_tyre, "--rear-tyre", "rear tyre");
   const std::string config_path = configPath(o);
-  for (const auto& [input, option] :
-       {std::pair{o.log, "--log"}, std::pair{config_path, "config"}}) {
-    if (sameFile(o.out, input)) {
-      throw motomu::InputError("command line", 0, "--out",
-                               "'" + o.out + "' is the " + option +
-                                   " input: expected a different file for the estimates");
-    }
-  }
-  if (std::filesystem::is_directory(o.out)) {
-    throw motomu::InputError(o.out, 0, "--out", "is a directory: expected a file name");
-  }
+  motomu::checkOutputPaths({{o.log, "--log"},
+                            {config_path, "--config"},
+                            {o.format, "--format"},
+                            {o.bike, "--bike"},
+                            {o.front_tyre, "--front-tyre"},
+                            {o.rear_tyre, "--rear-tyre"}},
+                           {{o.out, "--out"}});
   const motomu::MeasurementLog log =
       o.format.empty() ? motomu::readLogCsv(o.log)
                        : motomu::importLog(o.log, motomu::LogFormat::fromYamlFile(o.format));
@@ -130,9 +120,8 @@ int run(const Options& o) {
 
   // Written to a temporary name and renamed when complete: an interrupted run leaves no
   // truncated file that looks like a result.
-  const std::string tmp = o.out + ".tmp" + std::to_string(::getpid());
-  std::FILE* out = std::fopen(tmp.c_str(), "w");
-  if (!out) throw motomu::InputError(o.out, 0, "--out", "cannot open the output file");
+  motomu::OutputFile out_file(o.out, "--out");
+  std::FILE* out = out_file.stream();
   // The header follows the first estimate: it tells whether stiffness and accelerometer
   // offset columns follow.
   int stiffness_columns = -1;
@@ -197,10 +186,7 @@ int run(const Options& o) {
     update_us.push_back(last.update_us);
   }
   if (stiffness_columns < 0) header(motomu::Estimate{});
-  if (std::fclose(out) != 0 || std::rename(tmp.c_str(), o.out.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw motomu::InputError(o.out, 0, "--out", "error while writing the output file");
-  }
+  out_file.commit();  // every write checked; the reason named if one failed
   if (o.quiet) return 0;
 
   const size_t n = update_us.size();

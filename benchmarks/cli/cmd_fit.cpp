@@ -11,7 +11,6 @@
 ///       [--excitation E] [--tyres same|own] [--law full|linear|proportional] [--stride N]
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -22,6 +21,8 @@
 
 #include "command.hpp"
 #include "motomu/core/error.hpp"
+#include "motomu/core/output_file.hpp"
+#include "motomu/core/output_guard.hpp"
 #include "motomu/identification/fit_data.hpp"
 #include "motomu/identification/mf_fit.hpp"
 #include "motomu/identification/simplified_fit.hpp"
@@ -179,9 +180,7 @@ void writeReport(const Options& o, const id::MfFitResult& r) {
   j["base"] = o.tir;
   j["data"] = o.data;
   j["fitted"] = o.out;
-  std::ofstream out(o.report);
-  if (!out) throw motomu::InputError(o.report, 0, "", "cannot write the report");
-  out << j.dump(2) << "\n";
+  motomu::writeFileAtomically(o.report, j.dump(2) + "\n", "--report");
 }
 
 int runFit(const Options& o) {
@@ -189,6 +188,8 @@ int runFit(const Options& o) {
   if (o.data.empty()) usage("--data", "expected the points file (--data POINTS.csv)");
   if (o.params.empty()) usage("--params", "expected the parameters to fit (--params LMUX,LKX)");
   if (o.out.empty()) usage("--out", "expected the output file (--out FITTED.tir)");
+  motomu::checkOutputPaths({{o.tir, "--tir"}, {o.data, "--data"}},
+                           {{o.out, "--out"}, {o.report, "--report"}});
   const id::MfFitOptions options = fitOptions(o);
   const motomu::MfTyre base = motomu::MfTyre::fromFile(o.tir);
   const id::FitData data = id::readFitData(o.data);
@@ -238,6 +239,8 @@ int runSimplified(const Options& o, const std::string& command) {
   if (o.out.empty()) usage("--out", "expected the output file (--out SIMPLIFIED.yaml)");
   if (!o.tir.empty() || !o.data.empty())
     usage("--simplified", "takes the tyres from the scenario: no --tir or --data");
+  motomu::checkOutputPaths({{o.scenario, "--scenario"}},
+                           {{o.out, "--out"}, {o.report, "--report"}});
   // --params with --simplified: the coefficients fitted (the others stay the .tir's).
   id::SimplifiedFitOptions fit_options;
   if (!o.params.empty()) {
@@ -285,8 +288,7 @@ int runSimplified(const Options& o, const std::string& command) {
                              id::visitedPoints(sim.log.truth, 1, o.stride)};
   id::SimplifiedFitSet rear{"rear", sc.rear_tyre, sim.mu_reference,
                             id::visitedPoints(sim.log.truth, 2, o.stride)};
-  std::ofstream out(o.out);
-  if (!out) throw motomu::InputError(o.out, 0, "", "cannot write the output file");
+  std::ostringstream out;  // written at the end through the atomic writer
   out << "# " << command << "\n# simplified MF fitted to the full MF over the loads and slips of "
       << o.scenario << " (mu_max reference " << sim.mu_reference << ")\n";
   auto report = [&](const char* what, const id::SimplifiedFitResult& r) {
@@ -321,7 +323,7 @@ int runSimplified(const Options& o, const std::string& command) {
     out << "rear:\n";
     writeSimplified(out, "  ", rr.fitted);
   }
-  if (!out) throw motomu::InputError(o.out, 0, "", "writing the output file failed");
+  motomu::writeFileAtomically(o.out, out.str(), "--out");
   return 0;
 }
 

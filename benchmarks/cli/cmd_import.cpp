@@ -12,6 +12,7 @@
 
 #include "command.hpp"
 #include "motomu/core/error.hpp"
+#include "motomu/core/output_guard.hpp"
 #include "motomu/log/log.hpp"
 #include "motomu/log/log_format.hpp"
 
@@ -25,6 +26,7 @@ struct Options {
 };
 
 int run(const Options& o) {
+  motomu::checkOutputPaths({{o.log, "LOG"}, {o.format, "--format"}}, {{o.out, "--out"}});
   const motomu::LogFormat format = motomu::LogFormat::fromYamlFile(o.format);
   motomu::ImportReport report;
   const motomu::MeasurementLog log = motomu::importLog(o.log, format, &report);

@@ -1,9 +1,11 @@
 /// @file cmd_merge.cpp
 /// `motomu merge DIR... [--out DIR]`: combines the shard files (DIR/cases/*.jsonl) of
 /// `motomu run --shard K/N` runs into the outputs of one run.
+#include <filesystem>
 #include <iostream>
 
 #include "command.hpp"
+#include "motomu/core/output_guard.hpp"
 #include "motomu/harness/report.hpp"
 #include "motomu/harness/runner.hpp"
 
@@ -18,6 +20,15 @@ struct MergeArgs {
 
 int merge(const MergeArgs& a) {
   const std::string out_dir = a.out.empty() ? a.inputs.front() : a.out;
+  // No report file of the output directory may be one of the shard files read.
+  std::vector<NamedPath> inputs, outputs;
+  for (const std::string& in : a.inputs) inputs.push_back({in, "DIRS"});
+  for (const char* name : {"summary.json", "comparison.csv", "comparison_steps.csv",
+                           "comparison_sweep.csv", "comparison.md", "comparison.tex"}) {
+    outputs.push_back(
+        {(std::filesystem::path(out_dir) / name).string(), std::string("--out ") + name});
+  }
+  checkOutputPaths(inputs, outputs);
   const harness::RunOutput out = harness::mergeShards(a.inputs, out_dir, !a.no_figures);
   for (const auto& w : out.warnings) std::cerr << "motomu: warning: " << w << "\n";
   std::cout << harness::comparisonMarkdown(out.summary) << "\n";

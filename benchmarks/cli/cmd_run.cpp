@@ -3,11 +3,13 @@
 /// runs a benchmark suite and writes summary.json, comparison.{csv,md,tex}, traces/, figures/.
 #include <unistd.h>
 
+#include <filesystem>
 #include <iostream>
 #include <optional>
 
 #include "command.hpp"
 #include "motomu/core/error.hpp"
+#include "motomu/core/output_guard.hpp"
 #include "motomu/estimation/estimator_factory.hpp"
 #include "motomu/harness/report.hpp"
 #include "motomu/harness/runner.hpp"
@@ -26,6 +28,16 @@ struct RunArgs {
   std::string part = "all";
   bool no_figures = false;
 };
+
+/// The files of a report in `dir` (harness::writeReport), as outputs of --out.
+std::vector<NamedPath> reportFiles(const std::string& dir) {
+  std::vector<NamedPath> files;
+  for (const char* name : {"summary.json", "comparison.csv", "comparison_steps.csv",
+                           "comparison_sweep.csv", "comparison.md", "comparison.tex"}) {
+    files.push_back({(std::filesystem::path(dir) / name).string(), std::string("--out ") + name});
+  }
+  return files;
+}
 
 int defaultJobs() {
   const long n = sysconf(_SC_NPROCESSORS_ONLN);
@@ -52,6 +64,7 @@ void parseShard(const std::string& text, int* k, int* n) {
 
 int run(const RunArgs& a) {
   const std::string path = a.suite.empty() ? dataPath("benchmarks/suites/paper.yaml") : a.suite;
+  if (!a.out.empty()) checkOutputPaths({{path, "SUITE"}}, reportFiles(a.out));
   harness::Suite suite = harness::Suite::fromFile(path);
   if (a.part != "all") {
     suite = suite.part(a.part == "train" ? harness::SuitePart::kTrain : harness::SuitePart::kTest);
@@ -60,6 +73,11 @@ int run(const RunArgs& a) {
   if (a.seeds > 0) suite.setSeeds(a.seeds);
   harness::RunOptions opt;
   opt.out_dir = a.out.empty() ? "results/" + suite.name : a.out;
+  // The files the suite names are inputs too: no report file may replace one.
+  std::vector<NamedPath> inputs = {{path, "SUITE"}};
+  for (const auto& e : suite.estimators) inputs.push_back({e.file, "SUITE's estimator " + e.name});
+  for (const auto& sc : suite.scenarios) inputs.push_back({sc, "SUITE's scenario"});
+  checkOutputPaths(inputs, reportFiles(opt.out_dir));
   opt.jobs = a.jobs > 0 ? a.jobs : defaultJobs();
   if (!a.shard.empty()) parseShard(a.shard, &opt.shard_k, &opt.shard_n);
   opt.progress = isatty(STDERR_FILENO) != 0;

@@ -15,6 +15,7 @@
 
 #include "command.hpp"
 #include "motomu/core/error.hpp"
+#include "motomu/core/output_guard.hpp"
 #include "motomu/simulation/road_signal.hpp"
 #include "motomu/simulation/simulation.hpp"
 #include "motomu/tyre/tyre.hpp"
@@ -36,6 +37,8 @@ struct Options {
 const char* kCommandLine = "command line";
 
 int run(const Options& o) {
+  motomu::checkOutputPaths({{o.scenario, "SCENARIO"}, {o.wetness_model, "--wetness"}},
+                           {{o.out, "--out"}});
   motomu::Scenario scenario = motomu::Scenario::fromYamlFile(o.scenario);
   if (o.excitation_option->count() > 0) {
     try {

@@ -6,12 +6,13 @@
 #include <unistd.h>
 
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 
 #include "command.hpp"
 #include "motomu/core/config.hpp"
 #include "motomu/core/error.hpp"
+#include "motomu/core/output_file.hpp"
+#include "motomu/core/output_guard.hpp"
 #include "motomu/harness/suite.hpp"
 #include "motomu/harness/tuning.hpp"
 
@@ -50,19 +51,19 @@ void relocateModelPaths(YAML::Node config, const std::string& from_file,
   }
 }
 
-void writeFile(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw InputError(path, 0, "", "cannot write file");
-    out << text;
-    if (!out) throw InputError(path, 0, "", "write failed");
-  }
-  fs::rename(tmp, path);
-}
-
 int run(const TuneArgs& a) {
+  const std::vector<NamedPath> outputs = {{a.out, "--out"}, {a.report, "--report"}};
+  checkOutputPaths({{a.suite, "SUITE"}}, outputs);
   harness::Suite suite = harness::Suite::fromFile(a.suite);
+  // The files the suite names (estimator configs, scenarios) are inputs too.
+  std::vector<NamedPath> suite_files;
+  for (const auto& e : suite.estimators) {
+    suite_files.push_back({e.file, "SUITE's estimator '" + e.name + "'"});
+  }
+  for (const std::string& scenario : suite.scenarios) {
+    suite_files.push_back({scenario, "SUITE's scenario"});
+  }
+  checkOutputPaths(suite_files, outputs);
   harness::TuningOptions opt;
   opt.estimator = a.estimator;
   opt.jobs = a.jobs > 0 ? a.jobs : defaultJobs();
@@ -85,7 +86,6 @@ int run(const TuneArgs& a) {
                      "no parameters to tune for '" + a.estimator +
                          "': give --params or list them under tuning.params in the suite");
   }
-  if (fs::is_directory(a.out)) throw InputError(a.out, 0, "--out", "is a directory, not a file");
   opt.progress = [](const harness::TuningEvaluation& ev) {
     std::string values;
     for (double v : ev.values) values += fmt::format(" {:.4g}", v);
@@ -107,8 +107,13 @@ int run(const TuneArgs& a) {
   }
   harness::TuningResult written = r;
   written.tuned_config = config;
-  writeFile(a.out, harness::tunedConfigYaml(written, command));
-  if (!a.report.empty()) writeFile(a.report, harness::tuningReportJson(r).dump(2) + "\n");
+  // Both files or neither (one commit step).
+  OutputSet files;
+  files.addText(a.out, harness::tunedConfigYaml(written, command), "--out");
+  if (!a.report.empty()) {
+    files.addText(a.report, harness::tuningReportJson(r).dump(2) + "\n", "--report");
+  }
+  files.commit();
   std::cout << fmt::format("Tuned {} ({}) in {} evaluations ({}, {}), {:.0f} s:\n", r.estimator,
                            r.type, r.history.size(), r.algorithm, r.status, r.wall_s);
   for (std::size_t i = 0; i < r.params.size(); ++i) {

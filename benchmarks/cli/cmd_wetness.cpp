@@ -21,6 +21,8 @@
 
 #include "command.hpp"
 #include "motomu/core/error.hpp"
+#include "motomu/core/output_file.hpp"
+#include "motomu/core/output_guard.hpp"
 #include "motomu/wetness/classifier.hpp"
 #include "motomu/wetness/evaluation.hpp"
 #include "motomu/wetness/signal_io.hpp"
@@ -57,12 +59,6 @@ std::string sidecarTruth(const std::string& signal) {
   return (p.parent_path() / (p.stem().string() + ".truth.csv")).string();
 }
 
-FILE* openOut(const std::string& path) {
-  FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) throw motomu::InputError(path, 0, "", "cannot write the file");
-  return f;
-}
-
 mw::Mount parseMount(const std::string& s, mw::Mount fallback) {
   if (s.empty()) return fallback;
   try {
@@ -73,17 +69,19 @@ mw::Mount parseMount(const std::string& s, mw::Mount fallback) {
 }
 
 int runSimulate(const Options& o) {
+  const std::string truth = o.truth.empty() ? sidecarTruth(o.out) : o.truth;
+  motomu::checkOutputPaths(
+      {{o.road, "ROAD"}},
+      {{o.out, "--out"},
+       {truth, o.truth.empty() ? "--truth (default: OUT.truth.csv)" : "--truth"}});
   const mw::TrackFile tf = mw::loadTrackFile(o.road);
   const mw::Mount mount = parseMount(o.mount, mw::Mount::kFender);
   mw::signalFormatFromPath(o.out);
   mw::SignalSimulator sim(tf.track, tf.sensor, tf.powertrain, mount, o.seed);
-  mw::SignalWriter w(o.out, tf.track.sample_rate_hz);
-  std::vector<double> buf(kBlock);
-  std::size_t n;
-  while ((n = sim.generate(buf.data(), buf.size())) > 0) w.write(buf.data(), n);
-  w.close();
-  const std::string truth = o.truth.empty() ? sidecarTruth(o.out) : o.truth;
-  FILE* f = openOut(truth);
+  // The truth is written first into its temporary and renamed after the signal: both files or
+  // neither.
+  motomu::OutputFile truth_file(truth, "--truth");
+  FILE* f = truth_file.stream();
   std::fprintf(f, "t,water_height_mm,speed,gear\n");
   const double dur = tf.track.duration();
   const auto rows = static_cast<long>(std::floor(dur * tf.track.truth_rate_hz + 1e-9));
@@ -92,7 +90,18 @@ int runSimulate(const Options& o) {
     const auto st = tf.track.stateAt(std::min(t, dur));
     std::fprintf(f, "%.6f,%.6g,%.6g,%d\n", t, st.water_mm, st.speed_mps, st.gear);
   }
-  std::fclose(f);
+  if (std::ferror(f)) truth_file.commit();  // throws, naming the reason
+  mw::SignalWriter w(o.out, tf.track.sample_rate_hz);
+  std::vector<double> buf(kBlock);
+  std::size_t n;
+  while ((n = sim.generate(buf.data(), buf.size())) > 0) w.write(buf.data(), n);
+  w.close();
+  try {
+    truth_file.commit();
+  } catch (const motomu::InputError&) {
+    std::remove(o.out.c_str());  // no signal without its truth
+    throw;
+  }
   std::fprintf(stderr, "wetness simulate: %s, %s, %.3f s at %.0f Hz -> %s, %s\n",
                tf.track.name.c_str(), mw::toString(mount), dur, tf.track.sample_rate_hz,
                o.out.c_str(), truth.c_str());
@@ -100,6 +109,7 @@ int runSimulate(const Options& o) {
 }
 
 int runPsd(const Options& o) {
+  motomu::checkOutputPaths({{o.signal, "SIGNAL"}}, {{o.out, "--out"}});
   mw::SignalReader r(o.signal, o.volts_per_unit);
   mw::SegmentOptions so;
   so.segment = o.segment;
@@ -132,10 +142,11 @@ int runPsd(const Options& o) {
                                  std::to_string(o.segment) + " finite samples in the range");
   const auto f = psd.frequencies();
   const auto d = psd.density();
-  FILE* out = openOut(o.out);
+  motomu::OutputFile out_file(o.out, "--out");
+  FILE* out = out_file.stream();
   std::fprintf(out, "f_hz,psd\n");
   for (std::size_t k = 0; k < f.size(); ++k) std::fprintf(out, "%.10g,%.10g\n", f[k], d[k]);
-  std::fclose(out);
+  out_file.commit();
   std::fprintf(stderr, "wetness psd: %zu segments (%zu skipped as non-finite), fs %.6g Hz\n",
                psd.segments(), psd.skippedSegments(), fs);
   return 0;
@@ -169,6 +180,15 @@ void printModel(const mw::WetnessModel& m) {
 }
 
 int runTrain(const Options& o) {
+  std::vector<motomu::NamedPath> inputs = {{o.suite, "--suite"}};
+  for (const std::string& run : o.runs) {
+    const std::size_t comma = run.find(',');
+    const std::string sig = run.substr(0, comma);
+    inputs.push_back({sig, "RUNS signal"});
+    inputs.push_back(
+        {comma == std::string::npos ? sidecarTruth(sig) : run.substr(comma + 1), "RUNS truth"});
+  }
+  motomu::checkOutputPaths(inputs, {{o.out, "--out"}});
   const auto opts = trainerOptions(o);
   mw::WetnessModel m;
   if (!o.suite.empty()) {
@@ -215,6 +235,9 @@ int runTrain(const Options& o) {
 }
 
 int runClassify(const Options& o) {
+  motomu::checkOutputPaths(
+      {{o.signal, "SIGNAL"}, {o.model, "--model"}, {o.speed_log, "--speed-log"}},
+      {{o.out, "--out"}});
   const mw::WetnessModel model = mw::WetnessModel::fromYamlFile(o.model);
   mw::SignalReader r(o.signal, o.volts_per_unit);
   if ((o.speed >= 0) == !o.speed_log.empty())
@@ -232,7 +255,9 @@ int runClassify(const Options& o) {
   }
   std::unique_ptr<mw::SpeedTrace> trace;
   if (!o.speed_log.empty()) trace = std::make_unique<mw::SpeedTrace>(o.speed_log);
-  FILE* out = openOut(o.out);
+  // Written beside --out and renamed when complete: an error leaves no partial file.
+  motomu::OutputFile out_file(o.out, "--out");
+  FILE* out = out_file.stream();
   std::fprintf(out, "t,band_power_db,class,water_height_mm,confidence,status,water_probability\n");
   std::vector<double> buf(1024);
   std::vector<mw::WetnessEstimate> est;
@@ -254,7 +279,6 @@ int runClassify(const Options& o) {
                          e.status == mw::SignalStatus::kConstant ||
                          e.status == mw::SignalStatus::kClipped;
         if (bad && o.on_bad == "error") {
-          std::fclose(out);
           throw motomu::InputError(o.signal, 0, "",
                                    "window ending at t = " + std::to_string(e.t) + " s is " +
                                        mw::toString(e.status) +
@@ -272,11 +296,11 @@ int runClassify(const Options& o) {
         std::fprintf(out, "unknown,nan,0,%s,0\n", mw::toString(e.status));
     }
   }
-  std::fclose(out);
   if (rows == 0)
     throw motomu::InputError(o.signal, 0, "",
                              "expected at least one analysis window (" +
                                  std::to_string(clf->windowSeconds()) + " s) of signal");
+  out_file.commit();
   if (flagged)
     std::fprintf(stderr,
                  "wetness classify: warning: %zu of %zu windows flagged (first at t = %.3f s: "
@@ -285,7 +309,22 @@ int runClassify(const Options& o) {
   return 0;
 }
 
+const char* const kEvaluationFiles[] = {"summary.csv", "confusion.csv", "conditions.csv",
+                                        "delays.csv"};
+
 int runEvaluate(const Options& o) {
+  if (!o.out.empty()) {
+    std::vector<motomu::NamedPath> outputs;
+    for (const char* name : kEvaluationFiles) {
+      outputs.push_back(
+          {(std::filesystem::path(o.out) / name).string(), std::string("--out ") + name});
+    }
+    motomu::checkOutputPaths({{o.suite, "SUITE"}, {o.model, "--model"}}, outputs);
+    std::error_code ec;
+    if (std::filesystem::exists(o.out, ec) && !std::filesystem::is_directory(o.out, ec))
+      throw motomu::InputError(kCommandLine, 0, "--out",
+                               "'" + o.out + "' is a file: expected a directory");
+  }
   mw::WetnessSuite s = mw::WetnessSuite::fromYamlFile(o.suite);
   s.mount = parseMount(o.mount, s.mount);
   const mw::WetnessModel model = mw::WetnessModel::fromYamlFile(o.model);
@@ -314,7 +353,9 @@ int runEvaluate(const Options& o) {
   if (!o.out.empty()) {
     std::filesystem::create_directories(o.out);
     const std::string dir = o.out + "/";
-    FILE* f = openOut(dir + "summary.csv");
+    // The four files or none (one commit step).
+    motomu::OutputSet files;
+    FILE* f = files.add(dir + "summary.csv", "--out").stream();
     std::fprintf(f,
                  "suite,mount,runs,skipped_runs,binary_windows,binary_accuracy,"
                  "class_accuracy,flagged_windows,all_binary_windows,all_binary_accuracy\n"
@@ -322,8 +363,7 @@ int runEvaluate(const Options& o) {
                  s.name.c_str(), mw::toString(s.mount), r.runs, r.skipped_runs, r.binary_windows,
                  r.binaryAccuracy(), r.classAccuracy(), r.flagged_windows, r.all_binary_windows,
                  r.allWindowBinaryAccuracy());
-    std::fclose(f);
-    f = openOut(dir + "confusion.csv");
+    f = files.add(dir + "confusion.csv", "--out").stream();
     std::fprintf(f, "truth,dry,damp,wet,ponding,unknown\n");
     for (std::size_t t = 0; t < mw::kRoadClasses; ++t) {
       std::fprintf(f, "%s", mw::toString(static_cast<mw::RoadClass>(t)));
@@ -331,19 +371,17 @@ int runEvaluate(const Options& o) {
         std::fprintf(f, ",%zu", r.confusion[t][c]);
       std::fprintf(f, "\n");
     }
-    std::fclose(f);
-    f = openOut(dir + "conditions.csv");
+    f = files.add(dir + "conditions.csv", "--out").stream();
     std::fprintf(f, "speed_kmh,gear,windows,binary_accuracy\n");
     for (const auto& c : r.conditions)
       std::fprintf(f, "%g,%d,%zu,%.6f\n", c.speed_kmh, c.gear, c.windows,
                    c.windows ? static_cast<double>(c.correct) / c.windows : 0.0);
-    std::fclose(f);
-    f = openOut(dir + "delays.csv");
+    f = files.add(dir + "delays.csv", "--out").stream();
     std::fprintf(f, "window_s,direction,transitions,detected,median_s,p90_s,max_s\n");
     for (const auto& d : r.delays)
       std::fprintf(f, "%g,%s,%zu,%zu,%.6f,%.6f,%.6f\n", d.window_s, d.direction.c_str(),
                    d.transitions, d.detected, d.median_s, d.p90_s, d.max_s);
-    std::fclose(f);
+    files.commit();
   }
   return 0;
 }

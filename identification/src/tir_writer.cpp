@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "motomu/core/error.hpp"
+#include "motomu/core/output_file.hpp"
 #include "motomu/identification/mf_parameters.hpp"
 
 namespace motomu::identification {
@@ -130,10 +131,7 @@ void writeFittedTir(const std::string& base_path, const std::string& out_path,
   const std::string text = buf.str();
   const TirFile base = parseTirText(text, base_path);
   const std::string fitted = fittedTirText(text, base, values, comment);
-  std::ofstream out(out_path, std::ios::binary);
-  if (!out) throw InputError(out_path, 0, "", "cannot write the fitted tyre file");
-  out << fitted;
-  if (!out) throw InputError(out_path, 0, "", "writing the fitted tyre file failed");
+  writeFileAtomically(out_path, fitted, "--out");
 }
 
 }  // namespace motomu::identification

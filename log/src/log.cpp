@@ -11,6 +11,7 @@
 
 #include "motomu/core/csv_reader.hpp"
 #include "motomu/core/error.hpp"
+#include "motomu/core/output_file.hpp"
 
 namespace motomu {
 
@@ -36,13 +37,12 @@ void writeLogCsv(const MeasurementLog& log, const std::string& path) {
                                 " truth rows for " + std::to_string(log.samples.size()) +
                                 " samples");
   }
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "wb"), &std::fclose);
-  if (!f) throw InputError(path, 0, "", "cannot open file for writing");
   fmt::memory_buffer buf;
+  // Written beside the path and renamed when complete (core/output_file.hpp): a failed write
+  // leaves no truncated log under the final name.
+  OutputFile f(path);
   auto flush = [&]() {
-    if (std::fwrite(buf.data(), 1, buf.size(), f.get()) != buf.size()) {
-      throw InputError(path, 0, "", "write failed");
-    }
+    f.write(std::string_view(buf.data(), buf.size()));
     buf.clear();
   };
   for (std::size_t k = 0; k < log.conditions.size(); ++k) {
@@ -86,7 +86,7 @@ void writeLogCsv(const MeasurementLog& log, const std::string& path) {
     if (buf.size() > (1 << 16)) flush();
   }
   flush();
-  if (std::fflush(f.get()) != 0) throw InputError(path, 0, "", "write failed");
+  f.commit();
 }
 
 MeasurementLog readLogCsv(const std::string& path) {

@@ -100,6 +100,7 @@ TEST(WetnessCli, BadInputExitsTwoNamingTheFile) {
     std::vector<double> x(16000);
     for (std::size_t i = 0; i < x.size(); ++i) x[i] = 0.01 * std::sin(i * 0.3);
     w.write(x.data(), x.size());
+    w.close();
   }
   auto r = runCli("wetness classify " + q(dir() / "low.wav") + " --model " +
                   q(kData + "/data/wetness/fender.yaml") + " --out " + q(dir() / "w.csv") +
@@ -143,6 +144,7 @@ TEST(WetnessCli, ConstantAndClippedSignalsAreFlaggedOrErrors) {
     motomu::wetness::SignalWriter w((dir() / "const.wav").string(), 50000);
     std::vector<double> x(50000, 0.0);
     w.write(x.data(), x.size());
+    w.close();
   }
   const std::string model = q(kData + "/data/wetness/fender.yaml");
   auto r = runCli("wetness classify " + q(dir() / "const.wav") + " --model " + model + " --out " +
@@ -170,6 +172,7 @@ TEST(WetnessCli, ClassifyMemoryIsFlatInTheRecordingLength) {
       for (double& v : x) v = g(rng);
       w.write(x.data(), x.size());
     }
+    w.close();
   };
   make(dir() / "short.wav", 10);
   make(dir() / "long.wav", 200);

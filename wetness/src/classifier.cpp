@@ -12,6 +12,7 @@
 
 #include "motomu/core/config.hpp"
 #include "motomu/core/error.hpp"
+#include "motomu/core/output_file.hpp"
 
 namespace motomu::wetness {
 
@@ -254,8 +255,7 @@ std::string num(double v) {
 }  // namespace
 
 void WetnessModel::writeYamlFile(const std::string& path) const {
-  std::ofstream o(path);
-  if (!o) throw InputError(path, 0, "", "cannot write the model file");
+  std::ostringstream o;
   o << "# motomu wetness classifier (written by `motomu wetness train`; see docs/wetness.md).\n"
     << "# Band power P_db = 10 log10(band-integrated Welch power / 1 V^2) per analysis window;\n"
     << "# per class: P_db ~ N(intercept_db + slope_db log10(v / speed_ref_mps), sigma_db).\n"
@@ -285,7 +285,7 @@ void WetnessModel::writeYamlFile(const std::string& path) const {
   o << "# log10(h / mm) = g0 + g1 P_db + g2 log10(v / speed_ref_mps)\n"
     << "water_height: [" << num(height_coeffs[0]) << ", " << num(height_coeffs[1]) << ", "
     << num(height_coeffs[2]) << "]\n";
-  if (!o) throw InputError(path, 0, "", "writing the model file failed");
+  writeFileAtomically(path, o.str(), "--out");
 }
 
 WetnessModel WetnessModel::fromYamlFile(const std::string& path) {

@@ -3,6 +3,8 @@
 #include "motomu/wetness/signal_io.hpp"
 
 #include <sndfile.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -12,6 +14,7 @@
 #include <stdexcept>
 
 #include "motomu/core/error.hpp"
+#include "motomu/core/output_file.hpp"
 
 namespace motomu::wetness {
 
@@ -222,66 +225,94 @@ std::size_t SignalReader::read(double* out, std::size_t n) {
 struct SignalWriter::Impl {
   std::string path;
   double fs;
+  // The recording goes to a temporary beside the path, renamed by close() (output_file.hpp).
+  std::unique_ptr<OutputFile> out;
   SNDFILE* snd = nullptr;
-  std::FILE* csv = nullptr;
+  bool csv = false;
   std::size_t pos = 0;
   std::vector<float> buf;
 };
+
+namespace {
+// libsndfile's virtual I/O on the OutputFile's descriptor: its writes are checked and their
+// errors recorded like the stream's.
+sf_count_t vioLength(void* user) {
+  struct stat st {};
+  return ::fstat(static_cast<OutputFile*>(user)->descriptor(), &st) == 0 ? st.st_size : -1;
+}
+sf_count_t vioSeek(sf_count_t offset, int whence, void* user) {
+  return ::lseek(static_cast<OutputFile*>(user)->descriptor(), offset, whence);
+}
+sf_count_t vioRead(void* ptr, sf_count_t count, void* user) {
+  const ssize_t r =
+      ::read(static_cast<OutputFile*>(user)->descriptor(), ptr, static_cast<std::size_t>(count));
+  return r < 0 ? 0 : r;
+}
+sf_count_t vioWrite(const void* ptr, sf_count_t count, void* user) {
+  const long w = static_cast<OutputFile*>(user)->writeRaw(ptr, static_cast<std::size_t>(count));
+  return w < 0 ? 0 : w;
+}
+sf_count_t vioTell(void* user) {
+  return ::lseek(static_cast<OutputFile*>(user)->descriptor(), 0, SEEK_CUR);
+}
+}  // namespace
 
 SignalWriter::SignalWriter(const std::string& path, double sample_rate)
     : impl_(std::make_unique<Impl>()) {
   Impl& s = *impl_;
   s.path = path, s.fs = sample_rate;
-  if (signalFormatFromPath(path) == SignalFormat::kCsv) {
-    s.csv = std::fopen(path.c_str(), "w");
-    if (!s.csv) throw InputError(path, 0, "", "cannot write the file");
-    std::fprintf(s.csv, "t,voltage\n");
-    return;
-  }
-  if (std::abs(sample_rate - std::round(sample_rate)) > 1e-9)
+  s.csv = signalFormatFromPath(path) == SignalFormat::kCsv;
+  if (!s.csv && std::abs(sample_rate - std::round(sample_rate)) > 1e-9)
     throw InputError(path, 0, "",
                      "WAV needs an integer sample rate, got " + std::to_string(sample_rate));
+  s.out = std::make_unique<OutputFile>(path, "--out");
+  if (s.csv) {
+    std::fprintf(s.out->stream(), "t,voltage\n");
+    return;
+  }
   SF_INFO info{};
   info.samplerate = static_cast<int>(std::lround(sample_rate));
   info.channels = 1;
   info.format = SF_FORMAT_WAV | SF_FORMAT_FLOAT;
-  s.snd = sf_open(path.c_str(), SFM_WRITE, &info);
+  SF_VIRTUAL_IO io{&vioLength, &vioSeek, &vioRead, &vioWrite, &vioTell};
+  s.snd = sf_open_virtual(&io, SFM_WRITE, &info, s.out.get());
   if (!s.snd) throw InputError(path, 0, "", std::string("cannot write: ") + sf_strerror(nullptr));
 }
 
 SignalWriter::~SignalWriter() {
-  try {
-    close();
-  } catch (...) {
-  }
+  // Not closed: the recording is incomplete; the temporary is removed, nothing is renamed.
+  if (impl_->snd) sf_close(impl_->snd);
 }
 
 void SignalWriter::write(const double* x, std::size_t n) {
   Impl& s = *impl_;
+  if (!s.out || s.out->committed()) throw std::logic_error("SignalWriter::write after close");
   if (s.csv) {
     for (std::size_t i = 0; i < n; ++i, ++s.pos)
-      std::fprintf(s.csv, "%.9f,%.9g\n", static_cast<double>(s.pos) / s.fs, x[i]);
+      std::fprintf(s.out->stream(), "%.9f,%.9g\n", static_cast<double>(s.pos) / s.fs, x[i]);
+    if (std::ferror(s.out->stream())) s.out->commit();  // throws, naming the reason
     return;
   }
-  if (!s.snd) throw std::logic_error("SignalWriter::write after close");
   s.buf.assign(x, x + n);
   if (sf_writef_float(s.snd, s.buf.data(), static_cast<sf_count_t>(n)) !=
-      static_cast<sf_count_t>(n))
-    throw InputError(s.path, 0, "", "write failed");
+      static_cast<sf_count_t>(n)) {
+    sf_close(s.snd);
+    s.snd = nullptr;
+    s.out->recordError(EIO);  // kept only when the write itself recorded no reason
+    s.out->commit();          // throws, naming the reason
+  }
   s.pos += n;
 }
 
 void SignalWriter::close() {
   Impl& s = *impl_;
-  if (s.csv) {
-    const bool bad = std::fclose(s.csv) != 0;
-    s.csv = nullptr;
-    if (bad) throw InputError(s.path, 0, "", "write failed");
-  }
+  if (!s.out || s.out->committed()) return;
   if (s.snd) {
-    sf_close(s.snd);
+    const int err = sf_close(s.snd);  // writes the final header sizes
     s.snd = nullptr;
+    if (err != 0) s.out->recordError(EIO);
   }
+  s.out->commit();
 }
 
 // --------------------------------------------------------------------------------------------

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "motomu/core/error.hpp"
+#include "motomu/core/output_file.hpp"
 #include "motomu/estimation/estimator_factory.hpp"
 #include "motomu/harness/report.hpp"
 
@@ -29,9 +30,7 @@ std::string num(const json& v) {
 }
 
 void writeText(const fs::path& path, const std::string& text) {
-  std::ofstream out(path);
-  if (!out) throw InputError(path.string(), 0, "", "cannot write file");
-  out << text;
+  writeFileAtomically(path.string(), text);
 }
 
 /// Runs `gnuplot -e VARS SCRIPT`, output to `log`. Returns an empty string or a warning.

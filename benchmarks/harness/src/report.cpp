@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "motomu/core/error.hpp"
+#include "motomu/core/output_file.hpp"
 
 namespace motomu::harness {
 
@@ -20,21 +21,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// Writes to PATH.tmp and renames it to PATH: a run killed while writing leaves no truncated
-/// file under the final name.
+/// Written beside PATH and renamed when complete (core/output_file.hpp): a run killed or
+/// failing while writing leaves no truncated file under the final name.
 void writeText(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw InputError(path, 0, "", "cannot write file");
-    out << text;
-    out.flush();
-    if (!out) throw InputError(path, 0, "", "write failed");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw InputError(path, 0, "", "cannot rename " + tmp);
-  }
+  writeFileAtomically(path, text);
 }
 
 /// CSV cell of a number or null (full precision).
@@ -443,7 +433,7 @@ std::string comparisonLatex(const json& s) {
   return out.str();
 }
 
-void writeTraceCsv(const std::string& path, const std::vector<TraceRow>& trace) {
+std::string traceCsv(const std::vector<TraceRow>& trace) {
   std::ostringstream out;
   // k1..k2_sigma: the estimated slip stiffness scales (empty when not estimated); lkx1, lkx2:
   // the plant tyres' LKX (the truth of k for .tir files with LKX = 1).
@@ -456,28 +446,36 @@ void writeTraceCsv(const std::string& path, const std::vector<TraceRow>& trace) 
                        opt(r.k1), opt(r.k2), opt(r.k1_sigma), opt(r.k2_sigma), opt(r.lkx1),
                        opt(r.lkx2));
   }
-  writeText(path, out.str());
+  return out.str();
+}
+
+void writeTraceCsv(const std::string& path, const std::vector<TraceRow>& trace) {
+  writeText(path, traceCsv(trace));
 }
 
 std::vector<std::string> writeReport(const std::string& dir, const RunInfo& info,
                                      const std::vector<CaseResult>& results, const json& summary,
                                      bool figures) {
   fs::create_directories(dir);
-  // summary.json is written last: its presence means the whole report is there.
-  writeText((fs::path(dir) / "comparison.csv").string(), comparisonCsv(summary));
-  writeText((fs::path(dir) / "comparison_steps.csv").string(), stepsCsv(summary));
-  writeText((fs::path(dir) / "comparison_sweep.csv").string(), sweepCsv(summary));
-  writeText((fs::path(dir) / "comparison.md").string(), comparisonMarkdown(summary));
-  writeText((fs::path(dir) / "comparison.tex").string(), comparisonLatex(summary));
   fs::create_directories(fs::path(dir) / "traces");
+  // One commit step: every file is written to its temporary first; only when all of them were
+  // written are they renamed, summary.json last (its presence means the whole report is there).
+  // A failed write leaves no comparison.* without summary.json.
+  OutputSet report;
+  report.addText((fs::path(dir) / "comparison.csv").string(), comparisonCsv(summary));
+  report.addText((fs::path(dir) / "comparison_steps.csv").string(), stepsCsv(summary));
+  report.addText((fs::path(dir) / "comparison_sweep.csv").string(), sweepCsv(summary));
+  report.addText((fs::path(dir) / "comparison.md").string(), comparisonMarkdown(summary));
+  report.addText((fs::path(dir) / "comparison.tex").string(), comparisonLatex(summary));
   const std::vector<CaseSpec> cases = enumerateCases(info);
   for (const auto& r : results) {
     if (r.id < 0 || r.id >= static_cast<int>(cases.size()) || !cases[r.id].trace) continue;
-    writeTraceCsv((fs::path(dir) / "traces" / (r.estimator + ".csv")).string(), r.trace);
+    report.addText((fs::path(dir) / "traces" / (r.estimator + ".csv")).string(), traceCsv(r.trace));
   }
   std::vector<std::string> warnings;
   if (figures) warnings = writeFigures(dir, info, summary);
-  writeSummaryJson((fs::path(dir) / "summary.json").string(), summary);
+  report.addText((fs::path(dir) / "summary.json").string(), summary.dump(2) + "\n");
+  report.commit();
   return warnings;
 }
 
@@ -498,12 +496,10 @@ void prepareOutputDirectory(const std::string& dir, StaleShards shards) {
   } catch (const fs::filesystem_error& e) {
     throw InputError(dir, 0, "--out", std::string("cannot create the directory: ") + e.what());
   }
-  const fs::path probe = d / ".motomu-write-check";
   {
-    std::ofstream out(probe);
-    if (!out) throw InputError(dir, 0, "--out", "cannot write into the directory");
+    // A temporary created and removed: the directory takes files (the reason if not).
+    OutputFile probe((d / ".motomu-write-check").string(), "--out");
   }
-  fs::remove(probe, ec);
   // The report of an earlier run would sit beside this run's shards and look complete.
   for (const char* name : {"summary.json", "comparison.csv", "comparison_steps.csv",
                            "comparison_sweep.csv", "comparison.md", "comparison.tex"}) {

@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "motomu/core/error.hpp"
+#include "motomu/core/output_file.hpp"
 
 namespace motomu::harness {
 
@@ -298,22 +299,15 @@ std::string shardFileName(int k, int n) {
 void writeShardFile(const std::string& path, const RunInfo& info, int k, int n,
                     const std::vector<int>& case_ids, const std::vector<CaseResult>& results,
                     double wall_time_s) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw InputError(path, 0, "", "cannot write shard file");
-    json head = {{"format", "motomu-shard-1"},
-                 {"run", info.toJson()},
-                 {"shard", {k, n}},
-                 {"cases", case_ids},
-                 {"wall_time_s", wall_time_s}};
-    out << head.dump() << "\n";
-    for (const auto& r : results) out << toJson(r).dump() << "\n";
-    if (!out) throw InputError(path, 0, "", "write failed");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    throw InputError(path, 0, "", "cannot rename " + tmp);
-  }
+  OutputFile out(path);  // a temporary beside the path, renamed when complete
+  json head = {{"format", "motomu-shard-1"},
+               {"run", info.toJson()},
+               {"shard", {k, n}},
+               {"cases", case_ids},
+               {"wall_time_s", wall_time_s}};
+  out.write(head.dump() + "\n");
+  for (const auto& r : results) out.write(toJson(r).dump() + "\n");
+  out.commit();
 }
 
 ShardFile readShardFile(const std::string& path) {

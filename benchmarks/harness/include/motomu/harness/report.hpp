@@ -30,6 +30,8 @@ std::string comparisonLatex(const nlohmann::ordered_json& summary);
 
 /// Writes the trace of a reference case as CSV:
 /// t,mu_max,mu_hat,mu_sigma,mu1,mu2,T1,T2,lambda_mux,excitation.
+/// The text writeTraceCsv writes.
+std::string traceCsv(const std::vector<TraceRow>& trace);
 void writeTraceCsv(const std::string& path, const std::vector<TraceRow>& trace);
 
 /// Writes figure data to DIR/figures/data and renders DIR/figures/*.png with the gnuplot
