@@ -10,6 +10,9 @@
 ///   motomu wetness classify SIGNAL --model MODEL.yaml --out WET.csv (--speed M/S |
 ///       --speed-log CSV)   WET.csv `t,band_power_db,class,water_height_mm,confidence,status,water_probability`
 ///   motomu wetness evaluate SUITE.yaml --model MODEL.yaml [--out DIR] [--mount ...]
+#include <unistd.h>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -108,6 +111,12 @@ int runSimulate(const Options& o) {
   return 0;
 }
 
+/// Half of the physical memory, bytes (as a scenario's budget, docs/plant.md).
+double memoryBudgetBytes() {
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+  return 0.5 * (pages > 0 && page > 0 ? static_cast<double>(pages) * page : 4e9);
+}
+
 int runPsd(const Options& o) {
   motomu::checkOutputPaths({{o.signal, "SIGNAL"}}, {{o.out, "--out"}});
   mw::SignalReader r(o.signal, o.volts_per_unit);
@@ -118,17 +127,39 @@ int runPsd(const Options& o) {
     so.window = mw::windowFromString(o.window);
     so.validate();
   } catch (const std::invalid_argument& e) {
-    throw motomu::InputError(kCommandLine, 0, "--segment/--overlap/--window", e.what());
+    const std::string what = e.what();
+    const std::string key = what.rfind("segment", 0) == 0   ? "--segment"
+                            : what.rfind("overlap", 0) == 0 ? "--overlap"
+                                                            : "--window";
+    throw motomu::InputError(kCommandLine, 0, key, what);
   }
   if (o.detrend != "constant" && o.detrend != "none")
     throw motomu::InputError(kCommandLine, 0, "--detrend", "expected constant or none");
   so.detrend = o.detrend == "none" ? mw::Detrend::kNone : mw::Detrend::kConstant;
-  mw::WelchPsd psd(so, r.sampleRate());
-  std::vector<double> buf(kBlock);
   const double fs = r.sampleRate();
-  const auto first = static_cast<std::size_t>(std::llround(std::max(0.0, o.from) * fs));
+  if (!(std::isfinite(o.from) && o.from >= 0 && o.from < 1e9))
+    throw motomu::InputError(kCommandLine, 0, "--from", "expected a start time in [0, 1e9) s");
+  if (o.to != -1 && !(std::isfinite(o.to) && o.to > o.from && o.to < 1e9))
+    throw motomu::InputError(kCommandLine, 0, "--to", "expected an end time after --from, < 1e9 s");
+  const auto first = static_cast<std::size_t>(std::llround(o.from * fs));
   const std::size_t last =
       o.to > 0 ? static_cast<std::size_t>(std::llround(o.to * fs)) : static_cast<std::size_t>(-1);
+  // The segment is bounded before anything is allocated: by the samples in the range and by
+  // the memory its buffers take.
+  const std::size_t available =
+      std::min(last, r.sampleCountBound()) - std::min(first, r.sampleCountBound());
+  if (o.segment > available)
+    throw motomu::InputError(kCommandLine, 0, "--segment",
+                             "expected at most the " + std::to_string(available) +
+                                 " samples of the signal in the range, got " +
+                                 std::to_string(o.segment));
+  if (static_cast<double>(so.estimatedBytes()) > memoryBudgetBytes())
+    throw motomu::InputError(kCommandLine, 0, "--segment",
+                             "a segment of " + std::to_string(o.segment) + " samples needs " +
+                                 std::to_string(so.estimatedBytes() / 1000000) +
+                                 " MB, more than half of the physical memory");
+  mw::WelchPsd psd(so, r.sampleRate());
+  std::vector<double> buf(kBlock);
   std::size_t pos = 0, n;
   while (pos < last && (n = r.read(buf.data(), buf.size())) > 0) {
     std::size_t b = pos < first ? std::min(n, first - pos) : 0;

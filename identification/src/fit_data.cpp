@@ -4,6 +4,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string_view>
@@ -110,10 +111,25 @@ FitData parseFitData(const std::string& text, const std::string& name) {
                          "expected a finite number in column " + std::to_string(index[k] + 1) +
                              ", got '" + std::string(f) + "'");
     }
-    if (!(v[kFz] > 0)) throw InputError(name, line_no, "Fz", "expected a load > 0 N");
-    if (v[kP] < 0)
-      throw InputError(name, line_no, "P", "expected a pressure >= 0 Pa (0 = the file's INFLPRES)");
-    if (!(v[kWeight] > 0)) throw InputError(name, line_no, "weight", "expected a weight > 0");
+    // Plausible ranges for every column (docs/identification.md): finite but absurd numbers
+    // (mu = 1e200, Fz = 1e10) would overflow the residuals or the Jacobian.
+    const auto range = [&](int k, bool ok, const std::string& expected) {
+      if (ok || index[k] < 0) return;
+      char got[64];
+      std::snprintf(got, sizeof got, "%.12g", v[k]);
+      throw InputError(name, line_no, kNames[k],
+                       "expected " + expected + " in column " + std::to_string(index[k] + 1) +
+                           ", got " + got);
+    };
+    range(kFz, v[kFz] > 0 && v[kFz] <= kMaxFitLoad, "a load in (0, 1e5] N");
+    range(kKappa, std::abs(v[kKappa]) <= 10.0, "a slip in [-10, 10]");
+    range(kMu, std::abs(v[kMu]) <= kMaxFitMu, "a friction coefficient in [-5, 5]");
+    range(kFx, std::abs(v[kFx]) <= kMaxFitMu * v[kFz], "a force with |Fx| <= 5 Fz");
+    range(kGamma, std::abs(v[kGamma]) <= 1.5, "a camber in [-1.5, 1.5] rad");
+    range(kVx, std::abs(v[kVx]) <= 1000.0, "a speed in [-1000, 1000] m/s");
+    range(kP, v[kP] == 0 || (v[kP] >= 1e4 && v[kP] <= 1e7),
+          "a pressure of 0 Pa (the file's INFLPRES) or in [1e4, 1e7] Pa");
+    range(kWeight, v[kWeight] >= 1e-12 && v[kWeight] <= 1e12, "a weight in [1e-12, 1e12]");
     FitPoint p;
     p.fz = v[kFz];
     p.kappa = v[kKappa];

@@ -370,6 +370,14 @@ MfFitResult fitMagicFormula(const MfTyre& base, const FitData& data, const MfFit
                      "expected more points than fitted parameters (" + std::to_string(n) +
                          "), got " + std::to_string(m));
   checkStructure(base, data, ids);
+  // The loads the tyre model is valid for (docs/tyre_models.md): at most 10 F'_z0.
+  const double fz_max = 10.0 * base.fnomin * base.lfzo;
+  for (const FitPoint& p : data.points) {
+    if (p.fz <= fz_max) continue;
+    throw InputError(data.source, p.line, "Fz",
+                     "expected a load in (0, " + std::to_string(fz_max) +
+                         "] N (10 LFZO FNOMIN of the base tyre), got " + std::to_string(p.fz));
+  }
 
   Eigen::VectorXd lower(n), upper(n), x0(n);
   for (int j = 0; j < n; ++j) {
@@ -433,6 +441,14 @@ MfFitResult fitMagicFormula(const MfTyre& base, const FitData& data, const MfFit
     runs = 1;
     algorithm =
         std::string(toString(options.global)) + " (" + gr.status + ") + " + toString(options.local);
+  }
+
+  // No start reached a finite cost (only data far outside the model's range can do this; the
+  // reader's ranges keep it out): an error, never a fit from an unset point.
+  if (best.x.size() != n || !std::isfinite(best.cost)) {
+    throw InputError(data.source, 0, "",
+                     "no start of the fit reached a finite cost: the points are outside what "
+                     "the Magic Formula can fit");
   }
 
   // Stage 2 (Huber): threshold from the robust scale of the squared-loss residuals.

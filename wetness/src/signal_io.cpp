@@ -131,6 +131,7 @@ struct SignalReader::Impl {
   double scale = 1;
   double fs = 0;
   std::size_t pos = 0;
+  std::size_t count_bound = 0;
   // WAV
   SNDFILE* snd = nullptr;
   int channels = 1;
@@ -159,6 +160,8 @@ SignalReader::SignalReader(const std::string& path, double volts_per_unit)
     if (!(s.dt > 0))
       throw InputError(path, s.csv->line(), "t", "expected increasing times (uniform sampling)");
     s.fs = 1.0 / s.dt;
+    struct stat st {};
+    s.count_bound = ::stat(path.c_str(), &st) == 0 ? static_cast<std::size_t>(st.st_size) / 4 : 0;
     // keep the two rows: served first
     s.frames = {a[1], b[1]};
     s.t_prev = b[0];
@@ -173,6 +176,7 @@ SignalReader::SignalReader(const std::string& path, double volts_per_unit)
             sf_strerror(nullptr));
   s.fs = info.samplerate;
   s.channels = info.channels;
+  s.count_bound = info.frames > 0 ? static_cast<std::size_t>(info.frames) : 0;
   const int sub = info.format & SF_FORMAT_SUBMASK;
   s.integer = sub == SF_FORMAT_PCM_16 || sub == SF_FORMAT_PCM_24 || sub == SF_FORMAT_PCM_32 ||
               sub == SF_FORMAT_PCM_S8 || sub == SF_FORMAT_PCM_U8;
@@ -186,6 +190,7 @@ SignalReader::~SignalReader() {
 double SignalReader::sampleRate() const { return impl_->fs; }
 const std::string& SignalReader::path() const { return impl_->path; }
 std::size_t SignalReader::position() const { return impl_->pos; }
+std::size_t SignalReader::sampleCountBound() const { return impl_->count_bound; }
 bool SignalReader::hasFullScale() const { return impl_->integer; }
 double SignalReader::fullScaleV() const { return impl_->integer ? impl_->scale : 0.0; }
 

@@ -49,8 +49,17 @@ std::vector<double> makeWindow(WindowType type, std::size_t n) {
   return w;
 }
 
+std::size_t SegmentOptions::estimatedBytes() const {
+  // window, buffer, work, FFT input: 4 N doubles; spectrum and FFT output: 3 (N/2+1) doubles;
+  // the Welch sum and the density: 2 (N/2+1).
+  return (4 * segment + 5 * (segment / 2 + 1)) * sizeof(double);
+}
+
 void SegmentOptions::validate() const {
   if (segment < 8) throw std::invalid_argument("segment: expected >= 8 samples");
+  if (segment > kMaxSegment)
+    throw std::invalid_argument("segment: expected at most " + std::to_string(kMaxSegment) +
+                                " samples (2^24), got " + std::to_string(segment));
   if (!(overlap >= 0 && overlap < 1))
     throw std::invalid_argument("overlap: expected a fraction in [0, 1)");
   if (hop() < 1) throw std::invalid_argument("overlap: leaves no hop between segments");

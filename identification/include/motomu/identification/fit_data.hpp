@@ -35,9 +35,17 @@ struct FitData {
   std::vector<FitPoint> points;
 };
 
+/// Largest load of a data point, N (10 F'_z0 of a heavy truck tyre); the fit also refuses
+/// points above 10 LFZO FNOMIN of its base tyre.
+constexpr double kMaxFitLoad = 1e5;
+/// Largest |mu| (and |Fx| / Fz) of a data point.
+constexpr double kMaxFitMu = 5.0;
+
 /// Reads POINTS.csv. @throws InputError (file, line, column, what was expected) for a missing
 /// or unknown column, both or neither of Fx and mu, a non-finite or missing value (NaN row),
-/// Fz <= 0, P < 0, weight <= 0, a wrong field count, or a file without points.
+/// a value outside its plausible range (Fz in (0, 1e5] N, |kappa| <= 10, |mu| <= 5,
+/// |Fx| <= 5 Fz, |gamma| <= 1.5 rad, |Vx| <= 1000 m/s, P = 0 or in [1e4, 1e7] Pa, weight in
+/// [1e-12, 1e12]), a wrong field count, or a file without points.
 FitData readFitData(const std::string& path);
 /// Same, from text; `name` is used in error messages.
 FitData parseFitData(const std::string& text, const std::string& name);

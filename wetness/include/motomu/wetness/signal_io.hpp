@@ -26,6 +26,9 @@ class SignalReader {
   const std::string& path() const;
   /// Samples read so far.
   std::size_t position() const;
+  /// At least the number of samples in the file: a WAV's frame count; for a CSV the file size
+  /// over 4 bytes (the shortest row "t,v\n"). Known before anything is read.
+  std::size_t sampleCountBound() const;
   /// Integer-format WAV: full scale reached means clipped (|x| >= 1 - 2^-15 before scaling).
   bool hasFullScale() const;
   double fullScaleV() const;

@@ -27,12 +27,16 @@ std::vector<double> makeWindow(WindowType type, std::size_t n);
 enum class Detrend { kNone, kConstant };
 
 struct SegmentOptions {
-  std::size_t segment = 512;  ///< N, samples per segment (>= 8)
+  /// Largest N (2^24 samples, 336 s at 50 kHz; ~0.9 GB of buffers, estimatedBytes()).
+  static constexpr std::size_t kMaxSegment = std::size_t{1} << 24;
+  std::size_t segment = 512;  ///< N, samples per segment (8 .. kMaxSegment)
   double overlap = 0.5;       ///< fraction of N shared by consecutive segments, [0, 1)
   WindowType window = WindowType::kHann;
   Detrend detrend = Detrend::kConstant;  ///< subtract each segment's mean (scipy's default)
-  /// @throws std::invalid_argument for segment < 8 or overlap outside [0, 1).
+  /// @throws std::invalid_argument for segment < 8 or > kMaxSegment, or overlap outside [0, 1).
   void validate() const;
+  /// The memory a SegmentSpectra / WelchPsd of these options allocates, bytes (about 52 N).
+  std::size_t estimatedBytes() const;
   std::size_t hop() const;
 };
 
