@@ -7,6 +7,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <random>
 #include <set>
@@ -374,9 +375,11 @@ MfFitResult fitMagicFormula(const MfTyre& base, const FitData& data, const MfFit
   const double fz_max = 10.0 * base.fnomin * base.lfzo;
   for (const FitPoint& p : data.points) {
     if (p.fz <= fz_max) continue;
-    throw InputError(data.source, p.line, "Fz",
-                     "expected a load in (0, " + std::to_string(fz_max) +
-                         "] N (10 LFZO FNOMIN of the base tyre), got " + std::to_string(p.fz));
+    char msg[160];
+    std::snprintf(msg, sizeof msg,
+                  "expected a load in (0, %.6g] N (10 LFZO FNOMIN of the base tyre), got %.12g",
+                  fz_max, p.fz);
+    throw InputError(data.source, p.line, "Fz", msg);
   }
 
   Eigen::VectorXd lower(n), upper(n), x0(n);
