@@ -117,9 +117,9 @@ FitData parseFitData(const std::string& text, const std::string& name) {
       if (ok || index[k] < 0) return;
       char got[64];
       std::snprintf(got, sizeof got, "%.12g", v[k]);
-      throw InputError(name, line_no, kNames[k],
-                       "expected " + expected + " in column " + std::to_string(index[k] + 1) +
-                           ", got " + got);
+      throw InputError(
+          name, line_no, kNames[k],
+          "expected " + expected + " in column " + std::to_string(index[k] + 1) + ", got " + got);
     };
     range(kFz, v[kFz] > 0 && v[kFz] <= kMaxFitLoad, "a load in (0, 1e5] N");
     range(kKappa, std::abs(v[kKappa]) <= 10.0, "a slip in [-10, 10]");

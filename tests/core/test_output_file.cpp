@@ -181,8 +181,9 @@ TEST(OutputGuard, AnOutputOverAnInputOrAnotherOutputNamesBothOptions) {
   const fs::path d = freshDir("guard");
   const std::string in = (d / "sig.wav").string();
   std::ofstream(in) << "RIFF";
-  const std::string over = inputError(
-      [&] { checkOutputPaths({{in, "SIGNAL"}, {"", "--speed-log"}}, {{in, "--out"}}); });
+  const std::string over = inputError([&] {
+    checkOutputPaths({{in, "SIGNAL"}, {"", "--speed-log"}}, {{in, "--out"}});
+  });
   EXPECT_NE(over.find("key '--out'"), std::string::npos) << over;
   EXPECT_NE(over.find("the input SIGNAL"), std::string::npos) << over;
   const std::string twice = inputError([&] {
@@ -191,8 +192,7 @@ TEST(OutputGuard, AnOutputOverAnInputOrAnotherOutputNamesBothOptions) {
   });
   EXPECT_NE(twice.find("key '--report'"), std::string::npos) << twice;
   EXPECT_NE(twice.find("the output --out"), std::string::npos) << twice;
-  const std::string directory =
-      inputError([&] { checkOutputPaths({}, {{d.string(), "--out"}}); });
+  const std::string directory = inputError([&] { checkOutputPaths({}, {{d.string(), "--out"}}); });
   EXPECT_NE(directory.find("is a directory"), std::string::npos) << directory;
   // Different files, and empty (not given) paths: accepted.
   EXPECT_NO_THROW(checkOutputPaths({{in, "SIGNAL"}, {"", "--model"}},

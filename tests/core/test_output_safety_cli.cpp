@@ -79,11 +79,9 @@ TEST(OutputsOverInputs, EveryCommandRefusesBeforeReading) {
   expectGuarded(fit + "--out " + q(a), "--out", "--data", a);
   expectGuarded(fit + "--out " + q(dir() / "guard/o.tir") + " --report " + q(a), "--report",
                 "--data", a);
-  expectGuarded(fit + "--out " + q(dir() / "guard/o.tir") + " --report " +
-                    q(dir() / "guard/o.tir"),
+  expectGuarded(fit + "--out " + q(dir() / "guard/o.tir") + " --report " + q(dir() / "guard/o.tir"),
                 "--report", "--out", tir);
-  expectGuarded("fit --simplified --scenario " + q(y) + " --out " + q(y), "--out", "--scenario",
-                y);
+  expectGuarded("fit --simplified --scenario " + q(y) + " --out " + q(y), "--out", "--scenario", y);
   expectGuarded("tune " + q(y) + " --estimator ekf --out " + q(y), "--out", "SUITE", y);
   expectGuarded("tune " + q(y) + " --estimator ekf --out " + q(dir() / "guard/t.yaml") +
                     " --report " + q(dir() / "guard/t.yaml"),
@@ -93,12 +91,12 @@ TEST(OutputsOverInputs, EveryCommandRefusesBeforeReading) {
   expectGuarded("merge " + q(in_report) + " --out " + q(out_dir), "--out summary.json", "DIRS",
                 in_report);
   expectGuarded("simulate " + q(y) + " --out " + q(y), "--out", "SCENARIO", y);
-  expectGuarded("simulate " + q(y) + " --wetness " + q(m) + " --out " + q(m), "--out",
-                "--wetness", m);
+  expectGuarded("simulate " + q(y) + " --wetness " + q(m) + " --out " + q(m), "--out", "--wetness",
+                m);
   expectGuarded("wetness simulate " + q(y) + " --out " + q(y), "--out", "ROAD", y);
-  expectGuarded("wetness simulate " + q(y) + " --out " + q(dir() / "guard/n.wav") + " --truth " +
-                    q(y),
-                "--truth", "ROAD", y);
+  expectGuarded(
+      "wetness simulate " + q(y) + " --out " + q(dir() / "guard/n.wav") + " --truth " + q(y),
+      "--truth", "ROAD", y);
   expectGuarded("wetness simulate " + q(y) + " --out " + q(dir() / "guard/n.csv") + " --truth " +
                     q(dir() / "guard/n.csv"),
                 "--truth", "--out", y);
@@ -110,9 +108,9 @@ TEST(OutputsOverInputs, EveryCommandRefusesBeforeReading) {
   expectGuarded(classify + "--speed 22 --out " + q(w), "--out", "SIGNAL", w);
   expectGuarded(classify + "--speed 22 --out " + q(m), "--out", "--model", m);
   expectGuarded(classify + "--speed-log " + q(t) + " --out " + q(t), "--out", "--speed-log", t);
-  expectGuarded("wetness evaluate " + q(y) + " --model " + q(in_eval) + " --out " +
-                    q(dir() / "guard/eval"),
-                "--out summary.csv", "--model", in_eval);
+  expectGuarded(
+      "wetness evaluate " + q(y) + " --model " + q(in_eval) + " --out " + q(dir() / "guard/eval"),
+      "--out summary.csv", "--model", in_eval);
 }
 
 /// `motomu ARGS` with the file-size limit of `ulimit -f BLOCKS` (512-byte blocks) and SIGXFSZ
@@ -120,8 +118,8 @@ TEST(OutputsOverInputs, EveryCommandRefusesBeforeReading) {
 CliResult runLimited(const std::string& args, int blocks) {
   const fs::path d = test_support::scratchDir("cli_runner");
   const std::string out = (d / "limited_out.txt").string(), err = (d / "limited_err.txt").string();
-  const std::string cmd = "trap '' XFSZ; ulimit -f " + std::to_string(blocks) + "; '" +
-                          MOTOMU_CLI + "' " + args + " >'" + out + "' 2>'" + err + "'";
+  const std::string cmd = "trap '' XFSZ; ulimit -f " + std::to_string(blocks) + "; '" + MOTOMU_CLI +
+                          "' " + args + " >'" + out + "' 2>'" + err + "'";
   const int status = std::system(cmd.c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, readTextFile(out), readTextFile(err)};
 }
@@ -170,9 +168,9 @@ TEST(FullDisk, AFailedWriteLeavesNoFileUnderTheFinalName) {
   const fs::path scen = writeFile("disk/scenario.yaml", scenario);
   const std::string model = q(kData + "/data/wetness/fender.yaml");
 
-  expectFailedWrite("import " + q(ride_csv) + " --format " + q(ride_yaml) + " --out " +
-                        q(d / "log.csv"),
-                    {d / "log.csv"});
+  expectFailedWrite(
+      "import " + q(ride_csv) + " --format " + q(ride_yaml) + " --out " + q(d / "log.csv"),
+      {d / "log.csv"});
   expectFailedWrite("simulate " + q(scen) + " --out " + q(d / "sim.csv"), {d / "sim.csv"});
   expectFailedWrite("wetness simulate " + q(track) + " --out " + q(d / "w.wav"),
                     {d / "w.wav", d / "w.truth.csv"});
@@ -180,16 +178,16 @@ TEST(FullDisk, AFailedWriteLeavesNoFileUnderTheFinalName) {
                     {d / "w.csv", d / "w.truth.csv"});
   expectFailedWrite("wetness psd " + q(sig) + " --segment 8192 --out " + q(d / "psd.csv"),
                     {d / "psd.csv"});
-  expectFailedWrite("wetness classify " + q(sig) + " --model " + model + " --speed 22 --out " +
-                        q(d / "wet.csv"),
-                    {d / "wet.csv"});
+  expectFailedWrite(
+      "wetness classify " + q(sig) + " --model " + model + " --speed 22 --out " + q(d / "wet.csv"),
+      {d / "wet.csv"});
   expectFailedWrite("fit --tir " + q(kData + "/data/tyres/rear_180_55_ZR17.tir") + " --data " +
                         q(kData + "/data/road_tests/wet_concrete.csv") +
                         " --params LMUX,LKX --out " + q(d / "fit.tir"),
                     {d / "fit.tir"});
   // Without the limit the same commands write their files (the failures above were the limit).
-  const CliResult ok = runCli("wetness psd " + q(sig) + " --segment 8192 --out " +
-                              q(d / "psd.csv"));
+  const CliResult ok =
+      runCli("wetness psd " + q(sig) + " --segment 8192 --out " + q(d / "psd.csv"));
   EXPECT_EQ(ok.exit_code, 0) << ok.all();
   EXPECT_TRUE(fs::exists(d / "psd.csv"));
   expectNoTemporary(d);
@@ -242,8 +240,7 @@ TEST(PsdSegment, IsBoundedByTheSignalAndTheMemory) {
   }
   const CliResult longer = runCli(psd + " --segment 60000");  // the file has 50,000 samples
   EXPECT_EQ(longer.exit_code, 2) << longer.all();
-  EXPECT_NE(longer.err.find("expected at most the 50000 samples"), std::string::npos)
-      << longer.err;
+  EXPECT_NE(longer.err.find("expected at most the 50000 samples"), std::string::npos) << longer.err;
   const CliResult range = runCli(psd + " --segment 20000 --from 0.8");
   EXPECT_EQ(range.exit_code, 2) << range.all();
   EXPECT_NE(range.err.find("expected at most the 10000 samples"), std::string::npos) << range.err;
