@@ -20,6 +20,7 @@ namespace motomu {
 namespace {
 
 std::atomic<int> g_write_failure{0};
+std::string g_write_failure_suffix;  // the test hook's file filter (set while no writes run)
 std::atomic<unsigned> g_counter{0};
 
 std::string reason(int err) { return err ? std::strerror(err) : "unknown error"; }
@@ -27,7 +28,10 @@ std::string reason(int err) { return err ? std::strerror(err) : "unknown error";
 }  // namespace
 
 namespace testing {
-void setOutputWriteFailure(int errno_value) { g_write_failure = errno_value; }
+void setOutputWriteFailure(int errno_value, const std::string& path_suffix) {
+  g_write_failure_suffix = path_suffix;
+  g_write_failure = errno_value;
+}
 }  // namespace testing
 
 struct OutputFile::State {
@@ -49,7 +53,9 @@ struct OutputFile::State {
     std::size_t done = 0;
     while (done < n) {
       const int injected = g_write_failure.load();
-      if (injected != 0) {
+      if (injected != 0 && path.size() >= g_write_failure_suffix.size() &&
+          path.compare(path.size() - g_write_failure_suffix.size(), std::string::npos,
+                       g_write_failure_suffix) == 0) {
         record(injected);
         errno = injected;
         return -1;

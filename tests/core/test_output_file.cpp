@@ -58,8 +58,8 @@ std::string inputError(F f) {
 
 /// Resets the write-failure hook at scope exit.
 struct WriteFailure {
-  explicit WriteFailure(int err) { testing::setOutputWriteFailure(err); }
-  ~WriteFailure() { testing::setOutputWriteFailure(0); }
+  explicit WriteFailure(int err) { motomu::testing::setOutputWriteFailure(err); }
+  ~WriteFailure() { motomu::testing::setOutputWriteFailure(0); }
 };
 
 TEST(OutputFile, WritesUnderTheFinalNameOnlyOnCommit) {

@@ -2,10 +2,13 @@
 /// Aggregation into the summary, the exporters and their round trips, on hand-made results.
 #include <gtest/gtest.h>
 
+#include <cerrno>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "motomu/core/error.hpp"
+#include "motomu/core/output_file.hpp"
 #include "motomu/harness/report.hpp"
 #include "motomu/harness/results.hpp"
 #include "motomu/harness/summary.hpp"
@@ -259,6 +262,33 @@ TEST(Summary, ResultOrderDoesNotMatterAndGapsAreErrors) {
   EXPECT_THROW(buildSummary(info, results, 0, 1), std::invalid_argument);
   results.push_back(results.front());
   EXPECT_THROW(buildSummary(info, results, 0, 1), std::invalid_argument);
+}
+
+TEST(Exporters, AFailedReportLeavesNoComparisonWithoutSummary) {
+  const RunInfo info = makeInfo();
+  const std::vector<CaseResult> results = makeResults(info);
+  const json s = buildSummary(info, results, 1.0, 1);
+  const fs::path dir =
+      fs::temp_directory_path() / ("motomu_summary_fail_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  // The last file of the report (summary.json) fails as on a full disk: none of the report's
+  // files may appear, and the error names the reason.
+  motomu::testing::setOutputWriteFailure(ENOSPC, "summary.json");
+  std::string message;
+  try {
+    writeReport(dir.string(), info, results, s, /*figures=*/false);
+  } catch (const InputError& e) {
+    message = e.what();
+  }
+  motomu::testing::setOutputWriteFailure(0);
+  EXPECT_NE(message.find("No space left on device"), std::string::npos) << message;
+  EXPECT_NE(message.find("summary.json"), std::string::npos) << message;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    EXPECT_TRUE(e.is_directory()) << e.path();  // no file at all: no comparison.*, no temporary
+  }
+  writeReport(dir.string(), info, results, s, /*figures=*/false);
+  EXPECT_TRUE(fs::exists(dir / "summary.json"));
+  EXPECT_TRUE(fs::exists(dir / "comparison.md"));
 }
 
 TEST(Exporters, SummaryRoundTripAndTables) {

@@ -93,8 +93,9 @@ class OutputSet {
 
 namespace testing {
 /// Test hook (documented in docs/reliability.md): while `errno_value` is non-zero, every write of
-/// an OutputFile fails with that errno (e.g. ENOSPC, as on a full disk). Not for production use.
-void setOutputWriteFailure(int errno_value);
+/// an OutputFile whose path ends with `path_suffix` (every one if empty) fails with that errno
+/// (e.g. ENOSPC, as on a full disk). Not for production use; not thread-safe.
+void setOutputWriteFailure(int errno_value, const std::string& path_suffix = "");
 }  // namespace testing
 
 }  // namespace motomu
