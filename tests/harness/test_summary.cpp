@@ -284,7 +284,11 @@ TEST(Exporters, AFailedReportLeavesNoComparisonWithoutSummary) {
   EXPECT_NE(message.find("No space left on device"), std::string::npos) << message;
   EXPECT_NE(message.find("summary.json"), std::string::npos) << message;
   for (const auto& e : fs::recursive_directory_iterator(dir)) {
-    EXPECT_TRUE(e.is_directory()) << e.path();  // no file at all: no comparison.*, no temporary
+    // Only the traces (the figures' data, written before the report) may be there: no
+    // comparison.*, no summary.json, no temporary.
+    if (e.is_directory()) continue;
+    EXPECT_EQ(e.path().parent_path().filename(), "traces") << e.path();
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
   }
   writeReport(dir.string(), info, results, s, /*figures=*/false);
   EXPECT_TRUE(fs::exists(dir / "summary.json"));

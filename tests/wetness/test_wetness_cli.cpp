@@ -115,12 +115,14 @@ TEST(WetnessCli, BadInputExitsTwoNamingTheFile) {
   EXPECT_NE(r.err.find("--speed"), std::string::npos) << r.err;
   // a CSV with a gap in time
   std::ofstream(dir() / "gap.csv") << "t,voltage\n0,0.1\n0.00002,0.2\n0.00004,0.1\n0.0001,0.3\n";
-  r = runCli("wetness psd " + q(dir() / "gap.csv") + " --out " + q(dir() / "p.csv"));
+  // (--segment 8: the default 512 is refused first, longer than these files can be)
+  r = runCli("wetness psd " + q(dir() / "gap.csv") + " --segment 8 --out " + q(dir() / "p.csv"));
   EXPECT_EQ(r.exit_code, 2) << r.all();
   EXPECT_NE(r.err.find("gap.csv:5"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("uniform sampling"), std::string::npos) << r.err;
-  std::ofstream(dir() / "text.csv") << "t,voltage\n0,0.1\n0.00002,abc\n";
-  r = runCli("wetness psd " + q(dir() / "text.csv") + " --out " + q(dir() / "p.csv"));
+  std::ofstream(dir() / "text.csv")
+      << "t,voltage\n0,0.1\n0.00002,abc\n0.00004,0.1\n0.00006,0.1\n0.00008,0.1\n";
+  r = runCli("wetness psd " + q(dir() / "text.csv") + " --segment 8 --out " + q(dir() / "p.csv"));
   EXPECT_EQ(r.exit_code, 2) << r.all();
   EXPECT_NE(r.err.find("text.csv:3: key 'voltage'"), std::string::npos) << r.err;
   // a track with an unknown key

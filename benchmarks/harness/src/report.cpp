@@ -458,20 +458,23 @@ std::vector<std::string> writeReport(const std::string& dir, const RunInfo& info
                                      bool figures) {
   fs::create_directories(dir);
   fs::create_directories(fs::path(dir) / "traces");
-  // One commit step: every file is written to its temporary first; only when all of them were
-  // written are they renamed, summary.json last (its presence means the whole report is there).
-  // A failed write leaves no comparison.* without summary.json.
+  // The traces first, in a commit step of their own: the figures read them. Then one commit
+  // step for the report: every file is written to its temporary first; only when all of them
+  // were written are they renamed, summary.json last (its presence means the whole report is
+  // there). A failed write leaves no comparison.* without summary.json.
+  OutputSet traces;
+  const std::vector<CaseSpec> cases = enumerateCases(info);
+  for (const auto& r : results) {
+    if (r.id < 0 || r.id >= static_cast<int>(cases.size()) || !cases[r.id].trace) continue;
+    traces.addText((fs::path(dir) / "traces" / (r.estimator + ".csv")).string(), traceCsv(r.trace));
+  }
+  traces.commit();
   OutputSet report;
   report.addText((fs::path(dir) / "comparison.csv").string(), comparisonCsv(summary));
   report.addText((fs::path(dir) / "comparison_steps.csv").string(), stepsCsv(summary));
   report.addText((fs::path(dir) / "comparison_sweep.csv").string(), sweepCsv(summary));
   report.addText((fs::path(dir) / "comparison.md").string(), comparisonMarkdown(summary));
   report.addText((fs::path(dir) / "comparison.tex").string(), comparisonLatex(summary));
-  const std::vector<CaseSpec> cases = enumerateCases(info);
-  for (const auto& r : results) {
-    if (r.id < 0 || r.id >= static_cast<int>(cases.size()) || !cases[r.id].trace) continue;
-    report.addText((fs::path(dir) / "traces" / (r.estimator + ".csv")).string(), traceCsv(r.trace));
-  }
   std::vector<std::string> warnings;
   if (figures) warnings = writeFigures(dir, info, summary);
   report.addText((fs::path(dir) / "summary.json").string(), summary.dump(2) + "\n");
