@@ -22,7 +22,6 @@
 /// instead of the canonical columns.
 /// Exit codes: 0 ok, 2 bad input (missing column, bad config, a missing or bad bike or tyre
 /// file: the message names file, line and key).
-#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>

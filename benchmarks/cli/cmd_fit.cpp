@@ -145,7 +145,7 @@ id::MfFitOptions fitOptions(const Options& o) {
   return f;
 }
 
-void writeReport(const Options& o, const id::MfFitResult& r) {
+std::string reportJson(const Options& o, const id::MfFitResult& r) {
   nlohmann::ordered_json j;
   nlohmann::ordered_json params = nlohmann::ordered_json::object();
   nlohmann::ordered_json order = nlohmann::ordered_json::array();
@@ -180,7 +180,7 @@ void writeReport(const Options& o, const id::MfFitResult& r) {
   j["base"] = o.tir;
   j["data"] = o.data;
   j["fitted"] = o.out;
-  motomu::writeFileAtomically(o.report, j.dump(2) + "\n", "--report");
+  return j.dump(2) + "\n";
 }
 
 int runFit(const Options& o) {
@@ -203,12 +203,17 @@ int runFit(const Options& o) {
   }
   char rmse[64];
   std::snprintf(rmse, sizeof rmse, "%.6g", r.rmse);
-  id::writeFittedTir(o.tir, o.out, values,
-                     "motomu fit: " + names + " fitted to " + o.data + " (" +
-                         std::to_string(r.points) + " points, RMSE " + rmse +
-                         (r.target == id::FitTarget::kForce ? " N" : "") + ", " + r.algorithm +
-                         "); base " + o.tir);
-  if (!o.report.empty()) writeReport(o, r);
+  // FITTED.tir and FIT.json in one commit step: both or neither.
+  motomu::OutputSet files;
+  files.addText(o.out,
+                id::fittedTirFromFile(o.tir, values,
+                                      "motomu fit: " + names + " fitted to " + o.data + " (" +
+                                          std::to_string(r.points) + " points, RMSE " + rmse +
+                                          (r.target == id::FitTarget::kForce ? " N" : "") + ", " +
+                                          r.algorithm + "); base " + o.tir),
+                "--out");
+  if (!o.report.empty()) files.addText(o.report, reportJson(o, r), "--report");
+  files.commit();
 
   std::printf("%-6s %14s %14s %14s %14s\n", "param", "start", "value", "ci95_low", "ci95_high");
   for (const id::FittedParameter& p : r.parameters)

@@ -93,7 +93,7 @@ int runSimulate(const Options& o) {
     const auto st = tf.track.stateAt(std::min(t, dur));
     std::fprintf(f, "%.6f,%.6g,%.6g,%d\n", t, st.water_mm, st.speed_mps, st.gear);
   }
-  if (std::ferror(f)) truth_file.commit();  // throws, naming the reason
+  if (std::fflush(f) != 0 || std::ferror(f)) truth_file.commit();  // throws, naming the reason
   mw::SignalWriter w(o.out, tf.track.sample_rate_hz);
   std::vector<double> buf(kBlock);
   std::size_t n;

@@ -104,7 +104,8 @@ OutputFile::OutputFile(const std::string& path, const std::string& key)
   s_->tmp = (dir / ("." + p.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
                     std::to_string(g_counter++)))
                 .string();
-  s_->fd = ::open(s_->tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  s_->fd = ::open(s_->tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC,
+                  0666);  // as fopen: umask applies
   if (s_->fd < 0) {
     const int err = errno;
     throw InputError(path, 0, key, "cannot create a temporary file beside it: " + reason(err));

@@ -122,16 +122,21 @@ std::string fittedTirText(const std::string& base_text, const TirFile& base,
   return out;
 }
 
-void writeFittedTir(const std::string& base_path, const std::string& out_path,
-                    const std::map<std::string, double>& values, const std::string& comment) {
+std::string fittedTirFromFile(const std::string& base_path,
+                              const std::map<std::string, double>& values,
+                              const std::string& comment) {
   std::ifstream in(base_path, std::ios::binary);
   if (!in) throw InputError(base_path, 0, "", "cannot open the tyre property file");
   std::ostringstream buf;
   buf << in.rdbuf();
   const std::string text = buf.str();
   const TirFile base = parseTirText(text, base_path);
-  const std::string fitted = fittedTirText(text, base, values, comment);
-  writeFileAtomically(out_path, fitted, "--out");
+  return fittedTirText(text, base, values, comment);
+}
+
+void writeFittedTir(const std::string& base_path, const std::string& out_path,
+                    const std::map<std::string, double>& values, const std::string& comment) {
+  writeFileAtomically(out_path, fittedTirFromFile(base_path, values, comment), "--out");
 }
 
 }  // namespace motomu::identification

@@ -21,7 +21,14 @@ namespace motomu::identification {
 std::string fittedTirText(const std::string& base_text, const TirFile& base,
                           const std::map<std::string, double>& values, const std::string& comment);
 
-/// Reads `base_path`, writes the fitted file to `out_path`.
+/// Reads `base_path` and returns fittedTirText() of it.
+/// @throws InputError if the base cannot be read.
+std::string fittedTirFromFile(const std::string& base_path,
+                              const std::map<std::string, double>& values,
+                              const std::string& comment);
+
+/// Reads `base_path`, writes the fitted file to `out_path` (core/output_file.hpp: a temporary,
+/// renamed when complete).
 /// @throws InputError if the base cannot be read or `out_path` cannot be written.
 void writeFittedTir(const std::string& base_path, const std::string& out_path,
                     const std::map<std::string, double>& values, const std::string& comment);
