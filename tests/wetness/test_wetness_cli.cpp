@@ -161,6 +161,11 @@ TEST(WetnessCli, ConstantAndClippedSignalsAreFlaggedOrErrors) {
   EXPECT_EQ(r.exit_code, 2) << r.all();
   EXPECT_NE(r.err.find("const.wav"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("constant"), std::string::npos) << r.err;
+  // The refused run leaves the earlier output as it was (no partial file, no temporary).
+  EXPECT_EQ(readTextFile(dir() / "c.csv"), text);
+  for (const auto& e : fs::directory_iterator(dir())) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  }
 }
 
 TEST(WetnessCli, ClassifyMemoryIsFlatInTheRecordingLength) {
