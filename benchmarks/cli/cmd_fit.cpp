@@ -281,6 +281,10 @@ int runSimplified(const Options& o, const std::string& command) {
     usage("--law", "expected full, linear or proportional, got '" + o.law + "'");
   }
   motomu::Scenario sc = motomu::Scenario::fromYamlFile(o.scenario);
+  motomu::checkOutputPaths({{sc.bike_file, "--scenario's bike"},
+                            {sc.front_tyre_file, "--scenario's front_tyre"},
+                            {sc.rear_tyre_file, "--scenario's rear_tyre"}},
+                           {{o.out, "--out"}, {o.report, "--report"}});
   if (o.excitation_option->count() > 0) {
     try {
       sc.setExcitation(o.excitation);

@@ -40,6 +40,11 @@ int run(const Options& o) {
   motomu::checkOutputPaths({{o.scenario, "SCENARIO"}, {o.wetness_model, "--wetness"}},
                            {{o.out, "--out"}});
   motomu::Scenario scenario = motomu::Scenario::fromYamlFile(o.scenario);
+  // The files the scenario names are inputs too (checked before anything runs).
+  motomu::checkOutputPaths({{scenario.bike_file, "SCENARIO's bike"},
+                            {scenario.front_tyre_file, "SCENARIO's front_tyre"},
+                            {scenario.rear_tyre_file, "SCENARIO's rear_tyre"}},
+                           {{o.out, "--out"}});
   if (o.excitation_option->count() > 0) {
     try {
       scenario.setExcitation(o.excitation);

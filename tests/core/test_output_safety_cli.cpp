@@ -28,6 +28,8 @@ fs::path dir() { return test_support::scratchDir("test_output_safety_cli"); }
 
 std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
 
+std::string shortScenario();  // below
+
 fs::path writeFile(const std::string& name, const std::string& text) {
   const fs::path p = dir() / name;
   fs::create_directories(p.parent_path());
@@ -113,6 +115,23 @@ TEST(OutputsOverInputs, EveryCommandRefusesBeforeReading) {
       "--out summary.csv", "--model", in_eval);
 }
 
+TEST(OutputsOverInputs, TheFilesAScenarioNamesAreInputsToo) {
+  // A scenario whose rear tyre is a copy in the scratch directory: --out may not replace it.
+  const fs::path tyre = dir() / "named" / "rear.tir";
+  fs::create_directories(tyre.parent_path());
+  fs::copy_file(kData + "/data/tyres/rear_180_55_ZR17.tir", tyre,
+                fs::copy_options::overwrite_existing);
+  std::string text = shortScenario();
+  const std::string rear = "rear_tyre: " + kData + "/data/tyres/rear_180_55_ZR17.tir";
+  ASSERT_NE(text.find(rear), std::string::npos) << text;
+  text.replace(text.find(rear), rear.size(), "rear_tyre: " + tyre.string());
+  const fs::path scenario = writeFile("named/scenario.yaml", text);
+  expectGuarded("simulate " + q(scenario) + " --out " + q(tyre), "--out", "SCENARIO's rear_tyre",
+                tyre);
+  expectGuarded("fit --simplified --scenario " + q(scenario) + " --out " + q(tyre), "--out",
+                "--scenario's rear_tyre", tyre);
+}
+
 /// `motomu ARGS` with the file-size limit of `ulimit -f BLOCKS` (512-byte blocks) and SIGXFSZ
 /// ignored: every write past the limit fails with EFBIG, as writes on a full disk fail.
 CliResult runLimited(const std::string& args, int blocks) {
@@ -140,6 +159,18 @@ void expectFailedWrite(const std::string& args, const std::vector<fs::path>& out
   expectNoTemporary(outputs.front().parent_path());
 }
 
+/// The paper sawtooth for 2 s at one friction level, with absolute paths to the shipped files.
+std::string shortScenario() {
+  std::string scenario = readTextFile(kData + "/benchmarks/scenarios/paper_sawtooth.yaml");
+  for (std::size_t at; (at = scenario.find("../../data")) != std::string::npos;) {
+    scenario.replace(at, 10, kData + "/data");
+  }
+  scenario.replace(scenario.find("duration: 96.0"), 14, "duration: 2.0");
+  scenario = scenario.substr(0, scenario.find("friction:")) +
+             "friction:\n  - {t: 0.0, lambda_mux: 1.0}\nseed: 1\n";
+  return scenario;
+}
+
 TEST(FullDisk, AFailedWriteLeavesNoFileUnderTheFinalName) {
   const fs::path d = dir() / "disk";
   fs::remove_all(d);
@@ -158,14 +189,7 @@ TEST(FullDisk, AFailedWriteLeavesNoFileUnderTheFinalName) {
                                        "  omega2: {column: n, unit: rpm}\n"
                                        "  T1: {brake_pressure: p, unit: bar, gain: 20}\n"
                                        "  T2: {column: tq, unit: kN m}\n");
-  std::string scenario = readTextFile(kData + "/benchmarks/scenarios/paper_sawtooth.yaml");
-  for (std::size_t at; (at = scenario.find("../../data")) != std::string::npos;) {
-    scenario.replace(at, 10, kData + "/data");
-  }
-  scenario.replace(scenario.find("duration: 96.0"), 14, "duration: 2.0");
-  scenario = scenario.substr(0, scenario.find("friction:")) +
-             "friction:\n  - {t: 0.0, lambda_mux: 1.0}\nseed: 1\n";
-  const fs::path scen = writeFile("disk/scenario.yaml", scenario);
+  const fs::path scen = writeFile("disk/scenario.yaml", shortScenario());
   const std::string model = q(kData + "/data/wetness/fender.yaml");
 
   expectFailedWrite(
