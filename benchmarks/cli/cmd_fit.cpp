@@ -11,7 +11,6 @@
 ///       [--excitation E] [--tyres same|own] [--law full|linear|proportional] [--stride N]
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -22,6 +21,8 @@
 
 #include "command.hpp"
 #include "motomu/core/error.hpp"
+#include "motomu/core/output_file.hpp"
+#include "motomu/core/output_guard.hpp"
 #include "motomu/identification/fit_data.hpp"
 #include "motomu/identification/mf_fit.hpp"
 #include "motomu/identification/simplified_fit.hpp"
@@ -144,7 +145,7 @@ id::MfFitOptions fitOptions(const Options& o) {
   return f;
 }
 
-void writeReport(const Options& o, const id::MfFitResult& r) {
+std::string reportJson(const Options& o, const id::MfFitResult& r) {
   nlohmann::ordered_json j;
   nlohmann::ordered_json params = nlohmann::ordered_json::object();
   nlohmann::ordered_json order = nlohmann::ordered_json::array();
@@ -179,9 +180,7 @@ void writeReport(const Options& o, const id::MfFitResult& r) {
   j["base"] = o.tir;
   j["data"] = o.data;
   j["fitted"] = o.out;
-  std::ofstream out(o.report);
-  if (!out) throw motomu::InputError(o.report, 0, "", "cannot write the report");
-  out << j.dump(2) << "\n";
+  return j.dump(2) + "\n";
 }
 
 int runFit(const Options& o) {
@@ -189,6 +188,8 @@ int runFit(const Options& o) {
   if (o.data.empty()) usage("--data", "expected the points file (--data POINTS.csv)");
   if (o.params.empty()) usage("--params", "expected the parameters to fit (--params LMUX,LKX)");
   if (o.out.empty()) usage("--out", "expected the output file (--out FITTED.tir)");
+  motomu::checkOutputPaths({{o.tir, "--tir"}, {o.data, "--data"}},
+                           {{o.out, "--out"}, {o.report, "--report"}});
   const id::MfFitOptions options = fitOptions(o);
   const motomu::MfTyre base = motomu::MfTyre::fromFile(o.tir);
   const id::FitData data = id::readFitData(o.data);
@@ -202,12 +203,17 @@ int runFit(const Options& o) {
   }
   char rmse[64];
   std::snprintf(rmse, sizeof rmse, "%.6g", r.rmse);
-  id::writeFittedTir(o.tir, o.out, values,
-                     "motomu fit: " + names + " fitted to " + o.data + " (" +
-                         std::to_string(r.points) + " points, RMSE " + rmse +
-                         (r.target == id::FitTarget::kForce ? " N" : "") + ", " + r.algorithm +
-                         "); base " + o.tir);
-  if (!o.report.empty()) writeReport(o, r);
+  // FITTED.tir and FIT.json in one commit step: both or neither.
+  motomu::OutputSet files;
+  files.addText(o.out,
+                id::fittedTirFromFile(o.tir, values,
+                                      "motomu fit: " + names + " fitted to " + o.data + " (" +
+                                          std::to_string(r.points) + " points, RMSE " + rmse +
+                                          (r.target == id::FitTarget::kForce ? " N" : "") + ", " +
+                                          r.algorithm + "); base " + o.tir),
+                "--out");
+  if (!o.report.empty()) files.addText(o.report, reportJson(o, r), "--report");
+  files.commit();
 
   std::printf("%-6s %14s %14s %14s %14s\n", "param", "start", "value", "ci95_low", "ci95_high");
   for (const id::FittedParameter& p : r.parameters)
@@ -238,6 +244,8 @@ int runSimplified(const Options& o, const std::string& command) {
   if (o.out.empty()) usage("--out", "expected the output file (--out SIMPLIFIED.yaml)");
   if (!o.tir.empty() || !o.data.empty())
     usage("--simplified", "takes the tyres from the scenario: no --tir or --data");
+  motomu::checkOutputPaths({{o.scenario, "--scenario"}},
+                           {{o.out, "--out"}, {o.report, "--report"}});
   // --params with --simplified: the coefficients fitted (the others stay the .tir's).
   id::SimplifiedFitOptions fit_options;
   if (!o.params.empty()) {
@@ -273,6 +281,10 @@ int runSimplified(const Options& o, const std::string& command) {
     usage("--law", "expected full, linear or proportional, got '" + o.law + "'");
   }
   motomu::Scenario sc = motomu::Scenario::fromYamlFile(o.scenario);
+  motomu::checkOutputPaths({{sc.bike_file, "--scenario's bike"},
+                            {sc.front_tyre_file, "--scenario's front_tyre"},
+                            {sc.rear_tyre_file, "--scenario's rear_tyre"}},
+                           {{o.out, "--out"}, {o.report, "--report"}});
   if (o.excitation_option->count() > 0) {
     try {
       sc.setExcitation(o.excitation);
@@ -285,8 +297,7 @@ int runSimplified(const Options& o, const std::string& command) {
                              id::visitedPoints(sim.log.truth, 1, o.stride)};
   id::SimplifiedFitSet rear{"rear", sc.rear_tyre, sim.mu_reference,
                             id::visitedPoints(sim.log.truth, 2, o.stride)};
-  std::ofstream out(o.out);
-  if (!out) throw motomu::InputError(o.out, 0, "", "cannot write the output file");
+  std::ostringstream out;  // written at the end through the atomic writer
   out << "# " << command << "\n# simplified MF fitted to the full MF over the loads and slips of "
       << o.scenario << " (mu_max reference " << sim.mu_reference << ")\n";
   auto report = [&](const char* what, const id::SimplifiedFitResult& r) {
@@ -321,7 +332,7 @@ int runSimplified(const Options& o, const std::string& command) {
     out << "rear:\n";
     writeSimplified(out, "  ", rr.fitted);
   }
-  if (!out) throw motomu::InputError(o.out, 0, "", "writing the output file failed");
+  motomu::writeFileAtomically(o.out, out.str(), "--out");
   return 0;
 }
 

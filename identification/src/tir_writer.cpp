@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "motomu/core/error.hpp"
+#include "motomu/core/output_file.hpp"
 #include "motomu/identification/mf_parameters.hpp"
 
 namespace motomu::identification {
@@ -121,19 +122,21 @@ std::string fittedTirText(const std::string& base_text, const TirFile& base,
   return out;
 }
 
-void writeFittedTir(const std::string& base_path, const std::string& out_path,
-                    const std::map<std::string, double>& values, const std::string& comment) {
+std::string fittedTirFromFile(const std::string& base_path,
+                              const std::map<std::string, double>& values,
+                              const std::string& comment) {
   std::ifstream in(base_path, std::ios::binary);
   if (!in) throw InputError(base_path, 0, "", "cannot open the tyre property file");
   std::ostringstream buf;
   buf << in.rdbuf();
   const std::string text = buf.str();
   const TirFile base = parseTirText(text, base_path);
-  const std::string fitted = fittedTirText(text, base, values, comment);
-  std::ofstream out(out_path, std::ios::binary);
-  if (!out) throw InputError(out_path, 0, "", "cannot write the fitted tyre file");
-  out << fitted;
-  if (!out) throw InputError(out_path, 0, "", "writing the fitted tyre file failed");
+  return fittedTirText(text, base, values, comment);
+}
+
+void writeFittedTir(const std::string& base_path, const std::string& out_path,
+                    const std::map<std::string, double>& values, const std::string& comment) {
+  writeFileAtomically(out_path, fittedTirFromFile(base_path, values, comment), "--out");
 }
 
 }  // namespace motomu::identification

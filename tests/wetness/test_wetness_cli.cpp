@@ -100,6 +100,7 @@ TEST(WetnessCli, BadInputExitsTwoNamingTheFile) {
     std::vector<double> x(16000);
     for (std::size_t i = 0; i < x.size(); ++i) x[i] = 0.01 * std::sin(i * 0.3);
     w.write(x.data(), x.size());
+    w.close();
   }
   auto r = runCli("wetness classify " + q(dir() / "low.wav") + " --model " +
                   q(kData + "/data/wetness/fender.yaml") + " --out " + q(dir() / "w.csv") +
@@ -114,12 +115,14 @@ TEST(WetnessCli, BadInputExitsTwoNamingTheFile) {
   EXPECT_NE(r.err.find("--speed"), std::string::npos) << r.err;
   // a CSV with a gap in time
   std::ofstream(dir() / "gap.csv") << "t,voltage\n0,0.1\n0.00002,0.2\n0.00004,0.1\n0.0001,0.3\n";
-  r = runCli("wetness psd " + q(dir() / "gap.csv") + " --out " + q(dir() / "p.csv"));
+  // (--segment 8: the default 512 is refused first, longer than these files can be)
+  r = runCli("wetness psd " + q(dir() / "gap.csv") + " --segment 8 --out " + q(dir() / "p.csv"));
   EXPECT_EQ(r.exit_code, 2) << r.all();
   EXPECT_NE(r.err.find("gap.csv:5"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("uniform sampling"), std::string::npos) << r.err;
-  std::ofstream(dir() / "text.csv") << "t,voltage\n0,0.1\n0.00002,abc\n";
-  r = runCli("wetness psd " + q(dir() / "text.csv") + " --out " + q(dir() / "p.csv"));
+  std::ofstream(dir() / "text.csv")
+      << "t,voltage\n0,0.1\n0.00002,abc\n0.00004,0.1\n0.00006,0.1\n0.00008,0.1\n";
+  r = runCli("wetness psd " + q(dir() / "text.csv") + " --segment 8 --out " + q(dir() / "p.csv"));
   EXPECT_EQ(r.exit_code, 2) << r.all();
   EXPECT_NE(r.err.find("text.csv:3: key 'voltage'"), std::string::npos) << r.err;
   // a track with an unknown key
@@ -143,6 +146,7 @@ TEST(WetnessCli, ConstantAndClippedSignalsAreFlaggedOrErrors) {
     motomu::wetness::SignalWriter w((dir() / "const.wav").string(), 50000);
     std::vector<double> x(50000, 0.0);
     w.write(x.data(), x.size());
+    w.close();
   }
   const std::string model = q(kData + "/data/wetness/fender.yaml");
   auto r = runCli("wetness classify " + q(dir() / "const.wav") + " --model " + model + " --out " +
@@ -157,6 +161,11 @@ TEST(WetnessCli, ConstantAndClippedSignalsAreFlaggedOrErrors) {
   EXPECT_EQ(r.exit_code, 2) << r.all();
   EXPECT_NE(r.err.find("const.wav"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("constant"), std::string::npos) << r.err;
+  // The refused run leaves the earlier output as it was (no partial file, no temporary).
+  EXPECT_EQ(readTextFile(dir() / "c.csv"), text);
+  for (const auto& e : fs::directory_iterator(dir())) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  }
 }
 
 TEST(WetnessCli, ClassifyMemoryIsFlatInTheRecordingLength) {
@@ -170,6 +179,7 @@ TEST(WetnessCli, ClassifyMemoryIsFlatInTheRecordingLength) {
       for (double& v : x) v = g(rng);
       w.write(x.data(), x.size());
     }
+    w.close();
   };
   make(dir() / "short.wav", 10);
   make(dir() / "long.wav", 200);
