@@ -563,9 +563,9 @@ ConformanceCase twoTimescaleCase() {
     if (root["slow"]["period_s"].as<double>() > 2.0) root["slow"]["period_s"] = 2.0;
     return registry().build(ConfigMap(root, cfg.file()));
   };
-  c.bad_options = {{"window_s", "-3"},       {"period_s", "0"},      {"stride", "0"},
-                   {"mu_huber_delta", "-1"}, {"mu_lower", "2.0"},    {"q_mu", "-1"},
-                   {"ipopt", "{tol: -1}"},   {"ipopt", "{bogus: 1}"}};
+  c.bad_options = {{"window_s", "-3"},       {"period_s", "0"},       {"stride", "0"},
+                   {"mu_huber_delta", "-1"}, {"mu_lower", "2.0"},     {"q_mu", "-1"},
+                   {"ipopt", "{tol: -1}"},   {"ipopt", "{bogus: 1}"}, {"forgetting_s", "-1"}};
   return c;
 }
 INSTANTIATE_TEST_SUITE_P(TwoTimescale, EstimatorConformance, ::testing::Values(twoTimescaleCase()),
