@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build ccache pkg-config git
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
-  coinor-libipopt-dev libnlopt-cxx-dev
+  coinor-libipopt-dev libnlopt-cxx-dev libceres-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   gnuplot-nox
   libfftw3-dev libsndfile1-dev python3-numpy python3-scipy

@@ -58,6 +58,9 @@ class Runner : public MheEstimator::Impl {
     hopt_.warm_start_duals = o.warm_start_duals;
     hopt_.ipopt = o.ipopt;
     hopt_.ipopt.warm_start_init_point = o.warm_start_duals;
+    hopt_.solver = o.solver;
+    hopt_.ceres = o.ceres;
+    hopt_.ceres.budget_ms = o.ipopt.budget_ms;
     mu_ = o.mu0;
     mu_var_ = o.mu_sigma0 * o.mu_sigma0;
     for (int i = 0; i < NK; ++i) {

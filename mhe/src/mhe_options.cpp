@@ -64,10 +64,23 @@ const OptionTable<IpoptOptions>& MheOptions::ipoptTable() {
   return t;
 }
 
+const OptionTable<CeresOptions>& MheOptions::ceresTable() {
+  using C = CeresOptions;
+  constexpr OptionScale kLog = OptionScale::kLog;
+  static const OptionTable<C> t = {
+      integerOption<C>("max_iterations", &C::max_iterations, 1, 10000),
+      realOption<C>("function_tolerance", &C::function_tolerance, 1e-16, 1.0, kLog),
+      realOption<C>("gradient_tolerance", &C::gradient_tolerance, 1e-16, 1.0, kLog),
+      realOption<C>("parameter_tolerance", &C::parameter_tolerance, 1e-16, 1.0, kLog),
+  };
+  return t;
+}
+
 std::vector<NumericOption> MheOptions::numericOptions() {
   std::vector<NumericOption> all = motomu::numericOptions(estimatorOptionTable());
   for (const NumericOption& o : motomu::numericOptions(table())) all.push_back(o);
   for (const NumericOption& o : motomu::numericOptions(ipoptTable(), "ipopt.")) all.push_back(o);
+  for (const NumericOption& o : motomu::numericOptions(ceresTable(), "ceres.")) all.push_back(o);
   for (const NumericOption& o :
        motomu::numericOptions(slipStiffnessOptionTable(), "slip_stiffness.")) {
     all.push_back(o);
@@ -81,6 +94,10 @@ std::optional<OptionViolation> MheOptions::firstViolation() const {
   if (auto v = checkRanges(table(), *this)) return v;
   if (auto v = checkRanges(ipoptTable(), ipopt)) {
     v->key = "ipopt." + v->key;
+    return v;
+  }
+  if (auto v = checkRanges(ceresTable(), ceres)) {
+    v->key = "ceres." + v->key;
     return v;
   }
   if (!(load_floor > 0.0 && load_floor < 0.5)) {
@@ -97,6 +114,11 @@ std::optional<OptionViolation> MheOptions::firstViolation() const {
     ipopt.validate();
   } catch (const std::invalid_argument& e) {
     return OptionViolation{"ipopt", e.what()};
+  }
+  try {
+    ceres.validate();
+  } catch (const std::invalid_argument& e) {
+    return OptionViolation{"ceres", e.what()};
   }
   return std::nullopt;
 }
@@ -133,6 +155,17 @@ MheOptions MheOptions::fromConfig(const ConfigMap& map) {
     ip.finish();
   } else {
     map.allow("ipopt");
+  }
+  o.solver = map.choice("solver", "ipopt", {"ipopt", "ceres"}) == "ceres" ? NlpBackend::kCeres
+                                                                          : NlpBackend::kIpopt;
+  if (map.has("ceres")) {
+    const ConfigMap cm = map.map("ceres");
+    readOptions(cm, ceresTable(), &o.ceres);
+    o.ceres.linear_solver =
+        cm.choice("linear_solver", o.ceres.linear_solver, {"dense-qr", "dense-normal-cholesky"});
+    cm.finish();
+  } else {
+    map.allow("ceres");
   }
   if (auto v = o.firstViolation()) failOption(map, *v);
   return o;

@@ -186,6 +186,88 @@ TEST(WindowNlp, HuberGradientAndHessians) {
   EXPECT_LT(relErr(gn.denseHessian(z), j.transpose() * w.asDiagonal() * j), 1e-6);
 }
 
+/// The window's LeastSquaresView stacked into one residual vector r(z) and its Jacobian.
+template <class N>
+void stackLeastSquares(N& nlp, const Eigen::VectorXd& z, Eigen::VectorXd* r, Eigen::MatrixXd* j) {
+  LeastSquaresView& v = *nlp.leastSquares();
+  int rows = 0;
+  for (int b = 0; b < v.numResidualBlocks(); ++b) rows += v.residualBlockSize(b);
+  r->resize(rows);
+  if (j) j->setZero(rows, z.size());
+  int row = 0;
+  for (int b = 0; b < v.numResidualBlocks(); ++b) {
+    const std::vector<int> blocks = v.residualBlockParameters(b);
+    const int m = v.residualBlockSize(b);
+    std::vector<const double*> par;
+    std::vector<std::vector<double>> jac;
+    std::vector<double*> jac_ptr;
+    for (int i : blocks) {
+      par.push_back(z.data() + v.parameterBlockStart(i));
+      jac.emplace_back(static_cast<std::size_t>(m * v.parameterBlockSize(i)));
+      jac_ptr.push_back(jac.back().data());
+    }
+    ASSERT_TRUE(v.evaluateResidualBlock(b, par.data(), r->data() + row, j ? jac_ptr.data() : nullptr));
+    if (j) {
+      for (std::size_t q = 0; q < blocks.size(); ++q) {
+        const int start = v.parameterBlockStart(blocks[q]), size = v.parameterBlockSize(blocks[q]);
+        for (int a = 0; a < m; ++a)
+          for (int c = 0; c < size; ++c)
+            (*j)(row + a, start + c) = jac[q][static_cast<std::size_t>(a * size + c)];
+      }
+    }
+    row += m;
+  }
+}
+
+template <bool RW>
+void checkLeastSquaresView(double huber) {
+  Fixture<RW> fx;
+  auto nlp = fx.make(HessianMode::kGaussNewton, huber);
+  typename Fixture<RW>::Nlp::VecX process_delta = Fixture<RW>::Nlp::VecX::Zero();
+  if constexpr (RW) process_delta(3) = 0.05;  // the mu_max increments
+  nlp.setProcessLoss(process_delta);
+  const Eigen::VectorXd z = startPoint<RW>(4);
+  ASSERT_NE(nlp.leastSquares(), nullptr);
+  // The parameter blocks cover x once, in order.
+  LeastSquaresView& v = *nlp.leastSquares();
+  int next = 0;
+  for (int i = 0; i < v.numParameterBlocks(); ++i) {
+    EXPECT_EQ(v.parameterBlockStart(i), next);
+    next += v.parameterBlockSize(i);
+  }
+  EXPECT_EQ(next, nlp.numVariables());
+  Eigen::VectorXd r, r_jac;
+  Eigen::MatrixXd j;
+  stackLeastSquares(nlp, z, &r, nullptr);
+  stackLeastSquares(nlp, z, &r_jac, &j);
+  EXPECT_LT((r - r_jac).cwiseAbs().maxCoeff(), 1e-12);  // value path = AD path
+  // 1/2 |r|^2 is the objective (Huber included), J^T r its gradient.
+  double f;
+  ASSERT_TRUE(nlp.objective(z.data(), true, &f));
+  EXPECT_NEAR(f, 0.5 * r.squaredNorm(), 1e-9 * f);
+  Eigen::VectorXd g(z.size());
+  ASSERT_TRUE(nlp.gradient(z.data(), true, g.data()));
+  EXPECT_LT(relErr(j.transpose() * r, g), 1e-9);
+  // The Jacobian against central differences of the residuals.
+  const auto residuals = [&](const Eigen::VectorXd& x) {
+    Eigen::VectorXd out;
+    stackLeastSquares(nlp, x, &out, nullptr);
+    return out;
+  };
+  test::expectJacobianMatchesDifferences(j, residuals, z, "least-squares view");
+}
+
+TEST(WindowNlp, LeastSquaresViewIsTheCostWithItsJacobian) {
+  checkLeastSquaresView<true>(0.0);
+  checkLeastSquaresView<false>(0.0);
+}
+
+TEST(WindowNlp, LeastSquaresViewWithHuberIsTheRobustCost) {
+  // delta = 0.5 puts measurement residuals on both sides (HuberGradientAndHessians), and the
+  // mu_max increments' own Huber (0.05) is active too.
+  checkLeastSquaresView<true>(0.5);
+}
+
 TEST(WindowNlp, SparsityIsFixedPerLengthAndCoversTheHessian) {
   for (int n_int : {1, 2, 5}) {
     const HessianPattern p = HessianPattern::window(4, 0, n_int);

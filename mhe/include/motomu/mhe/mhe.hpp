@@ -44,6 +44,10 @@ struct MheOptions : EstimatorOptions {
   HessianMode hessian = HessianMode::kGaussNewton;
   bool warm_start_duals = true;  ///< warm start: primal (false) or primal-dual (true)
   IpoptOptions ipopt;            ///< incl. budget_ms, the per-update wall-clock budget
+  /// The window solver: Ipopt (interior point) or Ceres (Levenberg-Marquardt on the same
+  /// cost as a sum of squares, the same bounds; docs/mhe.md). Both use ipopt.budget_ms.
+  NlpBackend solver = NlpBackend::kIpopt;
+  CeresOptions ceres;  ///< of solver ceres (its budget_ms is ignored: ipopt.budget_ms is used)
   // Shared keys with the MHE's reading: max_gap restarts the window; below v_hold (mean
   // measured wheel speed) the window is stopped and mu_max held (status hold) until the bike
   // is faster again (0 = never).
@@ -53,7 +57,9 @@ struct MheOptions : EstimatorOptions {
   static const OptionTable<MheOptions>& table();
   /// The numeric keys of the nested `ipopt:` map with their ranges.
   static const OptionTable<IpoptOptions>& ipoptTable();
-  /// Every numeric key (shared, own, "ipopt.*") with its range, for tools.
+  /// The numeric keys of the nested `ceres:` map with their ranges.
+  static const OptionTable<CeresOptions>& ceresTable();
+  /// Every numeric key (shared, own, "ipopt.*", "ceres.*") with its range, for tools.
   static std::vector<NumericOption> numericOptions();
   /// The first violated range or cross-field rule, if any (key relative to `options:`).
   std::optional<OptionViolation> firstViolation() const;

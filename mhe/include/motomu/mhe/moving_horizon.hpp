@@ -42,7 +42,9 @@ struct HorizonOptions {
   RobustLoss loss;  ///< Huber on the measurement residuals
   HessianMode hessian = HessianMode::kGaussNewton;
   bool warm_start_duals = false;  ///< pass the shifted bound multipliers to Ipopt
-  IpoptOptions ipopt;
+  NlpBackend solver = NlpBackend::kIpopt;  ///< the default solver of every window
+  IpoptOptions ipopt;                      ///< of solver kIpopt
+  CeresOptions ceres;                      ///< of solver kCeres
 };
 
 /// Outcome of one window solve.
@@ -70,14 +72,15 @@ class MovingHorizon {
 
   /// The first window node starts with the prior (x0, p0) with covariance P0; P_fixed is the
   /// arrival covariance of the fixed mode and of the fall-back.
-  /// `solver` (default: an IpoptSolver with options.ipopt) solves every window.
+  /// `solver` (default: makeNlpSolver(options.solver, options.ipopt, options.ceres)) solves
+  /// every window.
   MovingHorizon(const Model& model, const HorizonOptions& options, const VecX& x0, const VecP& p0,
                 const MatA& p_initial, const MatA& p_fixed,
                 std::unique_ptr<NlpSolver> solver = nullptr)
       : model_(model),
         options_(options),
         solver_(solver ? std::move(solver)
-                       : std::unique_ptr<NlpSolver>(std::make_unique<IpoptSolver>(options.ipopt))),
+                       : makeNlpSolver(options.solver, options.ipopt, options.ceres)),
         p_fixed_(p_fixed) {
     if (options_.horizon < 1) throw std::invalid_argument("horizon must be >= 1");
     nodes_.push_back(x0);

@@ -17,6 +17,8 @@
 
 namespace motomu::mhe {
 
+class LeastSquaresView;
+
 /// Value used for "no bound" (Ipopt's nlp_lower/upper_bound_inf default is +-1e19).
 inline constexpr double kNoBound = 1e20;
 
@@ -45,6 +47,35 @@ class Nlp {
   /// Lower triangle of sigma_f grad^2 f + sum lambda_j grad^2 g_j; x/lambda null for structure.
   virtual bool hessian(const double* x, bool new_x, double sigma_f, const double* lambda, int* rows,
                        int* cols, double* values) = 0;
+  /// The NLP's cost as a sum of squares (a least-squares solver needs it), or nullptr when the
+  /// NLP is not one (then only the general solvers apply).
+  virtual LeastSquaresView* leastSquares() { return nullptr; }
+};
+
+/// A bound-constrained NLP without constraints whose cost is a sum of squares over residual
+/// blocks, each depending on a few parameter blocks (disjoint ranges of x covering it):
+///
+///   f(x) = 1/2 sum_b |r_b(x_{S_b})|^2
+///
+/// Robust losses are already inside r_b (see RobustLoss::root), so this sum is f exactly.
+class LeastSquaresView {
+ public:
+  virtual ~LeastSquaresView() = default;
+  virtual int numParameterBlocks() const = 0;
+  /// First index in x and size (> 0) of parameter block i.
+  virtual int parameterBlockStart(int i) const = 0;
+  virtual int parameterBlockSize(int i) const = 0;
+  virtual int numResidualBlocks() const = 0;
+  /// Number of residuals of block b (> 0).
+  virtual int residualBlockSize(int b) const = 0;
+  /// The parameter blocks residual block b depends on, in the order of its evaluation.
+  virtual std::vector<int> residualBlockParameters(int b) const = 0;
+  /// r_b at the values of its parameter blocks (`parameters[j]`: block j of
+  /// residualBlockParameters(b)); when `jacobians` is not null and jacobians[j] is not null,
+  /// dr_b/dx_j there, row-major (residualBlockSize(b) x parameterBlockSize). False when
+  /// something is not finite.
+  virtual bool evaluateResidualBlock(int b, const double* const* parameters, double* residuals,
+                                     double** jacobians) = 0;
 };
 
 /// How a solve ended (the solver's own status text goes to SolveResult::status_text).
@@ -99,6 +130,26 @@ struct IpoptOptions {
   void validate() const;
 };
 
+/// Which solver the MHE's windows go to.
+enum class NlpBackend {
+  kIpopt,  ///< IpoptSolver (interior point, MUMPS): any Nlp
+  kCeres,  ///< CeresSolver (Levenberg-Marquardt with bounds): Nlps with a LeastSquaresView
+};
+
+/// Ceres Solver options this project uses (names as in ceres::Solver::Options).
+struct CeresOptions {
+  int max_iterations = 30;             ///< max_num_iterations
+  double function_tolerance = 1e-6;    ///< |delta cost| / cost below this: converged
+  double gradient_tolerance = 1e-10;   ///< max |projected gradient| below this: converged
+  double parameter_tolerance = 1e-8;   ///< |delta x| / (|x| + tol) below this: converged
+  /// Dense linear solver of the LM step: "dense-qr" or "dense-normal-cholesky".
+  std::string linear_solver = "dense-normal-cholesky";
+  /// Wall-clock budget per solve in ms (max_solver_time_in_seconds); <= 0: no budget.
+  double budget_ms = 0.0;
+  /// Throws std::invalid_argument naming the first bad field.
+  void validate() const;
+};
+
 /// A solver of an Nlp: what the moving horizon talks to (IpoptSolver is one implementation).
 class NlpSolver {
  public:
@@ -126,6 +177,36 @@ class IpoptSolver final : public NlpSolver {
   IpoptOptions options_;
   std::unique_ptr<Impl> impl_;
 };
+
+/// Ceres Solver's Levenberg-Marquardt (trust region, dense linear solver) with the NLP's
+/// bounds as Ceres parameter bounds, on the NLP's LeastSquaresView. The ceres::Problem is
+/// built once per layout (residual block sizes and their parameter blocks) and reused by
+/// every later solve with the same layout. Statuses: CONVERGENCE -> kSolved, the budget
+/// reached -> kTimeout, anything else (incl. max_iterations reached) -> kFailed, a
+/// non-finite solution -> kNonFinite. No duals (SolveResult::z_l/z_u stay empty). No Ceres
+/// header is included here (pimpl): Ceres is linked PRIVATE.
+class CeresSolver final : public NlpSolver {
+ public:
+  /// @throws std::invalid_argument if the options are invalid.
+  explicit CeresSolver(const CeresOptions& options = {});
+  ~CeresSolver() override;
+  CeresSolver(const CeresSolver&) = delete;
+  CeresSolver& operator=(const CeresSolver&) = delete;
+
+  /// Solves `nlp` from its starting point (clamped into the bounds). A failed solve (status
+  /// kFailed, text "no least-squares view") when nlp.leastSquares() is null.
+  SolveResult solve(Nlp& nlp) override;
+  const CeresOptions& options() const { return options_; }
+
+ private:
+  struct Impl;
+  CeresOptions options_;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// The solver of `backend` with its options.
+std::unique_ptr<NlpSolver> makeNlpSolver(NlpBackend backend, const IpoptOptions& ipopt,
+                                         const CeresOptions& ceres);
 
 const char* toString(SolveStatus s);
 

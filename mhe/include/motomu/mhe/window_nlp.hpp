@@ -69,6 +69,19 @@ struct RobustLoss {
     const double a = std::abs(e);
     return (!active() || a <= delta) ? 1.0 : delta / a;
   }
+  /// The rooted residual t(e) = sign(e) sqrt(rho(e)), so that t^2 = rho(e): the robust cost
+  /// as a plain sum of squares (t = e inside delta), for least-squares solvers.
+  double root(double e) const {
+    const double a = std::abs(e);
+    if (!active() || a <= delta) return e;
+    return std::copysign(std::sqrt(2.0 * delta * a - delta * delta), e);
+  }
+  /// dt/de = rho'(e) / (2 t): 1 inside delta, delta / sqrt(2 delta |e| - delta^2) beyond.
+  double rootDerivative(double e) const {
+    const double a = std::abs(e);
+    if (!active() || a <= delta) return 1.0;
+    return delta / std::sqrt(2.0 * delta * a - delta * delta);
+  }
 };
 
 /// Lower-triangle sparsity of the window Hessian; depends only on (NX, NP, N), so it is built
@@ -121,7 +134,7 @@ struct HessianPattern {
 };
 
 template <class Model>
-class WindowNlp : public Nlp {
+class WindowNlp : public Nlp, public LeastSquaresView {
  public:
   static constexpr int NX = Model::kStates;
   static constexpr int NP = Model::kParams;
@@ -304,6 +317,104 @@ class WindowNlp : public Nlp {
     for (std::size_t e = 0; e < pattern_->rows.size(); ++e) values[e] *= sigma_f;
     return std::all_of(values, values + pattern_->rows.size(),
                        [](double v) { return std::isfinite(v); });
+  }
+
+  // --- LeastSquaresView ----------------------------------------------------------------------
+  // The same cost as a sum of squares: parameter blocks x_0 .. x_N (NX each) and p (NP, if
+  // any); residual block 0 the arrival W_a ([x_0; p] - a) on (x_0, p), residual block 1 + k
+  // interval k on (x_k, p, x_{k+1}):
+  //   [ t(e_k(x_k, p)) ;  t_i(S_k^-1 (x_{k+1} - F(x_k, p; d_k))) ]
+  // with the rooted Huber residual t (RobustLoss::root, t^2 = rho), so 1/2 sum |r_b|^2 = f.
+  // Jacobians by the same forward AD of the model as gradient() and hessian().
+  LeastSquaresView* leastSquares() override { return this; }
+  int numParameterBlocks() const override { return numIntervals() + 1 + (NP > 0 ? 1 : 0); }
+  int parameterBlockStart(int i) const override { return i * NX; }
+  int parameterBlockSize(int i) const override { return i <= numIntervals() ? NX : NP; }
+  int numResidualBlocks() const override { return numIntervals() + 1; }
+  int residualBlockSize(int b) const override {
+    return b == 0 ? NA : static_cast<int>(blocks_[b - 1].residuals.size()) + NX;
+  }
+  std::vector<int> residualBlockParameters(int b) const override {
+    const int pb = numIntervals() + 1;
+    if (b == 0) return NP > 0 ? std::vector<int>{0, pb} : std::vector<int>{0};
+    return NP > 0 ? std::vector<int>{b - 1, pb, b} : std::vector<int>{b - 1, b};
+  }
+  bool evaluateResidualBlock(int b, const double* const* parameters, double* residuals,
+                             double** jacobians) override {
+    EvalTimer timer(&eval_us_);
+    // Row-major (Eigen wants a single column col-major; the layout is the same).
+    using RowMajorXX =
+        Eigen::Matrix<double, Eigen::Dynamic, NX, NX == 1 ? Eigen::ColMajor : Eigen::RowMajor>;
+    using RowMajorXP =
+        Eigen::Matrix<double, Eigen::Dynamic, NP, NP <= 1 ? Eigen::ColMajor : Eigen::RowMajor>;
+    const VecX xk = Eigen::Map<const VecX>(parameters[0]);
+    VecP p;
+    if constexpr (NP > 0) p = Eigen::Map<const VecP>(parameters[1]);
+    if (b == 0) {
+      VecA z;
+      z.template head<NX>() = xk;
+      if constexpr (NP > 0) z.template tail<NP>() = p;
+      Eigen::Map<VecA> r(residuals);
+      r = arrival_weight_ * (z - arrival_mean_);
+      if (jacobians && jacobians[0])
+        Eigen::Map<RowMajorXX>(jacobians[0], NA, NX) = arrival_weight_.template leftCols<NX>();
+      if constexpr (NP > 0) {
+        if (jacobians && jacobians[1])
+          Eigen::Map<RowMajorXP>(jacobians[1], NA, NP) = arrival_weight_.template rightCols<NP>();
+      }
+      return r.allFinite();
+    }
+    const int k = b - 1;
+    const Block& blk = blocks_[k];
+    const int m = static_cast<int>(blk.residuals.size());
+    const VecX x1 = Eigen::Map<const VecX>(parameters[NP > 0 ? 2 : 1]);
+    double* jx0 = jacobians ? jacobians[0] : nullptr;
+    double* jp = (jacobians && NP > 0) ? jacobians[1] : nullptr;
+    double* jx1 = jacobians ? jacobians[NP > 0 ? 2 : 1] : nullptr;
+    bool ok = true;
+    if (!jx0 && !jp && !jx1) {
+      VecX next;
+      model_.evaluate(xk, p, *intervals_[k], &next, residuals);
+      for (int i = 0; i < m; ++i) residuals[i] = loss_.root(residuals[i]);
+      for (int i = 0; i < NX; ++i)
+        residuals[m + i] = process_loss_[i].root(blk.inv_sigma(i) * (x1(i) - next(i)));
+    } else {
+      using T = AdScalar<NA>;
+      Eigen::Matrix<T, NX, 1> xa, next;
+      Eigen::Matrix<T, NP, 1> pa;
+      for (int i = 0; i < NX; ++i) xa(i) = T(xk(i), NA, i);
+      for (int i = 0; i < NP; ++i) pa(i) = T(p(i), NA, NX + i);
+      ad_residuals_.assign(static_cast<std::size_t>(m), T(0.0));
+      model_.evaluate(xa, pa, *intervals_[k], &next, ad_residuals_.data());
+      const int rows = m + NX;
+      Eigen::Map<RowMajorXX> j0(jx0, jx0 ? rows : 0, NX), j1(jx1, jx1 ? rows : 0, NX);
+      Eigen::Map<RowMajorXP> j2(jp, jp ? rows : 0, NP);
+      if (jx1) j1.setZero();
+      auto put = [&](int row, double scale, const Eigen::Matrix<double, NA, 1>& g) {
+        if (jx0) j0.row(row) = scale * g.template head<NX>().transpose();
+        if constexpr (NP > 0) {
+          if (jp) j2.row(row) = scale * g.template tail<NP>().transpose();
+        }
+      };
+      for (int i = 0; i < m; ++i) {
+        const double e = ad_residuals_[static_cast<std::size_t>(i)].value();
+        residuals[i] = loss_.root(e);
+        put(i, loss_.rootDerivative(e), derivativesOf(ad_residuals_[static_cast<std::size_t>(i)]));
+      }
+      for (int i = 0; i < NX; ++i) {
+        const double s = blk.inv_sigma(i);
+        const double d = s * (x1(i) - next(i).value());
+        const double dt = process_loss_[i].rootDerivative(d);
+        residuals[m + i] = process_loss_[i].root(d);
+        put(m + i, -dt * s, derivativesOf(next(i)));
+        if (jx1) j1(m + i, i) = dt * s;
+      }
+      if (jx0) ok = ok && j0.allFinite();
+      if (jx1) ok = ok && j1.allFinite();
+      if (jp) ok = ok && j2.allFinite();
+    }
+    for (int i = 0; i < m + NX; ++i) ok = ok && std::isfinite(residuals[i]);
+    return ok;
   }
 
   // --- Access for tests and the arrival update ------------------------------------------------
@@ -557,6 +668,7 @@ class WindowNlp : public Nlp {
   int n_ = 0;
   std::vector<Block> blocks_;
   std::vector<Block> seeds_;
+  std::vector<AdScalar<NA>> ad_residuals_;  ///< scratch of evaluateResidualBlock()
   std::vector<bool> seeded_;
   HessianPattern own_pattern_;
   const HessianPattern* pattern_ = nullptr;
