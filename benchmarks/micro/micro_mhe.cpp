@@ -12,6 +12,8 @@
 /// between nodes, and the real-time figure: the sum of update_us over all updates per simulated
 /// second. Goal: median <= 2 ms, p99 <= 10 ms at N >= 20; <= 0.2 s per simulated second.
 /// BM_MheStiffnessUpdate: N = 5 with the slip stiffness estimated (goal: median <= 1.3x fixed).
+/// The second argument is the window solver, both in one run: 0 Ipopt (shipped), 1 Ceres
+/// (`solver: ceres`, same options otherwise); the label says which.
 #include <benchmark/benchmark.h>
 #include <time.h>
 #include <yaml-cpp/yaml.h>
@@ -31,10 +33,11 @@ namespace {
 /// The shipped mhe.yaml with `horizon` = n, the slip stiffness fixed or estimated and, with
 /// `errors`, every sensor and road error estimated (window parameters).
 std::unique_ptr<motomu::mhe::MheEstimator> shipped(int n, motomu::StiffnessMode stiffness,
-                                                   bool errors = false) {
+                                                   bool errors, bool ceres) {
   const std::string file = motomu::dataPath("benchmarks/estimators/mhe.yaml");
   YAML::Node root = motomu::loadYamlFile(file);
   root["options"]["horizon"] = n;
+  root["options"]["solver"] = ceres ? "ceres" : "ipopt";
   root["options"]["slip_stiffness"]["mode"] =
       stiffness == motomu::StiffnessMode::kEstimate ? "estimate" : "fixed";
   if (errors) {
@@ -67,7 +70,9 @@ double quantile(std::vector<double> v, double q) {
 
 void mheUpdate(benchmark::State& state, motomu::StiffnessMode stiffness, bool errors = false) {
   const int n = static_cast<int>(state.range(0));
-  auto est = shipped(n, stiffness, errors);
+  const bool ceres = state.range(1) == 1;
+  state.SetLabel(ceres ? "ceres" : "ipopt");
+  auto est = shipped(n, stiffness, errors, ceres);
   motomu::micro::LoopedStream stream;
   auto next = [&stream]() { return stream.next(); };
   // Warm-up: 1 s, the window is full and in steady state.
@@ -130,20 +135,18 @@ void BM_MheErrorParametersUpdate(benchmark::State& state) {
 
 // 2400 solves = 96 s of 25 Hz MHE nodes: the 24 s stream four times per run.
 BENCHMARK(BM_MheUpdate)
-    ->Arg(5)
-    ->Arg(10)
-    ->Arg(20)
+    ->ArgsProduct({{5, 10, 20}, {0, 1}})
     ->UseManualTime()
     ->Iterations(2400)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_MheStiffnessUpdate)
-    ->Arg(5)
+    ->ArgsProduct({{5}, {0, 1}})
     ->UseManualTime()
     ->Iterations(2400)
     ->Unit(benchmark::kMicrosecond);
 
 BENCHMARK(BM_MheErrorParametersUpdate)
-    ->Arg(5)
+    ->ArgsProduct({{5}, {0, 1}})
     ->UseManualTime()
     ->Iterations(2400)
     ->Unit(benchmark::kMicrosecond);

@@ -3,6 +3,7 @@
 /// reused), solved by Levenberg-Marquardt with the NLP's bounds. All Ceres headers stay here.
 
 #include <ceres/ceres.h>
+#include <glog/logging.h>
 
 #include <algorithm>
 #include <chrono>
@@ -45,6 +46,11 @@ struct CeresSolver::Impl {
   /// A ceres::Problem over x for one layout; its cost functions evaluate the current view.
   struct Layout {
     LeastSquaresView* view = nullptr;
+    /// Variables held at their bound (active set): their Jacobian columns are zeroed, so the
+    /// LM step of the free variables is the step of the problem with those fixed.
+    const std::vector<char>* held = nullptr;
+    bool zero_held = false;
+    std::vector<int> block_start, block_size;  ///< per parameter block
     std::vector<double> x;  ///< the parameter blocks' memory, the whole x
     std::unique_ptr<ceres::Problem> problem;
     std::vector<int> block_of;  ///< variable -> parameter block
@@ -54,19 +60,35 @@ struct CeresSolver::Impl {
   /// cost functions of a reused Problem read it through the layout).
   class BlockCost final : public ceres::CostFunction {
    public:
-    BlockCost(const Layout* layout, int block, int residuals, const std::vector<int>& sizes)
-        : layout_(layout), block_(block) {
+    BlockCost(const Layout* layout, int block, int residuals, const std::vector<int>& params,
+              const std::vector<int>& sizes)
+        : layout_(layout), block_(block), params_(params) {
       set_num_residuals(residuals);
       for (int s : sizes) mutable_parameter_block_sizes()->push_back(s);
     }
     bool Evaluate(double const* const* parameters, double* residuals,
                   double** jacobians) const override {
-      return layout_->view->evaluateResidualBlock(block_, parameters, residuals, jacobians);
+      if (!layout_->view->evaluateResidualBlock(block_, parameters, residuals, jacobians))
+        return false;
+      if (!jacobians || !layout_->zero_held) return true;
+      const std::vector<char>& held = *layout_->held;
+      const int m = num_residuals();
+      for (std::size_t j = 0; j < params_.size(); ++j) {
+        if (!jacobians[j]) continue;
+        const int start = layout_->block_start[static_cast<std::size_t>(params_[j])];
+        const int size = layout_->block_size[static_cast<std::size_t>(params_[j])];
+        for (int c = 0; c < size; ++c) {
+          if (!held[static_cast<std::size_t>(start + c)]) continue;
+          for (int r = 0; r < m; ++r) jacobians[j][r * size + c] = 0.0;
+        }
+      }
+      return true;
     }
 
    private:
     const Layout* layout_;
     int block_;
+    std::vector<int> params_;
   };
 
   /// The layout key: variables, then per parameter block (start, size), then per residual
@@ -99,6 +121,8 @@ struct CeresSolver::Impl {
     l.problem = std::make_unique<ceres::Problem>(po);
     std::vector<double*> blocks;
     for (int i = 0; i < v.numParameterBlocks(); ++i) {
+      l.block_start.push_back(v.parameterBlockStart(i));
+      l.block_size.push_back(v.parameterBlockSize(i));
       double* p = l.x.data() + v.parameterBlockStart(i);
       blocks.push_back(p);
       l.problem->AddParameterBlock(p, v.parameterBlockSize(i));
@@ -113,19 +137,22 @@ struct CeresSolver::Impl {
         sizes.push_back(v.parameterBlockSize(i));
         ptrs.push_back(blocks[static_cast<std::size_t>(i)]);
       }
-      l.problem->AddResidualBlock(new BlockCost(&l, b, v.residualBlockSize(b), sizes), nullptr,
-                                  ptrs);
+      l.problem->AddResidualBlock(new BlockCost(&l, b, v.residualBlockSize(b), p, sizes),
+                                  nullptr, ptrs);
     }
     return l;
   }
 
   std::map<std::vector<int>, Layout> layouts;
-  std::vector<double> lower, upper;
+  std::vector<double> lower, upper, gradient;
+  std::vector<char> held;
   ceres::Solver::Options options;
 };
 
 CeresSolver::CeresSolver(const CeresOptions& options) : options_(options), impl_(new Impl) {
   options_.validate();
+  // Ceres reports through glog; a failed solve is our status, never a line on stderr.
+  FLAGS_minloglevel = std::max(FLAGS_minloglevel, 3);
   ceres::Solver::Options& o = impl_->options;
   o.minimizer_type = ceres::TRUST_REGION;
   o.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
@@ -173,29 +200,79 @@ SolveResult CeresSolver::solve(Nlp& nlp) {
     const int j = i - view->parameterBlockStart(b);
     const double lo = impl_->lower[u] > -kNoBound ? impl_->lower[u] : -kInf;
     const double hi = impl_->upper[u] < kNoBound ? impl_->upper[u] : kInf;
+    impl_->lower[u] = lo, impl_->upper[u] = hi;
     l.problem->SetParameterLowerBound(block, j, lo);
     l.problem->SetParameterUpperBound(block, j, hi);
     l.x[u] = std::clamp(std::isfinite(l.x[u]) ? l.x[u] : 0.0, lo, hi);
   }
+  // Active set: Ceres projects each LM step onto the box, which stops short of the optimum
+  // when an active bound couples with free variables (the step of the free ones assumes the
+  // bounded one moves). So after a converged solve every variable at a bound whose gradient
+  // points out of the box is held there (its Jacobian columns zeroed) and the free ones are
+  // solved again; a held one whose gradient turns inward is released. At most kRounds solves.
+  constexpr int kRounds = 4;
+  impl_->held.assign(static_cast<std::size_t>(n), 0);
+  l.held = &impl_->held;
+  l.zero_held = true;
   ceres::Solver::Summary summary;
-  ceres::Solve(impl_->options, l.problem.get(), &summary);
+  ceres::Solver::Options options = impl_->options;
+  bool timed_out = false, converged = false;
+  for (int round = 0; round < kRounds; ++round) {
+    if (options_.budget_ms > 0.0) {
+      const double left_ms =
+          options_.budget_ms -
+          std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+      if (left_ms <= 0.0) {
+        timed_out = true;
+        break;
+      }
+      options.max_solver_time_in_seconds = 1e-3 * left_ms;
+    }
+    ceres::Solve(options, l.problem.get(), &summary);
+    result.iterations += summary.num_successful_steps + summary.num_unsuccessful_steps;
+    converged = summary.termination_type == ceres::CONVERGENCE;
+    if (!converged) {
+      timed_out = summary.termination_type == ceres::NO_CONVERGENCE && options_.budget_ms > 0.0 &&
+                  summary.message.find("time") != std::string::npos;
+      break;
+    }
+    bool any_at_bound = false;
+    for (int i = 0; i < n && !any_at_bound; ++i) {
+      const auto u = static_cast<std::size_t>(i);
+      any_at_bound = l.x[u] <= impl_->lower[u] || l.x[u] >= impl_->upper[u] || impl_->held[u];
+    }
+    if (!any_at_bound) break;
+    // The true gradient (columns not zeroed), in the order of the parameter blocks = x.
+    l.zero_held = false;
+    double cost = 0.0;
+    const bool ok = l.problem->Evaluate(ceres::Problem::EvaluateOptions(), &cost, nullptr,
+                                        &impl_->gradient, nullptr);
+    l.zero_held = true;
+    if (!ok || impl_->gradient.size() != static_cast<std::size_t>(n)) break;
+    bool changed = false;
+    for (int i = 0; i < n; ++i) {
+      const auto u = static_cast<std::size_t>(i);
+      const double g = impl_->gradient[u];
+      const bool hold =
+          (l.x[u] <= impl_->lower[u] && g > 0.0) || (l.x[u] >= impl_->upper[u] && g < 0.0);
+      if (hold != static_cast<bool>(impl_->held[u])) {
+        impl_->held[u] = hold;
+        changed = true;
+      }
+    }
+    if (!changed) break;
+  }
   l.view = nullptr;
   result.x = l.x;
   result.objective = summary.final_cost;
-  result.iterations = summary.num_successful_steps + summary.num_unsuccessful_steps;
   result.status_text = ceres::TerminationTypeToString(summary.termination_type);
   const bool finite =
       std::all_of(result.x.begin(), result.x.end(), [](double v) { return std::isfinite(v); });
-  const double elapsed_ms =
-      std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-  if (summary.termination_type == ceres::CONVERGENCE) {
-    result.status = finite ? SolveStatus::kSolved : SolveStatus::kNonFinite;
-  } else if (summary.termination_type == ceres::NO_CONVERGENCE && options_.budget_ms > 0.0 &&
-             result.iterations < options_.max_iterations &&
-             (elapsed_ms >= options_.budget_ms ||
-              summary.message.find("time") != std::string::npos)) {
+  if (timed_out) {
     result.status = SolveStatus::kTimeout;
     result.status_text = "max_solver_time_reached";
+  } else if (converged) {
+    result.status = finite ? SolveStatus::kSolved : SolveStatus::kNonFinite;
   } else {
     result.status = SolveStatus::kFailed;
   }
