@@ -51,7 +51,7 @@ struct CeresSolver::Impl {
     const std::vector<char>* held = nullptr;
     bool zero_held = false;
     std::vector<int> block_start, block_size;  ///< per parameter block
-    std::vector<double> x;  ///< the parameter blocks' memory, the whole x
+    std::vector<double> x;                     ///< the parameter blocks' memory, the whole x
     std::unique_ptr<ceres::Problem> problem;
     std::vector<int> block_of;  ///< variable -> parameter block
   };
@@ -137,8 +137,8 @@ struct CeresSolver::Impl {
         sizes.push_back(v.parameterBlockSize(i));
         ptrs.push_back(blocks[static_cast<std::size_t>(i)]);
       }
-      l.problem->AddResidualBlock(new BlockCost(&l, b, v.residualBlockSize(b), p, sizes),
-                                  nullptr, ptrs);
+      l.problem->AddResidualBlock(new BlockCost(&l, b, v.residualBlockSize(b), p, sizes), nullptr,
+                                  ptrs);
     }
     return l;
   }
@@ -156,8 +156,8 @@ CeresSolver::CeresSolver(const CeresOptions& options) : options_(options), impl_
   ceres::Solver::Options& o = impl_->options;
   o.minimizer_type = ceres::TRUST_REGION;
   o.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  o.linear_solver_type = options_.linear_solver == "dense-qr" ? ceres::DENSE_QR
-                                                              : ceres::DENSE_NORMAL_CHOLESKY;
+  o.linear_solver_type =
+      options_.linear_solver == "dense-qr" ? ceres::DENSE_QR : ceres::DENSE_NORMAL_CHOLESKY;
   o.max_num_iterations = options_.max_iterations;
   o.function_tolerance = options_.function_tolerance;
   o.gradient_tolerance = options_.gradient_tolerance;

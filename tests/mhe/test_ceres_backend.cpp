@@ -276,6 +276,7 @@ TEST(MheCeres, BoundActiveMuMaxStaysOnItsBoundLikeIpopt) {
   MheOptions oi = converged(NlpBackend::kIpopt), oc = converged(NlpBackend::kCeres);
   oi.mu_upper = oc.mu_upper = 0.5;
   oi.mu0 = oc.mu0 = 0.5;
+  oi.ipopt.max_iter = 50;  // the shipped limit (at 200 the failing window costs seconds)
   const BackendRun ri = run(oi, samples);
   const BackendRun rc = run(oc, samples);
   EXPECT_EQ(rc.failures, 0);

@@ -206,7 +206,8 @@ void stackLeastSquares(N& nlp, const Eigen::VectorXd& z, Eigen::VectorXd* r, Eig
       jac.emplace_back(static_cast<std::size_t>(m * v.parameterBlockSize(i)));
       jac_ptr.push_back(jac.back().data());
     }
-    ASSERT_TRUE(v.evaluateResidualBlock(b, par.data(), r->data() + row, j ? jac_ptr.data() : nullptr));
+    ASSERT_TRUE(
+        v.evaluateResidualBlock(b, par.data(), r->data() + row, j ? jac_ptr.data() : nullptr));
     if (j) {
       for (std::size_t q = 0; q < blocks.size(); ++q) {
         const int start = v.parameterBlockStart(blocks[q]), size = v.parameterBlockSize(blocks[q]);

@@ -41,7 +41,7 @@ struct HorizonOptions {
   ArrivalMean arrival_mean = ArrivalMean::kFiltered;
   RobustLoss loss;  ///< Huber on the measurement residuals
   HessianMode hessian = HessianMode::kGaussNewton;
-  bool warm_start_duals = false;  ///< pass the shifted bound multipliers to Ipopt
+  bool warm_start_duals = false;           ///< pass the shifted bound multipliers to Ipopt
   NlpBackend solver = NlpBackend::kIpopt;  ///< the default solver of every window
   IpoptOptions ipopt;                      ///< of solver kIpopt
   CeresOptions ceres;                      ///< of solver kCeres

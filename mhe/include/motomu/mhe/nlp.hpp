@@ -138,10 +138,10 @@ enum class NlpBackend {
 
 /// Ceres Solver options this project uses (names as in ceres::Solver::Options).
 struct CeresOptions {
-  int max_iterations = 30;             ///< max_num_iterations
-  double function_tolerance = 1e-6;    ///< |delta cost| / cost below this: converged
-  double gradient_tolerance = 1e-10;   ///< max |projected gradient| below this: converged
-  double parameter_tolerance = 1e-8;   ///< |delta x| / (|x| + tol) below this: converged
+  int max_iterations = 30;            ///< max_num_iterations
+  double function_tolerance = 1e-6;   ///< |delta cost| / cost below this: converged
+  double gradient_tolerance = 1e-10;  ///< max |projected gradient| below this: converged
+  double parameter_tolerance = 1e-8;  ///< |delta x| / (|x| + tol) below this: converged
   /// Dense linear solver of the LM step: "dense-qr" or "dense-normal-cholesky".
   std::string linear_solver = "dense-normal-cholesky";
   /// Wall-clock budget per solve in ms (max_solver_time_in_seconds); <= 0: no budget.

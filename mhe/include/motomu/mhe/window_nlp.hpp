@@ -371,42 +371,65 @@ class WindowNlp : public Nlp, public LeastSquaresView {
     double* jx0 = jacobians ? jacobians[0] : nullptr;
     double* jp = (jacobians && NP > 0) ? jacobians[1] : nullptr;
     double* jx1 = jacobians ? jacobians[NP > 0 ? 2 : 1] : nullptr;
-    bool ok = true;
-    if (!jx0 && !jp && !jx1) {
-      VecX next;
-      model_.evaluate(xk, p, *intervals_[k], &next, residuals);
-      for (int i = 0; i < m; ++i) residuals[i] = loss_.root(residuals[i]);
-      for (int i = 0; i < NX; ++i)
-        residuals[m + i] = process_loss_[i].root(blk.inv_sigma(i) * (x1(i) - next(i)));
-    } else {
-      using T = AdScalar<NA>;
-      Eigen::Matrix<T, NX, 1> xa, next;
-      Eigen::Matrix<T, NP, 1> pa;
-      for (int i = 0; i < NX; ++i) xa(i) = T(xk(i), NA, i);
-      for (int i = 0; i < NP; ++i) pa(i) = T(p(i), NA, NX + i);
-      ad_residuals_.assign(static_cast<std::size_t>(m), T(0.0));
-      model_.evaluate(xa, pa, *intervals_[k], &next, ad_residuals_.data());
+    // The linearisation of interval k at [x_k; p]: the last one computed here (a rejected
+    // trial point asks for values only, an accepted one then for Jacobians at the same point:
+    // one AD pass for both), the shifted window's seed at the warm start, or a new AD pass.
+    VecA at;
+    at.template head<NX>() = xk;
+    if constexpr (NP > 0) at.template tail<NP>() = p;
+    if (lsq_blocks_.empty()) {
+      lsq_blocks_ = blocks_;
+      lsq_valid_.assign(blocks_.size(), false);
+    }
+    Block& c = lsq_blocks_[k];
+    if (!(lsq_valid_[k] && c.at == at)) {
+      if (!seeded_.empty() && seeded_[k] && seeds_[k].at == at) {
+        c.residuals = seeds_[k].residuals;
+        c.jac = seeds_[k].jac;
+        c.a = seeds_[k].a;
+        c.next = seeds_[k].next;
+      } else {
+        using T = AdScalar<NA>;
+        Eigen::Matrix<T, NX, 1> xa, next;
+        Eigen::Matrix<T, NP, 1> pa;
+        for (int i = 0; i < NX; ++i) xa(i) = T(xk(i), NA, i);
+        for (int i = 0; i < NP; ++i) pa(i) = T(p(i), NA, NX + i);
+        ad_residuals_.assign(static_cast<std::size_t>(m), T(0.0));
+        model_.evaluate(xa, pa, *intervals_[k], &next, ad_residuals_.data());
+        c.jac.resize(m, NA);
+        for (int i = 0; i < m; ++i) {
+          c.residuals(i) = ad_residuals_[static_cast<std::size_t>(i)].value();
+          c.jac.row(i) = derivativesOf(ad_residuals_[static_cast<std::size_t>(i)]).transpose();
+        }
+        for (int i = 0; i < NX; ++i) {
+          c.next(i) = next(i).value();
+          c.a.row(i) = derivativesOf(next(i)).transpose();
+        }
+      }
+      c.at = at;
+      lsq_valid_[k] = true;
+    }
+    const bool ok_lin = c.residuals.allFinite() && c.next.allFinite();
+    bool ok = ok_lin;
+    for (int i = 0; i < m; ++i) residuals[i] = loss_.root(c.residuals(i));
+    for (int i = 0; i < NX; ++i)
+      residuals[m + i] = process_loss_[i].root(blk.inv_sigma(i) * (x1(i) - c.next(i)));
+    if (jx0 || jp || jx1) {
       const int rows = m + NX;
       Eigen::Map<RowMajorXX> j0(jx0, jx0 ? rows : 0, NX), j1(jx1, jx1 ? rows : 0, NX);
       Eigen::Map<RowMajorXP> j2(jp, jp ? rows : 0, NP);
       if (jx1) j1.setZero();
-      auto put = [&](int row, double scale, const Eigen::Matrix<double, NA, 1>& g) {
-        if (jx0) j0.row(row) = scale * g.template head<NX>().transpose();
+      auto put = [&](int row, double scale, const auto& g) {
+        if (jx0) j0.row(row) = scale * g.template head<NX>();
         if constexpr (NP > 0) {
-          if (jp) j2.row(row) = scale * g.template tail<NP>().transpose();
+          if (jp) j2.row(row) = scale * g.template tail<NP>();
         }
       };
-      for (int i = 0; i < m; ++i) {
-        const double e = ad_residuals_[static_cast<std::size_t>(i)].value();
-        residuals[i] = loss_.root(e);
-        put(i, loss_.rootDerivative(e), derivativesOf(ad_residuals_[static_cast<std::size_t>(i)]));
-      }
+      for (int i = 0; i < m; ++i) put(i, loss_.rootDerivative(c.residuals(i)), c.jac.row(i));
       for (int i = 0; i < NX; ++i) {
         const double s = blk.inv_sigma(i);
-        const double d = s * (x1(i) - next(i).value());
-        const double dt = process_loss_[i].rootDerivative(d);
-        residuals[m + i] = process_loss_[i].root(d);
-        put(m + i, -dt * s, derivativesOf(next(i)));
+        const double dt = process_loss_[i].rootDerivative(s * (x1(i) - c.next(i)));
+        put(m + i, -dt * s, c.a.row(i));
         if (jx1) j1(m + i, i) = dt * s;
       }
       if (jx0) ok = ok && j0.allFinite();
@@ -588,11 +611,15 @@ class WindowNlp : public Nlp, public LeastSquaresView {
       const VecX xk = node(k);
       b.at.template head<NX>() = xk;
       if constexpr (NP > 0) b.at.template tail<NP>() = p;
-      if (!seeded_.empty() && seeded_[k] && seeds_[k].at == b.at) {
-        b.residuals = seeds_[k].residuals;
-        b.jac = seeds_[k].jac;
-        b.a = seeds_[k].a;
-        b.next = seeds_[k].next;
+      const Block* seed = (!seeded_.empty() && seeded_[k] && seeds_[k].at == b.at) ? &seeds_[k]
+                          : (!lsq_valid_.empty() && lsq_valid_[k] && lsq_blocks_[k].at == b.at)
+                              ? &lsq_blocks_[k]
+                              : nullptr;
+      if (seed) {
+        b.residuals = seed->residuals;
+        b.jac = seed->jac;
+        b.a = seed->a;
+        b.next = seed->next;
         b.defect = node(k + 1) - b.next;
         for (int i = 0; i < b.residuals.size(); ++i) f += 0.5 * loss_.rho(b.residuals(i));
         f += processCost(b);
@@ -669,6 +696,8 @@ class WindowNlp : public Nlp, public LeastSquaresView {
   std::vector<Block> blocks_;
   std::vector<Block> seeds_;
   std::vector<AdScalar<NA>> ad_residuals_;  ///< scratch of evaluateResidualBlock()
+  std::vector<Block> lsq_blocks_;           ///< evaluateResidualBlock()'s last linearisations
+  std::vector<bool> lsq_valid_;
   std::vector<bool> seeded_;
   HessianPattern own_pattern_;
   const HessianPattern* pattern_ = nullptr;
