@@ -145,7 +145,7 @@ struct CeresSolver::Impl {
 
   std::map<std::vector<int>, Layout> layouts;
   std::vector<double> lower, upper, gradient;
-  std::vector<char> held;
+  std::vector<char> held, fixed;
   ceres::Solver::Options options;
 };
 
@@ -193,6 +193,9 @@ SolveResult CeresSolver::solve(Nlp& nlp) {
   nlp.bounds(impl_->lower.data(), impl_->upper.data(), nullptr, nullptr);
   nlp.startingPoint(l.x.data());
   constexpr double kInf = std::numeric_limits<double>::max();
+  // A variable with lo = hi (a frozen or known parameter) is fixed: Ceres refuses such bounds,
+  // so it is unbounded for Ceres, starts at lo and is held there for good (see below).
+  impl_->fixed.assign(static_cast<std::size_t>(n), 0);
   for (int i = 0; i < n; ++i) {
     const auto u = static_cast<std::size_t>(i);
     const int b = l.block_of[u];
@@ -201,9 +204,10 @@ SolveResult CeresSolver::solve(Nlp& nlp) {
     const double lo = impl_->lower[u] > -kNoBound ? impl_->lower[u] : -kInf;
     const double hi = impl_->upper[u] < kNoBound ? impl_->upper[u] : kInf;
     impl_->lower[u] = lo, impl_->upper[u] = hi;
-    l.problem->SetParameterLowerBound(block, j, lo);
-    l.problem->SetParameterUpperBound(block, j, hi);
-    l.x[u] = std::clamp(std::isfinite(l.x[u]) ? l.x[u] : 0.0, lo, hi);
+    impl_->fixed[u] = lo >= hi;
+    l.problem->SetParameterLowerBound(block, j, impl_->fixed[u] ? -kInf : lo);
+    l.problem->SetParameterUpperBound(block, j, impl_->fixed[u] ? kInf : hi);
+    l.x[u] = impl_->fixed[u] ? lo : std::clamp(std::isfinite(l.x[u]) ? l.x[u] : 0.0, lo, hi);
   }
   // Active set: Ceres projects each LM step onto the box, which stops short of the optimum
   // when an active bound couples with free variables (the step of the free ones assumes the
@@ -211,7 +215,7 @@ SolveResult CeresSolver::solve(Nlp& nlp) {
   // points out of the box is held there (its Jacobian columns zeroed) and the free ones are
   // solved again; a held one whose gradient turns inward is released. At most kRounds solves.
   constexpr int kRounds = 4;
-  impl_->held.assign(static_cast<std::size_t>(n), 0);
+  impl_->held = impl_->fixed;
   l.held = &impl_->held;
   l.zero_held = true;
   ceres::Solver::Summary summary;
@@ -239,6 +243,7 @@ SolveResult CeresSolver::solve(Nlp& nlp) {
     bool any_at_bound = false;
     for (int i = 0; i < n && !any_at_bound; ++i) {
       const auto u = static_cast<std::size_t>(i);
+      if (impl_->fixed[u]) continue;
       any_at_bound = l.x[u] <= impl_->lower[u] || l.x[u] >= impl_->upper[u] || impl_->held[u];
     }
     if (!any_at_bound) break;
@@ -252,6 +257,7 @@ SolveResult CeresSolver::solve(Nlp& nlp) {
     bool changed = false;
     for (int i = 0; i < n; ++i) {
       const auto u = static_cast<std::size_t>(i);
+      if (impl_->fixed[u]) continue;
       const double g = impl_->gradient[u];
       const bool hold =
           (l.x[u] <= impl_->lower[u] && g > 0.0) || (l.x[u] >= impl_->upper[u] && g < 0.0);
@@ -275,6 +281,8 @@ SolveResult CeresSolver::solve(Nlp& nlp) {
     result.status = finite ? SolveStatus::kSolved : SolveStatus::kNonFinite;
   } else {
     result.status = SolveStatus::kFailed;
+    if (summary.termination_type == ceres::FAILURE && !summary.message.empty())
+      result.status_text += ": " + summary.message;  // e.g. an evaluation that failed
   }
   return finish();
 }

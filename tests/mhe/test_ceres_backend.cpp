@@ -294,6 +294,24 @@ TEST(MheCeres, BoundActiveMuMaxStaysOnItsBoundLikeIpopt) {
   EXPECT_GT(compared, static_cast<int>(rc.mu.size() / 2));
 }
 
+TEST(MheCeres, FrozenParameterIsHeldNotRefused) {
+  // Slip stiffness estimated: k is frozen (NLP bounds lo = hi) whenever the window leaves the
+  // linear region, which Ceres' own bounds refuse ("infeasible bound"); the solver holds it.
+  const std::vector<Sample> samples = shortLog();
+  MheOptions oi = converged(NlpBackend::kIpopt), oc = converged(NlpBackend::kCeres);
+  oi.slip_stiffness.mode = oc.slip_stiffness.mode = StiffnessMode::kEstimate;
+  const BackendRun ri = run(oi, samples);
+  const BackendRun rc = run(oc, samples);
+  EXPECT_EQ(rc.failures, 0);
+  double worst = 0.0;
+  for (std::size_t k = 0; k < rc.mu.size(); ++k) {
+    if (ri.converged[k]) worst = std::max(worst, std::abs(rc.mu[k] - ri.mu[k]));
+  }
+  EXPECT_LT(worst, 1e-3) << "ipopt failures " << ri.failures;
+  std::cout << "frozen k: max |mu ceres - mu ipopt| " << worst << ", ipopt failures " << ri.failures
+            << "\n";
+}
+
 TEST(MheCeres, BudgetGivesTimeoutAndThePropagatedEstimate) {
   MheOptions o = shippedOptions();
   o.solver = NlpBackend::kCeres;
