@@ -13,7 +13,8 @@
 /// second. Goal: median <= 2 ms, p99 <= 10 ms at N >= 20; <= 0.2 s per simulated second.
 /// BM_MheStiffnessUpdate: N = 5 with the slip stiffness estimated (goal: median <= 1.3x fixed).
 /// The second argument is the window solver, both in one run: 0 Ipopt (shipped), 1 Ceres
-/// (`solver: ceres`, same options otherwise); the label says which.
+/// (`solver: ceres`, same options otherwise), 2 Ceres with `linear_solver:
+/// sparse-normal-cholesky`; the label says which.
 #include <benchmark/benchmark.h>
 #include <time.h>
 #include <yaml-cpp/yaml.h>
@@ -33,11 +34,12 @@ namespace {
 /// The shipped mhe.yaml with `horizon` = n, the slip stiffness fixed or estimated and, with
 /// `errors`, every sensor and road error estimated (window parameters).
 std::unique_ptr<motomu::mhe::MheEstimator> shipped(int n, motomu::StiffnessMode stiffness,
-                                                   bool errors, bool ceres) {
+                                                   bool errors, int backend) {
   const std::string file = motomu::dataPath("benchmarks/estimators/mhe.yaml");
   YAML::Node root = motomu::loadYamlFile(file);
   root["options"]["horizon"] = n;
-  root["options"]["solver"] = ceres ? "ceres" : "ipopt";
+  root["options"]["solver"] = backend == 0 ? "ipopt" : "ceres";
+  if (backend == 2) root["options"]["ceres"]["linear_solver"] = "sparse-normal-cholesky";
   root["options"]["slip_stiffness"]["mode"] =
       stiffness == motomu::StiffnessMode::kEstimate ? "estimate" : "fixed";
   if (errors) {
@@ -70,9 +72,9 @@ double quantile(std::vector<double> v, double q) {
 
 void mheUpdate(benchmark::State& state, motomu::StiffnessMode stiffness, bool errors = false) {
   const int n = static_cast<int>(state.range(0));
-  const bool ceres = state.range(1) == 1;
-  state.SetLabel(ceres ? "ceres" : "ipopt");
-  auto est = shipped(n, stiffness, errors, ceres);
+  const int backend = static_cast<int>(state.range(1));
+  state.SetLabel(backend == 0 ? "ipopt" : backend == 1 ? "ceres" : "ceres-sparse");
+  auto est = shipped(n, stiffness, errors, backend);
   motomu::micro::LoopedStream stream;
   auto next = [&stream]() { return stream.next(); };
   // Warm-up: 1 s, the window is full and in steady state.
@@ -135,7 +137,7 @@ void BM_MheErrorParametersUpdate(benchmark::State& state) {
 
 // 2400 solves = 96 s of 25 Hz MHE nodes: the 24 s stream four times per run.
 BENCHMARK(BM_MheUpdate)
-    ->ArgsProduct({{5, 10, 20}, {0, 1}})
+    ->ArgsProduct({{5, 10, 20}, {0, 1, 2}})
     ->UseManualTime()
     ->Iterations(2400)
     ->Unit(benchmark::kMicrosecond);

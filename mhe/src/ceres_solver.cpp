@@ -36,9 +36,11 @@ void CeresOptions::validate() const {
   positive(function_tolerance, "function_tolerance");
   positive(gradient_tolerance, "gradient_tolerance");
   positive(parameter_tolerance, "parameter_tolerance");
-  if (linear_solver != "dense-qr" && linear_solver != "dense-normal-cholesky")
+  if (linear_solver != "dense-qr" && linear_solver != "dense-normal-cholesky" &&
+      linear_solver != "sparse-normal-cholesky")
     throw std::invalid_argument(
-        "ceres option linear_solver must be dense-qr or dense-normal-cholesky");
+        "ceres option linear_solver must be dense-qr, dense-normal-cholesky or "
+        "sparse-normal-cholesky");
   if (!std::isfinite(budget_ms)) throw std::invalid_argument("budget_ms must be finite");
 }
 
@@ -156,8 +158,10 @@ CeresSolver::CeresSolver(const CeresOptions& options) : options_(options), impl_
   ceres::Solver::Options& o = impl_->options;
   o.minimizer_type = ceres::TRUST_REGION;
   o.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  o.linear_solver_type =
-      options_.linear_solver == "dense-qr" ? ceres::DENSE_QR : ceres::DENSE_NORMAL_CHOLESKY;
+  o.linear_solver_type = options_.linear_solver == "dense-qr" ? ceres::DENSE_QR
+                         : options_.linear_solver == "sparse-normal-cholesky"
+                             ? ceres::SPARSE_NORMAL_CHOLESKY
+                             : ceres::DENSE_NORMAL_CHOLESKY;
   o.max_num_iterations = options_.max_iterations;
   o.function_tolerance = options_.function_tolerance;
   o.gradient_tolerance = options_.gradient_tolerance;

@@ -162,7 +162,8 @@ MheOptions MheOptions::fromConfig(const ConfigMap& map) {
     const ConfigMap cm = map.map("ceres");
     readOptions(cm, ceresTable(), &o.ceres);
     o.ceres.linear_solver =
-        cm.choice("linear_solver", o.ceres.linear_solver, {"dense-qr", "dense-normal-cholesky"});
+        cm.choice("linear_solver", o.ceres.linear_solver,
+                  {"dense-qr", "dense-normal-cholesky", "sparse-normal-cholesky"});
     cm.finish();
   } else {
     map.allow("ceres");

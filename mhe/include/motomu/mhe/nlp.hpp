@@ -142,7 +142,8 @@ struct CeresOptions {
   double function_tolerance = 1e-6;   ///< |delta cost| / cost below this: converged
   double gradient_tolerance = 1e-10;  ///< max |projected gradient| below this: converged
   double parameter_tolerance = 1e-8;  ///< |delta x| / (|x| + tol) below this: converged
-  /// Dense linear solver of the LM step: "dense-qr" or "dense-normal-cholesky".
+  /// Linear solver of the LM step: "dense-qr", "dense-normal-cholesky" or
+  /// "sparse-normal-cholesky" (Ceres' sparse Cholesky of J^T J: for long windows).
   std::string linear_solver = "dense-normal-cholesky";
   /// Wall-clock budget per solve in ms (max_solver_time_in_seconds); <= 0: no budget.
   double budget_ms = 0.0;
