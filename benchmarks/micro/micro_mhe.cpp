@@ -13,8 +13,8 @@
 /// second. Goal: median <= 2 ms, p99 <= 10 ms at N >= 20; <= 0.2 s per simulated second.
 /// BM_MheStiffnessUpdate: N = 5 with the slip stiffness estimated (goal: median <= 1.3x fixed).
 /// The second argument is the window solver, both in one run: 0 Ipopt (shipped), 1 Ceres
-/// (`solver: ceres`, same options otherwise), 2 Ceres with `linear_solver:
-/// sparse-normal-cholesky`; the label says which.
+/// (`solver: ceres`, same options otherwise; the MHE's sparse Cholesky), 2 Ceres with
+/// `ceres: {linear_solver: dense-normal-cholesky}`; the label says which.
 #include <benchmark/benchmark.h>
 #include <time.h>
 #include <yaml-cpp/yaml.h>
@@ -39,7 +39,7 @@ std::unique_ptr<motomu::mhe::MheEstimator> shipped(int n, motomu::StiffnessMode 
   YAML::Node root = motomu::loadYamlFile(file);
   root["options"]["horizon"] = n;
   root["options"]["solver"] = backend == 0 ? "ipopt" : "ceres";
-  if (backend == 2) root["options"]["ceres"]["linear_solver"] = "sparse-normal-cholesky";
+  if (backend == 2) root["options"]["ceres"]["linear_solver"] = "dense-normal-cholesky";
   root["options"]["slip_stiffness"]["mode"] =
       stiffness == motomu::StiffnessMode::kEstimate ? "estimate" : "fixed";
   if (errors) {
@@ -73,7 +73,7 @@ double quantile(std::vector<double> v, double q) {
 void mheUpdate(benchmark::State& state, motomu::StiffnessMode stiffness, bool errors = false) {
   const int n = static_cast<int>(state.range(0));
   const int backend = static_cast<int>(state.range(1));
-  state.SetLabel(backend == 0 ? "ipopt" : backend == 1 ? "ceres" : "ceres-sparse");
+  state.SetLabel(backend == 0 ? "ipopt" : backend == 1 ? "ceres" : "ceres-dense");
   auto est = shipped(n, stiffness, errors, backend);
   motomu::micro::LoopedStream stream;
   auto next = [&stream]() { return stream.next(); };

@@ -27,6 +27,9 @@ MheOptions::MheOptions() {
   ipopt.reoptimize = true;
   ipopt.budget_ms = 8.0;
   ipopt.print_level = 0;
+  // Ceres' sparse Cholesky: faster than the dense one at every window length measured
+  // (micro_mhe, N = 5 / 10 / 20; docs/mhe.md "Solving with Ceres").
+  ceres.linear_solver = "sparse-normal-cholesky";
 }
 
 const OptionTable<MheOptions>& MheOptions::table() {
