@@ -69,6 +69,19 @@ struct RobustLoss {
     const double a = std::abs(e);
     return (!active() || a <= delta) ? 1.0 : delta / a;
   }
+  /// The rooted residual t(e) = sign(e) sqrt(rho(e)), so that t^2 = rho(e): the robust cost
+  /// as a plain sum of squares (t = e inside delta), for least-squares solvers.
+  double root(double e) const {
+    const double a = std::abs(e);
+    if (!active() || a <= delta) return e;
+    return std::copysign(std::sqrt(2.0 * delta * a - delta * delta), e);
+  }
+  /// dt/de = rho'(e) / (2 t): 1 inside delta, delta / sqrt(2 delta |e| - delta^2) beyond.
+  double rootDerivative(double e) const {
+    const double a = std::abs(e);
+    if (!active() || a <= delta) return 1.0;
+    return delta / std::sqrt(2.0 * delta * a - delta * delta);
+  }
 };
 
 /// Lower-triangle sparsity of the window Hessian; depends only on (NX, NP, N), so it is built
@@ -121,7 +134,7 @@ struct HessianPattern {
 };
 
 template <class Model>
-class WindowNlp : public Nlp {
+class WindowNlp : public Nlp, public LeastSquaresView {
  public:
   static constexpr int NX = Model::kStates;
   static constexpr int NP = Model::kParams;
@@ -306,6 +319,127 @@ class WindowNlp : public Nlp {
                        [](double v) { return std::isfinite(v); });
   }
 
+  // --- LeastSquaresView ----------------------------------------------------------------------
+  // The same cost as a sum of squares: parameter blocks x_0 .. x_N (NX each) and p (NP, if
+  // any); residual block 0 the arrival W_a ([x_0; p] - a) on (x_0, p), residual block 1 + k
+  // interval k on (x_k, p, x_{k+1}):
+  //   [ t(e_k(x_k, p)) ;  t_i(S_k^-1 (x_{k+1} - F(x_k, p; d_k))) ]
+  // with the rooted Huber residual t (RobustLoss::root, t^2 = rho), so 1/2 sum |r_b|^2 = f.
+  // Jacobians by the same forward AD of the model as gradient() and hessian().
+  LeastSquaresView* leastSquares() override { return this; }
+  int numParameterBlocks() const override { return numIntervals() + 1 + (NP > 0 ? 1 : 0); }
+  int parameterBlockStart(int i) const override { return i * NX; }
+  int parameterBlockSize(int i) const override { return i <= numIntervals() ? NX : NP; }
+  int numResidualBlocks() const override { return numIntervals() + 1; }
+  int residualBlockSize(int b) const override {
+    return b == 0 ? NA : static_cast<int>(blocks_[b - 1].residuals.size()) + NX;
+  }
+  std::vector<int> residualBlockParameters(int b) const override {
+    const int pb = numIntervals() + 1;
+    if (b == 0) return NP > 0 ? std::vector<int>{0, pb} : std::vector<int>{0};
+    return NP > 0 ? std::vector<int>{b - 1, pb, b} : std::vector<int>{b - 1, b};
+  }
+  bool evaluateResidualBlock(int b, const double* const* parameters, double* residuals,
+                             double** jacobians) override {
+    EvalTimer timer(&eval_us_);
+    // Row-major (Eigen wants a single column col-major; the layout is the same).
+    using RowMajorXX =
+        Eigen::Matrix<double, Eigen::Dynamic, NX, NX == 1 ? Eigen::ColMajor : Eigen::RowMajor>;
+    using RowMajorXP =
+        Eigen::Matrix<double, Eigen::Dynamic, NP, NP <= 1 ? Eigen::ColMajor : Eigen::RowMajor>;
+    const VecX xk = Eigen::Map<const VecX>(parameters[0]);
+    VecP p;
+    if constexpr (NP > 0) p = Eigen::Map<const VecP>(parameters[1]);
+    if (b == 0) {
+      VecA z;
+      z.template head<NX>() = xk;
+      if constexpr (NP > 0) z.template tail<NP>() = p;
+      Eigen::Map<VecA> r(residuals);
+      r = arrival_weight_ * (z - arrival_mean_);
+      if (jacobians && jacobians[0])
+        Eigen::Map<RowMajorXX>(jacobians[0], NA, NX) = arrival_weight_.template leftCols<NX>();
+      if constexpr (NP > 0) {
+        if (jacobians && jacobians[1])
+          Eigen::Map<RowMajorXP>(jacobians[1], NA, NP) = arrival_weight_.template rightCols<NP>();
+      }
+      return r.allFinite();
+    }
+    const int k = b - 1;
+    const Block& blk = blocks_[k];
+    const int m = static_cast<int>(blk.residuals.size());
+    const VecX x1 = Eigen::Map<const VecX>(parameters[NP > 0 ? 2 : 1]);
+    double* jx0 = jacobians ? jacobians[0] : nullptr;
+    double* jp = (jacobians && NP > 0) ? jacobians[1] : nullptr;
+    double* jx1 = jacobians ? jacobians[NP > 0 ? 2 : 1] : nullptr;
+    // The linearisation of interval k at [x_k; p]: the last one computed here (a rejected
+    // trial point asks for values only, an accepted one then for Jacobians at the same point:
+    // one AD pass for both), the shifted window's seed at the warm start, or a new AD pass.
+    VecA at;
+    at.template head<NX>() = xk;
+    if constexpr (NP > 0) at.template tail<NP>() = p;
+    if (lsq_blocks_.empty()) {
+      lsq_blocks_ = blocks_;
+      lsq_valid_.assign(blocks_.size(), false);
+    }
+    Block& c = lsq_blocks_[k];
+    if (!(lsq_valid_[k] && c.at == at)) {
+      if (!seeded_.empty() && seeded_[k] && seeds_[k].at == at) {
+        c.residuals = seeds_[k].residuals;
+        c.jac = seeds_[k].jac;
+        c.a = seeds_[k].a;
+        c.next = seeds_[k].next;
+      } else {
+        using T = AdScalar<NA>;
+        Eigen::Matrix<T, NX, 1> xa, next;
+        Eigen::Matrix<T, NP, 1> pa;
+        for (int i = 0; i < NX; ++i) xa(i) = T(xk(i), NA, i);
+        for (int i = 0; i < NP; ++i) pa(i) = T(p(i), NA, NX + i);
+        ad_residuals_.assign(static_cast<std::size_t>(m), T(0.0));
+        model_.evaluate(xa, pa, *intervals_[k], &next, ad_residuals_.data());
+        c.jac.resize(m, NA);
+        for (int i = 0; i < m; ++i) {
+          c.residuals(i) = ad_residuals_[static_cast<std::size_t>(i)].value();
+          c.jac.row(i) = derivativesOf(ad_residuals_[static_cast<std::size_t>(i)]).transpose();
+        }
+        for (int i = 0; i < NX; ++i) {
+          c.next(i) = next(i).value();
+          c.a.row(i) = derivativesOf(next(i)).transpose();
+        }
+      }
+      c.at = at;
+      lsq_valid_[k] = true;
+    }
+    const bool ok_lin = c.residuals.allFinite() && c.next.allFinite();
+    bool ok = ok_lin;
+    for (int i = 0; i < m; ++i) residuals[i] = loss_.root(c.residuals(i));
+    for (int i = 0; i < NX; ++i)
+      residuals[m + i] = process_loss_[i].root(blk.inv_sigma(i) * (x1(i) - c.next(i)));
+    if (jx0 || jp || jx1) {
+      const int rows = m + NX;
+      Eigen::Map<RowMajorXX> j0(jx0, jx0 ? rows : 0, NX), j1(jx1, jx1 ? rows : 0, NX);
+      Eigen::Map<RowMajorXP> j2(jp, jp ? rows : 0, NP);
+      if (jx1) j1.setZero();
+      auto put = [&](int row, double scale, const auto& g) {
+        if (jx0) j0.row(row) = scale * g.template head<NX>();
+        if constexpr (NP > 0) {
+          if (jp) j2.row(row) = scale * g.template tail<NP>();
+        }
+      };
+      for (int i = 0; i < m; ++i) put(i, loss_.rootDerivative(c.residuals(i)), c.jac.row(i));
+      for (int i = 0; i < NX; ++i) {
+        const double s = blk.inv_sigma(i);
+        const double dt = process_loss_[i].rootDerivative(s * (x1(i) - c.next(i)));
+        put(m + i, -dt * s, c.a.row(i));
+        if (jx1) j1(m + i, i) = dt * s;
+      }
+      if (jx0) ok = ok && j0.allFinite();
+      if (jx1) ok = ok && j1.allFinite();
+      if (jp) ok = ok && j2.allFinite();
+    }
+    for (int i = 0; i < m + NX; ++i) ok = ok && std::isfinite(residuals[i]);
+    return ok;
+  }
+
   // --- Access for tests and the arrival update ------------------------------------------------
   /// Linearisation of interval k at the current point.
   struct Block {
@@ -477,11 +611,15 @@ class WindowNlp : public Nlp {
       const VecX xk = node(k);
       b.at.template head<NX>() = xk;
       if constexpr (NP > 0) b.at.template tail<NP>() = p;
-      if (!seeded_.empty() && seeded_[k] && seeds_[k].at == b.at) {
-        b.residuals = seeds_[k].residuals;
-        b.jac = seeds_[k].jac;
-        b.a = seeds_[k].a;
-        b.next = seeds_[k].next;
+      const Block* seed = (!seeded_.empty() && seeded_[k] && seeds_[k].at == b.at) ? &seeds_[k]
+                          : (!lsq_valid_.empty() && lsq_valid_[k] && lsq_blocks_[k].at == b.at)
+                              ? &lsq_blocks_[k]
+                              : nullptr;
+      if (seed) {
+        b.residuals = seed->residuals;
+        b.jac = seed->jac;
+        b.a = seed->a;
+        b.next = seed->next;
         b.defect = node(k + 1) - b.next;
         for (int i = 0; i < b.residuals.size(); ++i) f += 0.5 * loss_.rho(b.residuals(i));
         f += processCost(b);
@@ -557,6 +695,9 @@ class WindowNlp : public Nlp {
   int n_ = 0;
   std::vector<Block> blocks_;
   std::vector<Block> seeds_;
+  std::vector<AdScalar<NA>> ad_residuals_;  ///< scratch of evaluateResidualBlock()
+  std::vector<Block> lsq_blocks_;           ///< evaluateResidualBlock()'s last linearisations
+  std::vector<bool> lsq_valid_;
   std::vector<bool> seeded_;
   HessianPattern own_pattern_;
   const HessianPattern* pattern_ = nullptr;
