@@ -24,18 +24,16 @@ namespace motomu {
 
 namespace conformance {
 
-/// The shipped mhe.yaml on the Ceres backend (budget off, as for the Ipopt case).
+ConformanceCase mheCase();  // test_mhe_estimator.cpp: the shipped mhe.yaml, budget off
+
+/// The Ipopt case on the Ceres backend.
 ConformanceCase mheCeresCase() {
-  ConformanceCase c;
+  ConformanceCase c = mheCase();
   c.name = "mhe_ceres";
-  c.config_file = MOTOMU_DATA_DIR "/benchmarks/estimators/mhe.yaml";
-  c.build = [](const ConfigMap& config) {
-    YAML::Node root = config.yaml();
-    root["options"]["budget_ms"] = 0;
+  c.build = [ipopt_build = c.build](const ConfigMap& config) {
+    YAML::Node root = config.yaml();  // the node itself: the error tests check its line marks
     if (!root["options"]["solver"]) root["options"]["solver"] = "ceres";
-    EstimatorRegistry registry;
-    mhe::registerEstimators(registry);
-    return registry.build(ConfigMap(root, config.file()));
+    return ipopt_build(config);
   };
   c.bad_options = {{"solver", "tinysolver"},
                    {"ceres", "{max_iterations: 0}"},

@@ -1,13 +1,14 @@
 #pragma once
 /// @file nlp.hpp
-/// A solver-independent nonlinear program, the solver interface, and the Ipopt solver that
-/// implements it.
+/// A solver-independent nonlinear program, the solver interface, and the two solvers that
+/// implement it: Ipopt and (on the program's least-squares view) Ceres.
 ///
 ///   min_x f(x)   s.t.   g_l <= g(x) <= g_u,   x_l <= x <= x_u
 ///
 /// `Nlp` is what the MHE (and the tests' tiny NLPs) implement; `IpoptSolver` owns the Ipopt
 /// application and wraps an `Nlp` in a thin `Ipopt::TNLP` adapter (mhe/src/ipopt_solver.cpp)
-/// that only delegates. No Ipopt header is included here (pimpl): Ipopt is linked PRIVATE.
+/// that only delegates; `CeresSolver` solves its LeastSquaresView (mhe/src/ceres_solver.cpp).
+/// No Ipopt or Ceres header is included here (pimpl): both are linked PRIVATE.
 /// Sparse matrices are given as triplets (row, col) with 0-based indices; the Hessian of the
 /// Lagrangian  sigma_f grad^2 f + sum_j lambda_j grad^2 g_j  as its lower triangle (row >= col).
 
@@ -179,7 +180,7 @@ class IpoptSolver final : public NlpSolver {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Ceres Solver's Levenberg-Marquardt (trust region, dense linear solver) with the NLP's
+/// Ceres Solver's Levenberg-Marquardt (trust region, CeresOptions' linear solver) with the NLP's
 /// bounds as Ceres parameter bounds, on the NLP's LeastSquaresView. The ceres::Problem is
 /// built once per layout (residual block sizes and their parameter blocks) and reused by
 /// every later solve with the same layout. Statuses: CONVERGENCE -> kSolved, the budget
