@@ -136,6 +136,22 @@ int main(int argc, char** argv) {
           max_err_after = std::max({max_err_after, std::abs(e.parameters.value[0] / l1 - 1.0),
                                     std::abs(e.parameters.value[1] / l2 - 1.0)});
         }
+        if (solved && !quiet && e.available) {
+          // The drift between chained solves and k carried by it to the next period's middle.
+          const double t_hand = t + 0.5 * o.period_s;
+          for (int i = 0; i < 2; ++i) {
+            const double lead = std::clamp(t_hand - e.center_t[i], 0.0, o.window_s);
+            const double carried =
+                e.parameters.value[i] + (e.rate_given[i] ? e.rate[i] * lead : 0.0);
+            std::printf(
+                "  k%d t_c %6.2f rate %+.5f (%.5f, z %.1f) carried %.4f err %+.2f %% (window %+.2f "
+                "%%)\n",
+                i + 1, e.center_t[i], e.rate[i], e.rate_sigma[i],
+                e.rate_sigma[i] > 0 ? std::abs(e.rate[i]) / e.rate_sigma[i] : 0.0, carried,
+                100.0 * (carried / plantLkx(sc, schedule, i, t_hand) - 1.0),
+                100.0 * (e.parameters.value[i] / plantLkx(sc, schedule, i, t_hand) - 1.0));
+          }
+        }
         if (solved && !quiet) {
           const mhe::SlowStatistics& st = slow.statistics();
           std::printf(

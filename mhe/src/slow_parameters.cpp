@@ -14,6 +14,7 @@
 #include <cmath>
 #include <deque>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "motomu/mhe/motorcycle_model.hpp"
@@ -231,6 +232,7 @@ class SlowRunner final : public SlowParameterEstimator::Impl {
     double t_end = 0.0;
     VecP mean;
     MatP cov;
+    VecP center;  ///< s, the time each entry stands for (SlowParameterEstimate::center_t)
   };
 
   static MotorcycleModelSettings modelSettings(const SlowParameterOptions& o) {
@@ -274,14 +276,16 @@ class SlowRunner final : public SlowParameterEstimator::Impl {
   }
 
   /// The arrival cost of a span ending at now: the latest posterior that ended at or before
-  /// max(now - window_s, segment start) with the random walk since, else the prior. Returns
-  /// the time its data end (-inf for the prior).
-  double arrival(double now, VecP* mean, MatP* cov) const {
+  /// max(now - window_s, segment start) with the random walk since (that posterior in
+  /// *from), else the prior (*from empty). Returns the time its data end (-inf for the prior).
+  double arrival(double now, VecP* mean, MatP* cov, std::optional<Posterior>* from) const {
     const double limit = std::max(now - o_.window_s, segment_start_) + 0.25 * node_period_;
     const Posterior* best = nullptr;
     for (const Posterior& p : history_) {
       if (p.t_end <= limit) best = &p;
     }
+    from->reset();
+    if (best) *from = *best;
     if (!best) {
       *mean = prior_mean_;
       *cov = prior_cov_;
@@ -402,7 +406,8 @@ class SlowRunner final : public SlowParameterEstimator::Impl {
     const auto start = Clock::now();
     VecP a;
     MatP pa;
-    const double t_a = arrival(now, &a, &pa);
+    std::optional<Posterior> from;
+    const double t_a = arrival(now, &a, &pa, &from);
     const double span_start = std::max({t_a, segment_start_, now - o_.window_s - o_.period_s});
     // The nodes of the span.
     std::vector<std::size_t> nodes;
@@ -504,12 +509,47 @@ class SlowRunner final : public SlowParameterEstimator::Impl {
     }
     // The solution: the next warm start and a posterior of the chain.
     storeWarmStart(z, nodes);
-    history_.push_back({now, p_warm_, p_cov});
+    const Drift drift = driftOf(p_warm_, p_cov, a, pa, from, 0.5 * (samples_[nodes[0]].t + now));
+    history_.push_back({now, p_warm_, p_cov, drift.center});
     // Keep the latest posterior that a later span can still start from, and everything after.
     const double next_limit = now + o_.period_s - o_.window_s;
     while (history_.size() > 1 && history_[1].t_end <= next_limit) history_.pop_front();
-    report(p_warm_, p_cov, now, now - samples_[nodes[0]].t, true);
+    report(p_warm_, p_cov, now, now - samples_[nodes[0]].t, true, &drift);
     stats.total_us += microsecondsSince(start);
+  }
+
+  /// The time each entry of a solve stands for and its drift since the chain's predecessor.
+  struct Drift {
+    VecP center = VecP::Zero();
+    VecP rate = VecP::Zero();
+    VecP rate_sigma = VecP::Zero();
+    bool given[NP] = {};
+  };
+
+  /// Drift of the solution p (posterior cov) whose arrival cost was N(a, pa) from the
+  /// posterior `from` (empty: the configured prior), its window's data centred at t_w
+  /// (equations at SlowParameterEstimate::center_t and ::rate; diagonal entries).
+  Drift driftOf(const VecP& p, const MatP& cov, const VecP& a, const MatP& pa,
+                const std::optional<Posterior>& from, double t_w) const {
+    Drift d;
+    d.center.setConstant(t_w);
+    for (int i = 0; i < NP; ++i) {
+      if (pinned_[i] || !(cov(i, i) > 0.0) || !(pa(i, i) > 0.0)) continue;
+      const double info_a = 1.0 / pa(i, i);
+      const double info_w = 1.0 / cov(i, i) - info_a;
+      if (!(info_w > 1e-9 * info_a)) continue;  // the window taught nothing about entry i
+      if (!from) continue;                      // the configured prior stands for no time
+      const double t_p = from->center(i);
+      d.center(i) = (info_w * t_w + info_a * t_p) / (info_w + info_a);
+      const double dt = t_w - t_p;
+      if (!(dt > 0.0)) continue;
+      const double theta_w = (p(i) / cov(i, i) - a(i) * info_a) / info_w;
+      d.rate(i) = (theta_w - from->mean(i)) / dt;
+      d.rate_sigma(i) = std::sqrt(1.0 / info_w + std::max(from->cov(i, i), 0.0)) / dt;
+      d.given[i] = std::isfinite(d.rate(i)) && std::isfinite(d.rate_sigma(i));
+      if (!d.given[i]) d.rate(i) = d.rate_sigma(i) = 0.0;
+    }
+    return d;
   }
 
   /// The nodes and parameters of z as the next solve's starting point.
@@ -583,17 +623,25 @@ class SlowRunner final : public SlowParameterEstimator::Impl {
   }
 
   /// latest: the estimated entries of p with their covariance.
-  void report(const VecP& p, const MatP& cov, double t, double span, bool available) {
+  void report(const VecP& p, const MatP& cov, double t, double span, bool available,
+              const Drift* drift = nullptr) {
     SlowParameterEstimate& e = latest;
     e = SlowParameterEstimate{};
     e.available = available;
     e.t = t;
     e.span_s = span;
+    for (int j = 0; j < SlowParameters::kCount; ++j) e.center_t[j] = t;
     for (int j = 0; j < SlowParameters::kCount; ++j) {
       const int i = paramOf<NE>(j);
       if (i < 0 || pinned_[i]) continue;
       e.parameters.set(j, p(i));
       e.sigma[j] = std::sqrt(std::max(cov(i, i), 0.0));
+      if (drift) {
+        e.center_t[j] = drift->center(i);
+        e.rate_given[j] = drift->given[i];
+        e.rate[j] = drift->rate(i);
+        e.rate_sigma[j] = drift->rate_sigma(i);
+      }
       for (int l = 0; l < SlowParameters::kCount; ++l) {
         const int m = paramOf<NE>(l);
         if (m < 0 || pinned_[m]) continue;

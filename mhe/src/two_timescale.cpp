@@ -5,6 +5,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -40,6 +41,19 @@ bool AdoptionOptions::significant(int j, double value, double sigma) const {
   return std::abs(value - SlowParameters::nominal(j)) > significance * sigma;
 }
 
+double AdoptionOptions::handedOn(const SlowParameterEstimate& est, int j,
+                                 const SlowParameterOptions& o) const {
+  const double v = est.parameters.value[j];
+  const bool stiffness =
+      j == SlowParameters::kStiffnessFront || j == SlowParameters::kStiffnessRear;
+  if (stiffness && drift_significance > 0.0 && est.rate_given[j] &&
+      std::abs(est.rate[j]) > drift_significance * est.rate_sigma[j]) {
+    const double lead = std::clamp(est.t + 0.5 * o.period_s - est.center_t[j], 0.0, o.window_s);
+    return std::clamp(v + est.rate[j] * lead, o.slip_stiffness.min, o.slip_stiffness.max);
+  }
+  return significant(j, v, est.sigma[j]) ? v : SlowParameters::nominal(j);
+}
+
 void AdoptionOptions::validate() const {
   const std::pair<const char*, double> fields[] = {{"adopt.stiffness", stiffness},
                                                    {"adopt.ax_offset", ax_offset},
@@ -51,6 +65,8 @@ void AdoptionOptions::validate() const {
   }
   if (!(significance >= 0.0 && significance <= 10.0))
     throw std::invalid_argument("adopt.significance must be in [0, 10]");
+  if (!(drift_significance >= 0.0 && drift_significance <= 10.0))
+    throw std::invalid_argument("adopt.drift_significance must be in [0, 10]");
 }
 
 TwoTimescaleEstimator::TwoTimescaleEstimator(std::unique_ptr<Estimator> fast,
@@ -82,8 +98,7 @@ Estimate TwoTimescaleEstimator::update(const Sample& sample) {
     bool any = false;
     for (int j = 0; est.available && j < SlowParameters::kCount; ++j) {
       if (est.parameters.given[j] && est.sigma[j] <= adopt_.threshold(j)) {
-        const double v = est.parameters.value[j];
-        next.set(j, adopt_.significant(j, v, est.sigma[j]) ? v : SlowParameters::nominal(j));
+        next.set(j, adopt_.handedOn(est, j, slow_->options()));
         any = true;
       }
     }
@@ -148,6 +163,7 @@ std::unique_ptr<Estimator> buildTwoTimescale(const ConfigMap& config,
     adopt.radius_scale = a.number("radius_scale", adopt.radius_scale, 1e-6, 10.0);
     adopt.torque_scale = a.number("torque_scale", adopt.torque_scale, 1e-6, 10.0);
     adopt.significance = a.number("significance", adopt.significance, 0.0, 10.0);
+    adopt.drift_significance = a.number("drift_significance", adopt.drift_significance, 0.0, 10.0);
     a.finish();
   } else {
     config.allow("adopt");

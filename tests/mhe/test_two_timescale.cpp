@@ -157,13 +157,13 @@ TEST(SlowParameters, AFrictionStepInsideTheWindowLeavesTheStiffness) {
 
 /// A log of the slow estimator's own model (the shared friction model with the fitted MF):
 /// a drive/brake torque sawtooth at about 20 m/s, constant mu_max, the stiffness scales k_1,
-/// k_2 (both k_after from t_switch on), white noise of the estimator's sigmas on a_x and the wheel speeds, and the process
+/// k_2 (both k_after from t_switch on; each drifting by k_rate per second), white noise of the estimator's sigmas on a_x and the wheel speeds, and the process
 /// noise of its q densities on v_x and the wheel speeds at its node times (the estimator
 /// integrates deterministically between nodes).
 std::vector<Sample> ownModelLog(double k1, double k2, double mu, double duration,
                                 const mhe::SlowParameterOptions& o, std::mt19937* rng,
                                 double t_switch = std::numeric_limits<double>::infinity(),
-                                double k_after = 1.0) {
+                                double k_after = 1.0, double k_rate = 0.0) {
   const FrictionModel fm(fittedModel(), o.modelSettings());
   std::normal_distribution<double> n01(0.0, 1.0);
   const double h = 1e-3;
@@ -176,7 +176,11 @@ std::vector<Sample> ownModelLog(double k1, double k2, double mu, double duration
   double ax_prev = 0.0;
   for (int j = 0; j * h < duration; ++j) {
     const double t = j * h, phase = std::fmod(t, 4.0);
-    const ModelParameters<double>& theta = t < t_switch ? before : after;
+    ModelParameters<double> theta = t < t_switch ? before : after;
+    if (k_rate != 0.0)
+      theta = t < t_switch
+                  ? modelParameters<double>(mu, k1 + k_rate * t, k2 + k_rate * t)
+                  : modelParameters<double>(mu, k_after + k_rate * t, k_after + k_rate * t);
     WheelTorques u;
     // 1 s drive ramp up and down, then 1 s brake ramp up and down, 1 s coasting each.
     if (phase < 1.0) u.rear = 500.0 * (1.0 - std::abs(2.0 * phase - 1.0)) + 60.0;
@@ -266,6 +270,55 @@ TEST(SlowParameters, ForgettingFollowsAStiffnessThatMoved) {
     EXPECT_LT(k_alike, 1.07) << "k" << i + 1;
     EXPECT_NEAR(k_recent, 1.1, 0.02) << "k" << i + 1;
     EXPECT_GT(r.back().sigma[i], a.back().sigma[i]) << "k" << i + 1;
+  }
+}
+
+TEST(SlowParameters, DriftBetweenChainedSolvesIsTheTyresRate) {
+  // A log of the estimator's own model whose tyres stiffen at 0.006 /s from k = 0.9 (a tyre
+  // warming up). A constant k over a 6 s window stands for the tyre at about the window's
+  // middle (earlier by the chain prior's weight) and lags the tyre at its end by 3-5 s x
+  // 0.006 /s; the drift between chained solves (disjoint data) is the tyre's rate, and the
+  // estimate carried by it to the window's end is much closer to the tyre's k there (the
+  // window's middle is the centre of its information only where that is uniform: the 4 s
+  // sawtooth's drive and brake phases move it). On a constant tyre the drift is no drift
+  // (within 3 sigma).
+  const mhe::SlowParameterOptions o = slowOptions(
+      "{window_s: 6, period_s: 2, min_window_s: 2, sigma_ax: 0.1, sigma_omega1: 0.05, "
+      "sigma_omega2: 0.05, q_vx: 1.0e-3, q_omega: 1.0e-2, slip_stiffness: {sigma0: 0.1}}");
+  const double rate = 0.006;
+  std::mt19937 rng(11);
+  const std::vector<Sample> log = ownModelLog(0.9, 0.9, 0.9, 24.01, o, &rng,
+                                              std::numeric_limits<double>::infinity(), 1.0, rate);
+  mhe::SlowParameterEstimator slow(fittedModel(), o);
+  const auto solves = runSlow(&slow, log);
+  ASSERT_GE(solves.size(), 10u);
+  const mhe::SlowParameterEstimate& last = solves.back();
+  ASSERT_NEAR(last.t, 24.0, 0.1);
+  for (int i = 0; i < 2; ++i) {
+    const double k_end = 0.9 + rate * last.t;
+    const double carried = last.parameters.value[i] + last.rate[i] * (last.t - last.center_t[i]);
+    std::printf("k%d: window %.4f, t_c %.2f, rate %.5f (std %.5f), carried %.4f, tyre %.4f\n",
+                i + 1, last.parameters.value[i], last.center_t[i], last.rate[i], last.rate_sigma[i],
+                carried, k_end);
+    ASSERT_TRUE(last.rate_given[i]);
+    // The window's middle, moved back by the chain prior's weight.
+    EXPECT_GT(last.center_t[i], last.t - 6.0) << "k" << i + 1;
+    EXPECT_LT(last.center_t[i], last.t - 3.0) << "k" << i + 1;
+    EXPECT_NEAR(last.rate[i], rate, 0.25 * rate) << "k" << i + 1;
+    EXPECT_LT(last.rate_sigma[i], 0.3 * rate) << "k" << i + 1;
+    const double lag = k_end - last.parameters.value[i];
+    EXPECT_GT(lag, 0.015) << "k" << i + 1;  // the window lags the tyre
+    EXPECT_LT(std::abs(carried - k_end), 0.4 * lag) << "k" << i + 1;
+  }
+  EXPECT_FALSE(solves.front().rate_given[0]);  // the first solve's prior is no solve
+  std::mt19937 rng2(12);
+  const std::vector<Sample> still = ownModelLog(0.9, 0.9, 0.9, 24.01, o, &rng2);
+  mhe::SlowParameterEstimator constant(fittedModel(), o);
+  const auto c = runSlow(&constant, still);
+  ASSERT_FALSE(c.empty());
+  for (int i = 0; i < 2; ++i) {
+    ASSERT_TRUE(c.back().rate_given[i]);
+    EXPECT_LT(std::abs(c.back().rate[i]), 3.0 * c.back().rate_sigma[i]) << "k" << i + 1;
   }
 }
 
@@ -512,6 +565,44 @@ TEST(TwoTimescale, SignificanceKeepsThePresumedStiffnessWhereTheDataCannotTellIt
   }
 }
 
+TEST(TwoTimescale, ASignificantDriftCarriesTheStiffnessForward) {
+  // A solve at 40 s whose k_1 = 0.90 stands for 30 s and drifts at +0.004 /s (z = 8): with the
+  // drift test the fast estimator gets k_1 carried to the middle of the next period,
+  // 0.90 + 0.004 (40 + 2.5 - 30) = 0.95; k_2's drift (z = 1) is no drift, so it gets the
+  // significance rule's value. Without the test (0) both get the window's k.
+  mhe::SlowParameterOptions slow = slowOptions("{window_s: 20, period_s: 5}");
+  mhe::SlowParameterEstimate est;
+  est.available = true;
+  est.t = 40.0;
+  for (int i = 0; i < 2; ++i) {
+    est.parameters.set(i, 0.90);
+    est.sigma[i] = 0.008;
+    est.center_t[i] = 30.0;
+    est.rate_given[i] = true;
+    est.rate_sigma[i] = 0.0005;
+  }
+  est.rate[0] = 0.004;
+  est.rate[1] = 0.0005;
+  mhe::AdoptionOptions rule;
+  rule.significance = 2.0;
+  EXPECT_EQ(rule.handedOn(est, 0, slow), 0.90);
+  EXPECT_EQ(rule.handedOn(est, 1, slow), 0.90);
+  rule.drift_significance = 3.0;
+  EXPECT_NEAR(rule.handedOn(est, 0, slow), 0.95, 1e-12);
+  EXPECT_EQ(rule.handedOn(est, 1, slow), 0.90);
+  // The carried value stays within k's bounds and the lead within a window.
+  est.rate[0] = 0.1;
+  EXPECT_EQ(rule.handedOn(est, 0, slow), slow.slip_stiffness.max);
+  est.rate[0] = 0.004;
+  est.center_t[0] = -100.0;
+  EXPECT_NEAR(rule.handedOn(est, 0, slow), 0.90 + 0.004 * slow.window_s, 1e-12);
+  // No drift known (the first solve of a segment): the significance rule.
+  est.rate_given[0] = false;
+  EXPECT_EQ(rule.handedOn(est, 0, slow), 0.90);
+  est.parameters.value[0] = 1.004;  // within 2 std of 1
+  EXPECT_EQ(rule.handedOn(est, 0, slow), 1.0);
+}
+
 TEST(TwoTimescale, BadConfigsNameFileLineAndKey) {
   const auto fails = [](const std::string& yaml, const std::string& key, int line) {
     try {
@@ -529,6 +620,8 @@ TEST(TwoTimescale, BadConfigsNameFileLineAndKey) {
   fails("type: two-timescale\nfast: ekf\nslow:\n  grade: {mode: estimate}\n", "slow.grade.mode", 4);
   fails("type: two-timescale\nfast: ekf\nadopt:\n  stiffness: 0\n", "adopt.stiffness", 4);
   fails("type: two-timescale\nfast: ekf\nadopt:\n  significance: -1\n", "adopt.significance", 4);
+  fails("type: two-timescale\nfast: ekf\nadopt:\n  drift_significance: 11\n",
+        "adopt.drift_significance", 4);
   fails("type: two-timescale\nfast: ekf\nslow:\n  forgetting_s: -2\n", "slow.forgetting_s", 4);
   fails("type: two-timescale\n\nfast: ekf-paper\n", "fast", 3);  // cannot take k
   fails("type: two-timescale\nfast:\n  type: ekf\n  options:\n    q_mu: -1\n", "fast.options.q_mu",

@@ -105,6 +105,22 @@ struct SlowParameterEstimate {
   /// Covariance of the entries (row-major, kCount x kCount; zero rows for those not
   /// estimated).
   double covariance[SlowParameters::kCount * SlowParameters::kCount] = {};
+  /// s, the time each entry's estimate stands for: a constant theta fitted to a drifting one
+  /// is theta(t_c) at the information-weighted time of its data (the window's middle t_w, the
+  /// chain prior's time t_p),
+  ///   t_c = (I_w t_w + I_a t_p) / (I_w + I_a),   I_a = 1 / P_a,   I_w = 1 / P - 1 / P_a
+  /// (diagonal entries; P the posterior, P_a the arrival variance). The solve's t without a
+  /// solve.
+  double center_t[SlowParameters::kCount] = {0, 0, 0, 0, 0, 0};
+  /// Whether rate[j] is known: a solve whose arrival cost came from an earlier solve (the
+  /// chain's predecessor, with disjoint data).
+  bool rate_given[SlowParameters::kCount] = {false, false, false, false, false, false};
+  /// 1/s, the drift of each entry between the predecessor p and this window's own data w,
+  ///   r = (theta_w - theta_p) / (t_w - t_c,p),   theta_w = (theta / P - a / P_a) / I_w,
+  ///   sigma_r^2 = (1 / I_w + P_p) / (t_w - t_c,p)^2
+  /// (theta_w the window's estimate without its prior a, independent of theta_p).
+  double rate[SlowParameters::kCount] = {0, 0, 0, 0, 0, 0};
+  double rate_sigma[SlowParameters::kCount] = {0, 0, 0, 0, 0, 0};  ///< 1/s, std of rate
 };
 
 /// Counters over the life of a slow estimator.

@@ -12,7 +12,9 @@
 ///   nominal_j -> fast         when   sigma_j <= adopt_j  and  |theta_s,j - nominal_j| <= z sigma_j,
 /// (z = adopt.significance; 0: every learnt value is handed on), so a stiffness the data have
 /// not taught (low excitation) never moves the fast estimator, and one that the data cannot
-/// tell from the presumed tyre's keeps the presumed value.
+/// tell from the presumed tyre's keeps the presumed value. A k_i whose drift between chained
+/// solves is significant (adopt.drift_significance) is handed on carried forward by it
+/// (AdoptionOptions::drift_significance).
 /// The estimate is the fast one's, with the slow k_1, k_2 (std, learned) and errors in the
 /// stiffness and error fields. Causal and deterministic.
 
@@ -38,13 +40,25 @@ struct AdoptionOptions {
   /// `significance`: z of the test |theta_j - nominal_j| > z sigma_j that hands a learnt
   /// value on (else the nominal value); 0: no test. In [0, 10].
   double significance = 0.0;
+  /// `drift_significance`: z_r of the test |r_i| > z_r sigma_r,i on the drift of k_i between
+  /// chained slow solves (SlowParameterEstimate::rate); where it passes, the k_i handed on is
+  /// the estimate carried to the middle of the next period,
+  ///   k_i + r_i (t + period_s / 2 - t_c,i)     (t_c,i the time the estimate stands for; lead <= window_s; within k's bounds)
+  /// instead of the window's k_i, which lags a warming tyre by about half a window. 0: never
+  /// (the stiffness entries only). In [0, 10].
+  double drift_significance = 0.0;
   /// The threshold of SlowParameters entry j.
   double threshold(int j) const;
   /// Whether a learnt entry j with this value and std is handed on as it is (true) or as its
   /// nominal value (false); only asked when sigma <= threshold(j).
   bool significant(int j, double value, double sigma) const;
+  /// The value of learnt entry j of `est` handed to the fast estimator: carried forward by its
+  /// drift where that is significant (drift_significance), else the learnt or the nominal
+  /// value (significant()); `slow` gives period_s, window_s and k's bounds. Only asked when
+  /// sigma_j <= threshold(j).
+  double handedOn(const SlowParameterEstimate& est, int j, const SlowParameterOptions& slow) const;
   /// @throws std::invalid_argument naming the field unless every threshold is in (0, 10] and
-  /// significance in [0, 10].
+  /// significance and drift_significance in [0, 10].
   void validate() const;
 };
 
@@ -83,7 +97,8 @@ class TwoTimescaleEstimator final : public Estimator {
 /// benchmarks/estimators/NAME.yaml, a .yaml path relative to the file, {use: NAME, model:
 /// {...}, options: {...}}, or an inline config mapping; built by `registry` with `context`;
 /// not itself two-timescale), `slow: {...}` (SlowParameterOptions, docs/two_timescale.md) and
-/// `adopt: {stiffness, ax_offset, radius_scale, torque_scale, significance}`. The slow estimator models the
+/// `adopt: {stiffness, ax_offset, radius_scale, torque_scale, significance,
+/// drift_significance}`. The slow estimator models the
 /// bike and tyres of the fast config's `model:`. Strict; errors name file, line, key.
 /// @throws InputError.
 std::unique_ptr<Estimator> buildTwoTimescale(const ConfigMap& config,
