@@ -46,7 +46,8 @@ double AdoptionOptions::handedOn(const SlowParameterEstimate& est, int j,
   const double v = est.parameters.value[j];
   const bool stiffness =
       j == SlowParameters::kStiffnessFront || j == SlowParameters::kStiffnessRear;
-  if (stiffness && drift_significance > 0.0 && est.rate_given[j] &&
+  const bool direction = drift_direction == DriftDirection::kBoth || est.rate[j] > 0.0;
+  if (stiffness && drift_significance > 0.0 && est.rate_given[j] && direction &&
       std::abs(est.rate[j]) > drift_significance * est.rate_sigma[j]) {
     const double lead = std::clamp(est.t + 0.5 * o.period_s - est.center_t[j], 0.0, o.window_s);
     return std::clamp(v + est.rate[j] * lead, o.slip_stiffness.min, o.slip_stiffness.max);
@@ -164,6 +165,9 @@ std::unique_ptr<Estimator> buildTwoTimescale(const ConfigMap& config,
     adopt.torque_scale = a.number("torque_scale", adopt.torque_scale, 1e-6, 10.0);
     adopt.significance = a.number("significance", adopt.significance, 0.0, 10.0);
     adopt.drift_significance = a.number("drift_significance", adopt.drift_significance, 0.0, 10.0);
+    adopt.drift_direction = a.choice("drift_direction", "both", {"both", "stiffening"}) == "both"
+                                ? DriftDirection::kBoth
+                                : DriftDirection::kStiffening;
     a.finish();
   } else {
     config.allow("adopt");

@@ -596,6 +596,13 @@ TEST(TwoTimescale, ASignificantDriftCarriesTheStiffnessForward) {
   est.rate[0] = 0.004;
   est.center_t[0] = -100.0;
   EXPECT_NEAR(rule.handedOn(est, 0, slow), 0.90 + 0.004 * slow.window_s, 1e-12);
+  // Only a stiffening tyre's drift is carried with drift_direction stiffening.
+  rule.drift_direction = mhe::DriftDirection::kStiffening;
+  EXPECT_NEAR(rule.handedOn(est, 0, slow), 0.90 + 0.004 * slow.window_s, 1e-12);
+  est.rate[0] = -0.004;
+  EXPECT_EQ(rule.handedOn(est, 0, slow), 0.90);
+  rule.drift_direction = mhe::DriftDirection::kBoth;
+  EXPECT_NEAR(rule.handedOn(est, 0, slow), 0.90 - 0.004 * slow.window_s, 1e-12);
   // No drift known (the first solve of a segment): the significance rule.
   est.rate_given[0] = false;
   EXPECT_EQ(rule.handedOn(est, 0, slow), 0.90);
@@ -622,6 +629,8 @@ TEST(TwoTimescale, BadConfigsNameFileLineAndKey) {
   fails("type: two-timescale\nfast: ekf\nadopt:\n  significance: -1\n", "adopt.significance", 4);
   fails("type: two-timescale\nfast: ekf\nadopt:\n  drift_significance: 11\n",
         "adopt.drift_significance", 4);
+  fails("type: two-timescale\nfast: ekf\nadopt:\n  drift_direction: up\n", "adopt.drift_direction",
+        4);
   fails("type: two-timescale\nfast: ekf\nslow:\n  forgetting_s: -2\n", "slow.forgetting_s", 4);
   fails("type: two-timescale\n\nfast: ekf-paper\n", "fast", 3);  // cannot take k
   fails("type: two-timescale\nfast:\n  type: ekf\n  options:\n    q_mu: -1\n", "fast.options.q_mu",

@@ -31,6 +31,12 @@ class ConfigMap;
 
 namespace motomu::mhe {
 
+/// Which drifts of k are carried forward (AdoptionOptions::drift_direction).
+enum class DriftDirection {
+  kBoth,       ///< `both`: a softening and a stiffening tyre
+  kStiffening  ///< `stiffening`: only a rising k (see AdoptionOptions::drift_direction)
+};
+
 /// When the slow estimate is handed to the fast estimator (YAML `adopt:`).
 struct AdoptionOptions {
   double stiffness = 0.02;      ///< `stiffness`: largest std of k_i that is adopted
@@ -47,6 +53,13 @@ struct AdoptionOptions {
   /// instead of the window's k_i, which lags a warming tyre by about half a window. 0: never
   /// (the stiffness entries only). In [0, 10].
   double drift_significance = 0.0;
+  /// `drift_direction`: `both`, or `stiffening` to carry only a rising k forward. The
+  /// errors of the two directions differ in sign of harm: a fast model softer than the tyre
+  /// over-estimates mu_max, a stiffer one under-estimates it (slower, but safe). A window's
+  /// k lags a stiffening tyre on the soft side, a softening one on the stiff side; carried
+  /// forward, either overshoots once the drift stops (for about a window). Carrying only a
+  /// rising k keeps both the lag and the overshoot on the stiff side.
+  DriftDirection drift_direction = DriftDirection::kBoth;
   /// The threshold of SlowParameters entry j.
   double threshold(int j) const;
   /// Whether a learnt entry j with this value and std is handed on as it is (true) or as its
@@ -98,7 +111,7 @@ class TwoTimescaleEstimator final : public Estimator {
 /// {...}, options: {...}}, or an inline config mapping; built by `registry` with `context`;
 /// not itself two-timescale), `slow: {...}` (SlowParameterOptions, docs/two_timescale.md) and
 /// `adopt: {stiffness, ax_offset, radius_scale, torque_scale, significance,
-/// drift_significance}`. The slow estimator models the
+/// drift_significance, drift_direction}`. The slow estimator models the
 /// bike and tyres of the fast config's `model:`. Strict; errors name file, line, key.
 /// @throws InputError.
 std::unique_ptr<Estimator> buildTwoTimescale(const ConfigMap& config,
