@@ -7,7 +7,7 @@
 # file (mhe-fitted), estimates mu_max at every sample with the per-tyre slip-stiffness scales
 # k_1, k_2 taken as known; the slow part fits k_1, k_2 over the last 20 s of riding every 5 s
 # and hands each to the fast part once its std is at or below 0.02 (as 1 while it is within
-# 2 std of 1). Where the tyre is the .tir file this is mhe-fitted; where it is softer or
+# 3 std of 1). Where the tyre is the .tir file this is mhe-fitted; where it is softer or
 # stiffer (wear, temperature, pressure, another tyre of the size) it learns the tyre within
 # seconds of riding.
 #
@@ -34,7 +34,8 @@ slow:
   slip_stiffness: {q: 1.0e-4}
 adopt:
   stiffness: 0.02           # largest std of k_i handed to the fast estimator
-  # A learnt k_i within 2 std of the file's (1) is handed on as 1: where the data cannot tell
+  # A learnt k_i within 3 std of the file's (1) is handed on as 1: where the data cannot tell
   # the tyre from the .tir file's, the fast part keeps the file's stiffness (training: the
-  # steps converged at e = 0.5 rose from 8 to 9 of 12 matched, 14 to 20 of 24 low-grip).
-  significance: 2
+  # steps converged at e = 0.5 rose from 8 to 12 of 12 matched, 14 to 20 of 24 low-grip; with
+  # 2 std a 2 % transient of k around friction steps at low excitation passed the test).
+  significance: 3

@@ -36,11 +36,13 @@ scenarios:
         - {t: 46.0, lambda_mux: 1.0}
         - {t: 58.0, lambda_mux: 0.65}
         - {t: 70.0, lambda_mux: 0.95}
-  # Slip stiffness off the files' (benchmarks/suites/tyre_mismatch.yaml's split: 0.85, 1.15
-  # and the drift are training data; 0.7, 1.3 and the warm-up held out), and per tyre.
+  # Slip stiffness off the files' (benchmarks/suites/tyre_mismatch.yaml's split: 0.85, 1.15,
+  # the drift and a training warm-up are training data; 0.7, 1.3 and the warm-ups held out),
+  # and per tyre.
   - {file: ../scenarios/tyre_mismatch/lkx_085.yaml, name: mismatch.lkx_085, role: train}
   - {file: ../scenarios/tyre_mismatch/lkx_115.yaml, name: mismatch.lkx_115, role: train}
   - {file: ../scenarios/tyre_mismatch/train_drift.yaml, name: mismatch.train_drift, role: train}
+  - {file: ../scenarios/tyre_mismatch/train_warmup.yaml, name: mismatch.train_warmup, role: train}
   - {file: ../scenarios/tyre_mismatch/asym_train_f085_r105.yaml, name: mismatch.asym_train_f085_r105, role: train}
   - {file: ../scenarios/tyre_mismatch/asym_train_f110_r090.yaml, name: mismatch.asym_train_f110_r090, role: train}
   - {file: ../scenarios/tyre_mismatch/lkx_070.yaml, name: mismatch.lkx_070, role: test}
