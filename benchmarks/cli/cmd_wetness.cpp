@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -26,6 +27,7 @@
 #include "motomu/core/error.hpp"
 #include "motomu/core/output_file.hpp"
 #include "motomu/core/output_guard.hpp"
+#include "motomu/tyre/tyre.hpp"
 #include "motomu/wetness/classifier.hpp"
 #include "motomu/wetness/evaluation.hpp"
 #include "motomu/wetness/signal_io.hpp"
@@ -41,7 +43,7 @@ constexpr std::size_t kBlock = 8192;
 struct Options {
   // simulate
   std::string road, out, truth, mount;
-  std::uint64_t seed = 1;
+  std::int64_t seed = 1;
   // psd
   std::string signal;
   std::size_t segment = 512;
@@ -52,7 +54,7 @@ struct Options {
   // train / classify / evaluate
   std::vector<std::string> runs;
   std::string suite, model, speed_log, on_bad = "flag";
-  double speed = -1;
+  std::string speed;  ///< --speed as written (parsed and range-checked in runClassify)
   double window_s = 0.1, hop_s = 0.025, speed_ref = 22.22;
   std::vector<double> band;
 };
@@ -60,6 +62,14 @@ struct Options {
 std::string sidecarTruth(const std::string& signal) {
   std::filesystem::path p(signal);
   return (p.parent_path() / (p.stem().string() + ".truth.csv")).string();
+}
+
+/// An option's value inside [lo, hi] (NaN and infinities are outside), else InputError naming it.
+void requireRange(double v, double lo, double hi, const char* key, const char* what) {
+  if (v >= lo && v <= hi) return;
+  std::ostringstream m;
+  m << "expected " << what << " in [" << lo << ", " << hi << "], got " << v;
+  throw motomu::InputError(kCommandLine, 0, key, m.str());
 }
 
 mw::Mount parseMount(const std::string& s, mw::Mount fallback) {
@@ -80,7 +90,8 @@ int runSimulate(const Options& o) {
   const mw::TrackFile tf = mw::loadTrackFile(o.road);
   const mw::Mount mount = parseMount(o.mount, mw::Mount::kFender);
   mw::signalFormatFromPath(o.out);
-  mw::SignalSimulator sim(tf.track, tf.sensor, tf.powertrain, mount, o.seed);
+  mw::SignalSimulator sim(tf.track, tf.sensor, tf.powertrain, mount,
+                          static_cast<std::uint64_t>(o.seed));
   // The truth is written first into its temporary and renamed after the signal: both files or
   // neither.
   motomu::OutputFile truth_file(truth, "--truth");
@@ -173,6 +184,11 @@ int runPsd(const Options& o) {
                                  std::to_string(o.segment) + " finite samples in the range");
   const auto f = psd.frequencies();
   const auto d = psd.density();
+  for (std::size_t k = 0; k < d.size(); ++k)
+    if (!std::isfinite(d[k]) || !std::isfinite(f[k]))
+      throw motomu::InputError(o.signal, 0, "--volts-per-unit",
+                               "the spectrum is not finite at " + std::to_string(f[k]) +
+                                   " Hz: expected samples whose squares stay finite");
   motomu::OutputFile out_file(o.out, "--out");
   FILE* out = out_file.stream();
   std::fprintf(out, "f_hz,psd\n");
@@ -185,12 +201,16 @@ int runPsd(const Options& o) {
 
 mw::WetnessTrainer::Options trainerOptions(const Options& o) {
   mw::WetnessTrainer::Options t;
+  requireRange(o.window_s, 1e-4, 100, "--window-s", "an analysis window (s)");
+  requireRange(o.hop_s, 1e-5, 100, "--hop-s", "a hop (s)");
+  requireRange(o.speed_ref, 0.1, 100, "--speed-ref", "a reference speed (m/s)");
   t.analysis.window_s = o.window_s;
   t.analysis.hop_s = o.hop_s;
   t.speed_ref_mps = o.speed_ref;
   if (!o.band.empty()) {
-    if (o.band.size() != 2 || !(o.band[1] > o.band[0] && o.band[0] >= 0))
-      throw motomu::InputError(kCommandLine, 0, "--band", "expected LO HI in Hz with LO < HI");
+    if (o.band.size() != 2 || !(o.band[1] > o.band[0] && o.band[0] >= 0 && o.band[1] <= 1e6))
+      throw motomu::InputError(kCommandLine, 0, "--band",
+                               "expected LO HI in Hz with 0 <= LO < HI <= 1e6");
     t.fixed_lo_hz = o.band[0], t.fixed_hi_hz = o.band[1];
   }
   try {
@@ -269,11 +289,21 @@ int runClassify(const Options& o) {
   motomu::checkOutputPaths(
       {{o.signal, "SIGNAL"}, {o.model, "--model"}, {o.speed_log, "--speed-log"}},
       {{o.out, "--out"}});
+  if (!o.speed.empty() && !o.speed_log.empty())
+    throw motomu::InputError(kCommandLine, 0, "--speed",
+                             "expected one of --speed M/S or --speed-log CSV (t,speed), not both");
+  if (o.speed.empty() && o.speed_log.empty())
+    throw motomu::InputError(kCommandLine, 0, "--speed",
+                             "expected --speed M/S or --speed-log CSV (t,speed)");
+  double speed = 0;
+  if (!o.speed.empty()) {
+    if (!motomu::parseDecimalNumber(o.speed, &speed))
+      throw motomu::InputError(kCommandLine, 0, "--speed",
+                               "expected a speed in m/s (a decimal number), got '" + o.speed + "'");
+    requireRange(speed, 0, mw::kMaxSpeedMps, "--speed", "a speed (m/s)");
+  }
   const mw::WetnessModel model = mw::WetnessModel::fromYamlFile(o.model);
   mw::SignalReader r(o.signal, o.volts_per_unit);
-  if ((o.speed >= 0) == !o.speed_log.empty())
-    throw motomu::InputError(kCommandLine, 0, "--speed",
-                             "expected exactly one of --speed M/S or --speed-log CSV (t,speed)");
   if (o.on_bad != "flag" && o.on_bad != "error")
     throw motomu::InputError(kCommandLine, 0, "--on-bad-signal", "expected flag or error");
   mw::WetnessModel m = model;
@@ -298,7 +328,8 @@ int runClassify(const Options& o) {
   std::string first_flag;
   while ((n = r.read(buf.data(), buf.size())) > 0) {
     const double t_mid = (static_cast<double>(r.position()) - 0.5 * n) / r.sampleRate();
-    const double v = trace ? trace->at(t_mid) : o.speed;
+    // NaN where the speed log does not cover the signal: those windows are bad_speed.
+    const double v = trace ? trace->at(t_mid) : speed;
     est.clear();
     clf->push(buf.data(), n, v, est);
     for (const auto& e : est) {
@@ -431,7 +462,9 @@ motomu::cli::CommandRegistrar reg(60, [](CLI::App& app) {
   sim->add_option("--out", o->out, "signal file, .wav (32-bit float, V) or .csv (t,voltage)")
       ->required();
   sim->add_option("--truth", o->truth, "TRUTH.csv (default: OUT's name with .truth.csv)");
-  sim->add_option("--seed", o->seed, "noise seed")->capture_default_str();
+  sim->add_option("--seed", o->seed, "noise seed (0..2147483647)")
+      ->capture_default_str()
+      ->check(CLI::Range(std::int64_t{0}, std::int64_t{2147483647}));
   sim->add_option("--mount", o->mount, "fender (default) or engine");
   sim->callback([o, run] { *run = [o] { return runSimulate(*o); }; });
 
@@ -469,7 +502,7 @@ motomu::cli::CommandRegistrar reg(60, [](CLI::App& app) {
   cl->add_option("SIGNAL", o->signal, "WAV or CSV t,voltage")->required();
   cl->add_option("--model", o->model, "MODEL.yaml (data/wetness/fender.yaml)")->required();
   cl->add_option("--out", o->out, "WET.csv")->required();
-  cl->add_option("--speed", o->speed, "constant vehicle speed, m/s");
+  cl->add_option("--speed", o->speed, "constant vehicle speed, m/s (0..150)");
   cl->add_option("--speed-log", o->speed_log, "CSV with columns t,speed (s, m/s), e.g. TRUTH.csv");
   cl->add_option("--on-bad-signal", o->on_bad,
                  "flag (status column, exit 0) or error (exit 2) for non-finite, constant or "

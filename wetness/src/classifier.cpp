@@ -53,6 +53,8 @@ const char* toString(SignalStatus s) {
       return "low_speed";
     case SignalStatus::kSpeedOutOfRange:
       return "speed_out_of_range";
+    case SignalStatus::kBadSpeed:
+      return "bad_speed";
   }
   return "?";
 }
@@ -230,6 +232,8 @@ WetnessModel::Decision WetnessModel::decide(double p_db, double v) const {
     logl[c] = -0.5 * z * z - std::log(law.sigma_db);
     if (logl[c] > best) best = logl[c], arg = static_cast<int>(c);
   }
+  // A non-finite band power or speed leaves no class (the caller flags the window).
+  if (arg < 0) return {RoadClass::kUnknown, 0.0, 0.0, 0.0};
   double sum = 0;
   for (std::size_t c = 0; c < kRoadClasses; ++c)
     if (classes[c].windows) sum += std::exp(logl[c] - best);
@@ -285,11 +289,38 @@ void WetnessModel::writeYamlFile(const std::string& path) const {
   o << "# log10(h / mm) = g0 + g1 P_db + g2 log10(v / speed_ref_mps)\n"
     << "water_height: [" << num(height_coeffs[0]) << ", " << num(height_coeffs[1]) << ", "
     << num(height_coeffs[2]) << "]\n";
+  // Nothing is written that the reader would refuse (a NaN coefficient, a value out of range).
+  try {
+    fromYamlText(o.str(), path);
+  } catch (const InputError& e) {
+    throw InputError(
+        path, 0, "--out",
+        std::string("the trained model would not be readable, nothing written: ") + e.what());
+  }
   writeFileAtomically(path, o.str(), "--out");
 }
 
+namespace {
+WetnessModel modelFromNode(const YAML::Node& node, const std::string& path);
+}  // namespace
+
 WetnessModel WetnessModel::fromYamlFile(const std::string& path) {
-  const ConfigMap map(loadYamlFile(path), path);
+  return modelFromNode(loadYamlFile(path), path);
+}
+
+WetnessModel WetnessModel::fromYamlText(const std::string& text, const std::string& name) {
+  YAML::Node node;
+  try {
+    node = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(name, e.mark.line >= 0 ? e.mark.line + 1 : 0, "", "invalid YAML: " + e.msg);
+  }
+  return modelFromNode(node, name);
+}
+
+namespace {
+WetnessModel modelFromNode(const YAML::Node& node, const std::string& path) {
+  const ConfigMap map(node, path);
   WetnessModel m;
   const std::string fmt = map.string("format");
   if (fmt != "motomu-wetness-model-1")
@@ -345,6 +376,7 @@ WetnessModel WetnessModel::fromYamlFile(const std::string& path) {
   map.finish();
   return m;
 }
+}  // namespace
 
 // --------------------------------------------------------------------------------------------
 
@@ -376,8 +408,13 @@ void StreamingClassifier::push(const double* x, std::size_t n, double speed_mps,
     const double p = f.band_power_v2[0];
     e.band_power_db = std::isfinite(p) ? 10 * std::log10(std::max(p, 1e-300))
                                        : std::numeric_limits<double>::quiet_NaN();
+    // A band power beyond floating-point range (samples near +-kMaxSampleV) has no class.
+    if (e.status == SignalStatus::kOk && !std::isfinite(e.band_power_db))
+      e.status = SignalStatus::kNonFinite;
     if (e.status == SignalStatus::kOk) {
-      if (!(f.speed_mps >= model_.speed_min_mps))
+      if (!(f.speed_mps >= 0 && f.speed_mps <= kMaxSpeedMps))
+        e.status = SignalStatus::kBadSpeed;
+      else if (!(f.speed_mps >= model_.speed_min_mps))
         e.status = SignalStatus::kLowSpeed;
       else if (f.speed_mps < 0.9 * model_.speed_trained_lo_mps ||
                f.speed_mps > 1.1 * model_.speed_trained_hi_mps)
@@ -385,8 +422,13 @@ void StreamingClassifier::push(const double* x, std::size_t n, double speed_mps,
     }
     if (hasClass(e.status)) {
       const auto d = model_.decide(e.band_power_db, f.speed_mps);
-      e.road_class = d.road_class, e.confidence = d.confidence, e.water_mm = d.water_mm;
-      e.water_probability = d.water_probability;
+      if (d.road_class == RoadClass::kUnknown || !std::isfinite(d.confidence) ||
+          !std::isfinite(d.water_mm) || !std::isfinite(d.water_probability)) {
+        e.status = SignalStatus::kNonFinite;  // never a class with a NaN beside it
+      } else {
+        e.road_class = d.road_class, e.confidence = d.confidence, e.water_mm = d.water_mm;
+        e.water_probability = d.water_probability;
+      }
     }
     out.push_back(e);
   }
@@ -396,6 +438,14 @@ void StreamingClassifier::push(const double* x, std::size_t n, double speed_mps,
 
 WetnessTrainer::WetnessTrainer(const Options& options) : options_(options) {
   options.analysis.validate();
+  // The model file's ranges (fromYamlFile): a trainer never makes a model its reader refuses.
+  if (!(options.speed_ref_mps >= 0.1 && options.speed_ref_mps <= 100))
+    throw std::invalid_argument(
+        "speed_ref_mps: expected a reference speed in [0.1, 100] m/s, got " +
+        num(options.speed_ref_mps));
+  if (!(options.speed_min_mps >= 0 && options.speed_min_mps <= 100))
+    throw std::invalid_argument("speed_min_mps: expected [0, 100] m/s, got " +
+                                num(options.speed_min_mps));
 }
 
 void WetnessTrainer::beginRun(double sample_rate, const std::string& label) {
@@ -436,7 +486,7 @@ void WetnessTrainer::push(const double* x, std::size_t n, double speed_mps, doub
     // A window that began before the last change (or within settle_s after it) mixes two water
     // heights or holds the transient of the spray.
     if (f.t - w < last_change_t_ + options_.settle_s - 1e-9 || f.status != SignalStatus::kOk ||
-        f.speed_mps < options_.speed_min_mps) {
+        !(f.speed_mps >= options_.speed_min_mps && f.speed_mps <= kMaxSpeedMps)) {
       ++excluded_;
       continue;
     }

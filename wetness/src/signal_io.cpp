@@ -10,11 +10,13 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
 #include "motomu/core/error.hpp"
 #include "motomu/core/output_file.hpp"
+#include "motomu/wetness/classifier.hpp"
 
 namespace motomu::wetness {
 
@@ -149,8 +151,12 @@ SignalReader::SignalReader(const std::string& path, double volts_per_unit)
     : impl_(std::make_unique<Impl>()) {
   Impl& s = *impl_;
   s.path = path, s.scale = volts_per_unit;
-  if (!(volts_per_unit > 0 && std::isfinite(volts_per_unit)))
-    throw InputError(path, 0, "--volts-per-unit", "expected a finite scale > 0");
+  if (!(volts_per_unit >= kMinVoltsPerUnit && volts_per_unit <= kMaxVoltsPerUnit)) {
+    std::ostringstream m;
+    m << "expected a scale in [" << kMinVoltsPerUnit << ", " << kMaxVoltsPerUnit
+      << "] V per unit, got " << volts_per_unit;
+    throw InputError("command line", 0, "--volts-per-unit", m.str());
+  }
   if (endsWith(path, ".csv")) {
     s.csv = std::make_unique<CsvStream>(path, std::vector<std::string>{"t", "voltage"});
     std::vector<double> a, b;
@@ -221,6 +227,9 @@ std::size_t SignalReader::read(double* out, std::size_t n) {
     for (std::size_t i = 0; i < got; ++i)
       out[i] = s.frames[i * static_cast<std::size_t>(s.channels)] * s.scale;
   }
+  // Out of any sensor's range (a wrong --volts-per-unit, a corrupt file): flagged as non-finite.
+  for (std::size_t i = 0; i < got; ++i)
+    if (!(std::abs(out[i]) <= kMaxSampleV)) out[i] = std::numeric_limits<double>::quiet_NaN();
   s.pos += got;
   return got;
 }
@@ -322,10 +331,24 @@ void SignalWriter::close() {
 
 // --------------------------------------------------------------------------------------------
 
+namespace {
+void requireRange(const CsvStream& csv, const char* key, double v, double lo, double hi,
+                  const char* what) {
+  if (v >= lo && v <= hi) return;
+  std::ostringstream m;
+  m << "expected " << what << " in [" << lo << ", " << hi << "], got " << v;
+  throw InputError(csv.path(), csv.line(), key, m.str());
+}
+void checkSpeedRow(const CsvStream& csv, const std::vector<double>& row) {
+  requireRange(csv, "speed", row[1], 0.0, kMaxSpeedMps, "a speed (m/s)");
+}
+}  // namespace
+
 struct SpeedTrace::Impl {
   std::unique_ptr<CsvStream> csv;
   std::vector<double> row;
   double t0, v0, t1, v1;
+  double t_first = 0;
   bool end = false;
   double last_query = -1e300;
 };
@@ -334,8 +357,10 @@ SpeedTrace::SpeedTrace(const std::string& path) : impl_(std::make_unique<Impl>()
   Impl& s = *impl_;
   s.csv = std::make_unique<CsvStream>(path, std::vector<std::string>{"t", "speed"});
   if (!s.csv->next(s.row)) throw InputError(path, s.csv->line(), "", "expected rows t,speed");
-  s.t0 = s.t1 = s.row[0], s.v0 = s.v1 = s.row[1];
+  checkSpeedRow(*s.csv, s.row);
+  s.t0 = s.t1 = s.t_first = s.row[0], s.v0 = s.v1 = s.row[1];
   if (s.csv->next(s.row)) {
+    checkSpeedRow(*s.csv, s.row);
     s.t1 = s.row[0], s.v1 = s.row[1];
     if (!(s.t1 > s.t0)) throw InputError(path, s.csv->line(), "t", "expected increasing times");
   } else {
@@ -355,12 +380,25 @@ double SpeedTrace::at(double t) {
     }
     if (!(s.row[0] > s.t1))
       throw InputError(s.csv->path(), s.csv->line(), "t", "expected increasing times");
+    checkSpeedRow(*s.csv, s.row);
     s.t0 = s.t1, s.v0 = s.v1, s.t1 = s.row[0], s.v1 = s.row[1];
   }
+  if (t < s.t_first - kSpeedHoldS || (s.end && t > s.t1 + kSpeedHoldS))
+    return std::numeric_limits<double>::quiet_NaN();  // not covered by the trace
   if (t <= s.t0) return s.v0;
   if (t >= s.t1) return s.v1;
   return s.v0 + (s.v1 - s.v0) * (t - s.t0) / (s.t1 - s.t0);
 }
+
+namespace {
+void checkTruthRow(const CsvStream& csv, const std::vector<double>& row) {
+  requireRange(csv, "water_height_mm", row[1], 0.0, 1000.0, "a water height (mm)");
+  requireRange(csv, "speed", row[2], 0.0, kMaxSpeedMps, "a speed (m/s)");
+  requireRange(csv, "gear", row[3], 0.0, 20.0, "a gear");
+  if (row[3] != std::round(row[3]))
+    throw InputError(csv.path(), csv.line(), "gear", "expected a whole number");
+}
+}  // namespace
 
 struct TruthTrace::Impl {
   std::unique_ptr<CsvStream> csv;
@@ -375,9 +413,8 @@ TruthTrace::TruthTrace(const std::string& path) : impl_(std::make_unique<Impl>()
       path, std::vector<std::string>{"t", "water_height_mm", "speed", "gear"});
   auto read = [&](Row& r) {
     if (!s.csv->next(s.row)) return false;
+    checkTruthRow(*s.csv, s.row);
     r = {s.row[0], s.row[1], s.row[2], static_cast<int>(std::lround(s.row[3]))};
-    if (r.water_mm < 0)
-      throw InputError(path, s.csv->line(), "water_height_mm", "expected a height >= 0 mm");
     return true;
   };
   if (!read(s.cur)) throw InputError(path, s.csv->line(), "", "expected truth rows");
@@ -397,6 +434,7 @@ const TruthTrace::Row& TruthTrace::at(double t) {
       s.end = true;
       break;
     }
+    checkTruthRow(*s.csv, s.row);
     s.next = {s.row[0], s.row[1], s.row[2], static_cast<int>(std::lround(s.row[3]))};
     if (!(s.next.t > s.cur.t))
       throw InputError(s.csv->path(), s.csv->line(), "t", "expected increasing times");

@@ -34,12 +34,19 @@ double classUpperMm(RoadClass c);
 /// Why a window has no class (or a class to be read with care).
 enum class SignalStatus {
   kOk,
-  kNonFinite,       ///< a NaN/Inf sample in the window: no class
-  kConstant,        ///< peak-to-peak below the constant tolerance: no class
-  kClipped,         ///< samples stuck at the window's extreme: no class
-  kLowSpeed,        ///< below the model's minimum speed (little or no spray): no class
-  kSpeedOutOfRange  ///< outside the trained speed range by more than 10 %: classified, flagged
+  kNonFinite,  ///< a NaN/Inf sample (or one beyond +-kMaxSampleV) in the window, or a band power
+               ///< or class posterior outside floating-point range: no class
+  kConstant,   ///< peak-to-peak below the constant tolerance: no class
+  kClipped,    ///< samples stuck at the window's extreme: no class
+  kLowSpeed,   ///< below the model's minimum speed (little or no spray): no class
+  kSpeedOutOfRange,  ///< outside the trained speed range by more than 10 %: classified, flagged
+  /// the speed is unknown (not covered by the speed log), non-finite, negative or above
+  /// kMaxSpeedMps: no class
+  kBadSpeed
 };
+
+/// Highest plausible vehicle speed, m/s (540 km/h); a window's speed above it has no class.
+constexpr double kMaxSpeedMps = 150.0;
 const char* toString(SignalStatus s);
 /// True for the statuses that give a class.
 bool hasClass(SignalStatus s);
@@ -119,6 +126,11 @@ struct WetnessModel {
   Decision decide(double band_power_db, double speed_mps) const;
   /// @throws InputError naming the file/key for a bad model file.
   static WetnessModel fromYamlFile(const std::string& path);
+  /// The same reader on YAML text; `name` stands for the file in messages.
+  static WetnessModel fromYamlText(const std::string& text, const std::string& name);
+  /// Writes the model; the text is read back through fromYamlText first, so a model the reader
+  /// would refuse (a NaN coefficient, a value out of range) is never written.
+  /// @throws InputError (key `--out`) naming what the reader refused, or a failed write.
   void writeYamlFile(const std::string& path) const;
 };
 

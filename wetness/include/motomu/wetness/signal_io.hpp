@@ -12,10 +12,17 @@
 
 namespace motomu::wetness {
 
+/// Largest plausible sample magnitude, V: a sample beyond it (after --volts-per-unit) is read as
+/// NaN, i.e. flagged like a non-finite one (no band power, spectrum or class is computed from it).
+constexpr double kMaxSampleV = 1e6;
+/// The range of `volts_per_unit`.
+constexpr double kMinVoltsPerUnit = 1e-9, kMaxVoltsPerUnit = 1e9;
+
 /// A recording opened for block reads. @throws InputError (file, line, what was expected).
 class SignalReader {
  public:
   /// `volts_per_unit` scales the samples (libsndfile maps integer WAV to [-1, 1)).
+  /// @throws InputError (key `--volts-per-unit`) outside [kMinVoltsPerUnit, kMaxVoltsPerUnit].
   explicit SignalReader(const std::string& path, double volts_per_unit = 1.0);
   ~SignalReader();
   SignalReader(const SignalReader&) = delete;
@@ -58,12 +65,16 @@ class SignalWriter {
 };
 
 /// A `t,speed` (s, m/s) trace read forward only (any further columns are ignored, so TRUTH.csv
-/// works); speed(t) interpolates linearly, holding the end values.
+/// works); speed(t) interpolates linearly, holding the end values for up to kSpeedHoldS; every
+/// speed must lie in [0, kMaxSpeedMps] (classifier.hpp), else InputError with line and key.
 class SpeedTrace {
  public:
+  /// How long the first and last values are held before and after the trace, s.
+  static constexpr double kSpeedHoldS = 1.0;
   explicit SpeedTrace(const std::string& path);
   ~SpeedTrace();
-  /// Speed at t; t must not decrease between calls (@throws std::logic_error otherwise).
+  /// Speed at t, NaN more than kSpeedHoldS before the first row or after the last one (the trace
+  /// does not cover t); t must not decrease between calls (@throws std::logic_error otherwise).
   double at(double t);
 
  private:
@@ -72,7 +83,8 @@ class SpeedTrace {
 };
 
 /// A TRUTH.csv (`t,water_height_mm,speed,gear`) read forward only: the row with the largest
-/// time <= t (the first row before it).
+/// time <= t (the first row before it). Ranges (InputError with line and key otherwise):
+/// water height [0, 1000] mm, speed [0, kMaxSpeedMps], gear an integer in [0, 20].
 class TruthTrace {
  public:
   explicit TruthTrace(const std::string& path);
