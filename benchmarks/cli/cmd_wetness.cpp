@@ -10,6 +10,7 @@
 ///   motomu wetness classify SIGNAL --model MODEL.yaml --out WET.csv (--speed M/S |
 ///       --speed-log CSV)   WET.csv `t,band_power_db,class,water_height_mm,confidence,status,water_probability`
 ///   motomu wetness evaluate SUITE.yaml --model MODEL.yaml [--out DIR] [--mount ...]
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -90,6 +91,24 @@ int runSimulate(const Options& o) {
   const mw::TrackFile tf = mw::loadTrackFile(o.road);
   const mw::Mount mount = parseMount(o.mount, mw::Mount::kFender);
   mw::signalFormatFromPath(o.out);
+  {
+    // The outputs' size from the track (4 bytes per WAV sample, ~26 per CSV row, ~30 per truth
+    // row), refused before anything is written when the file system cannot take it.
+    const double samples = tf.track.duration() * tf.track.sample_rate_hz;
+    const bool wav = mw::signalFormatFromPath(o.out) == mw::SignalFormat::kWavFloat;
+    const double bytes =
+        samples * (wav ? 4.0 : 26.0) + tf.track.duration() * tf.track.truth_rate_hz * 30.0;
+    struct statvfs fsinfo {};
+    const std::filesystem::path parent = std::filesystem::absolute(o.out).parent_path();
+    if (::statvfs(parent.c_str(), &fsinfo) == 0) {
+      const double free_bytes = static_cast<double>(fsinfo.f_bavail) * fsinfo.f_frsize;
+      if (bytes > free_bytes)
+        throw motomu::InputError(kCommandLine, 0, "--out",
+                                 "the signal and truth need about " + std::to_string(bytes / 1e6) +
+                                     " MB, the file system of '" + parent.string() + "' has " +
+                                     std::to_string(free_bytes / 1e6) + " MB free");
+    }
+  }
   mw::SignalSimulator sim(tf.track, tf.sensor, tf.powertrain, mount,
                           static_cast<std::uint64_t>(o.seed));
   // The truth is written first into its temporary and renamed after the signal: both files or
@@ -390,7 +409,17 @@ int runEvaluate(const Options& o) {
   mw::WetnessSuite s = mw::WetnessSuite::fromYamlFile(o.suite);
   s.mount = parseMount(o.mount, s.mount);
   const mw::WetnessModel model = mw::WetnessModel::fromYamlFile(o.model);
+  if (s.sample_rate_hz / 2 < model.band_hi_hz)
+    throw motomu::InputError(s.path, 0, "sample_rate_hz",
+                             "expected at least 2 x the upper band edge of the model '" + o.model +
+                                 "' = " + std::to_string(2 * model.band_hi_hz) + " Hz, got " +
+                                 std::to_string(s.sample_rate_hz) + " Hz");
   const mw::EvaluationResult r = mw::evaluateOnSuite(s, model);
+  if (r.runs == 0)
+    throw motomu::InputError(s.path, 0, "speeds_kmh",
+                             "no run is feasible (" + std::to_string(r.skipped_runs) +
+                                 " skipped: the engine speed of every speed and gear is outside "
+                                 "the powertrain's idle..max rpm): expected at least one");
   std::printf("suite %s, mount %s, model %s\n", s.name.c_str(), mw::toString(s.mount),
               o.model.c_str());
   std::printf(

@@ -223,3 +223,50 @@ TEST(WetnessLimits, TrainWritesAModelItsReaderAccepts) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(WetnessLimits, SizesAndRatesAreCheckedBeforeAnythingIsAllocated) {
+  simulateRun();
+  struct Case {
+    std::string track, key;
+  };
+  for (const Case& c :
+       {Case{"{length_m: 1e7, speed_kmh: 0.001, water_mm: 0, gear: 4}", "segments[0].length_m"},
+        Case{"{duration_s: 1e6, water_mm: 0, speed_kmh: 80, gear: 4}", "segments[0].duration_s"}}) {
+    std::ofstream(dir() / "long.yaml") << "segments:\n  - " << c.track << "\n";
+    const auto r =
+        runCli("wetness simulate " + q(dir() / "long.yaml") + " --out " + q(dir() / "long.wav"));
+    EXPECT_EQ(r.exit_code, 2) << r.all();
+    EXPECT_NE(r.err.find("long.yaml:2: key '" + c.key + "'"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("expected at most 1e+09 samples"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir() / "long.wav"));
+  }
+  // A CSV signal with a 1e-12 s step (10^12 Hz): refused at its third line.
+  std::ofstream(dir() / "fast.csv") << "t,voltage\n0,1\n1e-12,1\n2e-12,1\n";
+  auto r = runCli("wetness psd " + q(dir() / "fast.csv") + " --out " + q(dir() / "p.csv"));
+  EXPECT_EQ(r.exit_code, 2) << r.all();
+  EXPECT_NE(r.err.find("fast.csv:3: key 't'"), std::string::npos) << r.err;
+  // A WAV cut to half its data chunk.
+  const std::string wav = readTextFile(dir() / "run.wav");
+  std::ofstream(dir() / "cut.wav", std::ios::binary) << wav.substr(0, wav.size() / 2);
+  r = runCli("wetness classify " + q(dir() / "cut.wav") + " --model " + kModel +
+             " --speed 22 --out " + q(dir() / "cut.csv"));
+  EXPECT_EQ(r.exit_code, 2) << r.all();
+  EXPECT_NE(r.err.find("cut.wav: a chunk is longer than the file"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir() / "cut.csv"));
+  // evaluate: a rate too low for the model's band, and a suite with no feasible run.
+  for (const auto& [extra, key] :
+       {std::pair<std::string, std::string>{"speeds_kmh: [80]\nsample_rate_hz: 20000\n",
+                                            "key 'sample_rate_hz'"},
+        std::pair<std::string, std::string>{"speeds_kmh: [1]\n", "key 'speeds_kmh'"}}) {
+    std::ofstream(dir() / "ev.yaml") << "name: tiny\nseeds: [5]\ngears: [4]\nsegment_s: 2\n"
+                                        "water_mm: [0, 1.0]\nwindow_lengths_s: [0.05]\n"
+                                     << extra;
+    r = runCli("wetness evaluate " + q(dir() / "ev.yaml") + " --model " + kModel);
+    EXPECT_EQ(r.exit_code, 2) << r.all();
+    EXPECT_NE(r.err.find("ev.yaml: " + key), std::string::npos) << r.err;
+  }
+}
+
+}  // namespace

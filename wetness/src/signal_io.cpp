@@ -166,6 +166,12 @@ SignalReader::SignalReader(const std::string& path, double volts_per_unit)
     if (!(s.dt > 0))
       throw InputError(path, s.csv->line(), "t", "expected increasing times (uniform sampling)");
     s.fs = 1.0 / s.dt;
+    if (!(s.fs >= kMinSampleRateHz && s.fs <= kMaxSampleRateHz)) {
+      std::ostringstream m;
+      m << "expected a sample rate in [" << kMinSampleRateHz << ", " << kMaxSampleRateHz
+        << "] Hz (a step of 1e-6 to 1e-3 s), got a step of " << s.dt << " s";
+      throw InputError(path, s.csv->line(), "t", m.str());
+    }
     struct stat st {};
     s.count_bound = ::stat(path.c_str(), &st) == 0 ? static_cast<std::size_t>(st.st_size) / 4 : 0;
     // keep the two rows: served first
@@ -186,7 +192,24 @@ SignalReader::SignalReader(const std::string& path, double volts_per_unit)
   const int sub = info.format & SF_FORMAT_SUBMASK;
   s.integer = sub == SF_FORMAT_PCM_16 || sub == SF_FORMAT_PCM_24 || sub == SF_FORMAT_PCM_32 ||
               sub == SF_FORMAT_PCM_S8 || sub == SF_FORMAT_PCM_U8;
-  if (s.fs <= 0) throw InputError(path, 0, "", "expected a positive sample rate");
+  if (!(s.fs >= kMinSampleRateHz && s.fs <= kMaxSampleRateHz)) {
+    sf_close(s.snd);
+    s.snd = nullptr;
+    throw InputError(
+        path, 0, "",
+        "expected a sample rate in [1000, 1e6] Hz, got " + std::to_string(info.samplerate) + " Hz");
+  }
+  // A chunk longer than the file (a copy cut short): libsndfile reads what is there and says
+  // so in its log ("data : N (should be M)").
+  char log[4096] = {};
+  sf_command(s.snd, SFC_GET_LOG_INFO, log, sizeof log);
+  if (std::string(log).find("(should be ") != std::string::npos) {
+    sf_close(s.snd);
+    s.snd = nullptr;
+    throw InputError(path, 0, "",
+                     "a chunk is longer than the file (the recording was cut short): expected "
+                     "a complete WAV");
+  }
 }
 
 SignalReader::~SignalReader() {

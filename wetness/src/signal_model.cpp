@@ -284,7 +284,7 @@ TrackFile loadTrackFile(const std::string& path) {
     map.fail("segments",
              "expected a list of segments ({duration_s or length_m, water_mm, "
              "speed_kmh, gear})");
-  double speed = -1;
+  double speed = -1, total_s = 0;
   int gear = 0;
   for (std::size_t i = 0; i < segs.size(); ++i) {
     const std::string key = "segments[" + std::to_string(i) + "]";
@@ -320,6 +320,15 @@ TrackFile loadTrackFile(const std::string& path) {
     }
     s.speed_start_mps = v0, s.speed_end_mps = v1, s.gear = gear;
     speed = v1;
+    // The size is known before a sample is simulated: refuse what no WAV can hold.
+    total_s += s.duration_s;
+    if (total_s * f.track.sample_rate_hz > kMaxTrackSamples) {
+      std::ostringstream msg;
+      msg << "the track reaches " << total_s << " s at this segment, "
+          << total_s * f.track.sample_rate_hz << " samples at " << f.track.sample_rate_hz
+          << " Hz: expected at most " << kMaxTrackSamples << " samples";
+      m.fail(has_d ? "duration_s" : "length_m", msg.str());
+    }
     m.finish();
     f.track.segments.push_back(s);
   }

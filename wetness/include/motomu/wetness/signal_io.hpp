@@ -15,6 +15,8 @@ namespace motomu::wetness {
 /// Largest plausible sample magnitude, V: a sample beyond it (after --volts-per-unit) is read as
 /// NaN, i.e. flagged like a non-finite one (no band power, spectrum or class is computed from it).
 constexpr double kMaxSampleV = 1e6;
+/// The sample rates a recording may have, Hz (a CSV's from its first step; a WAV's header).
+constexpr double kMinSampleRateHz = 1000, kMaxSampleRateHz = 1e6;
 /// The range of `volts_per_unit`.
 constexpr double kMinVoltsPerUnit = 1e-9, kMaxVoltsPerUnit = 1e9;
 

@@ -131,6 +131,10 @@ struct TrackSegment {
 };
 
 /// The road under the front tyre over time.
+/// Most samples a track may have (about 5.5 h at 50 kHz; a 32-bit float WAV holds at most
+/// 2^30 - 1 samples). loadTrackFile refuses a longer track naming the segment that crosses it.
+constexpr double kMaxTrackSamples = 1e9;
+
 struct Track {
   std::string name;
   double sample_rate_hz = 50000.0;
