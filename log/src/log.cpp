@@ -62,6 +62,19 @@ void writeLogCsv(const MeasurementLog& log, const std::string& path) {
   fmt::format_to(std::back_inserter(buf), "{}", header);
   for (std::size_t i = 0; i < log.samples.size(); ++i) {
     const Sample& s = log.samples[i];
+    // What readLogCsv refuses is never written: a time that is not finite or not increasing,
+    // an infinite measurement (NaN is "missing" and stays).
+    const double values[] = {s.T1, s.T2, s.ax, s.omega1, s.omega2};
+    bool infinite = false;
+    for (double v : values) infinite = infinite || std::isinf(v);
+    if (!std::isfinite(s.t) || (i > 0 && !(s.t > log.samples[i - 1].t)) || infinite) {
+      throw InputError(path, 0, "--out",
+                       fmt::format("row {} (t = {:.17g}) has {}: the log reader would refuse it, "
+                                   "nothing written",
+                                   i + 1, s.t,
+                                   infinite ? "an infinite measurement"
+                                            : "a time that is not finite or not increasing"));
+    }
     fmt::format_to(std::back_inserter(buf), "{:.17g},{:.17g},{:.17g},{:.17g},{:.17g},{:.17g}", s.t,
                    s.T1, s.T2, s.ax, s.omega1, s.omega2);
     if (truth) {

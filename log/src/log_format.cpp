@@ -2,6 +2,8 @@
 /// Log descriptions (strict YAML through ConfigMap) and the streaming zero-order-hold import.
 #include "motomu/log/log_format.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -26,6 +28,12 @@ constexpr double kStandardGravity = 9.80665;  // m/s^2 per g
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 /// A row within this time of a grid instant counts as at that instant.
 constexpr double kTimeTolerance = 1e-9;
+
+/// Half of the physical memory, bytes (the budget of the imported samples).
+double importMemoryBudget() {
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
+  return 0.5 * (pages > 0 && page > 0 ? static_cast<double>(pages) * page : 4e9);
+}
 
 struct UnitEntry {
   const char* name;
@@ -91,6 +99,19 @@ SignalSource readSignal(const ConfigMap& signals, const std::string& name, int s
     throw InputError(signals.file(), signals_line, signals.qualified(name), what);
   }
   const ConfigMap m = signals.map(name);
+  // Unknown keys first: a typo (`Gain:`) is named as such, not as a missing `gain`.
+  static const char* const kKeys[] = {
+      "column",        "unit", "scale", "offset", "radius", "gain", "pulses_per_revolution",
+      "brake_pressure"};
+  for (auto it = m.yaml().begin(); it != m.yaml().end(); ++it) {
+    const std::string key = it->first.IsScalar() ? it->first.Scalar() : "?";
+    if (std::find(std::begin(kKeys), std::end(kKeys), key) == std::end(kKeys)) {
+      std::string known;
+      for (const char* k : kKeys) known += (known.empty() ? "" : ", ") + std::string(k);
+      throw InputError(signals.file(), nodeLine(it->first), m.qualified(key),
+                       "unknown key (known keys here: " + known + ")");
+    }
+  }
   SignalSource src;
   src.signal = name;
   src.line = nodeLine(m.yaml());
@@ -375,6 +396,23 @@ MeasurementLog importLog(const std::string& csv_path, const LogFormat& format,
                          "column '" + column + "' is not in the header of " + csv_path + " (line " +
                              std::to_string(header_line) + ": " + columns + ")");
       };
+      // A column the format uses must be unique in the header (else which one is meant?).
+      auto unique = [&](const std::string& name, int line, const std::string& key) {
+        int first = -1;
+        for (std::size_t i = 0; i < header.size(); ++i) {
+          if (header[i] != name) continue;
+          if (first >= 0) {
+            throw InputError(csv_path, header_line, name,
+                             "column '" + name + "' appears twice in the header (fields " +
+                                 std::to_string(first + 1) + " and " + std::to_string(i + 1) +
+                                 "), used by " + key + " of " + format.source + ":" +
+                                 std::to_string(line) + ": expected one");
+          }
+          first = static_cast<int>(i);
+        }
+      };
+      unique(format.time_column, format.time_line, "time.column");
+      for (const SignalSource& s : format.signals) unique(s.column, s.line, "signals." + s.signal);
       time_index = find(format.time_column);
       if (time_index < 0) missing(format.time_column, format.time_line, "time.column");
       for (std::size_t i = 0; i < nsig; ++i) {
@@ -421,6 +459,34 @@ MeasurementLog importLog(const std::string& csv_path, const LogFormat& format,
                            formatTime(t_prev) + " s of line " + std::to_string(prev_line));
     }
     if (rep.rows == 0) t_first = t;
+    // The output's size is known from the time column before a sample is made: a log longer
+    // than a day (a unit typo: `unit: s` for milliseconds) or more samples than the memory
+    // budget is refused here, not after the allocation.
+    if (t - t_first > kMaxLogSpanS) {
+      std::ostringstream msg;
+      msg << "line " << line_no << " of " << csv_path << " is " << formatTime(t - t_first)
+          << " s after the first row: expected a log of at most " << kMaxLogSpanS
+          << " s (24 h); is the time unit right?";
+      throw InputError(format.source, format.time_line, "time.unit", msg.str());
+    }
+    const double grid_samples = (t - t_first) * format.rate + 1;
+    if (grid_samples * static_cast<double>(sizeof(Sample)) > importMemoryBudget()) {
+      std::ostringstream msg;
+      msg << "line " << line_no << " of " << csv_path << " needs " << grid_samples << " samples at "
+          << format.rate << " Hz (" << grid_samples * static_cast<double>(sizeof(Sample)) / 1e9
+          << " GB): expected at most half of the physical memory";
+      throw InputError(format.source, 0, "rate", msg.str());
+    }
+    // Rows far sparser than the grid (more than 1000 samples per row on average): a unit
+    // or rate that does not match the column.
+    if (grid_samples > 1000.0 * static_cast<double>(rep.rows + 1) + 1e6) {
+      std::ostringstream msg;
+      msg << "the rows up to line " << line_no << " of " << csv_path << " are "
+          << formatTime((t - t_first) / static_cast<double>(rep.rows)) << " s apart on average, "
+          << "more than 1000 steps of the " << format.rate
+          << " Hz grid: expected a time unit and rate that match the column";
+      throw InputError(format.source, format.time_line, "time.unit", msg.str());
+    }
     t_prev = t;
     prev_line = line_no;
     ++rep.rows;
@@ -437,12 +503,19 @@ MeasurementLog importLog(const std::string& csv_path, const LogFormat& format,
       const SignalSource& s = format.signals[i];
       double v = s.factor * (s.scale * raw + s.offset);
       if (s.brake_pressure) v = -s.gain * v;
+      if (!std::isfinite(v)) {
+        throw InputError(csv_path, line_no, s.column,
+                         "'" + std::string(f) + "' " + s.unit +
+                             " is not finite in SI units: expected a value the log can hold");
+      }
       held[i] = v;
       held_t[i] = t;
       ++rep.samples[i];
     }
   }
   if (header_line == 0) throw InputError(csv_path, 0, "", "no header line");
+  if (rep.rows == 0)
+    throw InputError(csv_path, header_line, "", "no data rows after the header: expected rows");
   if (rep.rows > 0) {
     const long long last =
         static_cast<long long>(std::floor((t_prev - t_first) * format.rate + 1e-6));

@@ -136,6 +136,23 @@ TEST(Log, MismatchedTruthIsRejectedOnWrite) {
   EXPECT_THROW(writeLogCsv(log, tempPath("bad.csv")), std::invalid_argument);
 }
 
+TEST(Log, WhatTheReaderWouldRefuseIsNeverWritten) {
+  for (int spoil = 0; spoil < 3; ++spoil) {
+    MeasurementLog log = randomLog(5, false);
+    if (spoil == 0) log.samples[2].ax = std::numeric_limits<double>::infinity();
+    if (spoil == 1) log.samples[3].t = log.samples[2].t;
+    if (spoil == 2) log.samples[4].t = std::numeric_limits<double>::quiet_NaN();
+    const std::string path = tempPath("refused.csv");
+    fs::remove(path);
+    EXPECT_THROW(writeLogCsv(log, path), InputError) << spoil;
+    EXPECT_FALSE(fs::exists(path)) << spoil;
+  }
+  // Written, then read back.
+  const MeasurementLog log = randomLog(5, false);
+  writeLogCsv(log, tempPath("ok.csv"));
+  EXPECT_EQ(readLogCsv(tempPath("ok.csv")).samples.size(), 5u);
+}
+
 struct BadLog {
   const char* text;
   const char* location;  ///< ":LINE: key 'COLUMN'" or part of it

@@ -93,3 +93,51 @@ TEST(LogFormat, BadInputNamesFileLineAndKey) {
 }
 
 }  // namespace
+
+namespace {
+
+/// The InputError message of importing `csv` with `description`, empty if it was accepted.
+std::string importError(const std::string& description, const std::string& csv) {
+  try {
+    const auto f = motomu::LogFormat::fromYamlFile(writeFile("lim.yaml", description).string());
+    motomu::importLog(writeFile("lim.csv", csv).string(), f, nullptr);
+  } catch (const motomu::InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(LogImportLimits, SizeSpanUnitAndHeaderAreCheckedBeforeAllocating) {
+  const std::string ok = "ms,a,v,n,p,tq\n10,1,9,60,2,0.5\n11,1,9,60,2,0.5\n";
+  ASSERT_EQ(importError(kDescription, ok), "");
+  // A last time of 1e15 ms (31 700 years): refused at its line, naming the time unit key.
+  std::string e = importError(kDescription, ok + "1e15,1,9,60,2,0.5\n");
+  EXPECT_NE(e.find("lim.yaml:3: key 'time.unit'"), std::string::npos) << e;
+  EXPECT_NE(e.find("line 4 of"), std::string::npos) << e;
+  EXPECT_NE(e.find("24 h"), std::string::npos) << e;
+  // `unit: s` for a millisecond column: 10 ms rows become 10 s rows, 10 000 grid steps each.
+  std::string desc = kDescription;
+  desc.replace(desc.find("unit: ms"), 8, "unit: s");
+  std::string rows = "ms,a,v,n,p,tq\n";
+  for (int i = 0; i < 200; ++i) rows += std::to_string(10 * i) + ",1,9,60,2,0.5\n";
+  e = importError(desc, rows);
+  EXPECT_NE(e.find("key 'time.unit'"), std::string::npos) << e;
+  EXPECT_NE(e.find("1000 steps"), std::string::npos) << e;
+  // Duplicate header columns the format uses, a header without rows, a value that overflows.
+  e = importError(kDescription, "ms,a,v,n,p,tq,a\n10,1,9,60,2,0.5,3\n");
+  EXPECT_NE(e.find("lim.csv:1: key 'a'"), std::string::npos) << e;
+  EXPECT_NE(e.find("appears twice in the header (fields 2 and 7)"), std::string::npos) << e;
+  e = importError(kDescription, "ms,a,v,n,p,tq\n");
+  EXPECT_NE(e.find("lim.csv:1"), std::string::npos) << e;
+  EXPECT_NE(e.find("no data rows"), std::string::npos) << e;
+  e = importError(kDescription, "ms,a,v,n,p,tq\n10,1e308,9,60,2,0.5\n");
+  EXPECT_NE(e.find("lim.csv:2: key 'a'"), std::string::npos) << e;
+  EXPECT_NE(e.find("not finite"), std::string::npos) << e;
+  // A typo key in a signal is named as unknown, not as a missing required one.
+  desc = kDescription;
+  desc.replace(desc.find("gain: 20"), 8, "Gain: 20");
+  e = importError(desc, ok);
+  EXPECT_NE(e.find("lim.yaml:8: key 'signals.T1.Gain': unknown key"), std::string::npos) << e;
+}
+
+}  // namespace

@@ -70,6 +70,9 @@ struct LogFormat {
   static LogFormat fromYamlFile(const std::string& path);
 };
 
+/// Longest log importLog() accepts, s (24 h).
+constexpr double kMaxLogSpanS = 86400.0;
+
 /// What importLog() did, per signal in LogFormat::signals order.
 struct ImportReport {
   long rows = 0;                       ///< data rows read
@@ -93,7 +96,11 @@ struct ImportReport {
 /// is older than max_hold. No value is ever taken from a row after t_k.
 ///
 /// Throws InputError naming the CSV file, line and column (missing column: the description's
-/// file, line and key; non-numeric field, wrong field count, non-increasing or malformed time).
+/// file, line and key; non-numeric field, wrong field count, non-increasing or malformed time,
+/// a value that is not finite in SI units, a used column twice in the header, no data rows).
+/// Bounds, checked per row before the samples are made: a span of at most kMaxLogSpanS (the
+/// description's `time.unit` named), the samples within half of the physical memory (`rate`
+/// named), rows on average at most 1000 grid steps apart (`time.unit` named).
 MeasurementLog importLog(const std::string& csv_path, const LogFormat& format,
                          ImportReport* report = nullptr);
 
