@@ -203,15 +203,24 @@ int runFit(const Options& o) {
   }
   char rmse[64];
   std::snprintf(rmse, sizeof rmse, "%.6g", r.rmse);
+  const std::string fitted = id::fittedTirFromFile(
+      o.tir, values,
+      "motomu fit: " + names + " fitted to " + o.data + " (" + std::to_string(r.points) +
+          " points, RMSE " + rmse + (r.target == id::FitTarget::kForce ? " N" : "") + ", " +
+          r.algorithm + "); base " + o.tir);
+  // The fitted file goes through the reader `motomu tyre` and the estimators use (its plausible
+  // ranges, the finite-grid check) before anything is written.
+  try {
+    motomu::MfTyre::fromTir(motomu::parseTirText(fitted, o.out));
+  } catch (const std::exception& e) {  // InputError, or invalid_argument of the model
+    throw motomu::InputError(o.out, 0, "--out",
+                             std::string("the fitted tyre would not be readable (check --bound), "
+                                         "nothing written: ") +
+                                 e.what());
+  }
   // FITTED.tir and FIT.json in one commit step: both or neither.
   motomu::OutputSet files;
-  files.addText(o.out,
-                id::fittedTirFromFile(o.tir, values,
-                                      "motomu fit: " + names + " fitted to " + o.data + " (" +
-                                          std::to_string(r.points) + " points, RMSE " + rmse +
-                                          (r.target == id::FitTarget::kForce ? " N" : "") + ", " +
-                                          r.algorithm + "); base " + o.tir),
-                "--out");
+  files.addText(o.out, fitted, "--out");
   if (!o.report.empty()) files.addText(o.report, reportJson(o, r), "--report");
   files.commit();
 
@@ -297,6 +306,16 @@ int runSimplified(const Options& o, const std::string& command) {
                              id::visitedPoints(sim.log.truth, 1, o.stride)};
   id::SimplifiedFitSet rear{"rear", sc.rear_tyre, sim.mu_reference,
                             id::visitedPoints(sim.log.truth, 2, o.stride)};
+  // Ten points per fitted coefficient at least, on each wheel: fewer (a stride near the log's
+  // length) would fit the coefficients to noise.
+  const std::size_t needed = 10 * fit_options.parameters.size();
+  for (const id::SimplifiedFitSet* set : {&front, &rear}) {
+    if (set->points.size() < needed)
+      usage("--stride", "every " + std::to_string(o.stride) + "th sample leaves " +
+                            std::to_string(set->points.size()) + " points on the " + set->name +
+                            " wheel: expected at least " + std::to_string(needed) +
+                            " (10 per fitted coefficient); use a smaller stride");
+  }
   std::ostringstream out;  // written at the end through the atomic writer
   out << "# " << command << "\n# simplified MF fitted to the full MF over the loads and slips of "
       << o.scenario << " (mu_max reference " << sim.mu_reference << ")\n";

@@ -442,8 +442,18 @@ MfFitResult fitMagicFormula(const MfTyre& base, const FitData& data, const MfFit
     iterations += best.iterations;
     evaluations += best.evaluations;
     runs = 1;
-    algorithm =
-        std::string(toString(options.global)) + " (" + gr.status + ") + " + toString(options.local);
+    // The local fit from the start values as well: the global stage's budget can end in a
+    // worse basin (e.g. a shape factor at its bound); the better of the two is kept.
+    const SolveResult from_start = solveLocal(problem, x0, lower, upper, local);
+    iterations += from_start.iterations;
+    evaluations += from_start.evaluations;
+    ++runs;
+    const bool start_better = from_start.cost < best.cost;
+    if (start_better) best = from_start;
+    algorithm = std::string(toString(options.global)) + " (" + gr.status + ") + " +
+                toString(options.local) +
+                (start_better ? " (kept: the local fit from the start values)"
+                              : " (kept: the global stage's polish)");
   }
 
   // No start reached a finite cost (only data far outside the model's range can do this; the
@@ -564,8 +574,9 @@ MfFitResult fitMagicFormula(const MfTyre& base, const FitData& data, const MfFit
     fp.lower = lower(j);
     fp.upper = upper(j);
     fp.std_error = std::sqrt(cov(j, j));
-    fp.ci95_lower = x(j) - result.t_quantile * fp.std_error;
-    fp.ci95_upper = x(j) + result.t_quantile * fp.std_error;
+    // The interval of a bounded parameter stays inside its bounds (at a bound it is one-sided).
+    fp.ci95_lower = std::max(lower(j), x(j) - result.t_quantile * fp.std_error);
+    fp.ci95_upper = std::min(upper(j), x(j) + result.t_quantile * fp.std_error);
     const double tol = 1e-9 * (upper(j) - lower(j));
     fp.at_bound = x(j) <= lower(j) + tol || x(j) >= upper(j) - tol;
     if (fp.at_bound)

@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "cli_runner.hpp"
@@ -203,6 +204,52 @@ TEST(FitCli, MissingOptions) {
   const auto s = runCli("fit --simplified --out x.yaml");
   EXPECT_EQ(s.exit_code, 2);
   EXPECT_NE(s.err.find("--scenario"), std::string::npos) << s.err;
+}
+
+}  // namespace
+}  // namespace motomu
+
+namespace motomu {
+namespace {
+
+TEST(FitCli, GlobalEndsInTheBetterFitAndIntervalsStayInTheBounds) {
+  const std::string tir = std::string(MOTOMU_DATA_DIR) + "/data/tyres/rear_180_55_ZR17.tir";
+  const std::string data = std::string(MOTOMU_DATA_DIR) + "/data/road_tests/wet_concrete.csv";
+  const auto dir = test_support::scratchDir("fit_cli_global_bounds");
+  auto rmseOf = [&](const std::string& extra, const std::string& name) {
+    const std::string report = (dir / (name + ".json")).string();
+    const auto r =
+        runCli("fit --tir '" + tir + "' --data '" + data + "' --params LMUX,LKX,PDX2,PEX1 --out '" +
+               (dir / (name + ".tir")).string() + "' --report '" + report + "'" + extra);
+    EXPECT_EQ(r.exit_code, 0) << r.all();
+    const nlohmann::json j = nlohmann::json::parse(test_support::readTextFile(report));
+    for (const auto& [p, v] : j["params"].items()) {
+      const double lo = v["bounds"][0], hi = v["bounds"][1];
+      EXPECT_GE(v["ci95"][0].get<double>(), lo) << name << " " << p;
+      EXPECT_LE(v["ci95"][1].get<double>(), hi) << name << " " << p;
+    }
+    return j["rmse"].get<double>();
+  };
+  const double local = rmseOf("", "local");
+  // The global stage alone ended at RMSE 0.091 with PEX1 at its bound; the result is never
+  // worse than the local fit.
+  EXPECT_LE(rmseOf(" --global", "global"), local * (1 + 1e-6));
+  EXPECT_LT(local, 0.02);
+  // A bound the optimum presses against: at the bound, the interval one-sided.
+  rmseOf(" --bound PEX1=-10:0.02", "bounded");
+}
+
+TEST(FitCli, SimplifiedStrideLeavingTooFewPointsIsRefused) {
+  const auto dir = test_support::scratchDir("fit_cli_stride");
+  const std::string scenario = (dir / "short.yaml").string(), out = (dir / "s.yaml").string();
+  std::ofstream(scenario) << "name: short\nduration: 2.0\nmanoeuvre: {type: sawtooth, "
+                             "excitation: 0.8, segment: 1.0}\n";
+  const auto r = runCli("fit --simplified --scenario '" + scenario +
+                        "' --stride 100000000 --out '" + out + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.all();
+  EXPECT_NE(r.err.find("key '--stride'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("10 per fitted coefficient"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
 }
 
 }  // namespace

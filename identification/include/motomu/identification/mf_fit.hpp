@@ -37,7 +37,8 @@ struct MfFitOptions {
   /// 1.4826 median|r_i| of a squared-loss fit.
   double huber_delta = 0.0;
   LocalAlgorithm local = LocalAlgorithm::kLevenbergMarquardt;
-  /// kNone: multi-start local fits; else a global stage over the bounds, polished locally.
+  /// kNone: multi-start local fits; else a global stage over the bounds, polished locally, and
+  /// a local fit from the start values: the lower cost of the two is the result.
   GlobalAlgorithm global = GlobalAlgorithm::kNone;
   /// Local starts without a global stage: the base values (clamped into the bounds) and
   /// starts - 1 points drawn uniformly in the bounds (seeded); the lowest cost wins. >= 1.
@@ -63,6 +64,7 @@ struct FittedParameter {
   double value = 0.0;
   double lower = 0.0, upper = 0.0;  ///< bounds used
   double std_error = 0.0;           ///< sqrt(Cov_jj)
+  /// value -+ t_0.975 std_error, cut to [lower, upper] (never crossing a bound)
   double ci95_lower = 0.0, ci95_upper = 0.0;
   bool at_bound = false;  ///< the optimum lies on a bound (the interval is then only indicative)
 };
