@@ -172,11 +172,21 @@ struct PyEstimator {
   std::string display_name;
   std::string config_path;
   std::vector<motomu::EstimatorModel> models;  ///< every model built, each distinct one once
+  motomu::ModelFiles replace;                  ///< the model files given (for fresh())
+
+  /// A new estimator of the same config in its initial state (run() replays on one; reset()).
+  std::unique_ptr<motomu::Estimator> fresh() const {
+    motomu::BuildContext context;
+    context.replace = replace;
+    return motomu::estimatorRegistry().build(
+        motomu::ConfigMap(motomu::loadYamlFile(config_path), config_path), context);
+  }
 
   /// Builds `path`; `replace` as `motomu estimate --bike/--front-tyre/--rear-tyre`.
   static PyEstimator fromConfig(const std::string& path, const motomu::ModelFiles& replace = {}) {
     const YAML::Node config = motomu::loadYamlFile(path);
     PyEstimator e;
+    e.replace = replace;
     motomu::BuildContext context;
     context.replace = replace;
     context.on_model = [&e](const motomu::EstimatorModel& m) {
@@ -235,7 +245,13 @@ void checkFinite(const motomu::Estimate& e, const PyEstimator& est) {
 
 constexpr int kStatusWidth = 7;  // longest status word ("missing", "timeout")
 
+/// Replays `log` on a fresh estimator of `est`'s config (every run starts from the config's
+/// initial state; the state update() continues is not touched). Signals (Ctrl-C) are checked
+/// every kSignalCheck samples with the GIL taken back briefly: KeyboardInterrupt within
+/// milliseconds, not when the loop ends.
 py::dict runEstimator(PyEstimator& est, const motomu::MeasurementLog& log) {
+  constexpr std::size_t kSignalCheck = 2000;
+  const std::unique_ptr<motomu::Estimator> estimator = est.fresh();
   const std::size_t n = log.samples.size();
   auto t = newArray(n), mu = newArray(n), sigma = newArray(n), vx = newArray(n), w1 = newArray(n),
        w2 = newArray(n), us = newArray(n);
@@ -250,7 +266,11 @@ py::dict runEstimator(PyEstimator& est, const motomu::MeasurementLog& log) {
   {
     py::gil_scoped_release release;
     for (std::size_t i = 0; i < n; ++i) {
-      const motomu::Estimate e = est.estimator->update(log.samples[i]);
+      if (i % kSignalCheck == kSignalCheck - 1) {
+        py::gil_scoped_acquire acquire;
+        if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+      }
+      const motomu::Estimate e = estimator->update(log.samples[i]);
       checkFinite(e, est);
       pt[i] = e.t;
       pmu[i] = e.mu_max;
@@ -733,8 +753,13 @@ PYBIND11_MODULE(motomu, m) {
           },
           py::arg("log"), py::arg("format") = py::none(),
           "Replays a whole log (mapping of arrays, canonical CSV path, or logger CSV path with\n"
-          "format=DESCRIPTION.yaml) in C++; returns t, mu_max, mu_sigma, vx, omega1, omega2,\n"
-          "update_us (float64), iterations (int32) and status (str) arrays.");
+          "format=DESCRIPTION.yaml) in C++ on a fresh estimator of this config: every run starts\n"
+          "from the config's initial state and leaves the state of update() as it was. Returns\n"
+          "t, mu_max, mu_sigma, vx, omega1, omega2, update_us (float64), iterations (int32) and\n"
+          "status (str) arrays. Ctrl-C raises KeyboardInterrupt within a few thousand samples.")
+      .def(
+          "reset", [](PyEstimator& e) { e.estimator = e.fresh(); },
+          "Back to the config's initial state: the next update() is the first sample again.");
 
   // ---------------------------------------------------------------------------------- suites
   m.def(

@@ -256,3 +256,39 @@ def test_excitation_threshold():
     pts = [(0.4, 1, 10), (0.6, 19, 20), (0.8, 20, 20)]
     assert motomu.metrics.excitation_threshold(pts) == 0.6
     assert motomu.metrics.excitation_threshold([(0.8, 1, 20)]) is None
+
+
+def test_every_run_starts_from_the_initial_state_and_reset_restarts_update(sawtooth_log):
+    n = 2000
+    part = {c: sawtooth_log[c][:n] for c in SAMPLE_COLUMNS}
+    est = motomu.Estimator.shipped("ekf")
+    first = est.run(part)
+    second = est.run(part)  # not "missing" for every sample: a fresh state again
+    for c in ESTIMATE_COLUMNS:
+        assert np.array_equal(first[c], second[c]), c
+    assert np.array_equal(first["status"], second["status"])
+    # update() after run() is the first update of its own stream (run did not touch it) ...
+    row = [float(part[c][0]) for c in SAMPLE_COLUMNS]
+    assert est.update(*row).mu_max == first["mu_max"][0]
+    for i in range(1, 10):
+        est.update(*(float(part[c][i]) for c in SAMPLE_COLUMNS))
+    # ... and reset() starts that stream again.
+    est.reset()
+    e = est.update(*row)
+    assert e.mu_max == first["mu_max"][0] and e.status == first["status"][0]
+
+
+def test_ctrl_c_during_a_long_run_raises_keyboard_interrupt_quickly(sawtooth_log):
+    import signal
+    import threading
+    import time
+
+    est = motomu.Estimator.shipped("mhe")  # ~10 s for the 96 s log: long enough to interrupt
+    timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
+    start = time.monotonic()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        est.run(sawtooth_log)
+    elapsed = time.monotonic() - start
+    timer.join()
+    assert elapsed < 0.3 + 0.5, elapsed
