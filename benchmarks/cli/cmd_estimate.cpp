@@ -155,6 +155,13 @@ int run(const Options& o) {
   motomu::Estimate last;
   // A fused estimator replays the log's road-condition columns (docs/fusion.md).
   auto* fused = dynamic_cast<motomu::fusion::FusedEstimator*>(estimator.get());
+  // Unfused without a word would look like a fused result: refused instead.
+  if (fused && log.conditions.empty() && !log.samples.empty())
+    throw motomu::InputError(o.log, 1, "wet_class",
+                             "a fused estimator needs the road-condition columns wet_class, "
+                             "water_height_mm, wet_confidence with at least one value "
+                             "(docs/fusion.md; `motomu simulate --wetness` writes them): expected "
+                             "them, or an estimator that is not fused");
   std::size_t next_condition = 0;
   for (std::size_t row = 0; row < log.samples.size(); ++row) {
     const motomu::Sample& s = log.samples[row];

@@ -179,3 +179,29 @@ TEST_F(DefaultEstimatorCli, WithoutEstimatorTheDefaultIsUsedOrNamed) {
 
 }  // namespace
 }  // namespace motomu
+
+namespace motomu {
+namespace {
+
+TEST(EstimateFused, ALogWithoutRoadConditionsIsRefusedNotRunUnfused) {
+  const auto dir = test_support::scratchDir("estimate_fused");
+  const std::string scenario = (dir / "s.yaml").string(), log = (dir / "log.csv").string(),
+                    wet = (dir / "wet.csv").string(), out = (dir / "est.csv").string();
+  std::ofstream(scenario) << "name: s\nduration: 1.0\nroad:\n  segments:\n    - {t: 0.0, surface: "
+                             "asphalt, water_mm: 0.5}\n";
+  ASSERT_EQ(runCli("simulate '" + scenario + "' --out '" + log + "'").exit_code, 0);
+  auto r = runCli("estimate --estimator ekf-fused --log '" + log + "' --out '" + out + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.all();
+  EXPECT_NE(r.err.find("log.csv:1: key 'wet_class'"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  // With the columns (simulate --wetness) it runs.
+  const std::string model = std::string(MOTOMU_DATA_DIR) + "/data/wetness/fender.yaml";
+  ASSERT_EQ(
+      runCli("simulate '" + scenario + "' --wetness '" + model + "' --out '" + wet + "'").exit_code,
+      0);
+  r = runCli("estimate --estimator ekf-fused --log '" + wet + "' --out '" + out + "' --quiet");
+  EXPECT_EQ(r.exit_code, 0) << r.all();
+}
+
+}  // namespace
+}  // namespace motomu
