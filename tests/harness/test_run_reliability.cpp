@@ -132,6 +132,40 @@ TEST(OutputDirectory, AFileAsOutputIsRefusedBeforeAnyCaseRuns) {
   EXPECT_TRUE(fs::exists(d / "notes.txt"));
 }
 
+TEST(OutputDirectory, ASecondRunOnTheSameDirectoryIsRefusedWhileTheFirstWrites) {
+  const fs::path d = scratch("locked");
+  fs::create_directories(d / "cases");
+  writeFile(d / "cases/shard-1-of-1.jsonl", "old");
+  writeFile(d / "summary.json", "the first run's");
+  const std::string suite = kData + "/benchmarks/suites/smoke.yaml";
+  const std::string run =
+      "run '" + suite + "' --no-figures --seeds 1 --jobs 1 --out '" + d.string() + "' ";
+  {
+    // This process is the first run (it holds the lock); the CLI is the second.
+    const OutputDirectoryLock first = prepareOutputDirectory(d.string(), StaleShards::kKeep);
+    writeFile(d / "summary.json", "the first run's");
+    for (const std::string& args : {run, run + "--shard 1/2"}) {
+      const auto r = test_support::runCli(args);
+      EXPECT_EQ(r.exit_code, 2) << r.all();
+      EXPECT_NE(r.err.find("key '--out'"), std::string::npos) << r.err;
+      EXPECT_NE(r.err.find("is locked"), std::string::npos) << r.err;
+      EXPECT_EQ(test_support::readTextFile(d / "summary.json"), "the first run's");
+    }
+  }
+  {
+    // Shards of one run share the directory; a whole run or a merge does not.
+    const OutputDirectoryLock shard1 =
+        prepareOutputDirectory(d.string(), StaleShards::kKeep, DirectoryLock::kShared);
+    const OutputDirectoryLock shard2 =
+        prepareOutputDirectory(d.string(), StaleShards::kKeep, DirectoryLock::kShared);
+    const auto r = test_support::runCli(run);
+    EXPECT_EQ(r.exit_code, 2) << r.all();
+    EXPECT_THROW((void)prepareOutputDirectory(d.string(), StaleShards::kKeep), InputError);
+  }
+  // Released when the first ends: the run goes ahead.
+  EXPECT_EQ(test_support::runCli(run).exit_code, 0);
+}
+
 TEST(OutputDirectory, StaleReportsOfAnotherRunAreCleared) {
   const fs::path d = scratch("stale");
   fs::create_directories(d / "cases");
@@ -141,13 +175,13 @@ TEST(OutputDirectory, StaleReportsOfAnotherRunAreCleared) {
                         "figures/x.png", "cases/shard-1-of-3.jsonl"}) {
     writeFile(d / f, "old");
   }
-  prepareOutputDirectory(d.string(), StaleShards::kKeep);
+  (void)prepareOutputDirectory(d.string(), StaleShards::kKeep);
   EXPECT_FALSE(fs::exists(d / "summary.json"));
   EXPECT_FALSE(fs::exists(d / "comparison.md"));
   EXPECT_FALSE(fs::exists(d / "traces/ekf.csv"));
   EXPECT_FALSE(fs::exists(d / "figures"));
   EXPECT_TRUE(fs::exists(d / "cases/shard-1-of-3.jsonl"));  // merge decides about shards
-  prepareOutputDirectory(d.string(), StaleShards::kRemoveAll);
+  (void)prepareOutputDirectory(d.string(), StaleShards::kRemoveAll);
   EXPECT_FALSE(fs::exists(d / "cases/shard-1-of-3.jsonl"));
   // A shard run into an earlier whole run's directory leaves no complete-looking report.
   const std::string suite = kData + "/benchmarks/suites/smoke.yaml";

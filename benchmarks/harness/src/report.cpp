@@ -4,9 +4,14 @@
 /// (not converged / no value) in Markdown and LaTeX, empty in CSV.
 #include "motomu/harness/report.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/file.h>
+#include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -482,7 +487,41 @@ std::vector<std::string> writeReport(const std::string& dir, const RunInfo& info
   return warnings;
 }
 
-void prepareOutputDirectory(const std::string& dir, StaleShards shards) {
+OutputDirectoryLock::OutputDirectoryLock(const std::string& dir, DirectoryLock mode) {
+  const std::string path = (fs::path(dir) / "cases" / ".lock").string();
+  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0)
+    throw InputError(dir, 0, "--out",
+                     "cannot create the lock file " + path + ": " + std::strerror(errno));
+  if (::flock(fd_, (mode == DirectoryLock::kShared ? LOCK_SH : LOCK_EX) | LOCK_NB) != 0) {
+    const int err = errno;
+    ::close(fd_);
+    fd_ = -1;
+    throw InputError(dir, 0, "--out",
+                     err == EWOULDBLOCK
+                         ? std::string("another motomu run or merge is writing into this "
+                                       "directory (") +
+                               path + " is locked): expected another --out, or wait until it ends"
+                         : "cannot lock " + path + ": " + std::strerror(err));
+  }
+}
+OutputDirectoryLock::~OutputDirectoryLock() {
+  if (fd_ >= 0) ::close(fd_);  // releases the flock
+}
+OutputDirectoryLock::OutputDirectoryLock(OutputDirectoryLock&& other) noexcept : fd_(other.fd_) {
+  other.fd_ = -1;
+}
+OutputDirectoryLock& OutputDirectoryLock::operator=(OutputDirectoryLock&& other) noexcept {
+  if (this != &other) {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = other.fd_;
+    other.fd_ = -1;
+  }
+  return *this;
+}
+
+OutputDirectoryLock prepareOutputDirectory(const std::string& dir, StaleShards shards,
+                                           DirectoryLock lock_mode) {
   const fs::path d(dir);
   std::error_code ec;
   if (fs::exists(d, ec) && !fs::is_directory(d, ec)) {
@@ -503,6 +542,7 @@ void prepareOutputDirectory(const std::string& dir, StaleShards shards) {
     // A temporary created and removed: the directory takes files (the reason if not).
     OutputFile probe((d / ".motomu-write-check").string(), "--out");
   }
+  OutputDirectoryLock lock(dir, lock_mode);  // before anything of an earlier run is removed
   // The report of an earlier run would sit beside this run's shards and look complete.
   for (const char* name : {"summary.json", "comparison.csv", "comparison_steps.csv",
                            "comparison_sweep.csv", "comparison.md", "comparison.tex"}) {
@@ -519,6 +559,7 @@ void prepareOutputDirectory(const std::string& dir, StaleShards shards) {
       if (e.path().extension() == ".jsonl") fs::remove(e.path(), ec);
     }
   }
+  return lock;
 }
 
 }  // namespace motomu::harness

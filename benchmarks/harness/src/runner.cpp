@@ -652,8 +652,9 @@ RunOutput runSuite(const Suite& suite, const RunOptions& options) {
   suite.validateEstimators();
   SuiteRunner runner(suite);
   // The output directory is checked (and an earlier run's report cleared) before any case runs.
-  prepareOutputDirectory(options.out_dir,
-                         options.shard_n == 1 ? StaleShards::kRemoveAll : StaleShards::kKeep);
+  const OutputDirectoryLock lock = prepareOutputDirectory(
+      options.out_dir, options.shard_n == 1 ? StaleShards::kRemoveAll : StaleShards::kKeep,
+      options.shard_n == 1 ? DirectoryLock::kExclusive : DirectoryLock::kShared);
   const fs::path dir(options.out_dir);
   // Shard files of an earlier run with another shard count would be merged by mistake:
   // remove them (shards K/N of this N, written by other array jobs, are kept).
@@ -779,7 +780,7 @@ RunOutput mergeShards(const std::vector<std::string>& inputs, const std::string&
   std::sort(out.results.begin(), out.results.end(),
             [](const CaseResult& a, const CaseResult& b) { return a.id < b.id; });
   out.summary = buildSummary(out.info, out.results, out.wall_time_s, 0);
-  prepareOutputDirectory(out_dir, StaleShards::kKeep);
+  const OutputDirectoryLock lock = prepareOutputDirectory(out_dir, StaleShards::kKeep);
   out.warnings = writeReport(out_dir, out.info, out.results, out.summary, figures);
   return out;
 }

@@ -46,13 +46,38 @@ enum class StaleShards {
   kRemoveAll,  ///< remove them (an unsharded run replaces the whole run)
 };
 
+/// Who else may write into a run directory at the same time.
+enum class DirectoryLock {
+  kExclusive,  ///< nobody (a run, a merge)
+  kShared,     ///< other shards of the same run (`run --shard K/N`, array jobs), not a run
+};
+
+/// A lock on a run directory (flock of DIR/cases/.lock), held until destroyed; the system
+/// releases it when the process ends in any way (a signal, SIGKILL), so it never goes stale.
+class OutputDirectoryLock {
+ public:
+  OutputDirectoryLock() = default;
+  OutputDirectoryLock(const std::string& dir, DirectoryLock mode);
+  ~OutputDirectoryLock();
+  OutputDirectoryLock(OutputDirectoryLock&& other) noexcept;
+  OutputDirectoryLock& operator=(OutputDirectoryLock&& other) noexcept;
+  OutputDirectoryLock(const OutputDirectoryLock&) = delete;
+  OutputDirectoryLock& operator=(const OutputDirectoryLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
 /// Checks DIR before any case runs and clears the outputs of an earlier run: DIR must be a
 /// directory that can be created and written, either new, empty, or an earlier run's (with
 /// cases/); a non-empty directory without cases/ is refused (nothing of the user's is
-/// deleted). Removes summary.json, comparison*.{csv,md,tex}, traces/*.csv and figures/ (a
-/// killed run then leaves no complete-looking report of another run). Throws InputError
-/// naming DIR (key --out).
-void prepareOutputDirectory(const std::string& dir, StaleShards shards);
+/// deleted). Then locks it (`lock`): a second run or merge on the same DIR while the first is
+/// writing is refused, before it clears anything. Removes summary.json, comparison*.{csv,md,
+/// tex}, traces/*.csv and figures/ (a killed run then leaves no complete-looking report of
+/// another run). Throws InputError naming DIR (key --out). Keep the returned lock until the
+/// report is written.
+[[nodiscard]] OutputDirectoryLock prepareOutputDirectory(
+    const std::string& dir, StaleShards shards, DirectoryLock lock = DirectoryLock::kExclusive);
 
 /// Writes every output of a run into `dir`: summary.json, comparison.{csv,md,tex},
 /// comparison_steps.csv, comparison_sweep.csv, traces/<estimator>.csv, figures/*.png.
