@@ -26,7 +26,8 @@ struct TuneArgs {
   std::vector<std::string> params;
   int evaluations = 0;
   int jobs = 0;
-  double safety_weight = -1.0;
+  double safety_weight = 0.0;
+  CLI::Option* safety_weight_option = nullptr;
   unsigned seed = 1;
 };
 
@@ -64,6 +65,22 @@ int run(const TuneArgs& a) {
     suite_files.push_back({scenario, "SUITE's scenario"});
   }
   checkOutputPaths(suite_files, outputs);
+  // The command line's values are checked as the command line's (not as the suite's).
+  {
+    std::string names;
+    bool found = false;
+    for (const auto& e : suite.estimators) {
+      names += (names.empty() ? "" : ", ") + e.name;
+      found = found || e.name == a.estimator;
+    }
+    if (!found)
+      throw InputError("command line", 0, "--estimator",
+                       "no estimator named '" + a.estimator + "' in the suite " + a.suite +
+                           " (its estimators: " + names + ")");
+  }
+  if (a.safety_weight_option->count() > 0 && !(a.safety_weight >= 0 && a.safety_weight <= 1000))
+    throw InputError("command line", 0, "--safety-weight",
+                     fmt::format("expected a weight in [0, 1000], got {}", a.safety_weight));
   harness::TuningOptions opt;
   opt.estimator = a.estimator;
   opt.jobs = a.jobs > 0 ? a.jobs : defaultJobs();
@@ -79,7 +96,7 @@ int run(const TuneArgs& a) {
   }
   if (a.evaluations > 0) opt.evaluations = a.evaluations;
   if (!a.algorithm.empty()) opt.algorithm = harness::tuningAlgorithmFromString(a.algorithm);
-  if (a.safety_weight >= 0.0) opt.safety_weight = a.safety_weight;
+  if (a.safety_weight_option->count() > 0) opt.safety_weight = a.safety_weight;
   if (!a.params.empty()) opt.params = a.params;
   if (opt.params.empty()) {
     throw InputError(a.suite, 0, "--params",
@@ -100,7 +117,24 @@ int run(const TuneArgs& a) {
       "--safety-weight {} --seed {} --out {}",
       a.suite, a.estimator, params, opt.evaluations, harness::toString(opt.algorithm),
       opt.safety_weight, opt.seed, a.out);
-  const harness::TuningResult r = harness::tuneEstimator(suite, opt);
+  // A --params error is the command line's, not the suite file's.
+  const harness::TuningResult r = [&] {
+    try {
+      return harness::tuneEstimator(suite, opt);
+    } catch (const InputError& e) {
+      if (a.params.empty() || e.file() != a.suite) throw;
+      for (const std::string& p : a.params) {
+        const std::string key = p.substr(0, p.find('='));
+        if (e.key() == key || e.key().rfind("tuning.params", 0) == 0) {
+          const std::string msg = e.what();
+          const std::size_t at = msg.find("': ");
+          throw InputError("command line", 0, "--params " + key,
+                           at == std::string::npos ? msg : msg.substr(at + 3));
+        }
+      }
+      throw;
+    }
+  }();
   YAML::Node config = YAML::Clone(r.tuned_config);
   for (const auto& e : suite.estimators) {
     if (e.name == a.estimator) relocateModelPaths(config, e.file, a.out);
@@ -146,9 +180,9 @@ const CommandRegistrar kRegistrar(45, [](CLI::App& app) -> std::function<int()> 
       ->check(CLI::Range(1, 100000));
   sub->add_option("--algorithm", args->algorithm,
                   "sbplx (default) | bobyqa | neldermead | direct | crs2");
-  sub->add_option("--safety-weight", args->safety_weight,
-                  "Weight of the over-estimation term (default: the suite's, else 0)")
-      ->check(CLI::Range(0.0, 1000.0));
+  args->safety_weight_option =
+      sub->add_option("--safety-weight", args->safety_weight,
+                      "Weight of the over-estimation term, 0..1000 (default: the suite's, else 0)");
   sub->add_option("--seed", args->seed, "Seed of stochastic algorithms (crs2)");
   sub->add_option("--jobs,-j", args->jobs, "Worker processes, 1..1024 (default: number of CPUs)")
       ->check(CLI::Range(1, 1024));

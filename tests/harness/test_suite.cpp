@@ -194,6 +194,14 @@ TEST(Suite, BadFilesNameFileLineAndKey) {
                 "a list of them");
   EXPECT_NE(errorOf("unknown_estimator.yaml").find("no estimator named 'no-such-estimator'"),
             std::string::npos);
+  // The suite's file, line and key, not the shipped directory's name for it.
+  EXPECT_EQ(errorOf("unknown_estimator.yaml").rfind(kBroken + "unknown_estimator.yaml:", 0), 0u)
+      << errorOf("unknown_estimator.yaml");
+  EXPECT_NE(errorOf("use_path.yaml")
+                .find("use_path.yaml:5: key 'estimators[0].use': expected the name of a shipped "
+                      "estimator config"),
+            std::string::npos)
+      << errorOf("use_path.yaml");
   EXPECT_EQ(errorOf("seeds_fraction.yaml"),
             kBroken + "seeds_fraction.yaml:5: key 'seeds': expected an integer, got '2.5'");
   EXPECT_EQ(errorOf("estimator_typo.yaml")

@@ -282,10 +282,21 @@ TEST(Tuning, CliWritesAConfigThatEstimateAccepts) {
                           "--out '" +
                           out + "'");
   EXPECT_EQ(bad.exit_code, 2);
-  EXPECT_NE(bad.all().find("nonsense"), std::string::npos) << bad.all();
+  // A --params error is the command line's, not the suite file's.
+  EXPECT_NE(bad.err.find("command line: key '--params nonsense'"), std::string::npos) << bad.err;
   const auto nobody =
       runCli("tune '" + suite + "' --estimator nobody --params q_mu --out '" + out + "'");
   EXPECT_EQ(nobody.exit_code, 2);
+  EXPECT_NE(nobody.err.find("key '--estimator': no estimator named 'nobody' in the suite"),
+            std::string::npos)
+      << nobody.err;
+  for (const char* w : {"nan", "-1", "inf"}) {
+    const auto weight =
+        runCli("tune '" + suite + "' --estimator ekf --params q_mu --safety-weight " + w +
+               " --out '" + out + "'");
+    EXPECT_EQ(weight.exit_code, 2) << w;
+    EXPECT_NE(weight.err.find("--safety-weight"), std::string::npos) << weight.err;
+  }
   fs::remove_all(dir);
 }
 

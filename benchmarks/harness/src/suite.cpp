@@ -190,6 +190,27 @@ void deepMerge(YAML::Node target, const YAML::Node& src) {
   }
 }
 
+/// The shipped config file of estimator `name` (a suite entry `- NAME` or `use: NAME`, at
+/// `node`): a path or an unknown name is an InputError naming the suite's file, line and key.
+std::string shippedConfigFor(const YAML::Node& node, const std::string& name, const ConfigMap& map,
+                             const std::string& key) {
+  if (name.find('/') != std::string::npos ||
+      name.size() > 5 && name.compare(name.size() - 5, 5, ".yaml") == 0) {
+    throw InputError(map.file(), lineOf(node), key,
+                     "expected the name of a shipped estimator config (benchmarks/estimators/"
+                     "NAME.yaml, e.g. ekf), got the path '" +
+                         name +
+                         "'; a config of your own goes inline: {type: ..., name: ..., "
+                         "model: ..., options: ...}");
+  }
+  try {
+    return estimatorConfigPath(name);
+  } catch (const InputError& e) {
+    const std::string what = std::string(e.what()).substr(e.file().size() + 2);
+    throw InputError(map.file(), lineOf(node), key, what);
+  }
+}
+
 std::vector<EstimatorSpec> readEstimators(const ConfigMap& map) {
   const YAML::Node node = map.node("estimators");
   if (!node.IsDefined() || node.IsNull()) {
@@ -205,7 +226,7 @@ std::vector<EstimatorSpec> readEstimators(const ConfigMap& map) {
     const YAML::Node e = node[i];
     EstimatorSpec spec;
     if (e.IsScalar()) {
-      spec.file = estimatorConfigPath(e.Scalar());
+      spec.file = shippedConfigFor(e, e.Scalar(), map, key);
       spec.config = loadYamlFile(spec.file);
       const ConfigMap cfg(spec.config, spec.file);
       for (const char* k :
@@ -219,7 +240,7 @@ std::vector<EstimatorSpec> readEstimators(const ConfigMap& map) {
       // (a wrapper: also fusion: {...} or alignment: {...} merged, inner: replaced).
       const ConfigMap cfg(e, map.file(), key);
       const std::string use = cfg.string("use");
-      spec.file = estimatorConfigPath(use);
+      spec.file = shippedConfigFor(e["use"], use, map, key + ".use");
       YAML::Node base = YAML::Clone(loadYamlFile(spec.file));
       if (!base.IsMap()) ConfigMap::failAt(base, spec.file, "", "expected a mapping");
       const ConfigMap base_cfg(base, spec.file);
