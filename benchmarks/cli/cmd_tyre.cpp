@@ -113,6 +113,7 @@ int runPoints(const Options& o, const motomu::MfTyre& t) {
   while (std::getline(in, line)) {
     ++n;
     if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (n == 1 && line.compare(0, 3, "\xEF\xBB\xBF") == 0) line.erase(0, 3);  // a BOM
     if (trim(line).empty()) continue;
     std::vector<std::string> cells;
     std::istringstream s(line);

@@ -243,6 +243,36 @@ void checkFinite(const motomu::Estimate& e, const PyEstimator& est) {
   }
 }
 
+/// The plausible inputs of F_x0, as `motomu tyre` checks them (docs/tyre_models.md): a load in
+/// [0, 10 LFZO FNOMIN], |kappa| <= 10, |gamma| <= 1.5 rad, |vx| <= 1000 m/s, p = 0 or in
+/// [1e4, 1e7] Pa; NaN is outside every range. ValueError naming the argument otherwise.
+void requireTyreInputs(const motomu::MfTyre& t, double fz, double kappa, double gamma, double vx,
+                       double p) {
+  const double fz_max = 10.0 * t.fnomin * t.lfzo;
+  const auto fail = [](const char* what, double v) {
+    throw py::value_error(std::string(what) + ", got " + std::to_string(v));
+  };
+  if (!(fz >= 0 && fz <= fz_max))
+    fail(("fz: expected a load in [0, " + std::to_string(fz_max) + "] N").c_str(), fz);
+  if (!(std::abs(kappa) <= 10)) fail("kappa: expected a slip in [-10, 10]", kappa);
+  if (!(std::abs(gamma) <= 1.5)) fail("gamma: expected a camber in [-1.5, 1.5] rad", gamma);
+  if (!(std::abs(vx) <= 1000)) fail("vx: expected a speed in [-1000, 1000] m/s", vx);
+  if (!(p == 0 || (p >= 1e4 && p <= 1e7))) fail("p: expected 0 or a pressure in [1e4, 1e7] Pa", p);
+}
+
+/// Calls a py::vectorize'd function; arrays that cannot be broadcast raise ValueError (as
+/// numpy does), not RuntimeError.
+template <class F>
+py::object broadcastOrValueError(F&& call) {
+  try {
+    return py::object(call());
+  } catch (const py::error_already_set&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    throw py::value_error(e.what());
+  }
+}
+
 constexpr int kStatusWidth = 7;  // longest status word ("missing", "timeout")
 
 /// Replays `log` on a fresh estimator of `est`'s config (every run starts from the config's
@@ -250,7 +280,7 @@ constexpr int kStatusWidth = 7;  // longest status word ("missing", "timeout")
 /// every kSignalCheck samples with the GIL taken back briefly: KeyboardInterrupt within
 /// milliseconds, not when the loop ends.
 py::dict runEstimator(PyEstimator& est, const motomu::MeasurementLog& log) {
-  constexpr std::size_t kSignalCheck = 2000;
+  constexpr std::size_t kSignalCheck = 1000;
   const std::unique_ptr<motomu::Estimator> estimator = est.fresh();
   const std::size_t n = log.samples.size();
   auto t = newArray(n), mu = newArray(n), sigma = newArray(n), vx = newArray(n), w1 = newArray(n),
@@ -455,10 +485,15 @@ PYBIND11_MODULE(motomu, m) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const motomu::InputError& e) {
-      py::object exc = py::reinterpret_borrow<py::object>(input_error)(e.what());
-      exc.attr("file") = e.file();
+      // The message may quote bytes of a binary file: never a UnicodeDecodeError instead.
+      const auto text = [](const std::string& s) {
+        return py::reinterpret_steal<py::object>(
+            PyUnicode_DecodeUTF8(s.data(), static_cast<Py_ssize_t>(s.size()), "backslashreplace"));
+      };
+      py::object exc = py::reinterpret_borrow<py::object>(input_error)(text(e.what()));
+      exc.attr("file") = text(e.file());
       exc.attr("line") = e.line();
-      exc.attr("key") = e.key();
+      exc.attr("key") = text(e.key());
       PyErr_SetObject(input_error.ptr(), exc.ptr());
     } catch (const NonFiniteEstimate& e) {
       PyErr_SetString(estimator_error.ptr(), e.what());
@@ -486,10 +521,13 @@ PYBIND11_MODULE(motomu, m) {
             if (vx.is_none()) vx = py::float_(tyre.longvl);
             auto f = py::vectorize([&tyre](double fz_, double kappa_, double gamma_, double vx_,
                                            double p_) {
+              requireTyreInputs(tyre, fz_, kappa_, gamma_, vx_, p_);
               return motomu::pureLongitudinalForce<double>(tyre, fz_, kappa_, gamma_, vx_, p_).fx;
             });
-            return f(Array::ensure(fz), Array::ensure(kappa), Array::ensure(gamma),
-                     Array::ensure(vx), Array::ensure(p));
+            return broadcastOrValueError([&] {
+              return f(Array::ensure(fz), Array::ensure(kappa), Array::ensure(gamma),
+                       Array::ensure(vx), Array::ensure(p));
+            });
           },
           py::arg("fz"), py::arg("kappa"), py::arg("gamma") = 0.0, py::arg("vx") = py::none(),
           py::arg("p") = 0.0,
@@ -499,9 +537,11 @@ PYBIND11_MODULE(motomu, m) {
           "peak_friction",
           [](const motomu::MfTyre& tyre, py::object fz, py::object gamma) {
             auto f = py::vectorize([&tyre](double fz_, double gamma_) {
+              requireTyreInputs(tyre, fz_, 0.0, gamma_, 0.0, 0.0);
               return motomu::peakFriction(tyre, fz_, gamma_);
             });
-            return f(Array::ensure(fz), Array::ensure(gamma));
+            return broadcastOrValueError(
+                [&] { return f(Array::ensure(fz), Array::ensure(gamma)); });
           },
           py::arg("fz"), py::arg("gamma") = 0.0,
           "mu_x = D_x / F_z at load fz [N] (incl. LMUX), broadcast over numpy arrays.")
@@ -593,7 +633,19 @@ PYBIND11_MODULE(motomu, m) {
       .def_readonly("name", &motomu::Scenario::name)
       .def_readonly("description", &motomu::Scenario::description)
       .def_readonly("source", &motomu::Scenario::source)
-      .def_readwrite("duration", &motomu::Scenario::duration)
+      .def_property(
+          "duration", [](const motomu::Scenario& s) { return s.duration; },
+          [](motomu::Scenario& s, double v) {
+            motomu::Scenario check = s;  // the scenario's own rules, at once, not at simulate()
+            check.duration = v;
+            try {
+              check.validate();
+            } catch (const std::invalid_argument& e) {
+              throw py::value_error(std::string("duration: ") + e.what());
+            }
+            s.duration = v;
+          },
+          "Simulated time, s; a value the scenario's rules refuse raises ValueError.")
       .def_property(
           "seed", [](const motomu::Scenario& s) { return s.seed; },
           [](motomu::Scenario& s, long long v) {

@@ -283,12 +283,39 @@ def test_ctrl_c_during_a_long_run_raises_keyboard_interrupt_quickly(sawtooth_log
     import threading
     import time
 
-    est = motomu.Estimator.shipped("mhe")  # ~10 s for the 96 s log: long enough to interrupt
-    timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
-    start = time.monotonic()
+    est = motomu.Estimator.shipped("mhe")  # ~2.5 s for the 96 s log: long enough to interrupt
+    sent = []
+
+    def interrupt():
+        sent.append(time.monotonic())
+        os.kill(os.getpid(), signal.SIGINT)
+
+    timer = threading.Timer(0.3, interrupt)
     timer.start()
     with pytest.raises(KeyboardInterrupt):
         est.run(sawtooth_log)
-    elapsed = time.monotonic() - start
+    latency = time.monotonic() - sent[0]
     timer.join()
-    assert elapsed < 0.3 + 0.5, elapsed
+    assert latency < 0.5, latency
+
+
+def test_bad_arguments_raise_value_errors_naming_them(tmp_path, data_dir):
+    binary = tmp_path / "binary.tir"
+    binary.write_bytes(bytes(range(256)) * 4)
+    with pytest.raises(motomu.InputError):  # not UnicodeDecodeError
+        motomu.Tyre.from_tir(binary)
+    tyre = motomu.Tyre.from_tir(os.path.join(data_dir, "data", "tyres", "rear_180_55_ZR17.tir"))
+    for fz in (float("nan"), -1400.0, 1e308):
+        with pytest.raises(ValueError, match="fz"):
+            tyre.fx(fz, 0.05)
+    with pytest.raises(ValueError, match="kappa"):
+        tyre.fx(1400.0, float("inf"))
+    with pytest.raises(ValueError):  # shapes that cannot be broadcast: not RuntimeError
+        tyre.fx(np.full(3, 1400.0), np.zeros(4))
+    assert np.isfinite(tyre.fx(1400.0, 0.05))
+    scenario = motomu.Scenario(SCENARIO)
+    for d in (float("nan"), -1.0, float("inf")):
+        with pytest.raises(ValueError, match="duration"):
+            scenario.duration = d
+    scenario.duration = 2.0
+    assert scenario.duration == 2.0

@@ -42,6 +42,15 @@ std::vector<std::string> lines(const std::string& s) {
 const std::string kTir =
     std::string(MOTOMU_DATA_DIR) + "/tests/data/tyres/MagicFormula61_Parameters.tir";
 
+TEST(TyreCli, APointsFileWithAByteOrderMarkIsRead) {
+  const std::string pts = writeFile("bom.csv",
+                                    "\xEF\xBB\xBF"
+                                    "Fz,kappa,gamma,Vx,P\n6752,0.05,0,16.7,0\n");
+  const CliResult r = test_support::runCli("tyre --tir '" + kTir + "' --points '" + pts + "'");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(lines(r.out).size(), 2u) << r.out;
+}
+
 TEST(TyreCli, PointsMatchTheLibraryExactly) {
   const std::string pts = writeFile("points.csv",
                                     "Fz,kappa,gamma,Vx,P\n"

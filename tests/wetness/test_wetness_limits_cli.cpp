@@ -135,6 +135,12 @@ TEST(WetnessLimits, SpeedAndTruthColumnsAreRangeCheckedWithLineAndKey) {
 
 TEST(WetnessLimits, WindowsWithoutASpeedOrWithAbsurdSamplesAreNeverOk) {
   simulateRun();
+  // A speed log with a UTF-8 byte-order mark (as a spreadsheet writes it) is read like a log.
+  std::ofstream(dir() / "speed_bom.csv") << "\xEF\xBB\xBFt,speed\n0,22.2\n4,22.2\n";
+  auto bom =
+      runCli("wetness classify " + q(dir() / "run.wav") + " --model " + kModel + " --speed-log " +
+             q(dir() / "speed_bom.csv") + " --out " + q(dir() / "bom.csv"));
+  EXPECT_EQ(bom.exit_code, 0) << bom.all();
   // The speed log covers the first 0.5 s only: windows after 1.5 s have no speed.
   std::ofstream(dir() / "speed_short.csv") << "t,speed\n0,22.2\n0.5,22.2\n";
   auto r =

@@ -61,6 +61,8 @@ class CsvStream {
     std::string line;
     while (std::getline(in_, line)) {
       ++line_;
+      // A UTF-8 byte-order mark (spreadsheet exports) is dropped, as the log reader does.
+      if (line_ == 1 && line.compare(0, 3, "\xEF\xBB\xBF") == 0) line.erase(0, 3);
       if (!trim(line).empty() && trim(line)[0] != '#') break;
     }
     if (trim(line).empty())
