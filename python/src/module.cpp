@@ -172,11 +172,21 @@ struct PyEstimator {
   std::string display_name;
   std::string config_path;
   std::vector<motomu::EstimatorModel> models;  ///< every model built, each distinct one once
+  motomu::ModelFiles replace;                  ///< the model files given (for fresh())
+
+  /// A new estimator of the same config in its initial state (run() replays on one; reset()).
+  std::unique_ptr<motomu::Estimator> fresh() const {
+    motomu::BuildContext context;
+    context.replace = replace;
+    return motomu::estimatorRegistry().build(
+        motomu::ConfigMap(motomu::loadYamlFile(config_path), config_path), context);
+  }
 
   /// Builds `path`; `replace` as `motomu estimate --bike/--front-tyre/--rear-tyre`.
   static PyEstimator fromConfig(const std::string& path, const motomu::ModelFiles& replace = {}) {
     const YAML::Node config = motomu::loadYamlFile(path);
     PyEstimator e;
+    e.replace = replace;
     motomu::BuildContext context;
     context.replace = replace;
     context.on_model = [&e](const motomu::EstimatorModel& m) {
@@ -233,9 +243,45 @@ void checkFinite(const motomu::Estimate& e, const PyEstimator& est) {
   }
 }
 
+/// The plausible inputs of F_x0, as `motomu tyre` checks them (docs/tyre_models.md): a load in
+/// [0, 10 LFZO FNOMIN], |kappa| <= 10, |gamma| <= 1.5 rad, |vx| <= 1000 m/s, p = 0 or in
+/// [1e4, 1e7] Pa; NaN is outside every range. ValueError naming the argument otherwise.
+void requireTyreInputs(const motomu::MfTyre& t, double fz, double kappa, double gamma, double vx,
+                       double p) {
+  const double fz_max = 10.0 * t.fnomin * t.lfzo;
+  const auto fail = [](const char* what, double v) {
+    throw py::value_error(std::string(what) + ", got " + std::to_string(v));
+  };
+  if (!(fz >= 0 && fz <= fz_max))
+    fail(("fz: expected a load in [0, " + std::to_string(fz_max) + "] N").c_str(), fz);
+  if (!(std::abs(kappa) <= 10)) fail("kappa: expected a slip in [-10, 10]", kappa);
+  if (!(std::abs(gamma) <= 1.5)) fail("gamma: expected a camber in [-1.5, 1.5] rad", gamma);
+  if (!(std::abs(vx) <= 1000)) fail("vx: expected a speed in [-1000, 1000] m/s", vx);
+  if (!(p == 0 || (p >= 1e4 && p <= 1e7))) fail("p: expected 0 or a pressure in [1e4, 1e7] Pa", p);
+}
+
+/// Calls a py::vectorize'd function; arrays that cannot be broadcast raise ValueError (as
+/// numpy does), not RuntimeError.
+template <class F>
+py::object broadcastOrValueError(F&& call) {
+  try {
+    return py::object(call());
+  } catch (const py::error_already_set&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    throw py::value_error(e.what());
+  }
+}
+
 constexpr int kStatusWidth = 7;  // longest status word ("missing", "timeout")
 
+/// Replays `log` on a fresh estimator of `est`'s config (every run starts from the config's
+/// initial state; the state update() continues is not touched). Signals (Ctrl-C) are checked
+/// every kSignalCheck samples with the GIL taken back briefly: KeyboardInterrupt within
+/// milliseconds, not when the loop ends.
 py::dict runEstimator(PyEstimator& est, const motomu::MeasurementLog& log) {
+  constexpr std::size_t kSignalCheck = 1000;
+  const std::unique_ptr<motomu::Estimator> estimator = est.fresh();
   const std::size_t n = log.samples.size();
   auto t = newArray(n), mu = newArray(n), sigma = newArray(n), vx = newArray(n), w1 = newArray(n),
        w2 = newArray(n), us = newArray(n);
@@ -250,7 +296,11 @@ py::dict runEstimator(PyEstimator& est, const motomu::MeasurementLog& log) {
   {
     py::gil_scoped_release release;
     for (std::size_t i = 0; i < n; ++i) {
-      const motomu::Estimate e = est.estimator->update(log.samples[i]);
+      if (i % kSignalCheck == kSignalCheck - 1) {
+        py::gil_scoped_acquire acquire;
+        if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+      }
+      const motomu::Estimate e = estimator->update(log.samples[i]);
       checkFinite(e, est);
       pt[i] = e.t;
       pmu[i] = e.mu_max;
@@ -435,10 +485,15 @@ PYBIND11_MODULE(motomu, m) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const motomu::InputError& e) {
-      py::object exc = py::reinterpret_borrow<py::object>(input_error)(e.what());
-      exc.attr("file") = e.file();
+      // The message may quote bytes of a binary file: never a UnicodeDecodeError instead.
+      const auto text = [](const std::string& s) {
+        return py::reinterpret_steal<py::object>(
+            PyUnicode_DecodeUTF8(s.data(), static_cast<Py_ssize_t>(s.size()), "backslashreplace"));
+      };
+      py::object exc = py::reinterpret_borrow<py::object>(input_error)(text(e.what()));
+      exc.attr("file") = text(e.file());
       exc.attr("line") = e.line();
-      exc.attr("key") = e.key();
+      exc.attr("key") = text(e.key());
       PyErr_SetObject(input_error.ptr(), exc.ptr());
     } catch (const NonFiniteEstimate& e) {
       PyErr_SetString(estimator_error.ptr(), e.what());
@@ -466,10 +521,13 @@ PYBIND11_MODULE(motomu, m) {
             if (vx.is_none()) vx = py::float_(tyre.longvl);
             auto f = py::vectorize([&tyre](double fz_, double kappa_, double gamma_, double vx_,
                                            double p_) {
+              requireTyreInputs(tyre, fz_, kappa_, gamma_, vx_, p_);
               return motomu::pureLongitudinalForce<double>(tyre, fz_, kappa_, gamma_, vx_, p_).fx;
             });
-            return f(Array::ensure(fz), Array::ensure(kappa), Array::ensure(gamma),
-                     Array::ensure(vx), Array::ensure(p));
+            return broadcastOrValueError([&] {
+              return f(Array::ensure(fz), Array::ensure(kappa), Array::ensure(gamma),
+                       Array::ensure(vx), Array::ensure(p));
+            });
           },
           py::arg("fz"), py::arg("kappa"), py::arg("gamma") = 0.0, py::arg("vx") = py::none(),
           py::arg("p") = 0.0,
@@ -479,9 +537,11 @@ PYBIND11_MODULE(motomu, m) {
           "peak_friction",
           [](const motomu::MfTyre& tyre, py::object fz, py::object gamma) {
             auto f = py::vectorize([&tyre](double fz_, double gamma_) {
+              requireTyreInputs(tyre, fz_, 0.0, gamma_, 0.0, 0.0);
               return motomu::peakFriction(tyre, fz_, gamma_);
             });
-            return f(Array::ensure(fz), Array::ensure(gamma));
+            return broadcastOrValueError(
+                [&] { return f(Array::ensure(fz), Array::ensure(gamma)); });
           },
           py::arg("fz"), py::arg("gamma") = 0.0,
           "mu_x = D_x / F_z at load fz [N] (incl. LMUX), broadcast over numpy arrays.")
@@ -573,7 +633,19 @@ PYBIND11_MODULE(motomu, m) {
       .def_readonly("name", &motomu::Scenario::name)
       .def_readonly("description", &motomu::Scenario::description)
       .def_readonly("source", &motomu::Scenario::source)
-      .def_readwrite("duration", &motomu::Scenario::duration)
+      .def_property(
+          "duration", [](const motomu::Scenario& s) { return s.duration; },
+          [](motomu::Scenario& s, double v) {
+            motomu::Scenario check = s;  // the scenario's own rules, at once, not at simulate()
+            check.duration = v;
+            try {
+              check.validate();
+            } catch (const std::invalid_argument& e) {
+              throw py::value_error(std::string("duration: ") + e.what());
+            }
+            s.duration = v;
+          },
+          "Simulated time, s; a value the scenario's rules refuse raises ValueError.")
       .def_property(
           "seed", [](const motomu::Scenario& s) { return s.seed; },
           [](motomu::Scenario& s, long long v) {
@@ -733,8 +805,13 @@ PYBIND11_MODULE(motomu, m) {
           },
           py::arg("log"), py::arg("format") = py::none(),
           "Replays a whole log (mapping of arrays, canonical CSV path, or logger CSV path with\n"
-          "format=DESCRIPTION.yaml) in C++; returns t, mu_max, mu_sigma, vx, omega1, omega2,\n"
-          "update_us (float64), iterations (int32) and status (str) arrays.");
+          "format=DESCRIPTION.yaml) in C++ on a fresh estimator of this config: every run starts\n"
+          "from the config's initial state and leaves the state of update() as it was. Returns\n"
+          "t, mu_max, mu_sigma, vx, omega1, omega2, update_us (float64), iterations (int32) and\n"
+          "status (str) arrays. Ctrl-C raises KeyboardInterrupt within a few thousand samples.")
+      .def(
+          "reset", [](PyEstimator& e) { e.estimator = e.fresh(); },
+          "Back to the config's initial state: the next update() is the first sample again.");
 
   // ---------------------------------------------------------------------------------- suites
   m.def(

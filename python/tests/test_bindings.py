@@ -256,3 +256,66 @@ def test_excitation_threshold():
     pts = [(0.4, 1, 10), (0.6, 19, 20), (0.8, 20, 20)]
     assert motomu.metrics.excitation_threshold(pts) == 0.6
     assert motomu.metrics.excitation_threshold([(0.8, 1, 20)]) is None
+
+
+def test_every_run_starts_from_the_initial_state_and_reset_restarts_update(sawtooth_log):
+    n = 2000
+    part = {c: sawtooth_log[c][:n] for c in SAMPLE_COLUMNS}
+    est = motomu.Estimator.shipped("ekf")
+    first = est.run(part)
+    second = est.run(part)  # not "missing" for every sample: a fresh state again
+    for c in ESTIMATE_COLUMNS:
+        assert np.array_equal(first[c], second[c]), c
+    assert np.array_equal(first["status"], second["status"])
+    # update() after run() is the first update of its own stream (run did not touch it) ...
+    row = [float(part[c][0]) for c in SAMPLE_COLUMNS]
+    assert est.update(*row).mu_max == first["mu_max"][0]
+    for i in range(1, 10):
+        est.update(*(float(part[c][i]) for c in SAMPLE_COLUMNS))
+    # ... and reset() starts that stream again.
+    est.reset()
+    e = est.update(*row)
+    assert e.mu_max == first["mu_max"][0] and e.status == first["status"][0]
+
+
+def test_ctrl_c_during_a_long_run_raises_keyboard_interrupt_quickly(sawtooth_log):
+    import signal
+    import threading
+    import time
+
+    est = motomu.Estimator.shipped("mhe")  # ~2.5 s for the 96 s log: long enough to interrupt
+    sent = []
+
+    def interrupt():
+        sent.append(time.monotonic())
+        os.kill(os.getpid(), signal.SIGINT)
+
+    timer = threading.Timer(0.3, interrupt)
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        est.run(sawtooth_log)
+    latency = time.monotonic() - sent[0]
+    timer.join()
+    assert latency < 0.5, latency
+
+
+def test_bad_arguments_raise_value_errors_naming_them(tmp_path, data_dir):
+    binary = tmp_path / "binary.tir"
+    binary.write_bytes(bytes(range(256)) * 4)
+    with pytest.raises(motomu.InputError):  # not UnicodeDecodeError
+        motomu.Tyre.from_tir(binary)
+    tyre = motomu.Tyre.from_tir(os.path.join(data_dir, "data", "tyres", "rear_180_55_ZR17.tir"))
+    for fz in (float("nan"), -1400.0, 1e308):
+        with pytest.raises(ValueError, match="fz"):
+            tyre.fx(fz, 0.05)
+    with pytest.raises(ValueError, match="kappa"):
+        tyre.fx(1400.0, float("inf"))
+    with pytest.raises(ValueError):  # shapes that cannot be broadcast: not RuntimeError
+        tyre.fx(np.full(3, 1400.0), np.zeros(4))
+    assert np.isfinite(tyre.fx(1400.0, 0.05))
+    scenario = motomu.Scenario(SCENARIO)
+    for d in (float("nan"), -1.0, float("inf")):
+        with pytest.raises(ValueError, match="duration"):
+            scenario.duration = d
+    scenario.duration = 2.0
+    assert scenario.duration == 2.0
