@@ -22,8 +22,6 @@
 /// instead of the canonical columns.
 /// Exit codes: 0 ok, 2 bad input (missing column, bad config, a missing or bad bike or tyre
 /// file: the message names file, line and key).
-#include <yaml-cpp/yaml.h>
-
 #include <algorithm>
 #include <array>
 #include <cstdio>
@@ -34,15 +32,14 @@
 #include <vector>
 
 #include "command.hpp"
-#include "motomu/core/config.hpp"
 #include "motomu/core/error.hpp"
 #include "motomu/core/output_file.hpp"
 #include "motomu/core/output_guard.hpp"
 #include "motomu/estimation/estimator.hpp"
 #include "motomu/estimators/registry.hpp"
+#include "motomu/harness/replay.hpp"
 #include "motomu/log/log.hpp"
 #include "motomu/log/log_format.hpp"
-#include "motomu/wrappers/fused_estimator.hpp"
 
 namespace {
 
@@ -62,19 +59,6 @@ const motomu::EstimateStatus kStatuses[kStatusCount] = {
     motomu::EstimateStatus::kHold,   motomu::EstimateStatus::kMissing,
     motomu::EstimateStatus::kFailed, motomu::EstimateStatus::kTimeout};
 
-/// The config file: --config, --estimator NAME's, or the shipped default's.
-std::string configPath(const Options& o) {
-  if (!o.config.empty()) return o.config;
-  if (!o.estimator.empty()) return motomu::estimatorConfigPath(o.estimator);
-  try {
-    return motomu::defaultEstimatorConfigPath();
-  } catch (const motomu::InputError& e) {
-    // The same message, with the options that name an estimator as its key.
-    const std::string what = std::string(e.what()).substr(e.file().size() + 2);
-    throw motomu::InputError(e.file(), 0, "--estimator/--config", what);
-  }
-}
-
 /// A --bike / --front-tyre / --rear-tyre file that cannot be read: an InputError naming it.
 void checkModelFile(const std::string& path, const char* option, const char* what) {
   if (path.empty()) return;
@@ -90,7 +74,7 @@ int run(const Options& o) {
   checkModelFile(o.bike, "--bike", "bike");
   checkModelFile(o.front_tyre, "--front-tyre", "front tyre");
   checkModelFile(o.rear_tyre, "--rear-tyre", "rear tyre");
-  const std::string config_path = configPath(o);
+  const std::string config_path = motomu::harness::estimatorConfigFor(o.estimator, o.config);
   motomu::checkOutputPaths({{o.log, "--log"},
                             {config_path, "--config"},
                             {o.format, "--format"},
@@ -101,21 +85,15 @@ int run(const Options& o) {
   const motomu::MeasurementLog log =
       o.format.empty() ? motomu::readLogCsv(o.log)
                        : motomu::importLog(o.log, motomu::LogFormat::fromYamlFile(o.format));
-  const YAML::Node config = motomu::loadYamlFile(config_path);
-  motomu::BuildContext context;
-  context.replace = {o.bike, o.front_tyre, o.rear_tyre};
-  std::vector<std::string> models;  // each distinct model once (a composite may build several)
-  context.on_model = [&models](const motomu::EstimatorModel& m) {
-    const std::string d = m.describe();
-    if (std::find(models.begin(), models.end(), d) == models.end()) models.push_back(d);
-  };
-  auto estimator =
-      motomu::estimatorRegistry().build(motomu::ConfigMap(config, config_path), context);
+  motomu::harness::LoadedEstimator loaded =
+      motomu::harness::loadEstimator(config_path, {o.bike, o.front_tyre, o.rear_tyre});
+  motomu::Estimator* estimator = loaded.estimator.get();
   if (!o.quiet) {
-    for (const std::string& m : models) std::cerr << "motomu estimate: model: " << m << "\n";
+    for (const motomu::EstimatorModel& m : loaded.models) {
+      std::cerr << "motomu estimate: model: " << m.describe() << "\n";
+    }
   }
-  const std::string display_name =
-      config["name"] ? config["name"].as<std::string>() : std::string(estimator->name());
+  const std::string& display_name = loaded.name;
 
   // Written to a temporary name and renamed when complete: an interrupted run leaves no
   // truncated file that looks like a result.
@@ -154,16 +132,8 @@ int run(const Options& o) {
   update_us.reserve(log.samples.size());
   motomu::Estimate last;
   // A fused estimator replays the log's road-condition columns (docs/fusion.md).
-  auto* fused = dynamic_cast<motomu::fusion::FusedEstimator*>(estimator.get());
-  std::size_t next_condition = 0;
-  for (std::size_t row = 0; row < log.samples.size(); ++row) {
-    const motomu::Sample& s = log.samples[row];
-    for (; next_condition < log.conditions.size() && log.conditions[next_condition].row == row;
-         ++next_condition) {
-      const motomu::ConditionSample& c = log.conditions[next_condition];
-      if (fused) fused->observe(s.t, c.wet_class, c.wet_confidence, c.wet_water_probability);
-    }
-    last = estimator->update(s);
+  motomu::harness::replayLog(*estimator, log, [&](std::size_t, const motomu::Estimate& e) {
+    last = e;
     if (stiffness_columns < 0) header(last);
     std::fprintf(out, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%s,%.3f", last.t, last.mu_max,
                  last.mu_sigma, last.vx, last.omega1, last.omega2, motomu::toString(last.status),
@@ -183,7 +153,7 @@ int run(const Options& o) {
     std::fputc('\n', out);
     for (int i = 0; i < kStatusCount; ++i) counts[i] += last.status == kStatuses[i];
     update_us.push_back(last.update_us);
-  }
+  });
   if (stiffness_columns < 0) header(motomu::Estimate{});
   out_file.commit();  // every write checked; the reason named if one failed
   if (o.quiet) return 0;

@@ -22,7 +22,9 @@
 #include "motomu/estimation/estimator.hpp"
 #include "motomu/estimation/estimator_factory.hpp"
 #include "motomu/estimators/registry.hpp"
+#include "motomu/harness/compare.hpp"
 #include "motomu/harness/metrics.hpp"
+#include "motomu/harness/replay.hpp"
 #include "motomu/harness/runner.hpp"
 #include "motomu/harness/suite.hpp"
 #include "motomu/log/log.hpp"
@@ -175,21 +177,12 @@ struct PyEstimator {
 
   /// Builds `path`; `replace` as `motomu estimate --bike/--front-tyre/--rear-tyre`.
   static PyEstimator fromConfig(const std::string& path, const motomu::ModelFiles& replace = {}) {
-    const YAML::Node config = motomu::loadYamlFile(path);
+    motomu::harness::LoadedEstimator loaded = motomu::harness::loadEstimator(path, replace);
     PyEstimator e;
-    motomu::BuildContext context;
-    context.replace = replace;
-    context.on_model = [&e](const motomu::EstimatorModel& m) {
-      const std::string d = m.describe();
-      for (const motomu::EstimatorModel& seen : e.models) {
-        if (seen.describe() == d) return;
-      }
-      e.models.push_back(m);
-    };
-    e.estimator = motomu::estimatorRegistry().build(motomu::ConfigMap(config, path), context);
-    e.display_name =
-        config["name"] ? config["name"].as<std::string>() : std::string(e.estimator->name());
-    e.config_path = path;
+    e.estimator = std::move(loaded.estimator);
+    e.display_name = std::move(loaded.name);
+    e.config_path = std::move(loaded.config_path);
+    e.models = std::move(loaded.models);
     return e;
   }
 };
@@ -388,9 +381,7 @@ MetricInputs metricInputs(const Array& t, const Array& mu_true, const Array& mu_
     in.steps = toVector(*step_times, "step_times");
   } else {
     // Steps where the true friction potential changes (exactly the schedule of a simulated log).
-    for (std::size_t i = 1; i < in.t.size(); ++i) {
-      if (in.mu_true[i] != in.mu_true[i - 1]) in.steps.push_back(in.t[i]);
-    }
+    in.steps = motomu::harness::stepTimesFromTruth(in.t, in.mu_true);
   }
   return in;
 }

@@ -33,7 +33,8 @@ void writeText(const fs::path& path, const std::string& text) {
   writeFileAtomically(path.string(), text);
 }
 
-/// Runs `gnuplot -e VARS SCRIPT`, output to `log`. Returns an empty string or a warning.
+}  // namespace
+
 std::string runGnuplot(const std::string& vars, const std::string& script, const fs::path& log) {
   if (!fs::exists(script)) return "gnuplot script missing: " + script;
   const pid_t pid = fork();
@@ -58,6 +59,8 @@ std::string runGnuplot(const std::string& vars, const std::string& script, const
   }
   return "";
 }
+
+namespace {
 
 std::string gpString(const std::string& s) { return "'" + s + "'"; }
 

@@ -127,6 +127,18 @@ RunMetrics computeRunMetrics(const std::vector<double>& t, const std::vector<dou
   return run;
 }
 
+std::vector<double> stepTimesFromTruth(const std::vector<double>& t,
+                                       const std::vector<double>& mu_true) {
+  if (mu_true.size() != t.size()) {
+    throw std::invalid_argument("stepTimesFromTruth: t and mu_true differ in length");
+  }
+  std::vector<double> steps;
+  for (std::size_t i = 1; i < t.size(); ++i) {
+    if (mu_true[i] != mu_true[i - 1]) steps.push_back(t[i]);
+  }
+  return steps;
+}
+
 std::optional<double> median(std::vector<double> values) {
   if (values.empty()) return std::nullopt;
   std::sort(values.begin(), values.end());

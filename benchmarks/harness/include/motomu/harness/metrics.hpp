@@ -77,6 +77,12 @@ RunMetrics computeRunMetrics(const std::vector<double>& t, const std::vector<dou
                              const std::vector<double>& mu_hat,
                              const std::vector<double>& step_times, const MetricOptions& options);
 
+/// The friction steps of a log with a truth column: the times t_i of the samples whose
+/// mu_true differs from the sample before (exactly the steps of a simulated log, whose mu_max
+/// changes only with lambda_mux). @throws std::invalid_argument for different lengths.
+std::vector<double> stepTimesFromTruth(const std::vector<double>& t,
+                                       const std::vector<double>& mu_true);
+
 /// Median of the values (mean of the two middle values for an even count); nullopt if empty.
 std::optional<double> median(std::vector<double> values);
 /// Largest value; nullopt if empty.

@@ -4,6 +4,7 @@
 /// and gnuplot figures. Tables are rendered from the summary alone, so a summary read back from
 /// disk renders the same tables.
 
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -39,6 +40,11 @@ void writeTraceCsv(const std::string& path, const std::vector<TraceRow>& trace);
 /// never a reason to fail the run.
 std::vector<std::string> writeFigures(const std::string& dir, const RunInfo& info,
                                       const nlohmann::ordered_json& summary);
+
+/// Runs `gnuplot -e VARS SCRIPT` with its output appended to `log`. Returns an empty string
+/// or a warning (script missing, gnuplot not installed, gnuplot failed).
+std::string runGnuplot(const std::string& vars, const std::string& script,
+                       const std::filesystem::path& log);
 
 /// What prepareOutputDirectory does with the shard files already in DIR/cases/.
 enum class StaleShards {
