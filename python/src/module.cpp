@@ -399,6 +399,78 @@ int defaultJobs() {
   return n > 0 ? static_cast<int>(n) : 1;
 }
 
+py::dict runMetricsDict(const motomu::harness::RunMetrics& r) {
+  py::dict d;
+  py::list windows;
+  for (const auto& w : r.windows) windows.append(windowDict(w));
+  d["windows"] = windows;
+  d["rmse"] = optionalValue(r.rmse);
+  d["max_abs_error"] = optionalValue(r.max_abs_error);
+  d["steps"] = r.steps;
+  d["converged_steps"] = r.converged_steps;
+  d["converged_fraction"] = r.convergedFraction();
+  return d;
+}
+
+py::array_t<double> arrayOf(const std::vector<double>& v) {
+  auto a = newArray(v.size());
+  std::copy(v.begin(), v.end(), a.mutable_data());
+  return a;
+}
+
+/// An entry of compare(estimators=[...]): a path-like or a string naming a .yaml/.yml file or
+/// holding a directory separator is a config file, any other string a shipped name.
+std::string compareConfigPath(const py::handle& entry) {
+  if (!py::isinstance<py::str>(entry)) return fsPath(py::reinterpret_borrow<py::object>(entry));
+  const std::string s = entry.cast<std::string>();
+  const auto ends = [&s](const std::string& suffix) {
+    return s.size() >= suffix.size() &&
+           s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  };
+  if (ends(".yaml") || ends(".yml") || s.find('/') != std::string::npos) return s;
+  return motomu::estimatorConfigPath(s);
+}
+
+/// `motomu compare` as a dict: columns (the estimates.csv columns as arrays), estimators (one
+/// dict each, with the metrics when the log has truth), step_times.
+py::dict comparisonDict(const motomu::harness::Comparison& c) {
+  py::dict columns;
+  columns["t"] = arrayOf(c.t);
+  columns["T1"] = arrayOf(c.T1);
+  columns["T2"] = arrayOf(c.T2);
+  columns["ax"] = arrayOf(c.ax);
+  columns["utilisation"] = arrayOf(c.utilisation);
+  if (!c.wet_class.empty()) {
+    py::array_t<int> w(static_cast<py::ssize_t>(c.wet_class.size()));
+    std::copy(c.wet_class.begin(), c.wet_class.end(), w.mutable_data());
+    columns["wet_class"] = w;
+  }
+  if (c.hasTruth()) columns["mu_max"] = arrayOf(c.mu_true);
+  py::list estimators;
+  for (const auto& e : c.estimators) {
+    columns[py::str("mu_hat_" + e.column)] = arrayOf(e.mu_hat);
+    columns[py::str("mu_sigma_" + e.column)] = arrayOf(e.mu_sigma);
+    py::dict d;
+    d["name"] = e.name;
+    d["column"] = e.column;
+    d["type"] = e.type;
+    d["config"] = e.config_path;
+    d["real_time"] = e.real_time;
+    d["statuses"] = e.statuses;
+    d["update_us_mean"] =
+        e.update_us.count() > 0
+            ? py::object(py::float_(e.update_us.sum() / static_cast<double>(e.update_us.count())))
+            : py::object(py::none());
+    d["metrics"] = e.metrics ? py::object(runMetricsDict(*e.metrics)) : py::object(py::none());
+    estimators.append(d);
+  }
+  py::dict out;
+  out["columns"] = columns;
+  out["estimators"] = estimators;
+  out["step_times"] = arrayOf(c.step_times);
+  return out;
+}
+
 }  // namespace
 
 PYBIND11_MODULE(motomu, m) {
@@ -727,6 +799,49 @@ PYBIND11_MODULE(motomu, m) {
           "format=DESCRIPTION.yaml) in C++; returns t, mu_max, mu_sigma, vx, omega1, omega2,\n"
           "update_us (float64), iterations (int32) and status (str) arrays.");
 
+  m.def(
+      "compare",
+      [](const py::object& log, const py::list& estimators, const std::optional<py::object>& format,
+         const py::object& bike, const py::object& front_tyre, const py::object& rear_tyre,
+         std::optional<int> jobs) {
+        if (estimators.empty()) throw py::value_error("estimators= names no estimator");
+        if (jobs && *jobs < 0) throw py::value_error("jobs must be >= 0 (0: in this process)");
+        std::vector<std::string> paths;
+        for (const py::handle& e : estimators) paths.push_back(compareConfigPath(e));
+        motomu::MeasurementLog l;
+        if (py::isinstance<py::str>(log) || py::hasattr(log, "__fspath__")) {
+          std::optional<std::string> f;
+          if (format && !format->is_none()) f = fsPath(*format);
+          l = loadLog(log, f);
+        } else {
+          if (format && !format->is_none()) {
+            throw py::value_error("format= applies to a log file path, not to arrays");
+          }
+          l = dictToLog(log, TruthColumns::kReadWhenComplete);
+        }
+        const motomu::ModelFiles replace = modelFiles(bike, front_tyre, rear_tyre);
+        motomu::harness::Comparison c;
+        {
+          py::gil_scoped_release release;
+          std::vector<motomu::harness::LoadedEstimator> loaded;
+          for (const std::string& p : paths) {
+            loaded.push_back(motomu::harness::loadEstimator(p, replace));
+          }
+          c = motomu::harness::compareEstimators(l, loaded, jobs ? *jobs : defaultJobs());
+        }
+        return comparisonDict(c);
+      },
+      py::arg("log"), py::kw_only(), py::arg("estimators"), py::arg("format") = py::none(),
+      py::arg("bike") = py::none(), py::arg("front_tyre") = py::none(),
+      py::arg("rear_tyre") = py::none(), py::arg("jobs") = py::none(),
+      "Several estimators over one log, like `motomu compare` (docs/python.md). log: a log\n"
+      "CSV path (format=DESCRIPTION.yaml for a logger CSV) or a mapping of arrays (truth\n"
+      "columns scored when all present); estimators: shipped names or config paths (a str\n"
+      "ending in .yaml/.yml or holding '/', or a path-like). Returns {'columns': the\n"
+      "estimates.csv columns as arrays, 'estimators': [{name, column, type, config,\n"
+      "real_time, statuses, update_us_mean, metrics}], 'step_times'}; metrics as\n"
+      "metrics.run_metrics, None without truth. jobs: worker processes (default: CPUs).");
+
   // ---------------------------------------------------------------------------------- suites
   m.def(
       "run_suite",
@@ -796,17 +911,7 @@ PYBIND11_MODULE(motomu, m) {
       [](const Array& t, const Array& mu_true, const Array& mu_hat, double band,
          const std::optional<Array>& step_times, double rmse_skip_s) {
         const MetricInputs in = metricInputs(t, mu_true, mu_hat, step_times);
-        const auto r = runMetrics(in, band, rmse_skip_s);
-        py::dict d;
-        py::list windows;
-        for (const auto& w : r.windows) windows.append(windowDict(w));
-        d["windows"] = windows;
-        d["rmse"] = optionalValue(r.rmse);
-        d["max_abs_error"] = optionalValue(r.max_abs_error);
-        d["steps"] = r.steps;
-        d["converged_steps"] = r.converged_steps;
-        d["converged_fraction"] = r.convergedFraction();
-        return d;
+        return runMetricsDict(runMetrics(in, band, rmse_skip_s));
       },
       py::arg("t"), py::arg("mu_true"), py::arg("mu_hat"), py::arg("band") = 0.10,
       py::arg("step_times") = py::none(), py::arg("rmse_skip_s") = 1.0,

@@ -263,7 +263,7 @@ std::string comparisonMarkdown(const Comparison& c, const std::string& log_name)
   if (c.hasTruth()) {
     out += fmt::format(
         "; truth mu_max in the log: {} friction step(s), band ±{:g} %, RMSE after {:g} s "
-        "(docs/harness.md, \"Metric definitions\")",
+        "(docs/harness.md, \"Metric rules\")",
         c.step_times.size(), 100.0 * c.metric_options.band, c.metric_options.rmse_skip_s);
   } else {
     out += "; no truth columns: estimates only, no metrics";
