@@ -14,6 +14,20 @@ file(GLOB MOTOMU_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*
 add_executable(motomu ${MOTOMU_CLI_SOURCES})
 target_link_libraries(motomu PRIVATE motomu::harness motomu::wrappers motomu::wetness
                                      motomu::identification CLI11::CLI11 fmt::fmt)
+# `motomu --version`: the project version and the commit at configure time ("-dirty" with
+# uncommitted changes; "unknown" outside a git checkout). Re-run cmake to refresh it.
+find_package(Git QUIET)
+set(MOTOMU_GIT_COMMIT "unknown")
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty --abbrev=12
+                  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE motomu_git_describe
+                  RESULT_VARIABLE motomu_git_result OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(motomu_git_result EQUAL 0 AND motomu_git_describe)
+    set(MOTOMU_GIT_COMMIT "${motomu_git_describe}")
+  endif()
+endif()
+target_compile_definitions(motomu PRIVATE MOTOMU_VERSION="${PROJECT_VERSION}"
+                                          MOTOMU_GIT_COMMIT="${MOTOMU_GIT_COMMIT}")
 
 if(MOTOMU_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -2,4 +2,5 @@
 # wrappers/) and the shipped configs by name: link it to build an estimator from a config.
 motomu_add_library(estimators)
 target_link_libraries(motomu_estimators PUBLIC motomu::estimation
-                                        PRIVATE motomu::ekf motomu::mhe motomu::wrappers motomu::identification)
+                                        PRIVATE motomu::config motomu::ekf motomu::mhe motomu::wrappers
+                                                motomu::identification)

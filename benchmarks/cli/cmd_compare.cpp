@@ -163,8 +163,9 @@ const CommandRegistrar kRegistrar(32, [](CLI::App& app) -> std::function<int()> 
       "Replay one recorded log through several estimators: side-by-side estimates, "
       "a figure and, with truth columns, the per-step metrics");
   sub->add_option("log", args->log,
-                  "Measurement log CSV: t [s], T1, T2 [N m], ax [m/s^2], omega1, omega2 [rad/s]; "
-                  "truth columns (mu_max) are scored, never shown to the estimators")
+                  "Measurement log CSV: t [s], T1 front and T2 rear wheel torque [N m, < 0 "
+                  "braking], ax [m/s^2], omega1, omega2 wheel speeds [rad/s]; truth columns "
+                  "(mu_max [-]) are scored, never shown to the estimators")
       ->required();
   sub->add_option("--format,-f", args->format,
                   "Log description YAML: read LOG as a logger CSV (docs/log_import.md)");

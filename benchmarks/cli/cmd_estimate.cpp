@@ -224,12 +224,20 @@ motomu::cli::CommandRegistrar reg(30, [](CLI::App& app) {
   auto* sub = app.add_subcommand(
       "estimate", "Replay a measurement log through one estimator and write the estimates CSV");
   auto opts = std::make_shared<Options>();
-  sub->add_option("--log,-l", opts->log, "measurement log CSV (t,T1,T2,ax,omega1,omega2)")
+  sub->add_option("--log,-l", opts->log,
+                  "measurement log CSV: t [s], T1 front and T2 rear wheel torque [N m, < 0 "
+                  "braking], ax [m/s^2], omega1, omega2 wheel speeds [rad/s] (truth and extra "
+                  "columns ignored)")
       ->required();
+  std::string names;
+  for (const std::string& n : motomu::shippedEstimatorNames()) {
+    names += (names.empty() ? "" : ", ") + n;
+  }
   auto* name = sub->add_option("--estimator,-e", opts->estimator,
                                std::string("shipped estimator by name (benchmarks/estimators/"
                                            "NAME.yaml; default ") +
-                                   motomu::kDefaultEstimator + ")");
+                                   motomu::kDefaultEstimator + "): " + names +
+                                   " (`motomu estimators` describes them)");
   auto* config = sub->add_option("--config,-c", opts->config, "estimator config YAML file");
   name->excludes(config);
   config->excludes(name);

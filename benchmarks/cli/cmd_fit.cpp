@@ -349,7 +349,7 @@ motomu::cli::CommandRegistrar reg(15, [](CLI::App& app) {
                   "parameters to fit, e.g. LMUX,LKX,PKX1 (--simplified: of "
                   "c,e_drive,e_brake,kx1,kx2,kx3; default e_drive,e_brake,kx1,kx2,kx3)")
       ->delimiter(',');
-  sub->add_option("--out", o->out, "FITTED.tir (or SIMPLIFIED.yaml with --simplified)");
+  sub->add_option("--out,-o", o->out, "FITTED.tir (or SIMPLIFIED.yaml with --simplified)");
   sub->add_option("--report", o->report, "FIT.json: values, 95 % intervals, correlation, RMSE");
   sub->add_option("--loss", o->loss, "squared | huber")->capture_default_str();
   sub->add_option("--huber-delta", o->huber_delta,

@@ -428,7 +428,7 @@ motomu::cli::CommandRegistrar reg(60, [](CLI::App& app) {
       sub->add_subcommand("simulate", "Simulate the sensor voltage over a road (track YAML)");
   sim->add_option("ROAD", o->road, "track YAML (segments of water height, speed, gear)")
       ->required();
-  sim->add_option("--out", o->out, "signal file, .wav (32-bit float, V) or .csv (t,voltage)")
+  sim->add_option("--out,-o", o->out, "signal file, .wav (32-bit float, V) or .csv (t,voltage)")
       ->required();
   sim->add_option("--truth", o->truth, "TRUTH.csv (default: OUT's name with .truth.csv)");
   sim->add_option("--seed", o->seed, "noise seed")->capture_default_str();
@@ -437,7 +437,7 @@ motomu::cli::CommandRegistrar reg(60, [](CLI::App& app) {
 
   auto* psd = sub->add_subcommand("psd", "Welch power spectral density (one-sided, V^2/Hz)");
   psd->add_option("SIGNAL", o->signal, "WAV or CSV t,voltage")->required();
-  psd->add_option("--out", o->out, "PSD.csv with columns f_hz,psd")->required();
+  psd->add_option("--out,-o", o->out, "PSD.csv with columns f_hz,psd")->required();
   psd->add_option("--segment", o->segment, "samples per segment")->capture_default_str();
   psd->add_option("--overlap", o->overlap, "overlap fraction [0, 1)")->capture_default_str();
   psd->add_option("--window", o->window, "hann, hamming or rectangular")->capture_default_str();
@@ -453,7 +453,7 @@ motomu::cli::CommandRegistrar reg(60, [](CLI::App& app) {
   tr->add_option("RUNS", o->runs,
                  "SIGNAL[,TRUTH.csv] per run (TRUTH: t,water_height_mm,speed,gear)");
   tr->add_option("--suite", o->suite, "simulate the runs of a training suite instead");
-  tr->add_option("--out", o->out, "MODEL.yaml")->required();
+  tr->add_option("--out,-o", o->out, "MODEL.yaml")->required();
   tr->add_option("--mount", o->mount, "fender or engine (suite: overrides its mount)");
   tr->add_option("--window-s", o->window_s, "analysis window, s")->capture_default_str();
   tr->add_option("--hop-s", o->hop_s, "time between results, s")->capture_default_str();
@@ -468,7 +468,7 @@ motomu::cli::CommandRegistrar reg(60, [](CLI::App& app) {
   auto* cl = sub->add_subcommand("classify", "Classify road wetness per analysis window");
   cl->add_option("SIGNAL", o->signal, "WAV or CSV t,voltage")->required();
   cl->add_option("--model", o->model, "MODEL.yaml (data/wetness/fender.yaml)")->required();
-  cl->add_option("--out", o->out, "WET.csv")->required();
+  cl->add_option("--out,-o", o->out, "WET.csv")->required();
   cl->add_option("--speed", o->speed, "constant vehicle speed, m/s");
   cl->add_option("--speed-log", o->speed_log, "CSV with columns t,speed (s, m/s), e.g. TRUTH.csv");
   cl->add_option("--on-bad-signal", o->on_bad,
@@ -482,7 +482,7 @@ motomu::cli::CommandRegistrar reg(60, [](CLI::App& app) {
   auto* ev = sub->add_subcommand("evaluate", "Score a model on a suite of simulated runs");
   ev->add_option("SUITE", o->suite, "suite YAML (benchmarks/wetness/*.yaml)")->required();
   ev->add_option("--model", o->model, "MODEL.yaml")->required();
-  ev->add_option("--out", o->out, "directory for summary/confusion/conditions/delays CSV");
+  ev->add_option("--out,-o", o->out, "directory for summary/confusion/conditions/delays CSV");
   ev->add_option("--mount", o->mount, "override the suite's mount");
   ev->callback([o, run] { *run = [o] { return runEvaluate(*o); }; });
 

@@ -1,10 +1,12 @@
 /// @file main.cpp
-/// The `motomu` command line: subcommands tyre, simulate, estimate, run, merge.
+/// The `motomu` command line: one subcommand per cmd_*.cpp; `motomu --version` prints the
+/// version and the git commit the build was configured at.
 
 #include <algorithm>
 #include <exception>
 #include <iostream>
 #include <map>
+#include <string>
 
 #include "command.hpp"
 #include "motomu/core/error.hpp"
@@ -25,6 +27,9 @@ CommandRegistrar::CommandRegistrar(int order, CommandSetup setup) {
 int main(int argc, char** argv) {
   using namespace motomu::cli;
   CLI::App app{"motomu: friction-potential estimation for motorcycles"};
+  // Configure-time facts (benchmarks/CMakeLists.txt): the project version and the commit.
+  app.set_version_flag("--version,-V", std::string("motomu ") + MOTOMU_VERSION + " (commit " +
+                                           MOTOMU_GIT_COMMIT + ")");
   app.require_subcommand(1);
   auto commands = registeredCommands();
   std::sort(commands.begin(), commands.end(),

@@ -5,6 +5,7 @@
 # lower part of each class's range (over-estimation is the unsafe side); set them for your tyres.
 type: fused
 name: ekf-fitted-fused
+description: "ekf-fitted fused with the fender wetness sensor: a class change sets mu_max to the class prior"
 inner: ekf-fitted          # benchmarks/estimators/ekf-fitted.yaml (fitted simplified MF)
 fusion:
   classifier: ../../data/wetness/fender.yaml

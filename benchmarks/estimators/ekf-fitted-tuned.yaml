@@ -5,6 +5,7 @@
 # objective (mean delay / window, not converged = 1): train 0.6556 -> 0.4936 (24 cases), held-out test 0.6263 -> 0.6275 (24 cases)
 type: ekf
 name: ekf-fitted-tuned
+description: "ekf-fitted with noise settings tuned by motomu tune on the training part of the tuning suite"
 model:
   simplified_mf_file: ../../data/tyres/simplified_sport_tourer.yaml
 options:

@@ -8,6 +8,7 @@
 # with other loads fit your own file the same way (motomu fit --simplified).
 type: ekf
 name: ekf-fitted
+description: "ekf with each tyre's simplified MF fitted to its full MF and the ground-force loads"
 model:
   simplified_mf_file: ../../data/tyres/simplified_sport_tourer.yaml   # same_tyres: false
 options:

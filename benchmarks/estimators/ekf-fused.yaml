@@ -5,6 +5,7 @@
 # lower part of each class's range (over-estimation is the unsafe side); set them for your tyres.
 type: fused
 name: ekf-fused
+description: "ekf fused with the fender wetness sensor: a class change sets mu_max to the class prior"
 inner: ekf                  # benchmarks/estimators/ekf.yaml (or a path, or an inline mapping)
 fusion:
   classifier: ../../data/wetness/fender.yaml

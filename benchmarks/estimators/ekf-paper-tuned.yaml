@@ -5,6 +5,7 @@
 # objective (mean delay / window, not converged = 1): train 1.0461 -> 1.0310 (24 cases), held-out test 1.1199 -> 1.1107 (24 cases)
 type: ekf-paper
 name: ekf-paper-tuned
+description: "ekf-paper with noise settings tuned by motomu tune on the training part of the tuning suite"
 model:
   same_tyres: true
   simplified_mf: {stiffness_law: full, sign_dependent_curvature: true}

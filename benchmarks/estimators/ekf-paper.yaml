@@ -5,6 +5,7 @@
 # at e = 0.8, see docs/ekf.md); delete a line to fall back to the same default.
 type: ekf-paper
 name: ekf-paper
+description: "The paper's switching EKF (Klinger et al.): drive or front-brake structure by the torques, one mu_max"
 model:
   same_tyres: true          # the rear tyre's simplified MF on both wheels (paper)
   simplified_mf: {stiffness_law: full, sign_dependent_curvature: true}

@@ -12,6 +12,7 @@
 #    utilisation <= 0.25: learn_below); its wheel-speed noise is that of a frame.
 type: aligned
 name: ekf-production
+description: "ekf for a production bike: CAN wheel speeds and torque lag aligned, engine vibration cancelled, a_x offset, grade, radius and torque scale estimated"
 alignment:
   wheel_speed_age: 0.016    # s
   torque_lag: {T1: 0.0, T2: 0.030}   # s

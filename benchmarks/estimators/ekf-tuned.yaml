@@ -5,6 +5,7 @@
 # objective (mean delay / window, not converged = 1): train 1.1948 -> 1.1702 (24 cases), held-out test 0.9846 -> 0.9618 (24 cases)
 type: ekf
 name: ekf-tuned
+description: "ekf with noise settings tuned by motomu tune on the training part of the tuning suite"
 model:
   same_tyres: true
   simplified_mf: {stiffness_law: full, sign_dependent_curvature: true}

@@ -4,6 +4,7 @@
 # at e = 0.8, see docs/ekf.md); delete a line to fall back to the same default.
 type: ekf
 name: ekf
+description: "Joint four-state EKF (v_x, omega_1, omega_2, mu_max), the rear tyre's simplified MF on both wheels"
 model:
   same_tyres: true          # the rear tyre's simplified MF on both wheels (paper)
   simplified_mf: {stiffness_law: full, sign_dependent_curvature: true}

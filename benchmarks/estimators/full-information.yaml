@@ -3,6 +3,7 @@
 # at every node; no wall-clock budget. Offline: not a real-time estimator (reports mark it).
 type: full-information
 name: full-information
+description: "Offline reference: the MHE's NLP over all data since the start (not real-time)"
 model:
   same_tyres: false        # as mhe.yaml
 options:

@@ -5,6 +5,7 @@
 # lower part of each class's range (over-estimation is the unsafe side); set them for your tyres.
 type: fused
 name: mhe-fitted-fused
+description: "mhe-fitted fused with the fender wetness sensor: a class change restarts the window at the class prior"
 inner: mhe-fitted           # benchmarks/estimators/mhe-fitted.yaml
 fusion:
   classifier: ../../data/wetness/fender.yaml

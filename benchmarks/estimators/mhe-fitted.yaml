@@ -6,6 +6,7 @@
 # tyres or a bike with other loads, fit your own file the same way. Options as in mhe.yaml.
 type: mhe
 name: mhe-fitted
+description: "mhe with each tyre's simplified MF fitted to its full MF (data/tyres/simplified_sport_tourer.yaml)"
 model:
   simplified_mf_file: ../../data/tyres/simplified_sport_tourer.yaml   # same_tyres: false
 options:

@@ -5,6 +5,7 @@
 # lower part of each class's range (over-estimation is the unsafe side); set them for your tyres.
 type: fused
 name: mhe-fused
+description: "mhe fused with the fender wetness sensor: a class change restarts the window at the class prior"
 inner: mhe                  # benchmarks/estimators/mhe.yaml (or a path, or an inline mapping)
 fusion:
   classifier: ../../data/wetness/fender.yaml

@@ -9,6 +9,7 @@
 #    scales as window parameters; its wheel-speed noise is that of a frame.
 type: aligned
 name: mhe-production
+description: "mhe for a production bike: CAN wheel speeds and torque lag aligned, engine vibration cancelled, a_x offset, grade, radius and torque scale estimated"
 alignment:
   wheel_speed_age: 0.016    # s
   torque_lag: {T1: 0.0, T2: 0.030}   # s

@@ -5,6 +5,7 @@
 # objective (mean delay / window, not converged = 1): train 0.5809 -> 0.5472 (24 cases), held-out test 0.7765 -> 0.7780 (24 cases)
 type: mhe
 name: mhe-tuned
+description: "mhe with noise settings tuned by motomu tune on the training part of the tuning suite"
 model:
   same_tyres: false
 options:

@@ -4,6 +4,7 @@
 # ("Tuning", "Node rate") has the numbers.
 type: mhe
 name: mhe
+description: "Moving-horizon estimator (Ipopt, 25 Hz nodes) with each tyre's own simplified MF by the .tir rule"
 model:
   # The front wheel uses the front tyre's own simplified MF. With the paper's presumption of
   # equal tyres (same_tyres: true) the ~6 % stiffer front tyre pulls mu_max up to the bound.

@@ -17,6 +17,7 @@
 # need `type: aligned` around it (docs/sensors.md; recommended_production.yaml shows how).
 type: two-timescale
 name: recommended
+description: "The default: mhe-fitted with the slip stiffness of each tyre learnt over 20 s windows (two-timescale)"
 # mhe-fitted keeps its 20 ms wall-clock budget per solve (a hard real-time bound; a solve
 # stopped by the clock depends on the machine's load, so the suites replace the fast part by
 # {use: mhe-fitted, options: {budget_ms: 0}} for results identical across runs).

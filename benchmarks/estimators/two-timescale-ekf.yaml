@@ -6,6 +6,7 @@
 # benchmarks/suites/recommended.yaml); the EKF's own measurements are in docs/two_timescale.md.
 type: two-timescale
 name: two-timescale-ekf
+description: "ekf-fitted as the fast part with the slip stiffness of each tyre learnt over 20 s windows"
 fast: ekf-fitted            # any shipped name, a .yaml file or {use: NAME, options: {...}}
 slow:
   window_s: 20              # s, data span of one solve

@@ -285,6 +285,7 @@ std::unique_ptr<Estimator> EstimatorRegistry::build(const ConfigMap& config,
     config.fail("type", "unknown estimator type '" + type + "' (known: " + known + ")");
   }
   config.string("name", type);
+  config.string("description", "");  // one line for `motomu estimators`
   const EstimatorModel model =
       EstimatorModel::fromConfig(config.map("model"), context.bike_file, context.replace, fitter_);
   if (context.on_model) context.on_model(model);

@@ -1,8 +1,11 @@
 /// @file registry.cpp
 #include "motomu/estimators/registry.hpp"
 
+#include <algorithm>
 #include <filesystem>
 
+#include "motomu/core/config.hpp"
+#include "motomu/core/data_dir.hpp"
 #include "motomu/core/error.hpp"
 #include "motomu/ekf/register.hpp"
 #include "motomu/identification/bike_simplified_fit.hpp"
@@ -28,19 +31,40 @@ const EstimatorRegistry& estimatorRegistry() {
   return registry;
 }
 
-std::string estimatorConfigPath(const std::string& name) {
+std::vector<std::string> shippedEstimatorNames() {
   namespace fs = std::filesystem;
   const fs::path dir = fs::path(dataPath("benchmarks/estimators"));
-  const fs::path file = dir / (name + ".yaml");
+  std::vector<std::string> names;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return names;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    if (entry.path().extension() == ".yaml") names.push_back(entry.path().stem().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+std::vector<ShippedEstimator> shippedEstimators() {
+  std::vector<ShippedEstimator> out;
+  for (const std::string& name : shippedEstimatorNames()) {
+    ShippedEstimator e;
+    e.name = name;
+    e.path = dataPath("benchmarks/estimators/" + name + ".yaml");
+    const ConfigMap config(loadYamlFile(e.path), e.path);
+    e.type = config.string("type");
+    e.description = config.string("description", "");
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+std::string estimatorConfigPath(const std::string& name) {
+  namespace fs = std::filesystem;
+  const fs::path file = fs::path(dataPath("benchmarks/estimators")) / (name + ".yaml");
   if (fs::exists(file)) return file.string();
   std::string available;
-  if (fs::is_directory(dir)) {
-    for (const auto& entry : fs::directory_iterator(dir)) {
-      if (entry.path().extension() == ".yaml") {
-        if (!available.empty()) available += ", ";
-        available += entry.path().stem().string();
-      }
-    }
+  for (const std::string& n : shippedEstimatorNames()) {
+    available += (available.empty() ? "" : ", ") + n;
   }
   throw InputError(file.string(), 0, "",
                    "no estimator named '" + name +

@@ -118,6 +118,7 @@ std::unique_ptr<Estimator> buildTwoTimescale(const ConfigMap& config,
                                              const BuildContext& context) {
   config.string("type");
   config.string("name", "two-timescale");
+  config.string("description", "");
   const ConfigMap fast_config = innerEstimatorConfig(config, "fast");
   if (fast_config.has("type") && fast_config.string("type") == "two-timescale") {
     config.fail("fast", "the fast estimator of a two-timescale estimator cannot be one itself");

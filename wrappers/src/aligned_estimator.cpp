@@ -212,6 +212,7 @@ std::unique_ptr<Estimator> buildAligned(const ConfigMap& config, const Estimator
                                         const BuildContext& context) {
   config.string("type");
   config.string("name", "aligned");
+  config.string("description", "");
   const ConfigMap inner_config = innerEstimatorConfig(config);
   if (inner_config.has("type") && inner_config.string("type") == "aligned") {
     config.fail("inner", "the inner estimator of an aligned estimator cannot be aligned itself");

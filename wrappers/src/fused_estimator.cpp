@@ -179,6 +179,7 @@ std::unique_ptr<Estimator> buildFused(const ConfigMap& config, const EstimatorRe
                                       const BuildContext& context) {
   config.string("type");
   config.string("name", "fused");
+  config.string("description", "");
   const ConfigMap inner_config = innerEstimatorConfig(config);
   if (inner_config.has("type") && inner_config.string("type") == "fused") {
     config.fail("inner", "the inner estimator of a fused estimator cannot be fused itself");

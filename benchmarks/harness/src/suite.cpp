@@ -213,6 +213,7 @@ std::vector<EstimatorSpec> readEstimators(const ConfigMap& map) {
         cfg.allow(k);
       spec.type = cfg.string("type");
       spec.name = cfg.string("name", e.Scalar());
+      cfg.string("description", "");
       cfg.finish();
     } else if (e.IsMap() && e["use"]) {
       // A shipped config with overrides: {use: NAME, name: ..., model: {...}, options: {...}}
@@ -264,6 +265,7 @@ std::vector<EstimatorSpec> readEstimators(const ConfigMap& map) {
         cfg.allow(k);
       spec.type = cfg.string("type");
       spec.name = cfg.string("name", spec.type);
+      cfg.string("description", "");
       cfg.finish();
     } else {
       ConfigMap::failAt(e, map.file(), key,

@@ -5,6 +5,7 @@
 /// `model: {simplified_mf: fit}` (identification/). Link motomu::estimators to build any of them
 /// from a config without the harness.
 #include <string>
+#include <vector>
 
 #include "motomu/estimation/estimator_factory.hpp"
 
@@ -19,6 +20,20 @@ const EstimatorRegistry& estimatorRegistry();
 /// Path of a shipped estimator config by name: benchmarks/estimators/NAME.yaml. Throws
 /// InputError listing the available names when it does not exist.
 std::string estimatorConfigPath(const std::string& name);
+/// The names of the shipped configs (benchmarks/estimators/*.yaml without the extension),
+/// sorted; no file is read.
+std::vector<std::string> shippedEstimatorNames();
+/// A shipped config with what `motomu estimators` lists.
+struct ShippedEstimator {
+  std::string name;         ///< file name without .yaml
+  std::string type;         ///< its `type:`
+  std::string description;  ///< its one-line `description:` ("" when it has none)
+  std::string path;         ///< the file
+};
+/// Every shipped config sorted by name, with its type and description.
+/// @throws InputError naming the file, line and key for a config that cannot be read, or
+///   whose `type` or `description` is not a string.
+std::vector<ShippedEstimator> shippedEstimators();
 /// estimatorConfigPath(kDefaultEstimator). Throws InputError naming the missing file, saying
 /// that no estimator was named and the default is not installed, with the available names.
 std::string defaultEstimatorConfigPath();
