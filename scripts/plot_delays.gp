@@ -3,7 +3,10 @@
 # docs/information.md) as a black marker per step (none: no marker). Variables: datafile,
 # outfile, nest. Estimator k (column k+1) has colour k+1 in every motomu figure; column nest+2
 # is the information delay, column nest+3 the information delay with the tyre unknown (an open
-# marker).
+# marker). info, info_tyre: 1 when that column has a value (default 1); an empty one is not
+# drawn.
+if (!exists("info")) info = 1
+if (!exists("info_tyre")) info_tyre = 1
 set terminal pngcairo size 1000,550 enhanced font ",11"
 set output outfile
 set datafile missing "?"
@@ -18,8 +21,11 @@ set grid ytics
 set yrange [0:*]
 set xtics rotate by -30
 set key outside right top autotitle columnhead
-plot for [i=2:nest+1] datafile using i:xtic(1) lc i, \
-     datafile using ($0):(column(nest+2)) with points pt 9 ps 2 lc rgb "black" \
-     title "information delay", \
-     datafile using ($0):(column(nest+3)) with points pt 8 ps 2 lc rgb "black" \
-     title "information delay, tyre unknown"
+# The plot command is assembled: gnuplot 5.4 still reads the file of an empty `for [k=1:0]`
+# clause and warns.
+cmd = "plot for [i=2:nest+1] datafile using i:xtic(1) lc i"
+if (info) cmd = cmd . ", datafile using ($0):(column(nest+2)) with points pt 9 ps 2 " . \
+                      "lc rgb 'black' title 'information delay'"
+if (info_tyre) cmd = cmd . ", datafile using ($0):(column(nest+3)) with points pt 8 ps 2 " . \
+                           "lc rgb 'black' title 'information delay, tyre unknown'"
+eval cmd

@@ -2,15 +2,18 @@
 # traction coefficients |mu_1|, |mu_2| and the excitation (the paper's Fig. 2, bottom); below,
 # the slip stiffness panel: the estimated scales k_1, k_2 of the estimators that estimate them
 # (trace columns 11, 12) against the plant tyres' LKX (column 15).
-# Variables: tracedir, outfile, names (space separated), excitation, band. Written by
-# `motomu run`.
-set terminal pngcairo size 1200,850 enhanced font ",11"
+# Variables: tracedir, outfile, names (space separated), excitation, band, kpanel (1: draw
+# the stiffness panel, 0: no estimator estimates k, the mu panel alone; default 1). Written
+# by `motomu run`.
+if (!exists("kpanel")) kpanel = 1
+set terminal pngcairo size 1200,(kpanel ? 850 : 600) enhanced font ",11"
 set output outfile
 set multiplot
 set lmargin at screen 0.07
 set rmargin at screen 0.80
-set origin 0,0.32
-set size 1,0.68
+set origin 0,(kpanel ? 0.32 : 0.0)
+set size 1,(kpanel ? 0.68 : 1.0)
+if (!kpanel) set xlabel "t [s]"
 set datafile separator ","
 set title sprintf("Friction potential estimates, reference run (excitation %.2f)", excitation)
 set ylabel "{/Symbol m} [-]"
@@ -26,6 +29,7 @@ plot first using 1:($2*(1-band)):($2*(1+band)) with filledcurves fc rgb "#e4e4e4
      first using 1:2 with lines lc rgb "black" lw 2 title "true {/Symbol m}_{max}", \
      for [i=1:words(names)] tracedir."/".word(names, i).".csv" using 1:3 with lines lw 2 \
        lc i+1 title word(names, i)
+if (!kpanel) { unset multiplot; exit }
 set origin 0,0
 set size 1,0.32
 unset title

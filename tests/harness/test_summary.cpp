@@ -362,6 +362,31 @@ TEST(Exporters, FiguresAreRenderedWithGnuplot) {
     ASSERT_TRUE(fs::exists(dir / "figures" / f)) << f;
     EXPECT_GT(fs::file_size(dir / "figures" / f), 1000u) << f;
   }
+  // gnuplot drew every figure without a warning (an empty panel, a bad column, ...).
+  std::ifstream log(dir / "figures" / "gnuplot.log");
+  for (std::string line; std::getline(log, line);) ADD_FAILURE() << "gnuplot: " << line;
+  // No estimator estimates k: estimates.png is the mu panel alone (600 px high, not 850).
+  const auto pngHeight = [](const fs::path& png) {
+    std::ifstream in(png, std::ios::binary);
+    unsigned char b[24] = {};
+    in.read(reinterpret_cast<char*>(b), 24);
+    return (b[20] << 24) | (b[21] << 16) | (b[22] << 8) | b[23];
+  };
+  EXPECT_EQ(pngHeight(dir / "figures" / "estimates.png"), 600);
+  // With a k estimate in a trace the stiffness panel is drawn, again without a warning.
+  std::vector<CaseResult> with_k = results;
+  for (auto& r : with_k) {
+    for (auto& row : r.trace) {
+      row.k1 = row.k2 = 1.0;
+      row.k1_sigma = row.k2_sigma = 0.01;
+      row.lkx1 = row.lkx2 = 1.0;
+    }
+  }
+  const std::vector<std::string> warnings_k = writeReport(dir.string(), info, with_k, s, true);
+  for (const auto& w : warnings_k) ADD_FAILURE() << w;
+  EXPECT_EQ(pngHeight(dir / "figures" / "estimates.png"), 850);
+  std::ifstream log_k(dir / "figures" / "gnuplot.log");
+  for (std::string line; std::getline(log_k, line);) ADD_FAILURE() << "gnuplot: " << line;
   std::ifstream delays(dir / "figures" / "data" / "delays.dat");
   std::string header, row;
   std::getline(delays, header);

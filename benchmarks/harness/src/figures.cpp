@@ -73,6 +73,7 @@ struct FigureContext {
   fs::path dir, fig, data, log;
   std::vector<std::string> names;
   std::string name_list;  ///< the names, space-separated (for gnuplot)
+  FigureOptions options;
   std::string script(const std::string& name) const {
     return dataPath("scripts/plot_" + name + ".gp");
   }
@@ -104,8 +105,9 @@ std::string plotEstimates(const FigureContext& f, const RunInfo& info, const jso
   const std::string vars = "tracedir=" + gpString((f.dir / "traces").string()) +
                            "; outfile=" + gpString((f.fig / "estimates.png").string()) +
                            "; names=" + gpString(f.name_list) +
-                           fmt::format("; excitation={:.3f}; band={:.4f}",
-                                       info.excitations[info.reference_index], info.band);
+                           fmt::format("; excitation={:.3f}; band={:.4f}; kpanel={}",
+                                       info.excitations[info.reference_index], info.band,
+                                       f.options.stiffness_panel ? 1 : 0);
   return runGnuplot(vars, f.script("estimates"), f.log);
 }
 
@@ -116,6 +118,9 @@ std::string plotDelays(const FigureContext& f, const RunInfo& /*info*/, const js
   for (const auto& n : f.names) out << " \"" << n << "\"";
   out << " \"information delay\" \"information delay, tyre unknown\"\n";
   const json& first = summary.at("estimators").begin().value();
+  // Which information columns have a value at all (an empty one is not plotted: gnuplot
+  // would warn about a curve without a point).
+  bool info = false, info_tyre = false;
   for (std::size_t j = 0; j < first.at("steps").size(); ++j) {
     const json& st = first.at("steps")[j];
     out << fmt::format("\"{:g}s:{:.1f}→{:.1f}\"", st.at("t").get<double>(),
@@ -124,17 +129,19 @@ std::string plotDelays(const FigureContext& f, const RunInfo& /*info*/, const js
       out << " " << num(e.at("steps")[j].at("delay_s").at("median"));
     }
     // The information delay (median over seeds; "?" = none), drawn as a marker.
-    out << " " << num(st.contains("info_delay_s") ? st.at("info_delay_s").at("median") : json());
-    out << " "
-        << num(st.contains("info_delay_unknown_tyre_s")
-                   ? st.at("info_delay_unknown_tyre_s").at("median")
-                   : json());
-    out << "\n";
+    const json known = st.contains("info_delay_s") ? st.at("info_delay_s").at("median") : json();
+    const json unknown = st.contains("info_delay_unknown_tyre_s")
+                             ? st.at("info_delay_unknown_tyre_s").at("median")
+                             : json();
+    info = info || !known.is_null();
+    info_tyre = info_tyre || !unknown.is_null();
+    out << " " << num(known) << " " << num(unknown) << "\n";
   }
   writeText(f.data / "delays.dat", out.str());
   const std::string vars = "datafile=" + gpString((f.data / "delays.dat").string()) +
                            "; outfile=" + gpString((f.fig / "delays.png").string()) +
-                           fmt::format("; nest={}", f.names.size());
+                           fmt::format("; nest={}; info={}; info_tyre={}", f.names.size(),
+                                       info ? 1 : 0, info_tyre ? 1 : 0);
   return runGnuplot(vars, f.script("delays"), f.log);
 }
 
@@ -209,8 +216,9 @@ std::string plotSweep(const FigureContext& f, const RunInfo& info, const json& s
 }  // namespace
 
 std::vector<std::string> writeFigures(const std::string& dir, const RunInfo& info,
-                                      const json& summary) {
+                                      const json& summary, const FigureOptions& options) {
   FigureContext f;
+  f.options = options;
   f.dir = dir;
   f.fig = fs::path(dir) / "figures";
   f.data = f.fig / "data";

@@ -476,7 +476,19 @@ std::vector<std::string> writeReport(const std::string& dir, const RunInfo& info
   report.addText((fs::path(dir) / "comparison.md").string(), comparisonMarkdown(summary));
   report.addText((fs::path(dir) / "comparison.tex").string(), comparisonLatex(summary));
   std::vector<std::string> warnings;
-  if (figures) warnings = writeFigures(dir, info, summary);
+  if (figures) {
+    FigureOptions options;
+    options.stiffness_panel = false;
+    for (const auto& r : results) {
+      for (const TraceRow& row : r.trace) {
+        if (std::isfinite(row.k1)) {
+          options.stiffness_panel = true;
+          break;
+        }
+      }
+    }
+    warnings = writeFigures(dir, info, summary, options);
+  }
   report.addText((fs::path(dir) / "summary.json").string(), summary.dump(2) + "\n");
   report.commit();
   return warnings;

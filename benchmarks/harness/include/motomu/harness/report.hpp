@@ -35,11 +35,19 @@ std::string comparisonLatex(const nlohmann::ordered_json& summary);
 std::string traceCsv(const std::vector<TraceRow>& trace);
 void writeTraceCsv(const std::string& path, const std::vector<TraceRow>& trace);
 
+/// What the figures of a run draw.
+struct FigureOptions {
+  /// Draw the slip stiffness panel (k, LKX) below estimates.png: set when a traced estimator
+  /// estimates k (writeReport: a finite k_1 in a trace); without one the panel would be empty.
+  bool stiffness_panel = true;
+};
+
 /// Writes figure data to DIR/figures/data and renders DIR/figures/*.png with the gnuplot
-/// scripts scripts/plot_*.gp. Returns the warnings (gnuplot missing or failing); figures are
-/// never a reason to fail the run.
+/// scripts scripts/plot_*.gp (their output in DIR/figures/gnuplot.log). Returns the warnings
+/// (gnuplot missing or failing); figures are never a reason to fail the run.
 std::vector<std::string> writeFigures(const std::string& dir, const RunInfo& info,
-                                      const nlohmann::ordered_json& summary);
+                                      const nlohmann::ordered_json& summary,
+                                      const FigureOptions& options = {});
 
 /// Runs `gnuplot -e VARS SCRIPT` with its output appended to `log`. Returns an empty string
 /// or a warning (script missing, gnuplot not installed, gnuplot failed).
