@@ -29,7 +29,8 @@ foreach(dir estimators suites scenarios wetness)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/benchmarks/${dir}/
           DESTINATION ${MOTOMU_DATA_SUBDIR}/benchmarks/${dir} COMPONENT data)
 endforeach()
-file(GLOB MOTOMU_PLOT_SCRIPTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scripts/plot_*.gp)
+file(GLOB MOTOMU_PLOT_SCRIPTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scripts/plot_*.gp
+     ${PROJECT_SOURCE_DIR}/scripts/figure_terminal.gp)
 install(FILES ${MOTOMU_PLOT_SCRIPTS} DESTINATION ${MOTOMU_DATA_SUBDIR}/scripts COMPONENT data)
 
 # The package: targets (namespace motomu::), config, version.

@@ -8,7 +8,9 @@
 if (!exists("stride")) stride = 1
 if (!exists("truth")) truth = 0
 if (!exists("wet")) wet = 0
-set terminal pngcairo size 1200,(wet ? 1000 : 900) enhanced font ",11"
+if (!exists("scriptdir")) scriptdir = "scripts"
+width = 1200; height = (wet ? 1000 : 900)
+load scriptdir."/figure_terminal.gp"  # format: png | svg | pdf
 set output outfile
 set datafile separator ","
 set grid
@@ -25,8 +27,8 @@ h_wet = wet ? 0.18 : 0.0
 set multiplot
 set origin 0, 1 - h_mu
 set size 1, h_mu
-set title "Friction potential estimates (±{/Symbol s} bands)" enhanced
-set ylabel "{/Symbol m}_{max} [-]" enhanced
+set title "Friction potential estimates (±σ bands)" enhanced
+set ylabel "μ_{max} [-]" enhanced
 set format x ""
 set yrange [0:*]
 set autoscale xfix

@@ -7,12 +7,14 @@
 # drawn.
 if (!exists("info")) info = 1
 if (!exists("info_tyre")) info_tyre = 1
-set terminal pngcairo size 1000,550 enhanced font ",11"
+if (!exists("scriptdir")) scriptdir = "scripts"
+width = 1000; height = 550
+load scriptdir."/figure_terminal.gp"  # format: png | svg | pdf
 set output outfile
 set datafile missing "?"
 set title "Adaption delay per friction step (median over seeds)"
 set ylabel "adaption delay [s]"
-set xlabel "step (t: {/Symbol l}_{{/Symbol m}x} before -> after)"
+set xlabel "step (t: λ_{μx} before -> after)"
 set style data histograms
 set style histogram clustered gap 1
 set style fill solid 0.8 border -1

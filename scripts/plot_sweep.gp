@@ -4,11 +4,13 @@
 # unknown (column nest+3, info_threshold_tyre). Variables: datafile, outfile, nest, required,
 # info_threshold, info_threshold_tyre. Estimator k (column k+1) has line colour k+1 in every
 # motomu figure; column nest+2 is the information fraction.
-set terminal pngcairo size 900,550 enhanced font ",11"
+if (!exists("scriptdir")) scriptdir = "scripts"
+width = 900; height = 550
+load scriptdir."/figure_terminal.gp"  # format: png | svg | pdf
 set output outfile
 set datafile missing "?"
 set title "Convergence against excitation intensity"
-set xlabel "excitation intensity e (sweep value: target |{/Symbol m}_i| / {/Symbol m}_{max} at the end of each ramp) [-]"
+set xlabel "excitation intensity e (sweep value: target |μ_i| / μ_{max} at the end of each ramp) [-]"
 set ylabel "converged fraction of steps [-]"
 set grid
 set yrange [0:1.05]

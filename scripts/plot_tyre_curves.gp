@@ -1,10 +1,12 @@
 # mu-kappa curves of both tyres at each road scaling lambda_mux (the paper's Fig. 1).
 # Variables (gnuplot -e): datafile, outfile, ncurves. Written by `motomu run`.
-set terminal pngcairo size 900,600 enhanced font ",11"
+if (!exists("scriptdir")) scriptdir = "scripts"
+width = 900; height = 600
+load scriptdir."/figure_terminal.gp"  # format: png | svg | pdf
 set output outfile
-set title "Tyre characteristics: {/Symbol m} = F_x / F_z"
-set xlabel "longitudinal slip {/Symbol k} [-]"
-set ylabel "{/Symbol m} = F_x / F_z [-]"
+set title "Tyre characteristics: μ = F_x / F_z"
+set xlabel "longitudinal slip κ [-]"
+set ylabel "μ = F_x / F_z [-]"
 set grid
 set key outside right top
 set key autotitle columnhead

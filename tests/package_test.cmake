@@ -22,7 +22,8 @@ foreach(f lib/cmake/motomu/motomuConfig.cmake lib/cmake/motomu/motomuConfigVersi
           include/motomu/core/data_dir.hpp include/motomu/simulation/plant.hpp bin/motomu
           share/motomu/benchmarks/estimators/ekf.yaml share/motomu/benchmarks/suites/smoke.yaml
           share/motomu/data/tyres/rear_180_55_ZR17.tir share/motomu/data/wetness/fender.yaml
-          share/motomu/scripts/plot_estimates.gp)
+          share/motomu/scripts/plot_estimates.gp share/motomu/scripts/plot_compare.gp
+          share/motomu/scripts/figure_terminal.gp)
   if(NOT EXISTS ${PREFIX}/${f})
     message(FATAL_ERROR "cmake --install did not install ${f}")
   endif()

@@ -9,7 +9,7 @@
 ///                   time, status counts (metric fields empty without truth columns)
 ///   steps.csv       per estimator and friction step: delay, first entry, over-estimation
 ///   metrics.md      both tables in Markdown
-///   estimates.png   mu_hat with its ±sigma band per estimator (and the truth), |a_x|/g, the
+///   estimates.png   (or .svg, .pdf: --figure-format) mu_hat with its ±sigma band per estimator (and the truth), |a_x|/g, the
 ///                   torques, the wetness class when the log has it (gnuplot; --no-figure
 ///                   skips it; DIR/gnuplot.log keeps gnuplot's output)
 /// The tables are written together (atomically) after every replay succeeded; the figure
@@ -30,6 +30,7 @@
 #include "motomu/estimators/registry.hpp"
 #include "motomu/harness/compare.hpp"
 #include "motomu/harness/replay.hpp"
+#include "motomu/harness/report.hpp"
 #include "motomu/log/log.hpp"
 #include "motomu/log/log_format.hpp"
 
@@ -47,23 +48,27 @@ struct CompareArgs {
   std::string out;
   int jobs = 0;
   bool no_figure = false;
+  std::string figure_format = "png";
   bool quiet = false;
 };
 
 /// The files compare writes into DIR, with the option text the output guard names.
 struct CompareOutputs {
   std::string samples, metrics, steps, markdown, figure, gnuplot_log;
-  explicit CompareOutputs(const std::string& dir)
+  CompareOutputs(const std::string& dir, const std::string& figure_format)
       : samples(path(dir, "estimates.csv")),
         metrics(path(dir, "metrics.csv")),
         steps(path(dir, "steps.csv")),
         markdown(path(dir, "metrics.md")),
-        figure(path(dir, "estimates.png")),
+        figure(path(dir, ("estimates." + figure_format).c_str())),
         gnuplot_log(path(dir, "gnuplot.log")) {}
   std::vector<NamedPath> named() const {
-    return {{samples, "--out estimates.csv"}, {metrics, "--out metrics.csv"},
-            {steps, "--out steps.csv"},       {markdown, "--out metrics.md"},
-            {figure, "--out estimates.png"},  {gnuplot_log, "--out gnuplot.log"}};
+    return {{samples, "--out estimates.csv"},
+            {metrics, "--out metrics.csv"},
+            {steps, "--out steps.csv"},
+            {markdown, "--out metrics.md"},
+            {figure, "--out estimates." + fs::path(figure).extension().string().substr(1)},
+            {gnuplot_log, "--out gnuplot.log"}};
   }
   static std::string path(const std::string& dir, const char* name) {
     return (fs::path(dir) / name).string();
@@ -104,7 +109,7 @@ int run(const CompareArgs& a) {
                                    {a.front_tyre, "--front-tyre"},
                                    {a.rear_tyre, "--rear-tyre"}};
   for (const std::string& c : config_paths) inputs.push_back({c, "--config"});
-  const CompareOutputs out(a.out);
+  const CompareOutputs out(a.out, harness::figureExtension(a.figure_format));
   checkOutputPaths(inputs, out.named());
 
   const MeasurementLog log =
@@ -139,11 +144,11 @@ int run(const CompareArgs& a) {
     // Rendered beside the figure and renamed when gnuplot succeeded: no half-drawn PNG.
     const std::string tmp = out.figure + ".tmp";
     const std::string warning =
-        harness::plotComparison(comparison, out.samples, tmp, out.gnuplot_log);
+        harness::plotComparison(comparison, out.samples, tmp, out.gnuplot_log, a.figure_format);
     if (warning.empty()) {
       fs::rename(tmp, out.figure, ec);
       if (ec) throw InputError(out.figure, 0, "--out", "cannot write the file: " + ec.message());
-      figure_note = ", estimates.png";
+      figure_note = ", " + fs::path(out.figure).filename().string();
     } else {
       fs::remove(tmp, ec);
       std::cerr << "motomu: warning: " << warning << "\n";
@@ -186,6 +191,9 @@ const CommandRegistrar kRegistrar(32, [](CLI::App& app) -> std::function<int()> 
                   "Worker processes, 1..1024 (default: number of CPUs; at most one per estimator)")
       ->check(CLI::Range(1, 1024));
   sub->add_flag("--no-figure", args->no_figure, "Skip the gnuplot figure");
+  sub->add_option("--figure-format", args->figure_format,
+                  "png (default) | svg | pdf: the figure's format (vector for papers)")
+      ->check(CLI::IsMember({"png", "svg", "pdf"}));
   sub->add_flag("--quiet,-q", args->quiet, "No model lines, no tables on stdout");
   return [args]() { return run(*args); };
 });

@@ -16,6 +16,7 @@ struct MergeArgs {
   std::vector<std::string> inputs;
   std::string out;
   bool no_figures = false;
+  std::string figure_format = "png";
 };
 
 int merge(const MergeArgs& a) {
@@ -29,7 +30,8 @@ int merge(const MergeArgs& a) {
         {(std::filesystem::path(out_dir) / name).string(), std::string("--out ") + name});
   }
   checkOutputPaths(inputs, outputs);
-  const harness::RunOutput out = harness::mergeShards(a.inputs, out_dir, !a.no_figures);
+  const harness::RunOutput out =
+      harness::mergeShards(a.inputs, out_dir, !a.no_figures, a.figure_format);
   for (const auto& w : out.warnings) std::cerr << "motomu: warning: " << w << "\n";
   std::cout << harness::comparisonMarkdown(out.summary) << "\n";
   std::cout << "Merged " << out.results.size() << " cases. Outputs in " << out_dir
@@ -45,6 +47,9 @@ const CommandRegistrar kRegistrar(50, [](CLI::App& app) -> std::function<int()> 
       ->required();
   sub->add_option("--out,-o", args->out, "Output directory (default: the first input)");
   sub->add_flag("--no-figures", args->no_figures, "Skip the gnuplot figures");
+  sub->add_option("--figure-format", args->figure_format,
+                  "png (default) | svg | pdf: the figures' format (vector for papers)")
+      ->check(CLI::IsMember({"png", "svg", "pdf"}));
   return [args]() { return merge(*args); };
 });
 

@@ -27,6 +27,7 @@ struct RunArgs {
   std::string shard;
   std::string part = "all";
   bool no_figures = false;
+  std::string figure_format = "png";
 };
 
 /// The files of a report in `dir` (harness::writeReport), as outputs of --out.
@@ -82,6 +83,7 @@ int run(const RunArgs& a) {
   if (!a.shard.empty()) parseShard(a.shard, &opt.shard_k, &opt.shard_n);
   opt.progress = isatty(STDERR_FILENO) != 0;
   opt.figures = !a.no_figures;
+  opt.figure_format = a.figure_format;
   const harness::RunOutput out = harness::runSuite(suite, opt);
   for (const auto& w : out.warnings) std::cerr << "motomu: warning: " << w << "\n";
   if (opt.shard_n > 1) {
@@ -111,6 +113,9 @@ const CommandRegistrar kRegistrar(40, [](CLI::App& app) -> std::function<int()> 
   sub->add_option("--shard", args->shard,
                   "Run only shard K of N (K/N, 1-based) and write DIR/cases/shard-K-of-N.jsonl");
   sub->add_flag("--no-figures", args->no_figures, "Skip the gnuplot figures");
+  sub->add_option("--figure-format", args->figure_format,
+                  "png (default) | svg | pdf: the figures' format (vector for papers)")
+      ->check(CLI::IsMember({"png", "svg", "pdf"}));
   sub->add_option("--part", args->part,
                   "all (default) | train | test: the suite's training or held-out part "
                   "(scenario roles, holdout_seeds)")

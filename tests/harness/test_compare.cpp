@@ -213,6 +213,16 @@ TEST_F(CompareTest, ARecordedLogGivesEstimatesWithoutMetrics) {
   EXPECT_NE(summary.find("\nekf,ekf,,,,,,,,"), std::string::npos) << summary;
   EXPECT_EQ(readTextFile(dir_ / "recorded_out" / "gnuplot.log"), "");
   EXPECT_TRUE(fs::is_regular_file(dir_ / "recorded_out" / "estimates.png"));
+  // A vector figure for a paper.
+  const CliResult svg = runCli("compare '" + path("recorded.csv") + "' -e ekf -o '" +
+                               path("recorded_svg") + "' -q --figure-format svg");
+  ASSERT_EQ(svg.exit_code, 0) << svg.all();
+  EXPECT_NE(readTextFile(dir_ / "recorded_svg" / "estimates.svg").find("<svg"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir_ / "recorded_svg" / "estimates.png"));
+  EXPECT_EQ(readTextFile(dir_ / "recorded_svg" / "gnuplot.log"), "");
+  const CliResult bad = runCli("compare '" + path("recorded.csv") + "' -e ekf -o '" +
+                               path("recorded_bad") + "' --figure-format jpeg");
+  EXPECT_EQ(bad.exit_code, 2) << bad.all();
 }
 
 TEST_F(CompareTest, BadInputExits2NamingFileAndKey) {

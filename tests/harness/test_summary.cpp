@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "cli_runner.hpp"
 #include "motomu/core/error.hpp"
 #include "motomu/core/output_file.hpp"
 #include "motomu/harness/report.hpp"
@@ -387,6 +388,21 @@ TEST(Exporters, FiguresAreRenderedWithGnuplot) {
   EXPECT_EQ(pngHeight(dir / "figures" / "estimates.png"), 850);
   std::ifstream log_k(dir / "figures" / "gnuplot.log");
   for (std::string line; std::getline(log_k, line);) ADD_FAILURE() << "gnuplot: " << line;
+  // Vector formats for papers: the same figures as SVG and PDF, again without a warning.
+  for (const std::string format : {"svg", "pdf"}) {
+    const std::vector<std::string> w = writeReport(dir.string(), info, with_k, s, true, format);
+    for (const auto& x : w) ADD_FAILURE() << format << ": " << x;
+    for (const char* name : {"tyre_curves", "estimates", "delays", "sweep"}) {
+      const fs::path file = dir / "figures" / (std::string(name) + "." + format);
+      ASSERT_TRUE(fs::exists(file)) << file;
+      const std::string head = test_support::readTextFile(file).substr(0, 200);
+      EXPECT_NE(head.find(format == "svg" ? "<svg" : "%PDF"), std::string::npos) << file;
+    }
+    EXPECT_FALSE(fs::exists(dir / "figures" / "estimates.png")) << format;
+    std::ifstream log_f(dir / "figures" / "gnuplot.log");
+    for (std::string line; std::getline(log_f, line);) ADD_FAILURE() << format << ": " << line;
+  }
+  EXPECT_THROW(writeReport(dir.string(), info, with_k, s, true, "jpeg"), InputError);
   std::ifstream delays(dir / "figures" / "data" / "delays.dat");
   std::string header, row;
   std::getline(delays, header);

@@ -317,7 +317,8 @@ std::string comparisonMarkdown(const Comparison& c, const std::string& log_name)
 constexpr std::size_t kFigurePoints = 4000;
 
 std::string plotComparison(const Comparison& c, const std::string& csv, const std::string& png,
-                           const std::string& gnuplot_log) {
+                           const std::string& gnuplot_log, const std::string& format) {
+  figureExtension(format);
   for (const std::string& p : {csv, png}) {
     if (p.find('\'') != std::string::npos) return "a path contains a quote: no figure";
   }
@@ -325,9 +326,11 @@ std::string plotComparison(const Comparison& c, const std::string& csv, const st
   for (const ComparedEstimator& e : c.estimators) {
     columns += (columns.empty() ? "" : " ") + e.column;
   }
-  const std::string vars =
-      fmt::format("datafile='{}'; outfile='{}'; names='{}'; truth={}; wet={}", csv, png, columns,
-                  c.hasTruth() ? 1 : 0, c.wet_class.empty() ? 0 : 1);
+  const std::string vars = fmt::format(
+      "datafile='{}'; outfile='{}'; names='{}'; truth={}; wet={}; stride={}; "
+      "format='{}'; scriptdir='{}'",
+      csv, png, columns, c.hasTruth() ? 1 : 0, c.wet_class.empty() ? 0 : 1,
+      std::max<std::size_t>(1, c.t.size() / kFigurePoints), format, dataPath("scripts"));
   return runGnuplot(vars, dataPath("scripts/plot_compare.gp"), gnuplot_log);
 }
 

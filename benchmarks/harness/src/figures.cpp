@@ -1,6 +1,7 @@
 /// @file figures.cpp
 /// Figure data files (plain whitespace-separated tables in DIR/figures/data) and their
-/// rendering with gnuplot (pngcairo) through the scripts in scripts/plot_*.gp.
+/// rendering with gnuplot (png, svg or pdf: scripts/figure_terminal.gp) through the scripts in
+/// scripts/plot_*.gp.
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <sys/wait.h>
@@ -74,6 +75,11 @@ struct FigureContext {
   std::vector<std::string> names;
   std::string name_list;  ///< the names, space-separated (for gnuplot)
   FigureOptions options;
+  std::string ext;  ///< the files' extension (the format)
+  /// The variables every script takes: the format and the directory of figure_terminal.gp.
+  std::string common() const {
+    return "; format='" + options.format + "'; scriptdir='" + dataPath("scripts") + "'";
+  }
   std::string script(const std::string& name) const {
     return dataPath("scripts/plot_" + name + ".gp");
   }
@@ -95,20 +101,20 @@ std::string plotTyreCurves(const FigureContext& f, const RunInfo& info, const js
   }
   writeText(f.data / "tyre_curves.dat", out.str());
   const std::string vars = "datafile=" + gpString((f.data / "tyre_curves.dat").string()) +
-                           "; outfile=" + gpString((f.fig / "tyre_curves.png").string()) +
+                           "; outfile=" + gpString((f.fig / ("tyre_curves." + f.ext)).string()) +
                            fmt::format("; ncurves={}", info.tyre_curves.size());
-  return runGnuplot(vars, f.script("tyre_curves"), f.log);
+  return runGnuplot(vars + f.common(), f.script("tyre_curves"), f.log);
 }
 
 /// Fig. 2 (bottom): estimates of every estimator against the truth, from the traces.
 std::string plotEstimates(const FigureContext& f, const RunInfo& info, const json& /*summary*/) {
   const std::string vars = "tracedir=" + gpString((f.dir / "traces").string()) +
-                           "; outfile=" + gpString((f.fig / "estimates.png").string()) +
+                           "; outfile=" + gpString((f.fig / ("estimates." + f.ext)).string()) +
                            "; names=" + gpString(f.name_list) +
                            fmt::format("; excitation={:.3f}; band={:.4f}; kpanel={}",
                                        info.excitations[info.reference_index], info.band,
                                        f.options.stiffness_panel ? 1 : 0);
-  return runGnuplot(vars, f.script("estimates"), f.log);
+  return runGnuplot(vars + f.common(), f.script("estimates"), f.log);
 }
 
 /// Fig. 2 (top right): adaption delay per step (median over seeds) per estimator.
@@ -139,10 +145,10 @@ std::string plotDelays(const FigureContext& f, const RunInfo& /*info*/, const js
   }
   writeText(f.data / "delays.dat", out.str());
   const std::string vars = "datafile=" + gpString((f.data / "delays.dat").string()) +
-                           "; outfile=" + gpString((f.fig / "delays.png").string()) +
+                           "; outfile=" + gpString((f.fig / ("delays." + f.ext)).string()) +
                            fmt::format("; nest={}; info={}; info_tyre={}", f.names.size(),
                                        info ? 1 : 0, info_tyre ? 1 : 0);
-  return runGnuplot(vars, f.script("delays"), f.log);
+  return runGnuplot(vars + f.common(), f.script("delays"), f.log);
 }
 
 /// Safety: over-estimation time after each downward step (median over seeds); no figure
@@ -168,9 +174,9 @@ std::string plotOverestimation(const FigureContext& f, const RunInfo& info, cons
   if (rows == 0) return "";
   writeText(f.data / "overestimation.dat", out.str());
   const std::string vars = "datafile=" + gpString((f.data / "overestimation.dat").string()) +
-                           "; outfile=" + gpString((f.fig / "overestimation.png").string()) +
+                           "; outfile=" + gpString((f.fig / ("overestimation." + f.ext)).string()) +
                            fmt::format("; nest={}; band={:.4f}", f.names.size(), info.band);
-  return runGnuplot(vars, f.script("overestimation"), f.log);
+  return runGnuplot(vars + f.common(), f.script("overestimation"), f.log);
 }
 
 /// Converged fraction against excitation, with the information bound.
@@ -205,20 +211,27 @@ std::string plotSweep(const FigureContext& f, const RunInfo& info, const json& s
           : json();
   const std::string vars =
       "datafile=" + gpString((f.data / "sweep.dat").string()) +
-      "; outfile=" + gpString((f.fig / "sweep.png").string()) +
+      "; outfile=" + gpString((f.fig / ("sweep." + f.ext)).string()) +
       fmt::format("; nest={}; required={:.4f}; info_threshold={:.4f}; info_threshold_tyre={:.4f}",
                   f.names.size(), info.required_fraction,
                   threshold.is_number() ? threshold.get<double>() : -1.0,
                   threshold_tyre.is_number() ? threshold_tyre.get<double>() : -1.0);
-  return runGnuplot(vars, f.script("sweep"), f.log);
+  return runGnuplot(vars + f.common(), f.script("sweep"), f.log);
 }
 
 }  // namespace
+
+std::string figureExtension(const std::string& format) {
+  if (format == "png" || format == "svg" || format == "pdf") return format;
+  throw InputError("command line", 0, "--figure-format",
+                   "expected png, svg or pdf, got '" + format + "'");
+}
 
 std::vector<std::string> writeFigures(const std::string& dir, const RunInfo& info,
                                       const json& summary, const FigureOptions& options) {
   FigureContext f;
   f.options = options;
+  f.ext = figureExtension(options.format);
   f.dir = dir;
   f.fig = fs::path(dir) / "figures";
   f.data = f.fig / "data";

@@ -455,7 +455,7 @@ void writeTraceCsv(const std::string& path, const std::vector<TraceRow>& trace) 
 
 std::vector<std::string> writeReport(const std::string& dir, const RunInfo& info,
                                      const std::vector<CaseResult>& results, const json& summary,
-                                     bool figures) {
+                                     bool figures, const std::string& figure_format) {
   fs::create_directories(dir);
   fs::create_directories(fs::path(dir) / "traces");
   // The traces first, in a commit step of their own: the figures read them. Then one commit
@@ -478,6 +478,7 @@ std::vector<std::string> writeReport(const std::string& dir, const RunInfo& info
   std::vector<std::string> warnings;
   if (figures) {
     FigureOptions options;
+    options.format = figure_format;
     options.stiffness_panel = false;
     for (const auto& r : results) {
       for (const TraceRow& row : r.trace) {

@@ -649,6 +649,7 @@ RunOutput runSuite(const Suite& suite, const RunOptions& options) {
     throw InputError("", 0, "shard", "expected K/N with 1 <= K <= N");
   }
   const auto t0 = Clock::now();
+  if (options.figures) figureExtension(options.figure_format);  // bad format: before any case
   suite.validateEstimators();
   SuiteRunner runner(suite);
   // The output directory is checked (and an earlier run's report cleared) before any case runs.
@@ -693,14 +694,14 @@ RunOutput runSuite(const Suite& suite, const RunOptions& options) {
                  out.wall_time_s);
   if (options.shard_n == 1) {
     out.summary = buildSummary(out.info, out.results, out.wall_time_s, options.jobs);
-    out.warnings =
-        writeReport(options.out_dir, out.info, out.results, out.summary, options.figures);
+    out.warnings = writeReport(options.out_dir, out.info, out.results, out.summary, options.figures,
+                               options.figure_format);
   }
   return out;
 }
 
 RunOutput mergeShards(const std::vector<std::string>& inputs, const std::string& out_dir,
-                      bool figures) {
+                      bool figures, const std::string& figure_format) {
   std::vector<std::string> files;
   for (const auto& in : inputs) {
     const fs::path p(in);
@@ -780,7 +781,7 @@ RunOutput mergeShards(const std::vector<std::string>& inputs, const std::string&
             [](const CaseResult& a, const CaseResult& b) { return a.id < b.id; });
   out.summary = buildSummary(out.info, out.results, out.wall_time_s, 0);
   prepareOutputDirectory(out_dir, StaleShards::kKeep);
-  out.warnings = writeReport(out_dir, out.info, out.results, out.summary, figures);
+  out.warnings = writeReport(out_dir, out.info, out.results, out.summary, figures, figure_format);
   return out;
 }
 

@@ -78,10 +78,11 @@ std::string comparisonSummaryCsv(const Comparison& c);
 /// Markdown: the summary table, then (with truth) the per-step table.
 std::string comparisonMarkdown(const Comparison& c, const std::string& log_name);
 
-/// Renders the comparison figure `png` from the samples CSV `csv` with
-/// scripts/plot_compare.gp (gnuplot's output appended to `gnuplot_log`). Returns an empty
-/// string or a warning (gnuplot missing or failing); never throws for the figure.
-std::string plotComparison(const Comparison& c, const std::string& csv, const std::string& png,
-                           const std::string& gnuplot_log);
+/// Renders the comparison figure `figure` from the samples CSV `csv` with
+/// scripts/plot_compare.gp in `format` (png | svg | pdf; gnuplot's output appended to
+/// `gnuplot_log`). Returns an empty string or a warning (gnuplot missing or failing).
+/// @throws InputError for another format (figureExtension).
+std::string plotComparison(const Comparison& c, const std::string& csv, const std::string& figure,
+                           const std::string& gnuplot_log, const std::string& format = "png");
 
 }  // namespace motomu::harness

@@ -40,9 +40,16 @@ struct FigureOptions {
   /// Draw the slip stiffness panel (k, LKX) below estimates.png: set when a traced estimator
   /// estimates k (writeReport: a finite k_1 in a trace); without one the panel would be empty.
   bool stiffness_panel = true;
+  /// "png" (default), "svg" or "pdf": the gnuplot terminal and the files' extension
+  /// (scripts/figure_terminal.gp).
+  std::string format = "png";
 };
 
-/// Writes figure data to DIR/figures/data and renders DIR/figures/*.png with the gnuplot
+/// Checks a figure format (png | svg | pdf) and returns it as the files' extension.
+/// @throws InputError (key --figure-format) for another one.
+std::string figureExtension(const std::string& format);
+
+/// Writes figure data to DIR/figures/data and renders DIR/figures/*.FORMAT with the gnuplot
 /// scripts scripts/plot_*.gp (their output in DIR/figures/gnuplot.log). Returns the warnings
 /// (gnuplot missing or failing); figures are never a reason to fail the run.
 std::vector<std::string> writeFigures(const std::string& dir, const RunInfo& info,
@@ -69,10 +76,11 @@ enum class StaleShards {
 void prepareOutputDirectory(const std::string& dir, StaleShards shards);
 
 /// Writes every output of a run into `dir`: summary.json, comparison.{csv,md,tex},
-/// comparison_steps.csv, comparison_sweep.csv, traces/<estimator>.csv, figures/*.png.
-/// Returns the figure warnings.
+/// comparison_steps.csv, comparison_sweep.csv, traces/<estimator>.csv, figures/*.FORMAT
+/// (`figure_format`: png | svg | pdf). Returns the figure warnings.
 std::vector<std::string> writeReport(const std::string& dir, const RunInfo& info,
                                      const std::vector<CaseResult>& results,
-                                     const nlohmann::ordered_json& summary, bool figures = true);
+                                     const nlohmann::ordered_json& summary, bool figures = true,
+                                     const std::string& figure_format = "png");
 
 }  // namespace motomu::harness

@@ -106,6 +106,7 @@ struct RunOptions {
   int shard_n = 1;
   bool progress = false;  ///< progress bar on stderr
   bool figures = true;
+  std::string figure_format = "png";  ///< png | svg | pdf (FigureOptions::format)
 };
 
 struct RunOutput {
@@ -125,7 +126,7 @@ RunOutput runSuite(const Suite& suite, const RunOptions& options);
 /// files) into the outputs of one run in `out_dir`. Throws InputError when the shards belong
 /// to different suites/settings, a case appears twice or a case is missing.
 RunOutput mergeShards(const std::vector<std::string>& inputs, const std::string& out_dir,
-                      bool figures = true);
+                      bool figures = true, const std::string& figure_format = "png");
 
 /// A progress bar on stderr ("\r[#####.....] 12/40 cases, 0:35 elapsed, ETA 1:10").
 ProgressFunction stderrProgressBar();
