@@ -408,8 +408,10 @@ TEST(Exporters, FiguresAreRenderedWithGnuplot) {
   std::getline(delays, header);
   std::getline(delays, row);
   EXPECT_EQ(header,
-            "step \"fast\" \"slow\" \"information delay\" \"information delay, tyre unknown\"");
-  EXPECT_EQ(row, "\"10s:1.0→0.5\" 2 3 ? ?");  // no information delays in these results
+            "step \"fast\" \"fast min\" \"fast max\" \"slow\" \"slow min\" \"slow max\" "
+            "\"information delay\" \"information delay, tyre unknown\"");
+  // Median, min, max per estimator (one converged seed: all equal); no information delays.
+  EXPECT_EQ(row, "\"10s:1.0→0.5\" 2 2 2 3 3 3 ? ?");
   fs::remove_all(dir);
 }
 

@@ -117,11 +117,12 @@ std::string plotEstimates(const FigureContext& f, const RunInfo& info, const jso
   return runGnuplot(vars + f.common(), f.script("estimates"), f.log);
 }
 
-/// Fig. 2 (top right): adaption delay per step (median over seeds) per estimator.
+/// Fig. 2 (top right): adaption delay per step per estimator, median over seeds with the
+/// spread (min .. max over the converged seeds) as error bars.
 std::string plotDelays(const FigureContext& f, const RunInfo& /*info*/, const json& summary) {
   std::ostringstream out;
   out << "step";
-  for (const auto& n : f.names) out << " \"" << n << "\"";
+  for (const auto& n : f.names) out << " \"" << n << "\" \"" << n << " min\" \"" << n << " max\"";
   out << " \"information delay\" \"information delay, tyre unknown\"\n";
   const json& first = summary.at("estimators").begin().value();
   // Which information columns have a value at all (an empty one is not plotted: gnuplot
@@ -132,7 +133,10 @@ std::string plotDelays(const FigureContext& f, const RunInfo& /*info*/, const js
     out << fmt::format("\"{:g}s:{:.1f}→{:.1f}\"", st.at("t").get<double>(),
                        st.at("lambda_before").get<double>(), st.at("lambda_after").get<double>());
     for (const auto& [name, e] : summary.at("estimators").items()) {
-      out << " " << num(e.at("steps")[j].at("delay_s").at("median"));
+      const json& d = e.at("steps")[j].at("delay_s");
+      // Summaries written before the spread have no min: the median stands for it.
+      out << " " << num(d.at("median")) << " "
+          << num(d.contains("min") ? d.at("min") : d.at("median")) << " " << num(d.at("max"));
     }
     // The information delay (median over seeds; "?" = none), drawn as a marker.
     const json known = st.contains("info_delay_s") ? st.at("info_delay_s").at("median") : json();

@@ -36,6 +36,13 @@ json stats(const std::vector<double>& v) {
   return {{"median", optNum(median(v))}, {"max", optNum(maxOf(v))}};
 }
 
+/// stats() and the smallest value: the spread over the seeds that delays.png draws.
+json statsWithMin(const std::vector<double>& v) {
+  json j = stats(v);
+  j["min"] = v.empty() ? json(nullptr) : optNum(*std::min_element(v.begin(), v.end()));
+  return j;
+}
+
 /// Accumulates one window over runs.
 struct WindowAcc {
   int runs = 0, converged = 0;
@@ -67,7 +74,7 @@ struct WindowAcc {
              runs > 0 ? json(static_cast<double>(converged) / runs) : json(nullptr)},
             {"mu_before", optNum(mu_before)},
             {"mu_after", optNum(mu_after)},
-            {"delay_s", stats(delays)},
+            {"delay_s", statsWithMin(delays)},
             {"first_entry_s", stats(first_entries)},
             {"overestimate_s", stats(overestimates)},
             {"info_delay_s", stats(info_delays)},
