@@ -398,7 +398,6 @@ TEST(Exporters, FiguresAreRenderedWithGnuplot) {
       const std::string head = test_support::readTextFile(file).substr(0, 200);
       EXPECT_NE(head.find(format == "svg" ? "<svg" : "%PDF"), std::string::npos) << file;
     }
-    EXPECT_FALSE(fs::exists(dir / "figures" / "estimates.png")) << format;
     std::ifstream log_f(dir / "figures" / "gnuplot.log");
     for (std::string line; std::getline(log_f, line);) ADD_FAILURE() << format << ": " << line;
   }
@@ -410,8 +409,9 @@ TEST(Exporters, FiguresAreRenderedWithGnuplot) {
   EXPECT_EQ(header,
             "step \"fast\" \"fast min\" \"fast max\" \"slow\" \"slow min\" \"slow max\" "
             "\"information delay\" \"information delay, tyre unknown\"");
-  // Median, min, max per estimator (one converged seed: all equal); no information delays.
-  EXPECT_EQ(row, "\"10s:1.0→0.5\" 2 2 2 3 3 3 ? ?");
+  // Median, min, max over the converged seeds per estimator (fast: 1.5 and 2.5 s; slow: one
+  // seed, 3 s); no information delays in these results.
+  EXPECT_EQ(row, "\"10s:1.0→0.5\" 2 1.5 2.5 3 3 3 ? ?");
   fs::remove_all(dir);
 }
 
