@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "cli_runner.hpp"
 #include "motomu/core/error.hpp"
 #include "motomu/core/output_file.hpp"
 #include "motomu/harness/report.hpp"
@@ -362,13 +363,55 @@ TEST(Exporters, FiguresAreRenderedWithGnuplot) {
     ASSERT_TRUE(fs::exists(dir / "figures" / f)) << f;
     EXPECT_GT(fs::file_size(dir / "figures" / f), 1000u) << f;
   }
+  // gnuplot drew every figure without a warning (an empty panel, a bad column, ...).
+  std::ifstream log(dir / "figures" / "gnuplot.log");
+  for (std::string line; std::getline(log, line);) ADD_FAILURE() << "gnuplot: " << line;
+  // No estimator estimates k: estimates.png is the mu panel alone (600 px high, not 850).
+  const auto pngHeight = [](const fs::path& png) {
+    std::ifstream in(png, std::ios::binary);
+    unsigned char b[24] = {};
+    in.read(reinterpret_cast<char*>(b), 24);
+    return (b[20] << 24) | (b[21] << 16) | (b[22] << 8) | b[23];
+  };
+  EXPECT_EQ(pngHeight(dir / "figures" / "estimates.png"), 600);
+  // With a k estimate in a trace the stiffness panel is drawn, again without a warning.
+  std::vector<CaseResult> with_k = results;
+  for (auto& r : with_k) {
+    for (auto& row : r.trace) {
+      row.k1 = row.k2 = 1.0;
+      row.k1_sigma = row.k2_sigma = 0.01;
+      row.lkx1 = row.lkx2 = 1.0;
+    }
+  }
+  const std::vector<std::string> warnings_k = writeReport(dir.string(), info, with_k, s, true);
+  for (const auto& w : warnings_k) ADD_FAILURE() << w;
+  EXPECT_EQ(pngHeight(dir / "figures" / "estimates.png"), 850);
+  std::ifstream log_k(dir / "figures" / "gnuplot.log");
+  for (std::string line; std::getline(log_k, line);) ADD_FAILURE() << "gnuplot: " << line;
+  // Vector formats for papers: the same figures as SVG and PDF, again without a warning.
+  for (const std::string format : {"svg", "pdf"}) {
+    const std::vector<std::string> w = writeReport(dir.string(), info, with_k, s, true, format);
+    for (const auto& x : w) ADD_FAILURE() << format << ": " << x;
+    for (const char* name : {"tyre_curves", "estimates", "delays", "sweep"}) {
+      const fs::path file = dir / "figures" / (std::string(name) + "." + format);
+      ASSERT_TRUE(fs::exists(file)) << file;
+      const std::string head = test_support::readTextFile(file).substr(0, 200);
+      EXPECT_NE(head.find(format == "svg" ? "<svg" : "%PDF"), std::string::npos) << file;
+    }
+    std::ifstream log_f(dir / "figures" / "gnuplot.log");
+    for (std::string line; std::getline(log_f, line);) ADD_FAILURE() << format << ": " << line;
+  }
+  EXPECT_THROW(writeReport(dir.string(), info, with_k, s, true, "jpeg"), InputError);
   std::ifstream delays(dir / "figures" / "data" / "delays.dat");
   std::string header, row;
   std::getline(delays, header);
   std::getline(delays, row);
   EXPECT_EQ(header,
-            "step \"fast\" \"slow\" \"information delay\" \"information delay, tyre unknown\"");
-  EXPECT_EQ(row, "\"10s:1.0→0.5\" 2 3 ? ?");  // no information delays in these results
+            "step \"fast\" \"fast min\" \"fast max\" \"slow\" \"slow min\" \"slow max\" "
+            "\"information delay\" \"information delay, tyre unknown\"");
+  // Median, min, max over the converged seeds per estimator (fast: 1.5 and 2.5 s; slow: one
+  // seed, 3 s); no information delays in these results.
+  EXPECT_EQ(row, "\"10s:1.0→0.5\" 2 1.5 2.5 3 3 3 ? ?");
   fs::remove_all(dir);
 }
 

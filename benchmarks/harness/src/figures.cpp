@@ -1,6 +1,7 @@
 /// @file figures.cpp
 /// Figure data files (plain whitespace-separated tables in DIR/figures/data) and their
-/// rendering with gnuplot (pngcairo) through the scripts in scripts/plot_*.gp.
+/// rendering with gnuplot (png, svg or pdf: scripts/figure_terminal.gp) through the scripts in
+/// scripts/plot_*.gp.
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <sys/wait.h>
@@ -33,7 +34,8 @@ void writeText(const fs::path& path, const std::string& text) {
   writeFileAtomically(path.string(), text);
 }
 
-/// Runs `gnuplot -e VARS SCRIPT`, output to `log`. Returns an empty string or a warning.
+}  // namespace
+
 std::string runGnuplot(const std::string& vars, const std::string& script, const fs::path& log) {
   if (!fs::exists(script)) return "gnuplot script missing: " + script;
   const pid_t pid = fork();
@@ -59,6 +61,8 @@ std::string runGnuplot(const std::string& vars, const std::string& script, const
   return "";
 }
 
+namespace {
+
 std::string gpString(const std::string& s) { return "'" + s + "'"; }
 
 }  // namespace
@@ -70,6 +74,12 @@ struct FigureContext {
   fs::path dir, fig, data, log;
   std::vector<std::string> names;
   std::string name_list;  ///< the names, space-separated (for gnuplot)
+  FigureOptions options;
+  std::string ext;  ///< the files' extension (the format)
+  /// The variables every script takes: the format and the directory of figure_terminal.gp.
+  std::string common() const {
+    return "; format='" + options.format + "'; scriptdir='" + dataPath("scripts") + "'";
+  }
   std::string script(const std::string& name) const {
     return dataPath("scripts/plot_" + name + ".gp");
   }
@@ -91,48 +101,58 @@ std::string plotTyreCurves(const FigureContext& f, const RunInfo& info, const js
   }
   writeText(f.data / "tyre_curves.dat", out.str());
   const std::string vars = "datafile=" + gpString((f.data / "tyre_curves.dat").string()) +
-                           "; outfile=" + gpString((f.fig / "tyre_curves.png").string()) +
+                           "; outfile=" + gpString((f.fig / ("tyre_curves." + f.ext)).string()) +
                            fmt::format("; ncurves={}", info.tyre_curves.size());
-  return runGnuplot(vars, f.script("tyre_curves"), f.log);
+  return runGnuplot(vars + f.common(), f.script("tyre_curves"), f.log);
 }
 
 /// Fig. 2 (bottom): estimates of every estimator against the truth, from the traces.
 std::string plotEstimates(const FigureContext& f, const RunInfo& info, const json& /*summary*/) {
   const std::string vars = "tracedir=" + gpString((f.dir / "traces").string()) +
-                           "; outfile=" + gpString((f.fig / "estimates.png").string()) +
+                           "; outfile=" + gpString((f.fig / ("estimates." + f.ext)).string()) +
                            "; names=" + gpString(f.name_list) +
-                           fmt::format("; excitation={:.3f}; band={:.4f}",
-                                       info.excitations[info.reference_index], info.band);
-  return runGnuplot(vars, f.script("estimates"), f.log);
+                           fmt::format("; excitation={:.3f}; band={:.4f}; kpanel={}",
+                                       info.excitations[info.reference_index], info.band,
+                                       f.options.stiffness_panel ? 1 : 0);
+  return runGnuplot(vars + f.common(), f.script("estimates"), f.log);
 }
 
-/// Fig. 2 (top right): adaption delay per step (median over seeds) per estimator.
+/// Fig. 2 (top right): adaption delay per step per estimator, median over seeds with the
+/// spread (min .. max over the converged seeds) as error bars.
 std::string plotDelays(const FigureContext& f, const RunInfo& /*info*/, const json& summary) {
   std::ostringstream out;
   out << "step";
-  for (const auto& n : f.names) out << " \"" << n << "\"";
+  for (const auto& n : f.names) out << " \"" << n << "\" \"" << n << " min\" \"" << n << " max\"";
   out << " \"information delay\" \"information delay, tyre unknown\"\n";
   const json& first = summary.at("estimators").begin().value();
+  // Which information columns have a value at all (an empty one is not plotted: gnuplot
+  // would warn about a curve without a point).
+  bool info = false, info_tyre = false;
   for (std::size_t j = 0; j < first.at("steps").size(); ++j) {
     const json& st = first.at("steps")[j];
     out << fmt::format("\"{:g}s:{:.1f}→{:.1f}\"", st.at("t").get<double>(),
                        st.at("lambda_before").get<double>(), st.at("lambda_after").get<double>());
     for (const auto& [name, e] : summary.at("estimators").items()) {
-      out << " " << num(e.at("steps")[j].at("delay_s").at("median"));
+      const json& d = e.at("steps")[j].at("delay_s");
+      // Summaries written before the spread have no min: the median stands for it.
+      out << " " << num(d.at("median")) << " "
+          << num(d.contains("min") ? d.at("min") : d.at("median")) << " " << num(d.at("max"));
     }
     // The information delay (median over seeds; "?" = none), drawn as a marker.
-    out << " " << num(st.contains("info_delay_s") ? st.at("info_delay_s").at("median") : json());
-    out << " "
-        << num(st.contains("info_delay_unknown_tyre_s")
-                   ? st.at("info_delay_unknown_tyre_s").at("median")
-                   : json());
-    out << "\n";
+    const json known = st.contains("info_delay_s") ? st.at("info_delay_s").at("median") : json();
+    const json unknown = st.contains("info_delay_unknown_tyre_s")
+                             ? st.at("info_delay_unknown_tyre_s").at("median")
+                             : json();
+    info = info || !known.is_null();
+    info_tyre = info_tyre || !unknown.is_null();
+    out << " " << num(known) << " " << num(unknown) << "\n";
   }
   writeText(f.data / "delays.dat", out.str());
   const std::string vars = "datafile=" + gpString((f.data / "delays.dat").string()) +
-                           "; outfile=" + gpString((f.fig / "delays.png").string()) +
-                           fmt::format("; nest={}", f.names.size());
-  return runGnuplot(vars, f.script("delays"), f.log);
+                           "; outfile=" + gpString((f.fig / ("delays." + f.ext)).string()) +
+                           fmt::format("; nest={}; info={}; info_tyre={}", f.names.size(),
+                                       info ? 1 : 0, info_tyre ? 1 : 0);
+  return runGnuplot(vars + f.common(), f.script("delays"), f.log);
 }
 
 /// Safety: over-estimation time after each downward step (median over seeds); no figure
@@ -158,9 +178,9 @@ std::string plotOverestimation(const FigureContext& f, const RunInfo& info, cons
   if (rows == 0) return "";
   writeText(f.data / "overestimation.dat", out.str());
   const std::string vars = "datafile=" + gpString((f.data / "overestimation.dat").string()) +
-                           "; outfile=" + gpString((f.fig / "overestimation.png").string()) +
+                           "; outfile=" + gpString((f.fig / ("overestimation." + f.ext)).string()) +
                            fmt::format("; nest={}; band={:.4f}", f.names.size(), info.band);
-  return runGnuplot(vars, f.script("overestimation"), f.log);
+  return runGnuplot(vars + f.common(), f.script("overestimation"), f.log);
 }
 
 /// Converged fraction against excitation, with the information bound.
@@ -195,19 +215,27 @@ std::string plotSweep(const FigureContext& f, const RunInfo& info, const json& s
           : json();
   const std::string vars =
       "datafile=" + gpString((f.data / "sweep.dat").string()) +
-      "; outfile=" + gpString((f.fig / "sweep.png").string()) +
+      "; outfile=" + gpString((f.fig / ("sweep." + f.ext)).string()) +
       fmt::format("; nest={}; required={:.4f}; info_threshold={:.4f}; info_threshold_tyre={:.4f}",
                   f.names.size(), info.required_fraction,
                   threshold.is_number() ? threshold.get<double>() : -1.0,
                   threshold_tyre.is_number() ? threshold_tyre.get<double>() : -1.0);
-  return runGnuplot(vars, f.script("sweep"), f.log);
+  return runGnuplot(vars + f.common(), f.script("sweep"), f.log);
 }
 
 }  // namespace
 
+std::string figureExtension(const std::string& format) {
+  if (format == "png" || format == "svg" || format == "pdf") return format;
+  throw InputError("command line", 0, "--figure-format",
+                   "expected png, svg or pdf, got '" + format + "'");
+}
+
 std::vector<std::string> writeFigures(const std::string& dir, const RunInfo& info,
-                                      const json& summary) {
+                                      const json& summary, const FigureOptions& options) {
   FigureContext f;
+  f.options = options;
+  f.ext = figureExtension(options.format);
   f.dir = dir;
   f.fig = fs::path(dir) / "figures";
   f.data = f.fig / "data";

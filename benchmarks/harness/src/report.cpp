@@ -460,7 +460,7 @@ void writeTraceCsv(const std::string& path, const std::vector<TraceRow>& trace) 
 
 std::vector<std::string> writeReport(const std::string& dir, const RunInfo& info,
                                      const std::vector<CaseResult>& results, const json& summary,
-                                     bool figures) {
+                                     bool figures, const std::string& figure_format) {
   fs::create_directories(dir);
   fs::create_directories(fs::path(dir) / "traces");
   // The traces first, in a commit step of their own: the figures read them. Then one commit
@@ -481,7 +481,20 @@ std::vector<std::string> writeReport(const std::string& dir, const RunInfo& info
   report.addText((fs::path(dir) / "comparison.md").string(), comparisonMarkdown(summary));
   report.addText((fs::path(dir) / "comparison.tex").string(), comparisonLatex(summary));
   std::vector<std::string> warnings;
-  if (figures) warnings = writeFigures(dir, info, summary);
+  if (figures) {
+    FigureOptions options;
+    options.format = figure_format;
+    options.stiffness_panel = false;
+    for (const auto& r : results) {
+      for (const TraceRow& row : r.trace) {
+        if (std::isfinite(row.k1)) {
+          options.stiffness_panel = true;
+          break;
+        }
+      }
+    }
+    warnings = writeFigures(dir, info, summary, options);
+  }
   report.addText((fs::path(dir) / "summary.json").string(), summary.dump(2) + "\n");
   report.commit();
   return warnings;

@@ -4,6 +4,7 @@
 /// and gnuplot figures. Tables are rendered from the summary alone, so a summary read back from
 /// disk renders the same tables.
 
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -34,11 +35,31 @@ std::string comparisonLatex(const nlohmann::ordered_json& summary);
 std::string traceCsv(const std::vector<TraceRow>& trace);
 void writeTraceCsv(const std::string& path, const std::vector<TraceRow>& trace);
 
-/// Writes figure data to DIR/figures/data and renders DIR/figures/*.png with the gnuplot
-/// scripts scripts/plot_*.gp. Returns the warnings (gnuplot missing or failing); figures are
-/// never a reason to fail the run.
+/// What the figures of a run draw.
+struct FigureOptions {
+  /// Draw the slip stiffness panel (k, LKX) below estimates.png: set when a traced estimator
+  /// estimates k (writeReport: a finite k_1 in a trace); without one the panel would be empty.
+  bool stiffness_panel = true;
+  /// "png" (default), "svg" or "pdf": the gnuplot terminal and the files' extension
+  /// (scripts/figure_terminal.gp).
+  std::string format = "png";
+};
+
+/// Checks a figure format (png | svg | pdf) and returns it as the files' extension.
+/// @throws InputError (key --figure-format) for another one.
+std::string figureExtension(const std::string& format);
+
+/// Writes figure data to DIR/figures/data and renders DIR/figures/*.FORMAT with the gnuplot
+/// scripts scripts/plot_*.gp (their output in DIR/figures/gnuplot.log). Returns the warnings
+/// (gnuplot missing or failing); figures are never a reason to fail the run.
 std::vector<std::string> writeFigures(const std::string& dir, const RunInfo& info,
-                                      const nlohmann::ordered_json& summary);
+                                      const nlohmann::ordered_json& summary,
+                                      const FigureOptions& options = {});
+
+/// Runs `gnuplot -e VARS SCRIPT` with its output appended to `log`. Returns an empty string
+/// or a warning (script missing, gnuplot not installed, gnuplot failed).
+std::string runGnuplot(const std::string& vars, const std::string& script,
+                       const std::filesystem::path& log);
 
 /// What prepareOutputDirectory does with the shard files already in DIR/cases/.
 enum class StaleShards {
@@ -80,10 +101,11 @@ class OutputDirectoryLock {
     const std::string& dir, StaleShards shards, DirectoryLock lock = DirectoryLock::kExclusive);
 
 /// Writes every output of a run into `dir`: summary.json, comparison.{csv,md,tex},
-/// comparison_steps.csv, comparison_sweep.csv, traces/<estimator>.csv, figures/*.png.
-/// Returns the figure warnings.
+/// comparison_steps.csv, comparison_sweep.csv, traces/<estimator>.csv, figures/*.FORMAT
+/// (`figure_format`: png | svg | pdf). Returns the figure warnings.
 std::vector<std::string> writeReport(const std::string& dir, const RunInfo& info,
                                      const std::vector<CaseResult>& results,
-                                     const nlohmann::ordered_json& summary, bool figures = true);
+                                     const nlohmann::ordered_json& summary, bool figures = true,
+                                     const std::string& figure_format = "png");
 
 }  // namespace motomu::harness
