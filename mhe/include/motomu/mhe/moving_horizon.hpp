@@ -96,10 +96,19 @@ class MovingHorizon {
   /// stays the prediction of the previous one.
   HorizonStep push(const Interval& d) {
     HorizonStep step;
-    // Predict the new node from the last one: the warm start of the new node.
-    std::vector<double> scratch(model_.residualCount(d));
+    // Predict the new node from the last one: the warm start of the new node. Ceres starts
+    // exactly there (no interior push), so its one AD pass of the new interval is done here
+    // and serves both the prediction and the solver's first linearisation (seeded in solve()).
     VecX next;
-    model_.evaluate(nodes_.back(), p_, d, &next, scratch.data());
+    new_block_ok_ = false;
+    if (options_.solver == NlpBackend::kCeres) {
+      Nlp::linearise(model_, d, nodes_.back(), p_, &new_block_, &ad_scratch_);
+      next = new_block_.next;
+      new_block_ok_ = true;
+    } else {
+      std::vector<double> scratch(model_.residualCount(d));
+      model_.evaluate(nodes_.back(), p_, d, &next, scratch.data());
+    }
     if (!next.allFinite()) next = nodes_.back();
     nodes_.push_back(clampState(next));
     intervals_.push_back(d);
@@ -270,6 +279,7 @@ class MovingHorizon {
     // The previous linearisations of the intervals still in the window (shifted with it).
     for (std::size_t k = 0; k < prev_blocks_.size(); ++k)
       nlp->seedBlock(static_cast<int>(k), prev_blocks_[k]);
+    if (new_block_ok_) nlp->seedBlock(nlp->numIntervals() - 1, new_block_);
     if (options_.warm_start_duals && zl_.size() != nodes_.size()) {
       // No duals yet (first solve, after a failure): the barrier's central path z s = mu_init.
       Eigen::VectorXd lo(z0.size()), hi(z0.size()), zl, zu;
@@ -433,6 +443,9 @@ class MovingHorizon {
   bool lin_ok_ = false;
   typename Nlp::Block lin_block0_;
   std::deque<typename Nlp::Block> prev_blocks_;  ///< linearisations at the current trajectory
+  typename Nlp::Block new_block_;  ///< the newest interval at the prediction's start (Ceres)
+  bool new_block_ok_ = false;
+  std::vector<AdScalar<NA>> ad_scratch_;
   VecA lin_z0_;
   VecX lin_x1_;
   int arrival_fallbacks_ = 0;

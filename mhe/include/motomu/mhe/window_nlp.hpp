@@ -371,44 +371,31 @@ class WindowNlp : public Nlp, public LeastSquaresView {
     double* jx0 = jacobians ? jacobians[0] : nullptr;
     double* jp = (jacobians && NP > 0) ? jacobians[1] : nullptr;
     double* jx1 = jacobians ? jacobians[NP > 0 ? 2 : 1] : nullptr;
-    // The linearisation of interval k at [x_k; p]: the last one computed here (a rejected
-    // trial point asks for values only, an accepted one then for Jacobians at the same point:
-    // one AD pass for both), the shifted window's seed at the warm start, or a new AD pass.
+    // The linearisation of interval k at [x_k; p]: one of the last two computed here (a
+    // rejected trial point asks for values only, an accepted one then for Jacobians at the
+    // same point: one AD pass for both; Ceres' solution is the point before its last, the
+    // confirming, trial step, which linearizeAt() then finds here), the shifted window's seed
+    // at the warm start, or a new AD pass into the older of the two slots.
     VecA at;
     at.template head<NX>() = xk;
     if constexpr (NP > 0) at.template tail<NP>() = p;
     if (lsq_blocks_.empty()) {
-      lsq_blocks_ = blocks_;
-      lsq_valid_.assign(blocks_.size(), false);
+      lsq_blocks_.resize(2 * blocks_.size());
+      for (std::size_t i = 0; i < lsq_blocks_.size(); ++i) lsq_blocks_[i] = blocks_[i / 2];
+      lsq_valid_.assign(lsq_blocks_.size(), false);
+      lsq_newest_.assign(blocks_.size(), 0);
     }
-    Block& c = lsq_blocks_[k];
-    if (!(lsq_valid_[k] && c.at == at)) {
-      if (!seeded_.empty() && seeded_[k] && seeds_[k].at == at) {
-        c.residuals = seeds_[k].residuals;
-        c.jac = seeds_[k].jac;
-        c.a = seeds_[k].a;
-        c.next = seeds_[k].next;
-      } else {
-        using T = AdScalar<NA>;
-        Eigen::Matrix<T, NX, 1> xa, next;
-        Eigen::Matrix<T, NP, 1> pa;
-        for (int i = 0; i < NX; ++i) xa(i) = T(xk(i), NA, i);
-        for (int i = 0; i < NP; ++i) pa(i) = T(p(i), NA, NX + i);
-        ad_residuals_.assign(static_cast<std::size_t>(m), T(0.0));
-        model_.evaluate(xa, pa, *intervals_[k], &next, ad_residuals_.data());
-        c.jac.resize(m, NA);
-        for (int i = 0; i < m; ++i) {
-          c.residuals(i) = ad_residuals_[static_cast<std::size_t>(i)].value();
-          c.jac.row(i) = derivativesOf(ad_residuals_[static_cast<std::size_t>(i)]).transpose();
-        }
-        for (int i = 0; i < NX; ++i) {
-          c.next(i) = next(i).value();
-          c.a.row(i) = derivativesOf(next(i)).transpose();
-        }
-      }
-      c.at = at;
-      lsq_valid_[k] = true;
+    const Block* cached = cachedLinearisation(k, at);
+    if (!cached && !seeded_.empty() && seeded_[k] && seeds_[k].at == at) cached = &seeds_[k];
+    if (!cached) {
+      const int slot = 1 - lsq_newest_[static_cast<std::size_t>(k)];
+      Block& c = lsq_blocks_[static_cast<std::size_t>(2 * k + slot)];
+      linearise(model_, *intervals_[k], xk, p, &c, &ad_residuals_);
+      lsq_valid_[static_cast<std::size_t>(2 * k + slot)] = true;
+      lsq_newest_[static_cast<std::size_t>(k)] = slot;
+      cached = &c;
     }
+    const Block& c = *cached;
     const bool ok_lin = c.residuals.allFinite() && c.next.allFinite();
     bool ok = ok_lin;
     for (int i = 0; i < m; ++i) residuals[i] = loss_.root(c.residuals(i));
@@ -451,6 +438,33 @@ class WindowNlp : public Nlp, public LeastSquaresView {
     VecX next;                  ///< F(x_k, p)
     VecA at;                    ///< the point [x_k; p] of this linearisation
   };
+
+  /// The linearisation of interval d at [x; p] by one forward-AD pass of the model: the
+  /// residuals e and de/d[x; p], F and dF/d[x; p], and the point (`scratch`: the AD residuals,
+  /// reused). `out->residuals` is resized to the interval's residual count.
+  static void linearise(const Model& model, const Interval& d, const VecX& x, const VecP& p,
+                        Block* out, std::vector<AdScalar<NA>>* scratch) {
+    using T = AdScalar<NA>;
+    const int m = model.residualCount(d);
+    Eigen::Matrix<T, NX, 1> xa, next;
+    Eigen::Matrix<T, NP, 1> pa;
+    for (int i = 0; i < NX; ++i) xa(i) = T(x(i), NA, i);
+    for (int i = 0; i < NP; ++i) pa(i) = T(p(i), NA, NX + i);
+    scratch->assign(static_cast<std::size_t>(m), T(0.0));
+    model.evaluate(xa, pa, d, &next, scratch->data());
+    out->residuals.resize(m);
+    out->jac.resize(m, NA);
+    for (int i = 0; i < m; ++i) {
+      out->residuals(i) = (*scratch)[static_cast<std::size_t>(i)].value();
+      out->jac.row(i) = derivativesOf((*scratch)[static_cast<std::size_t>(i)]).transpose();
+    }
+    for (int i = 0; i < NX; ++i) {
+      out->next(i) = next(i).value();
+      out->a.row(i) = derivativesOf(next(i)).transpose();
+    }
+    out->at.template head<NX>() = x;
+    if constexpr (NP > 0) out->at.template tail<NP>() = p;
+  }
 
   /// Offers the linearisation of interval k from an earlier NLP over the same interval data
   /// (the shifted previous window): used instead of a new AD pass whenever [x_k; p] equals
@@ -611,10 +625,9 @@ class WindowNlp : public Nlp, public LeastSquaresView {
       const VecX xk = node(k);
       b.at.template head<NX>() = xk;
       if constexpr (NP > 0) b.at.template tail<NP>() = p;
-      const Block* seed = (!seeded_.empty() && seeded_[k] && seeds_[k].at == b.at) ? &seeds_[k]
-                          : (!lsq_valid_.empty() && lsq_valid_[k] && lsq_blocks_[k].at == b.at)
-                              ? &lsq_blocks_[k]
-                              : nullptr;
+      const Block* seed = (!seeded_.empty() && seeded_[k] && seeds_[k].at == b.at)
+                              ? &seeds_[k]
+                              : cachedLinearisation(k, b.at);
       if (seed) {
         b.residuals = seed->residuals;
         b.jac = seed->jac;
@@ -651,6 +664,16 @@ class WindowNlp : public Nlp, public LeastSquaresView {
     have_jacobians_ = true;
     jacobians_ok_ = ok && values_ok_;
     return jacobians_ok_;
+  }
+
+  /// evaluateResidualBlock()'s linearisation of interval k at the point `at`, or null.
+  const Block* cachedLinearisation(int k, const VecA& at) const {
+    if (lsq_valid_.empty()) return nullptr;
+    for (int slot = 0; slot < 2; ++slot) {
+      const auto i = static_cast<std::size_t>(2 * k + slot);
+      if (lsq_valid_[i] && lsq_blocks_[i].at == at) return &lsq_blocks_[i];
+    }
+    return nullptr;
   }
 
   /// Derivative vector of an AD scalar; zero when it was never touched by a variable.
@@ -696,8 +719,10 @@ class WindowNlp : public Nlp, public LeastSquaresView {
   std::vector<Block> blocks_;
   std::vector<Block> seeds_;
   std::vector<AdScalar<NA>> ad_residuals_;  ///< scratch of evaluateResidualBlock()
-  std::vector<Block> lsq_blocks_;           ///< evaluateResidualBlock()'s last linearisations
+  /// evaluateResidualBlock()'s last two linearisations per interval (slots 2k, 2k + 1).
+  std::vector<Block> lsq_blocks_;
   std::vector<bool> lsq_valid_;
+  std::vector<int> lsq_newest_;  ///< per interval: the slot written last
   std::vector<bool> seeded_;
   HessianPattern own_pattern_;
   const HessianPattern* pattern_ = nullptr;
