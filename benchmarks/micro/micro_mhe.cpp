@@ -14,7 +14,8 @@
 /// BM_MheStiffnessUpdate: N = 5 with the slip stiffness estimated (goal: median <= 1.3x fixed).
 /// The second argument is the window solver, both in one run: 0 Ipopt (shipped), 1 Ceres
 /// (`solver: ceres`, same options otherwise; the MHE's sparse Cholesky), 2 Ceres with
-/// `ceres: {linear_solver: dense-normal-cholesky}`; the label says which.
+/// `ceres: {linear_solver: dense-normal-cholesky}`, 3 Ceres' TinySolver (`ceres: {minimizer:
+/// tiny}`); the label says which.
 #include <benchmark/benchmark.h>
 #include <time.h>
 #include <yaml-cpp/yaml.h>
@@ -40,6 +41,7 @@ std::unique_ptr<motomu::mhe::MheEstimator> shipped(int n, motomu::StiffnessMode 
   root["options"]["horizon"] = n;
   root["options"]["solver"] = backend == 0 ? "ipopt" : "ceres";
   if (backend == 2) root["options"]["ceres"]["linear_solver"] = "dense-normal-cholesky";
+  if (backend == 3) root["options"]["ceres"]["minimizer"] = "tiny";
   root["options"]["slip_stiffness"]["mode"] =
       stiffness == motomu::StiffnessMode::kEstimate ? "estimate" : "fixed";
   if (errors) {
@@ -73,7 +75,10 @@ double quantile(std::vector<double> v, double q) {
 void mheUpdate(benchmark::State& state, motomu::StiffnessMode stiffness, bool errors = false) {
   const int n = static_cast<int>(state.range(0));
   const int backend = static_cast<int>(state.range(1));
-  state.SetLabel(backend == 0 ? "ipopt" : backend == 1 ? "ceres" : "ceres-dense");
+  state.SetLabel(backend == 0   ? "ipopt"
+                 : backend == 1 ? "ceres"
+                 : backend == 2 ? "ceres-dense"
+                                : "ceres-tiny");
   auto est = shipped(n, stiffness, errors, backend);
   motomu::micro::LoopedStream stream;
   auto next = [&stream]() { return stream.next(); };
@@ -137,18 +142,18 @@ void BM_MheErrorParametersUpdate(benchmark::State& state) {
 
 // 2400 solves = 96 s of 25 Hz MHE nodes: the 24 s stream four times per run.
 BENCHMARK(BM_MheUpdate)
-    ->ArgsProduct({{5, 10, 20}, {0, 1, 2}})
+    ->ArgsProduct({{5, 10, 20}, {0, 1, 2, 3}})
     ->UseManualTime()
     ->Iterations(2400)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_MheStiffnessUpdate)
-    ->ArgsProduct({{5}, {0, 1}})
+    ->ArgsProduct({{5}, {0, 1, 3}})
     ->UseManualTime()
     ->Iterations(2400)
     ->Unit(benchmark::kMicrosecond);
 
 BENCHMARK(BM_MheErrorParametersUpdate)
-    ->ArgsProduct({{5}, {0, 1}})
+    ->ArgsProduct({{5}, {0, 1, 3}})
     ->UseManualTime()
     ->Iterations(2400)
     ->Unit(benchmark::kMicrosecond);

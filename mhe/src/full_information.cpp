@@ -26,6 +26,10 @@ FullInformationOptions::FullInformationOptions() {
   mhe.rate = 25.0;            // as the shipped MHE
   mhe.ipopt.budget_ms = 0.0;  // offline: no wall-clock budget
   mhe.horizon = windowNodes(window_s, mhe.rate);
+  // A 12 s window has ~1200 variables: Ceres' sparse trust-region path and its own step-size
+  // tolerance, not the MHE's dense TinySolver (its normal equations are dense n x n).
+  mhe.ceres.minimizer = CeresOptions().minimizer;
+  mhe.ceres.parameter_tolerance = CeresOptions().parameter_tolerance;
 }
 
 std::vector<NumericOption> FullInformationOptions::numericOptions() {
@@ -68,6 +72,11 @@ FullInformationOptions FullInformationOptions::fromConfig(const ConfigMap& map) 
   o.mhe = MheOptions::fromConfig(map);
   if (!map.has("rate")) o.mhe.rate = FullInformationOptions().mhe.rate;
   if (!map.has("budget_ms")) o.mhe.ipopt.budget_ms = 0.0;
+  const YAML::Node ceres = map.has("ceres") ? map.yaml()["ceres"] : YAML::Node();
+  if (!ceres || !ceres["minimizer"])
+    o.mhe.ceres.minimizer = FullInformationOptions().mhe.ceres.minimizer;
+  if (!ceres || !ceres["parameter_tolerance"])
+    o.mhe.ceres.parameter_tolerance = FullInformationOptions().mhe.ceres.parameter_tolerance;
   const int nodes = windowNodes(o.window_s, o.mhe.rate);
   if (nodes > kMaxNodes || nodes < 1) {
     map.fail("window_s", "window_s x rate = " + std::to_string(nodes) +

@@ -30,6 +30,11 @@ MheOptions::MheOptions() {
   // Ceres' sparse Cholesky: faster than the dense one at every window length measured
   // (micro_mhe, N = 5 / 10 / 20; docs/mhe.md "Solving with Ceres").
   ceres.linear_solver = "sparse-normal-cholesky";
+  // TinySolver on the compressed blocks with the step-size stop at 1e-6: 2.7x the speed of
+  // the trust-region path at N = 5, mu_max within 1.3e-4 at the 99th percentile of the
+  // converged optimum (docs/mhe.md "Solving with Ceres").
+  ceres.minimizer = "tiny";
+  ceres.parameter_tolerance = 1e-6;
 }
 
 const OptionTable<MheOptions>& MheOptions::table() {
@@ -167,6 +172,7 @@ MheOptions MheOptions::fromConfig(const ConfigMap& map) {
     o.ceres.linear_solver =
         cm.choice("linear_solver", o.ceres.linear_solver,
                   {"dense-qr", "dense-normal-cholesky", "sparse-normal-cholesky"});
+    o.ceres.minimizer = cm.choice("minimizer", o.ceres.minimizer, {"trust-region", "tiny"});
     cm.finish();
   } else {
     map.allow("ceres");

@@ -362,6 +362,130 @@ TEST(MheCeres, SolverOptionErrorsNameFileLineAndKey) {
   const ConfigMap ok(YAML::Load("{solver: ceres}"), "opts.yaml");
   EXPECT_EQ(MheOptions::fromConfig(ok).solver, NlpBackend::kCeres);
   EXPECT_EQ(MheOptions{}.solver, NlpBackend::kIpopt);  // the default stays Ipopt
+  expectError("{solver: ceres, ceres: {minimizer: dogleg}}", "minimizer");
+  const ConfigMap tiny(YAML::Load("{solver: ceres, ceres: {minimizer: tiny}}"), "opts.yaml");
+  EXPECT_EQ(MheOptions::fromConfig(tiny).ceres.minimizer, "tiny");
+}
+
+// --- ceres::TinySolver (minimizer: tiny) -----------------------------------------------------
+
+CeresOptions tinyTight() {
+  CeresOptions o = tight();
+  o.minimizer = "tiny";
+  return o;
+}
+
+TEST(CeresTinySolver, BoundActiveLeastSquaresEqualsTrustRegionAndIpopt) {
+  TinyLeastSquares nlp;
+  CeresSolver tiny(tinyTight()), trust(tight());
+  const SolveResult r = tiny.solve(nlp);
+  ASSERT_EQ(r.status, SolveStatus::kSolved) << r.status_text;
+  ASSERT_EQ(r.x.size(), 2u);
+  EXPECT_DOUBLE_EQ(r.x[0], 1.0);  // projected onto its bound, held there by the active set
+  EXPECT_NEAR(r.x[1], -1.0, 1e-8);
+  const SolveResult rt = trust.solve(nlp);
+  EXPECT_NEAR(r.objective, rt.objective, 1e-12);
+  // Reused with the bound far: the free optimum of the trust-region path and Ipopt.
+  nlp.x_upper = 10.0;
+  nlp.start[0] = 9.0;
+  const SolveResult free = tiny.solve(nlp);
+  ASSERT_EQ(free.status, SolveStatus::kSolved) << free.status_text;
+  IpoptOptions io;
+  io.tol = 1e-10;
+  IpoptSolver ipopt(io);
+  const SolveResult free_ipopt = ipopt.solve(nlp);
+  EXPECT_GT(free.x[0], 1.5);
+  EXPECT_NEAR(free.x[0], free_ipopt.x[0], 1e-6);
+  EXPECT_NEAR(free.x[1], free_ipopt.x[1], 1e-6);
+}
+
+TEST(CeresTinySolver, NonFiniteResidualsAndIterationLimitAreFailures) {
+  TinyLeastSquares nlp;
+  nlp.poison = true;
+  CeresSolver tiny(tinyTight());
+  const SolveResult r = tiny.solve(nlp);
+  EXPECT_EQ(r.status, SolveStatus::kFailed) << r.status_text;
+  TinyLeastSquares ok;
+  CeresOptions o = tinyTight();
+  o.max_iterations = 1;  // one step cannot reach the tight tolerances from (0, 0)
+  CeresSolver one(o);
+  const SolveResult r1 = one.solve(ok);
+  EXPECT_EQ(r1.status, SolveStatus::kFailed) << r1.status_text;
+  EXPECT_EQ(r1.status_text, "HIT_MAX_ITERATIONS");
+  CeresOptions bad;
+  bad.minimizer = "dogleg";
+  EXPECT_THROW(CeresSolver{bad}, std::invalid_argument);
+}
+
+MheOptions tinyConverged() {
+  MheOptions o = converged(NlpBackend::kCeres);
+  o.ceres.minimizer = "tiny";
+  return o;
+}
+
+TEST(CeresTinySolver, SameMuMaxAsTrustRegionAndIpoptAtEveryUpdate) {
+  // The compressed blocks have the cost, gradient and Gauss-Newton Hessian of the full ones:
+  // the same optimum as the trust-region path (to its tolerance) and Ipopt's.
+  const std::vector<Sample> samples = shortLog();
+  const BackendRun ri = run(converged(NlpBackend::kIpopt), samples);
+  const BackendRun rc = run(converged(NlpBackend::kCeres), samples);
+  const BackendRun rt = run(tinyConverged(), samples);
+  EXPECT_EQ(rt.failures, 0);
+  ASSERT_EQ(rt.mu.size(), rc.mu.size());
+  double worst_ipopt = 0.0, worst_trust = 0.0;
+  for (std::size_t k = 0; k < rt.mu.size(); ++k) {
+    worst_ipopt = std::max(worst_ipopt, std::abs(rt.mu[k] - ri.mu[k]));
+    worst_trust = std::max(worst_trust, std::abs(rt.mu[k] - rc.mu[k]));
+  }
+  EXPECT_LT(worst_ipopt, 1e-3);
+  EXPECT_LT(worst_trust, 1e-5);
+}
+
+TEST(CeresTinySolver, BoundActiveAndFrozenParametersLikeTrustRegion) {
+  const std::vector<Sample> log = shortLog();
+  const std::vector<Sample> samples(log.begin(), log.begin() + 2000);
+  MheOptions oc = converged(NlpBackend::kCeres), ot = tinyConverged();
+  oc.mu_upper = ot.mu_upper = 0.5;
+  oc.mu0 = ot.mu0 = 0.5;
+  const BackendRun rc = run(oc, samples);
+  const BackendRun rt = run(ot, samples);
+  EXPECT_EQ(rt.failures, 0);
+  int at_bound = 0;
+  for (std::size_t k = 0; k < rt.mu.size(); ++k) {
+    EXPECT_LE(rt.mu[k], 0.5) << k;
+    at_bound += rt.mu[k] == 0.5;
+    EXPECT_NEAR(rt.mu[k], rc.mu[k], 1e-5) << k;
+  }
+  EXPECT_GT(at_bound, static_cast<int>(rt.mu.size() / 4));
+  // Slip stiffness estimated: k frozen (lo = hi) outside the linear region.
+  MheOptions fc = converged(NlpBackend::kCeres), ft = tinyConverged();
+  fc.slip_stiffness.mode = ft.slip_stiffness.mode = StiffnessMode::kEstimate;
+  const BackendRun kc = run(fc, log);
+  const BackendRun kt = run(ft, log);
+  EXPECT_EQ(kt.failures, 0);
+  double worst = 0.0;
+  for (std::size_t k = 0; k < kt.mu.size(); ++k)
+    worst = std::max(worst, std::abs(kt.mu[k] - kc.mu[k]));
+  EXPECT_LT(worst, 1e-4);
+}
+
+TEST(CeresTinySolver, BudgetGivesTimeoutAndThePropagatedEstimate) {
+  MheOptions o = shippedOptions();
+  o.solver = NlpBackend::kCeres;
+  o.ceres.minimizer = "tiny";
+  o.ipopt.budget_ms = 1e-6;  // expired before the first round
+  MheEstimator est(testModel(), o);
+  const std::vector<Sample> samples = shortLog();
+  const std::size_t per_node = static_cast<std::size_t>(std::lround(1000.0 / o.rate));
+  double mu0 = std::nan("");
+  for (std::size_t k = 0; k < 300; ++k) {
+    const Estimate e = est.update(samples[k]);
+    ASSERT_TRUE(std::isfinite(e.mu_max) && std::isfinite(e.vx));
+    if (k == 0) mu0 = e.mu_max;
+    EXPECT_EQ(e.mu_max, mu0);
+    if (k > 0 && k % per_node == 0) EXPECT_EQ(e.status, EstimateStatus::kTimeout) << k;
+  }
+  EXPECT_EQ(est.statistics().timeouts, est.statistics().solves);
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 /// Sparse matrices are given as triplets (row, col) with 0-based indices; the Hessian of the
 /// Lagrangian  sigma_f grad^2 f + sum_j lambda_j grad^2 g_j  as its lower triangle (row >= col).
 
+#include <chrono>
 #include <memory>
 #include <string>
 #include <vector>
@@ -148,6 +149,11 @@ struct CeresOptions {
   std::string linear_solver = "dense-normal-cholesky";
   /// Wall-clock budget per solve in ms (max_solver_time_in_seconds); <= 0: no budget.
   double budget_ms = 0.0;
+  /// "trust-region": ceres::Solve (Levenberg-Marquardt on the ceres::Problem, bounds as
+  /// parameter bounds); "tiny": ceres::TinySolver (dense Levenberg-Marquardt without
+  /// preprocessing) on the residual blocks compressed to their normal equations, bounds by
+  /// projection and the same active set (see CeresSolver).
+  std::string minimizer = "trust-region";
   /// Throws std::invalid_argument naming the first bad field.
   void validate() const;
 };
@@ -187,6 +193,20 @@ class IpoptSolver final : public NlpSolver {
 /// reached -> kTimeout, anything else (incl. max_iterations reached) -> kFailed, a
 /// non-finite solution -> kNonFinite. No duals (SolveResult::z_l/z_u stay empty). No Ceres
 /// header is included here (pimpl): Ceres is linked PRIVATE.
+///
+/// With CeresOptions::minimizer "tiny", ceres::TinySolver instead, on every residual block
+/// b (Jacobian J_b on its c_b variables, residual r_b) compressed to c_b + 1 rows with the
+/// same cost, gradient and Gauss-Newton Hessian:
+///   J_b^T J_b = R^T R (pivoted LDL^T),  R^T t = J_b^T r_b,  rows [t ; sqrt(|r_b|^2 - |t|^2)],
+///   Jacobian rows [R ; 0]
+/// (a block with at most c_b + 1 rows is copied), so TinySolver's dense normal equations have
+/// sum_b (c_b + 1) rows. Bounds: the residuals are evaluated at the projection of x onto the
+/// box, the Jacobian columns of a variable outside it zeroed; the solution is projected and
+/// the active set of the trust-region path is applied. TinySolver's iterations are
+/// bounded by max_iterations; the budget is checked between the active-set rounds and after
+/// the solve (an expired budget is kTimeout). Its statuses COST_CHANGE_TOO_SMALL,
+/// GRADIENT_TOO_SMALL and RELATIVE_STEP_SIZE_TOO_SMALL -> kSolved, HIT_MAX_ITERATIONS ->
+/// kFailed. function_tolerance is relative to the start's cost, as Ceres'.
 class CeresSolver final : public NlpSolver {
  public:
   /// @throws std::invalid_argument if the options are invalid.
@@ -202,6 +222,9 @@ class CeresSolver final : public NlpSolver {
 
  private:
   struct Impl;
+  /// The "tiny" minimizer on `layout` (an Impl::Layout) from its start point.
+  void solveTiny(Nlp& nlp, void* layout, std::chrono::steady_clock::time_point start,
+                 SolveResult* result);
   CeresOptions options_;
   std::unique_ptr<Impl> impl_;
 };
