@@ -12,10 +12,11 @@
 /// between nodes, and the real-time figure: the sum of update_us over all updates per simulated
 /// second. Goal: median <= 2 ms, p99 <= 10 ms at N >= 20; <= 0.2 s per simulated second.
 /// BM_MheStiffnessUpdate: N = 5 with the slip stiffness estimated (goal: median <= 1.3x fixed).
-/// The second argument is the window solver, both in one run: 0 Ipopt (shipped), 1 Ceres
-/// (`solver: ceres`, same options otherwise; the MHE's sparse Cholesky), 2 Ceres with
-/// `ceres: {linear_solver: dense-normal-cholesky}`, 3 Ceres' TinySolver (`ceres: {minimizer:
-/// tiny}`); the label says which.
+/// The second argument is the window solver, all in one run: 0 Ipopt (shipped), 1 Ceres
+/// (`solver: ceres`, same options otherwise: the MHE's Ceres defaults, TinySolver with the
+/// step-size stop 1e-6), 2 Ceres' trust-region path (`ceres: {minimizer: trust-region,
+/// parameter_tolerance: 1e-8}`, sparse Cholesky), 3 TinySolver at Ceres' own step-size stop
+/// (`ceres: {parameter_tolerance: 1e-8}`); the label says which.
 #include <benchmark/benchmark.h>
 #include <time.h>
 #include <yaml-cpp/yaml.h>
@@ -40,8 +41,8 @@ std::unique_ptr<motomu::mhe::MheEstimator> shipped(int n, motomu::StiffnessMode 
   YAML::Node root = motomu::loadYamlFile(file);
   root["options"]["horizon"] = n;
   root["options"]["solver"] = backend == 0 ? "ipopt" : "ceres";
-  if (backend == 2) root["options"]["ceres"]["linear_solver"] = "dense-normal-cholesky";
-  if (backend == 3) root["options"]["ceres"]["minimizer"] = "tiny";
+  if (backend == 2) root["options"]["ceres"]["minimizer"] = "trust-region";
+  if (backend >= 2) root["options"]["ceres"]["parameter_tolerance"] = 1e-8;
   root["options"]["slip_stiffness"]["mode"] =
       stiffness == motomu::StiffnessMode::kEstimate ? "estimate" : "fixed";
   if (errors) {
@@ -77,8 +78,8 @@ void mheUpdate(benchmark::State& state, motomu::StiffnessMode stiffness, bool er
   const int backend = static_cast<int>(state.range(1));
   state.SetLabel(backend == 0   ? "ipopt"
                  : backend == 1 ? "ceres"
-                 : backend == 2 ? "ceres-dense"
-                                : "ceres-tiny");
+                 : backend == 2 ? "ceres-trust-region"
+                                : "ceres-tiny-ptol-1e-8");
   auto est = shipped(n, stiffness, errors, backend);
   motomu::micro::LoopedStream stream;
   auto next = [&stream]() { return stream.next(); };
@@ -147,13 +148,13 @@ BENCHMARK(BM_MheUpdate)
     ->Iterations(2400)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_MheStiffnessUpdate)
-    ->ArgsProduct({{5}, {0, 1, 3}})
+    ->ArgsProduct({{5}, {0, 1, 2}})
     ->UseManualTime()
     ->Iterations(2400)
     ->Unit(benchmark::kMicrosecond);
 
 BENCHMARK(BM_MheErrorParametersUpdate)
-    ->ArgsProduct({{5}, {0, 1, 3}})
+    ->ArgsProduct({{5}, {0, 1, 2}})
     ->UseManualTime()
     ->Iterations(2400)
     ->Unit(benchmark::kMicrosecond);

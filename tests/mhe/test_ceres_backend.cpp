@@ -369,9 +369,14 @@ TEST(MheCeres, SolverOptionErrorsNameFileLineAndKey) {
 
 // --- ceres::TinySolver (minimizer: tiny) -----------------------------------------------------
 
+/// TinySolver to tight tolerances that it reaches (its function tolerance is on the cost
+/// change of an accepted step; 1e-14 would run every window to max_iterations).
 CeresOptions tinyTight() {
   CeresOptions o = tight();
   o.minimizer = "tiny";
+  o.function_tolerance = 1e-12;
+  o.parameter_tolerance = 1e-10;
+  o.max_iterations = 50;
   return o;
 }
 
@@ -460,8 +465,8 @@ TEST(CeresTinySolver, BoundActiveAndFrozenParametersLikeTrustRegion) {
   // Slip stiffness estimated: k frozen (lo = hi) outside the linear region.
   MheOptions fc = converged(NlpBackend::kCeres), ft = tinyConverged();
   fc.slip_stiffness.mode = ft.slip_stiffness.mode = StiffnessMode::kEstimate;
-  const BackendRun kc = run(fc, log);
-  const BackendRun kt = run(ft, log);
+  const BackendRun kc = run(fc, samples);
+  const BackendRun kt = run(ft, samples);
   EXPECT_EQ(kt.failures, 0);
   double worst = 0.0;
   for (std::size_t k = 0; k < kt.mu.size(); ++k)
