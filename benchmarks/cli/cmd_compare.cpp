@@ -117,6 +117,7 @@ int run(const CompareArgs& a) {
   std::vector<harness::LoadedEstimator> estimators;
   for (const std::string& c : config_paths) {
     estimators.push_back(harness::loadEstimator(c, {a.bike, a.front_tyre, a.rear_tyre}));
+    harness::requireRoadConditions(*estimators.back().estimator, log, a.log);
     if (a.quiet) continue;
     for (const EstimatorModel& m : estimators.back().models) {
       std::cerr << "motomu compare: " << estimators.back().name << ": model: " << m.describe()

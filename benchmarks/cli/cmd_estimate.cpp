@@ -40,7 +40,6 @@
 #include "motomu/harness/replay.hpp"
 #include "motomu/log/log.hpp"
 #include "motomu/log/log_format.hpp"
-#include "motomu/wrappers/fused_estimator.hpp"
 
 namespace {
 
@@ -133,14 +132,7 @@ int run(const Options& o) {
   update_us.reserve(log.samples.size());
   motomu::Estimate last;
   // A fused estimator replays the log's road-condition columns (docs/fusion.md).
-  auto* fused = dynamic_cast<motomu::fusion::FusedEstimator*>(estimator);
-  // Unfused without a word would look like a fused result: refused instead.
-  if (fused && log.conditions.empty() && !log.samples.empty())
-    throw motomu::InputError(o.log, 1, "wet_class",
-                             "a fused estimator needs the road-condition columns wet_class, "
-                             "water_height_mm, wet_confidence with at least one value "
-                             "(docs/fusion.md; `motomu simulate --wetness` writes them): expected "
-                             "them, or an estimator that is not fused");
+  motomu::harness::requireRoadConditions(*estimator, log, o.log);
   motomu::harness::replayLog(*estimator, log, [&](std::size_t, const motomu::Estimate& e) {
     last = e;
     if (stiffness_columns < 0) header(last);

@@ -261,6 +261,12 @@ TEST_F(CompareTest, BadInputExits2NamingFileAndKey) {
   EXPECT_EQ(r.exit_code, 2) << r.all();
   EXPECT_NE(r.err.find("bad_config.yaml:4"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir_ / "bad" / "estimates.csv"));
+  // A fused estimator on a log without road-condition columns: refused as by estimate, not
+  // run unfused.
+  r = runCli("compare '" + path("log.csv") + "' -e ekf,ekf-fused -o '" + path("bad") + "'");
+  EXPECT_EQ(r.exit_code, 2) << r.all();
+  EXPECT_NE(r.err.find("log.csv:1: key 'wet_class'"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "bad" / "estimates.csv"));
 }
 
 }  // namespace

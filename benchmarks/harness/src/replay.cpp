@@ -46,6 +46,18 @@ std::string estimatorConfigFor(const std::string& name, const std::string& confi
   }
 }
 
+void requireRoadConditions(const Estimator& estimator, const MeasurementLog& log,
+                           const std::string& log_file) {
+  if (dynamic_cast<const fusion::FusedEstimator*>(&estimator) && log.conditions.empty() &&
+      !log.samples.empty()) {
+    throw InputError(log_file, 1, "wet_class",
+                     "a fused estimator needs the road-condition columns wet_class, "
+                     "water_height_mm, wet_confidence with at least one value "
+                     "(docs/fusion.md; `motomu simulate --wetness` writes them): expected "
+                     "them, or an estimator that is not fused");
+  }
+}
+
 void replayLog(Estimator& estimator, const MeasurementLog& log, const EstimateSink& sink) {
   auto* fused = dynamic_cast<fusion::FusedEstimator*>(&estimator);
   std::size_t next_condition = 0;

@@ -41,6 +41,13 @@ LoadedEstimator loadEstimator(const std::string& path, const ModelFiles& replace
 ///   listing the shipped names for an unknown `name`.
 std::string estimatorConfigFor(const std::string& name, const std::string& config);
 
+/// A fused estimator without road-condition values would run unfused without a word and look
+/// like a fused result: refused.
+/// @throws InputError (file `log_file`, line 1, key wet_class) when `estimator` is a
+///   fusion::FusedEstimator and `log` has samples but no road-condition values.
+void requireRoadConditions(const Estimator& estimator, const MeasurementLog& log,
+                           const std::string& log_file);
+
 /// Called with the row and the estimate of every sample, in row order.
 using EstimateSink = std::function<void(std::size_t row, const Estimate& estimate)>;
 
