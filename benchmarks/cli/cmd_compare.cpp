@@ -15,7 +15,6 @@
 /// The tables are written together (atomically) after every replay succeeded; the figure
 /// after them. Exit codes: 0 ok, 2 bad input (log, description, config, model file, an output
 /// that names an input: file, line and key named), 1 an estimator failing on the log.
-#include <unistd.h>
 
 #include <filesystem>
 #include <iostream>
@@ -24,6 +23,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "common_options.hpp"
 #include "motomu/core/error.hpp"
 #include "motomu/core/output_file.hpp"
 #include "motomu/core/output_guard.hpp"
@@ -39,12 +39,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CompareArgs {
+struct CompareArgs : ModelFileArgs {
   std::string log;
   std::string format;
   std::vector<std::string> estimators;  ///< shipped names
   std::vector<std::string> configs;     ///< config files
-  std::string bike, front_tyre, rear_tyre;
   std::string out;
   int jobs = 0;
   bool no_figure = false;
@@ -75,30 +74,13 @@ struct CompareOutputs {
   }
 };
 
-/// A --bike / --front-tyre / --rear-tyre file that cannot be read: an InputError naming it.
-void checkModelFile(const std::string& path, const char* option) {
-  if (path.empty()) return;
-  std::error_code ec;
-  if (fs::is_regular_file(path, ec)) return;
-  throw InputError(path, 0, option,
-                   std::string("cannot read the file (") +
-                       (fs::exists(path, ec) ? "not a regular file" : "no such file") + ")");
-}
-
-int defaultJobs() {
-  const long n = sysconf(_SC_NPROCESSORS_ONLN);
-  return n > 0 ? static_cast<int>(n) : 1;
-}
-
 int run(const CompareArgs& a) {
   if (a.estimators.empty() && a.configs.empty()) {
     throw InputError("command line", 0, "--estimators/--config",
                      "name at least one estimator (--estimators ekf,mhe or --config FILE; "
                      "`motomu estimators` lists the shipped ones)");
   }
-  checkModelFile(a.bike, "--bike");
-  checkModelFile(a.front_tyre, "--front-tyre");
-  checkModelFile(a.rear_tyre, "--rear-tyre");
+  checkModelFiles(a);
   // Every input by path: the configs of the shipped names first, in the order given.
   std::vector<std::string> config_paths;
   for (const std::string& name : a.estimators) config_paths.push_back(estimatorConfigPath(name));
@@ -181,12 +163,7 @@ const CommandRegistrar kRegistrar(32, [](CLI::App& app) -> std::function<int()> 
       ->delimiter(',');
   sub->add_option("--config,-c", args->configs,
                   "Estimator config YAML (repeat for several; after the --estimators ones)");
-  sub->add_option("--bike", args->bike,
-                  "Bike YAML every estimator models (replaces the configs' model.bike)");
-  sub->add_option("--front-tyre", args->front_tyre,
-                  "Front tyre .tir every estimator models (replaces the configs' front_tyre)");
-  sub->add_option("--rear-tyre", args->rear_tyre,
-                  "Rear tyre .tir every estimator models (replaces the configs' rear_tyre)");
+  addModelFileOptions(sub, args.get(), "every estimator");
   sub->add_option("--out,-o", args->out, "Output directory (created if missing)")->required();
   sub->add_option("--jobs,-j", args->jobs,
                   "Worker processes, 1..1024 (default: number of CPUs; at most one per estimator)")

@@ -32,6 +32,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "common_options.hpp"
 #include "motomu/core/error.hpp"
 #include "motomu/core/output_file.hpp"
 #include "motomu/core/output_guard.hpp"
@@ -43,13 +44,12 @@
 
 namespace {
 
-struct Options {
+struct Options : motomu::cli::ModelFileArgs {
   std::string log;
   std::string estimator;
   std::string config;
   std::string out;
   std::string format;
-  std::string bike, front_tyre, rear_tyre;
   bool quiet = false;
 };
 
@@ -59,21 +59,8 @@ const motomu::EstimateStatus kStatuses[kStatusCount] = {
     motomu::EstimateStatus::kHold,   motomu::EstimateStatus::kMissing,
     motomu::EstimateStatus::kFailed, motomu::EstimateStatus::kTimeout};
 
-/// A --bike / --front-tyre / --rear-tyre file that cannot be read: an InputError naming it.
-void checkModelFile(const std::string& path, const char* option, const char* what) {
-  if (path.empty()) return;
-  std::error_code ec;
-  if (std::filesystem::is_regular_file(path, ec)) return;
-  throw motomu::InputError(
-      path, 0, option,
-      std::string("cannot read the ") + what + " file (" +
-          (std::filesystem::exists(path, ec) ? "not a regular file" : "no such file") + ")");
-}
-
 int run(const Options& o) {
-  checkModelFile(o.bike, "--bike", "bike");
-  checkModelFile(o.front_tyre, "--front-tyre", "front tyre");
-  checkModelFile(o.rear_tyre, "--rear-tyre", "rear tyre");
+  motomu::cli::checkModelFiles(o);
   const std::string config_path = motomu::harness::estimatorConfigFor(o.estimator, o.config);
   motomu::checkOutputPaths({{o.log, "--log"},
                             {config_path, "--config"},
@@ -245,12 +232,7 @@ motomu::cli::CommandRegistrar reg(30, [](CLI::App& app) {
   sub->add_option("--out,-o", opts->out, "estimates CSV to write")->required();
   sub->add_option("--format,-f", opts->format,
                   "log description YAML: read --log as a logger CSV (docs/log_import.md)");
-  sub->add_option("--bike", opts->bike,
-                  "bike YAML the estimator models (replaces the config's model.bike)");
-  sub->add_option("--front-tyre", opts->front_tyre,
-                  "front tyre .tir the estimator models (replaces the config's front_tyre)");
-  sub->add_option("--rear-tyre", opts->rear_tyre,
-                  "rear tyre .tir the estimator models (replaces the config's rear_tyre)");
+  motomu::cli::addModelFileOptions(sub, opts.get(), "the estimator");
   sub->add_flag("--quiet,-q", opts->quiet, "no model line, no summary");
   return std::function<int()>([opts] { return run(*opts); });
 });

@@ -1,6 +1,7 @@
 /// @file cmd_run.cpp
 /// `motomu run [SUITE.yaml] --out DIR [--seeds N] [--jobs N] [--quick] [--shard K/N]`:
 /// runs a benchmark suite and writes summary.json, comparison.{csv,md,tex}, traces/, figures/.
+
 #include <unistd.h>
 
 #include <filesystem>
@@ -8,6 +9,7 @@
 #include <optional>
 
 #include "command.hpp"
+#include "common_options.hpp"
 #include "motomu/core/error.hpp"
 #include "motomu/core/output_guard.hpp"
 #include "motomu/estimation/estimator_factory.hpp"
@@ -38,11 +40,6 @@ std::vector<NamedPath> reportFiles(const std::string& dir) {
     files.push_back({(std::filesystem::path(dir) / name).string(), std::string("--out ") + name});
   }
   return files;
-}
-
-int defaultJobs() {
-  const long n = sysconf(_SC_NPROCESSORS_ONLN);
-  return n > 0 ? static_cast<int>(n) : 1;
 }
 
 void parseShard(const std::string& text, int* k, int* n) {

@@ -3,12 +3,12 @@
 /// [--jobs N] --out TUNED.yaml [--report TUNE.json]`: tunes an estimator's options on the
 /// suite's training part and scores default and tuned values on its held-out part.
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <iostream>
 
 #include "command.hpp"
+#include "common_options.hpp"
 #include "motomu/core/config.hpp"
 #include "motomu/core/error.hpp"
 #include "motomu/core/output_file.hpp"
@@ -30,11 +30,6 @@ struct TuneArgs {
   CLI::Option* safety_weight_option = nullptr;
   unsigned seed = 1;
 };
-
-int defaultJobs() {
-  const long n = sysconf(_SC_NPROCESSORS_ONLN);
-  return n > 0 ? static_cast<int>(n) : 1;
-}
 
 /// Rewrites the `model:` paths of a config (resolved against `from_file`) relative to the
 /// directory of `to_file`, so that the written config finds the same bike and tyre files.
