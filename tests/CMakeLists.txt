@@ -1,23 +1,41 @@
-# One test executable per component folder: tests/<component>/*.cpp, linked to motomu::<component>
-# and to the shared test code of tests/common (compiled once, an object library).
+#One test executable per component folder : tests / < component>/*.cpp, linked to motomu::<component>
+# and to the test-support library of tests/common (docs/architecture.md, "Tests").
 include(GoogleTest)
-file(GLOB MOTOMU_TEST_COMMON CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp)
-add_library(motomu_test_common OBJECT ${MOTOMU_TEST_COMMON})
-target_include_directories(motomu_test_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
-target_link_libraries(motomu_test_common PUBLIC motomu::simulation motomu::config fmt::fmt
-                                                GTest::gtest)
-target_compile_definitions(motomu_test_common PUBLIC
+
+# motomu_test_support (STATIC, compiled once, linked into every test executable): per-test
+# temporary directories and file writers, the CLI runner, the default estimator models, the
+# estimator-conformance fixture and its helpers, the shared FD checker (headers).
+add_library(motomu_test_support STATIC
+  common/temp_files.cpp
+  common/cli_runner.cpp
+  common/default_model.cpp
+  common/estimator_conformance.cpp)
+target_include_directories(motomu_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_link_libraries(motomu_test_support PUBLIC motomu::simulation motomu::config fmt::fmt
+                                                 GTest::gtest)
+target_compile_definitions(motomu_test_support PUBLIC
   MOTOMU_DATA_DIR="${MOTOMU_DATA_DIR}"
   MOTOMU_SHARED_TYRES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/tyres"
   MOTOMU_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
   MOTOMU_CLI="$<TARGET_FILE:motomu>")
 
+# The conformance TEST_Ps (an object library: every test in it is linked, none dropped by the
+# linker), only in the executables that instantiate EstimatorConformance. Without the
+# GTEST_ALLOW_UNINSTANTIATED escape, TEST_Ps never instantiated and an instantiation without
+# TEST_Ps are both failing GoogleTestVerification tests.
+add_library(motomu_test_conformance OBJECT common/estimator_conformance_tests.cpp)
+target_link_libraries(motomu_test_conformance PUBLIC motomu_test_support)
+set(MOTOMU_CONFORMANCE_TESTS ekf mhe wrappers)
+
 foreach(component core tyre log simulation wetness ekf mhe wrappers identification harness)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/*.cpp)
   if(sources)
     add_executable(test_${component} ${sources})
-    target_link_libraries(test_${component} PRIVATE motomu::${component} motomu_test_common
+    target_link_libraries(test_${component} PRIVATE motomu::${component} motomu_test_support
                                                     GTest::gtest_main)
+    if(component IN_LIST MOTOMU_CONFORMANCE_TESTS)
+      target_link_libraries(test_${component} PRIVATE motomu_test_conformance)
+    endif()
     add_dependencies(test_${component} motomu)
     # The test list is read when ctest runs, not after every link.
     gtest_discover_tests(test_${component} DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST)

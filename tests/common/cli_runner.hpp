@@ -1,15 +1,10 @@
 #pragma once
 /// @file cli_runner.hpp
 /// Runs the `motomu` binary (MOTOMU_CLI, set by tests/CMakeLists.txt) for end-to-end tests:
-/// exit code, stdout and stderr captured separately, plus a per-process scratch directory.
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
+/// exit code, stdout and stderr captured separately (motomu_test_support).
 #include <string>
+
+#include "temp_files.hpp"
 
 namespace motomu::test_support {
 
@@ -20,31 +15,12 @@ struct CliResult {
   std::string all() const { return out + err; }  ///< stdout, then stderr
 };
 
-/// The whole content of a text file ("" if it cannot be read).
-inline std::string readTextFile(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+/// The path of the motomu CLI the tests run.
+std::string cliPath();
 
-/// temp/motomu_NAME_PID, created (not emptied).
-inline std::filesystem::path scratchDir(const std::string& name) {
-  const std::filesystem::path d =
-      std::filesystem::temp_directory_path() /
-      ("motomu_" + name + "_" + std::to_string(static_cast<long>(::getpid())));
-  std::filesystem::create_directories(d);
-  return d;
-}
-
-/// `motomu ARGS` through the shell (ARGS is shell text: quote paths with spaces).
-inline CliResult runCli(const std::string& args) {
-  const std::filesystem::path d = scratchDir("cli_runner");
-  const std::string out = (d / "out.txt").string(), err = (d / "err.txt").string();
-  const std::string cmd =
-      std::string("'") + MOTOMU_CLI + "' " + args + " >'" + out + "' 2>'" + err + "'";
-  const int status = std::system(cmd.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, readTextFile(out), readTextFile(err)};
-}
+/// `motomu ARGS` through the shell (ARGS is shell text: quote paths with spaces). `prefix` is
+/// shell text run before it in the same shell (e.g. "ulimit -f 8; "). Its stdout and stderr
+/// go through files in testDir().
+CliResult runCli(const std::string& args, const std::string& prefix = "");
 
 }  // namespace motomu::test_support

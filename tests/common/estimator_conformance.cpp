@@ -1,229 +1,126 @@
 /// @file estimator_conformance.cpp
-/// The conformance tests (declared in estimator_conformance.hpp); compiled into every test
-/// executable, run where a test file instantiates EstimatorConformance.
+/// The conformance fixture's helpers (estimator_conformance.hpp), compiled once into
+/// motomu_test_support; the tests themselves are in estimator_conformance_tests.cpp.
 #include "estimator_conformance.hpp"
 
 namespace motomu::conformance {
 
-// Executables without an estimator of their own do not instantiate the suite.
-GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(EstimatorConformance);
-
-TEST_P(EstimatorConformance, NeverNanOnCorruptedLog) {
-  SimulationResult sim = simulateSawtooth(0.9, 24.0, {{12.0, 0.6}}, 7);
-  std::vector<Sample> samples = sim.log.samples;
-  const std::vector<size_t> spikes = corrupt(&samples);
-  auto est = make();
-  const std::vector<Estimate> out = run(*est, samples);
-  expectSane(samples, out);
-  // Every measurement spike is rejected or reported: the status is never plain ok there.
-  if (GetParam().reports_every_spike) {
-    int reported = 0;
-    for (size_t k : spikes) reported += out[k].status != EstimateStatus::kOk;
-    EXPECT_EQ(reported, static_cast<int>(spikes.size()));
-  }
+SimulationResult simulateSawtooth(double e, double duration,
+                                  const std::vector<FrictionStep>& friction, std::uint64_t seed) {
+  Scenario s = Scenario::defaults();
+  s.duration = duration;
+  s.friction = friction;
+  s.seed = seed;
+  s.setExcitation(e);
+  s.validate();
+  return simulate(s);
 }
 
-TEST_P(EstimatorConformance, RecoversAfterCorruption) {
-  SimulationResult sim = simulateSawtooth(0.9, 24.0, {{12.0, 0.6}}, 7);
-  std::vector<Sample> samples = sim.log.samples;
-  corrupt(&samples);
-  auto est = make();
-  const std::vector<Estimate> out = run(*est, samples);
-  const double mu = sim.log.truth.back().mu_max;
-  EXPECT_NEAR(out.back().mu_max, mu, GetParam().band * mu);
-}
-
-TEST_P(EstimatorConformance, BoundsHoldOnAdversarialLog) {
-  std::mt19937 rng(99);
-  std::uniform_real_distribution<double> ax(-30.0, 30.0), w(-20.0, 300.0), t1(-3000.0, 100.0),
-      t2(-200.0, 3000.0), u01(0.0, 1.0);
-  std::vector<Sample> samples(4000);
-  for (size_t k = 0; k < samples.size(); ++k) {
-    Sample& s = samples[k];
-    s.t = 1e-3 * static_cast<double>(k);
-    s.ax = ax(rng);
-    s.omega1 = w(rng);
-    s.omega2 = w(rng);
-    s.T1 = t1(rng);
-    s.T2 = t2(rng);
-    // Long stretches that push mu_max hard: huge acceleration with wheels at zero slip, and
-    // locked wheels with large torques.
-    if (k > 1000 && k < 1500) {
-      s.ax = 25.0;
-      s.omega1 = s.omega2 = 70.0;
-      s.T2 = 2500.0;
+std::vector<size_t> corruptSamples(std::vector<Sample>* samples) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  std::mt19937 rng(12345);
+  std::vector<Sample>& s = *samples;
+  std::vector<size_t> spikes;
+  auto field = [](Sample& x, int c) -> double& {
+    switch (c) {
+      case 0:
+        return x.ax;
+      case 1:
+        return x.omega1;
+      case 2:
+        return x.omega2;
+      case 3:
+        return x.T1;
+      default:
+        return x.T2;
     }
-    if (k > 2000 && k < 2500) {
-      s.ax = 0.0;
-      s.omega1 = 0.0;
-      s.omega2 = 200.0 * u01(rng);
+  };
+  const size_t n = s.size();
+  // Random single-channel NaN (0.5 % of the values).
+  std::uniform_int_distribution<size_t> pick(10, n - 10);
+  for (size_t i = 0; i < n / 200; ++i) field(s[pick(rng)], static_cast<int>(i % 5)) = kNaN;
+  // Dropouts: every channel NaN for 50 samples, three times; one channel for 300 samples.
+  for (size_t start : {n / 7, n / 3, (2 * n) / 3}) {
+    for (size_t k = start; k < start + 50 && k < n; ++k) {
+      for (int c = 0; c < 5; ++c) field(s[k], c) = kNaN;
     }
   }
-  auto est = make();
-  expectSane(samples, run(*est, samples));
+  for (size_t k = n / 2; k < n / 2 + 300 && k < n; ++k) s[k].omega1 = kNaN;
+  // Spikes in the measurements: +-Inf and +-1e9, isolated.
+  const double values[] = {kInf, -kInf, 1e9, -1e9};
+  for (size_t i = 0; i < 40; ++i) {
+    const size_t k = pick(rng);
+    field(s[k], static_cast<int>(i % 3)) = values[i % 4];
+    spikes.push_back(k);
+  }
+  // Torque spikes.
+  for (size_t i = 0; i < 8; ++i) field(s[pick(rng)], 3 + static_cast<int>(i % 2)) = values[i % 4];
+  // A repeated time stamp, a NaN time and a 0.2 s gap (samples removed).
+  s[n / 5].t = s[n / 5 - 1].t;
+  s[n / 4].t = kNaN;
+  s.erase(s.begin() + static_cast<long>((3 * n) / 4),
+          s.begin() + static_cast<long>((3 * n) / 4 + 200));
+  // The erase shifted later spike indices; keep only those before it.
+  std::vector<size_t> kept;
+  for (size_t k : spikes) {
+    if (k < (3 * n) / 4) kept.push_back(k);
+  }
+  return kept;
 }
 
-TEST_P(EstimatorConformance, ConvergesOnCleanHighExcitationLog) {
-  const SimulationResult sim = simulateSawtooth(0.9, 24.0, {{12.0, 0.5}}, 3);
-  auto est = make();
-  const std::vector<Estimate> out = run(*est, sim.log.samples);
-  expectSane(sim.log.samples, out);
-  expectInsideAtWindowEnds(sim, out, "clean e = 0.9");
+ConfigMap EstimatorConformance::configWith(const std::string& key, const std::string& value) const {
+  YAML::Node root = loadYamlFile(GetParam().config_file);
+  if (!key.empty()) {
+    YAML::Node node = root;
+    for (const std::string& k : GetParam().options_path) node.reset(node[k]);
+    node[key] = YAML::Load(value);
+  }
+  return ConfigMap(root, GetParam().config_file);
 }
 
-TEST_P(EstimatorConformance, StandstillIsHeldAndFinite) {
-  std::mt19937 rng(5);
-  std::normal_distribution<double> noise(0.0, 0.05);
-  std::vector<Sample> samples(2000);
-  for (size_t k = 0; k < samples.size(); ++k) {
-    samples[k] = {1e-3 * static_cast<double>(k), 0.0, 0.0, noise(rng), noise(rng), noise(rng)};
-  }
-  auto est = make();
-  const std::vector<Estimate> out = run(*est, samples);
-  expectSane(samples, out);
-  EXPECT_LE(std::abs(out.back().mu_max - out.front().mu_max), GetParam().standstill_drift);
-  if (GetParam().expects_hold_status) {
-    int hold = 0;
-    for (const Estimate& e : out) hold += e.status == EstimateStatus::kHold;
-    EXPECT_GE(hold, static_cast<int>(out.size()) * 9 / 10);
-  }
-}
-
-TEST_P(EstimatorConformance, DeterministicAndCausal) {
-  const SimulationResult sim = simulateSawtooth(0.8, 6.0, {{3.0, 0.7}}, 11);
-  const std::vector<Sample>& samples = sim.log.samples;
-  auto a = make();
-  auto b = make();
-  auto c = make();
-  const std::vector<Estimate> ra = run(*a, samples), rb = run(*b, samples);
-  const std::vector<Sample> prefix(samples.begin(), samples.begin() + samples.size() / 2);
-  const std::vector<Estimate> rc = run(*c, prefix);
-  for (size_t k = 0; k < samples.size(); ++k) {
-    ASSERT_EQ(ra[k].mu_max, rb[k].mu_max) << "run-to-run difference at sample " << k;
-    ASSERT_EQ(ra[k].vx, rb[k].vx) << "run-to-run difference at sample " << k;
-    if (k < prefix.size()) {
-      ASSERT_EQ(ra[k].mu_max, rc[k].mu_max) << "estimate at " << k << " depends on the future";
-    }
-  }
-}
-
-TEST_P(EstimatorConformance, InformStartsFromPriorAndRefines) {
-  const ConformanceCase& c = GetParam();
-  const SimulationResult sim = simulateSawtooth(0.9, 12.0, {{5.0, 0.5}}, 21);
-  const std::vector<Sample>& samples = sim.log.samples;
-  // Before the first sample: the prior is the first estimate.
-  {
-    auto est = make();
-    est->inform(0.0, 0.7, 0.2);
-    const Estimate first = est->update(samples.front());
-    EXPECT_NEAR(first.mu_max, 0.7, 1e-9);
-    EXPECT_NEAR(first.mu_sigma, 0.2, 1e-9);
-  }
-  auto est = make();
+std::vector<Estimate> EstimatorConformance::run(Estimator& est,
+                                                const std::vector<Sample>& samples) {
   std::vector<Estimate> out;
-  size_t k = 0;
-  for (; k < samples.size() && samples[k].t < 5.0; ++k) out.push_back(est->update(samples[k]));
-  ASSERT_LT(k, samples.size());
-  const double sigma_before = out.back().mu_sigma;
-  est->inform(samples[k - 1].t, 0.3, 0.3);
-  // The estimate right after the information (the last sample repeated: nothing to predict,
-  // status missing) is the prior; an excited sample may move it at once.
-  const Estimate next = est->update(samples[k - 1]);
-  EXPECT_NEAR(next.mu_max, 0.3, 1e-9) << "the next estimate does not start from the prior";
-  EXPECT_NEAR(next.mu_sigma, 0.3, 1e-9);
-  EXPECT_GT(next.mu_sigma, sigma_before) << "sigma did not widen";
-  for (; k < samples.size(); ++k) out.push_back(est->update(samples[k]));
-  expectSane(samples, out);
-  const double mu = sim.log.truth.back().mu_max;
-  EXPECT_NEAR(out.back().mu_max, mu, c.band * mu) << "the measurements did not refine the prior";
-  // Outside the bounds: clamped, never NaN.
-  est->inform(samples.back().t, 10.0, 5.0);
-  Sample after = samples.back();
-  after.t += 1e-3;
-  const Estimate clamped = est->update(after);
-  EXPECT_LE(clamped.mu_max, c.mu_hi + 1e-12);
-  EXPECT_TRUE(std::isfinite(clamped.mu_sigma));
-  EXPECT_THROW(est->inform(kNaN, 0.5, 0.1), std::invalid_argument);
-  EXPECT_THROW(est->inform(1.0, kInf, 0.1), std::invalid_argument);
-  EXPECT_THROW(est->inform(1.0, 0.5, 0.0), std::invalid_argument);
-  EXPECT_THROW(est->inform(1.0, 0.5, kNaN), std::invalid_argument);
+  out.reserve(samples.size());
+  for (const Sample& s : samples) out.push_back(est.update(s));
+  return out;
 }
 
-TEST_P(EstimatorConformance, BadOptionsNameTheKey) {
-  std::vector<std::pair<std::string, std::string>> bad = GetParam().bad_options;
-  bad.push_back({"no_such_option", "1"});
-  for (const auto& [key, value] : bad) {
-    try {
-      GetParam().build(configWith(key, value));
-      ADD_FAILURE() << "options." << key << " = " << value << " was accepted";
-    } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find(key), std::string::npos)
-          << "message does not name '" << key << "': " << e.what();
+void EstimatorConformance::expectSane(const std::vector<Sample>& samples,
+                                      const std::vector<Estimate>& est) const {
+  const ConformanceCase& c = GetParam();
+  ASSERT_EQ(samples.size(), est.size());
+  int bad = 0;
+  for (size_t k = 0; k < est.size() && bad < 5; ++k) {
+    const Estimate& e = est[k];
+    const bool finite = std::isfinite(e.mu_max) && std::isfinite(e.mu_sigma) &&
+                        std::isfinite(e.vx) && std::isfinite(e.omega1) && std::isfinite(e.omega2) &&
+                        std::isfinite(e.update_us) && std::isfinite(e.t);
+    const bool in_bounds = e.mu_max >= c.mu_lo - 1e-12 && e.mu_max <= c.mu_hi + 1e-12;
+    const bool sigma_ok = e.mu_sigma >= 0.0 && e.update_us >= 0.0;
+    const bool t_ok = !std::isfinite(samples[k].t) || e.t == samples[k].t;
+    if (!(finite && in_bounds && sigma_ok && t_ok)) {
+      ++bad;
+      ADD_FAILURE() << "sample " << k << " (t = " << samples[k].t << "): mu " << e.mu_max
+                    << " sigma " << e.mu_sigma << " vx " << e.vx << " omega " << e.omega1 << "/"
+                    << e.omega2 << " t " << e.t << " update_us " << e.update_us << " status "
+                    << toString(e.status);
     }
   }
 }
 
-TEST_P(EstimatorConformance, OptionErrorsHaveFileLineAndFullKey) {
-  // Both a range error and a cross-field error name the file, the line of the key and the
-  // whole key path.
-  if (GetParam().options_path != std::vector<std::string>{"options"}) {
-    GTEST_SKIP() << "options not under `options:` (a wrapper's inner config, a two-timescale "
-                    "estimator's `slow:`): BadOptionsNameTheKey covers them";
+void EstimatorConformance::expectInsideAtWindowEnds(const SimulationResult& sim,
+                                                    const std::vector<Estimate>& est,
+                                                    const std::string& what) const {
+  const auto& truth = sim.log.truth;
+  ASSERT_TRUE(sim.log.hasTruth());
+  for (size_t k = 1; k <= truth.size(); ++k) {
+    if (k < truth.size() && truth[k].mu_max == truth[k - 1].mu_max) continue;
+    const double mu = truth[k - 1].mu_max;
+    EXPECT_NEAR(est[k - 1].mu_max, mu, GetParam().band * mu)
+        << what << ": window ending at t = " << sim.log.samples[k - 1].t;
   }
-  const std::string type = loadYamlFile(GetParam().config_file)["type"].as<std::string>();
-  for (const auto& [yaml, key, line] :
-       {std::tuple<std::string, std::string, int>{"  q_vx: -1\n", "options.q_vx", 4},
-        {"  mu_lower: 0.5\n  mu_upper: 0.4\n", "options.mu_upper", 5}}) {
-    const std::string text = "type: " + type + "\nmodel: {simplified_mf: {}}\noptions:\n" + yaml;
-    try {
-      GetParam().build(ConfigMap(YAML::Load(text), "cfg.yaml"));
-      ADD_FAILURE() << yaml << " accepted";
-    } catch (const InputError& e) {
-      EXPECT_EQ(e.key(), key) << e.what();
-      EXPECT_EQ(e.line(), line) << e.what();
-      EXPECT_NE(std::string(e.what()).find("cfg.yaml:" + std::to_string(line) + ": key '" + key),
-                std::string::npos)
-          << e.what();
-    }
-  }
-}
-
-TEST_P(EstimatorConformance, SampleGapsAreReported) {
-  // One sample per second: every update comes after a gap > max_gap and restarts.
-  const SimulationResult sim = simulateSawtooth(0.8, 8.0, {{0.0, 1.0}}, 3);
-  std::vector<Sample> samples;
-  for (size_t k = 0; k < sim.log.samples.size(); k += 1000) samples.push_back(sim.log.samples[k]);
-  ASSERT_GE(samples.size(), 7u);
-  auto est = make();
-  const std::vector<Estimate> out = run(*est, samples);
-  expectSane(samples, out);
-  for (size_t k = 1; k < out.size(); ++k) {
-    EXPECT_NE(out[k].status, EstimateStatus::kOk) << "t = " << samples[k].t;
-    EXPECT_NE(out[k].detail.find("gap"), std::string::npos) << out[k].detail;
-  }
-}
-
-TEST_P(EstimatorConformance, MissingTorqueHoldsMuAndGrowsSigma) {
-  const SimulationResult sim = simulateSawtooth(0.8, 4.0, {{0.0, 1.0}}, 4);
-  std::vector<Sample> samples = sim.log.samples;
-  for (Sample& s : samples) {
-    if (s.t >= 1.0) s.T2 = kNaN;
-  }
-  auto est = make();
-  const std::vector<Estimate> out = run(*est, samples);
-  expectSane(samples, out);
-  // 0.1 s after the torque vanished (well beyond max_gap = 0.05 s): held from there on.
-  size_t first = 0;
-  while (samples[first].t < 1.1) ++first;
-  const double mu = out[first].mu_max;
-  double sigma = out[first].mu_sigma;
-  for (size_t k = first; k < out.size(); ++k) {
-    ASSERT_EQ(out[k].status, EstimateStatus::kHold) << "t = " << samples[k].t;
-    ASSERT_EQ(out[k].mu_max, mu) << "t = " << samples[k].t;
-    ASSERT_GE(out[k].mu_sigma, sigma) << "t = " << samples[k].t;
-    sigma = out[k].mu_sigma;
-  }
-  EXPECT_GT(out.back().mu_sigma, out[first].mu_sigma);
 }
 
 }  // namespace motomu::conformance

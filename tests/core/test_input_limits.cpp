@@ -26,7 +26,7 @@ namespace fs = std::filesystem;
 const std::string kRearTir = std::string(MOTOMU_DATA_DIR) + "/data/tyres/rear_180_55_ZR17.tir";
 
 std::string writeFile(const std::string& name, const std::string& text) {
-  const fs::path p = test_support::scratchDir("test_input_limits") / name;
+  const fs::path p = test_support::testDir() / name;
   std::ofstream(p, std::ios::binary) << text;
   return p.string();
 }
@@ -159,7 +159,7 @@ TEST(StrictYaml, DuplicateKeysAreRefusedNamingBothLines) {
 }
 
 TEST(StrictYaml, ADirectoryIsRefusedWithItsName) {
-  const std::string dir = test_support::scratchDir("test_input_limits_dir").string();
+  const std::string dir = test_support::testDir().string();
   try {
     loadYamlFile(dir);
     FAIL();

@@ -19,7 +19,7 @@ using test_support::runCli;
 
 const std::string kTir = std::string(MOTOMU_DATA_DIR) + "/data/tyres/rear_180_55_ZR17.tir";
 
-fs::path dir() { return test_support::scratchDir("test_input_limits_cli"); }
+fs::path dir() { return test_support::testDir(); }
 
 std::string writeFile(const std::string& name, const std::string& text) {
   const fs::path p = dir() / name;

@@ -25,7 +25,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path dir() {
-  const fs::path d = test_support::scratchDir("test_output_file");
+  const fs::path d = test_support::testDir();
   return d;
 }
 

@@ -24,7 +24,7 @@ using test_support::runCli;
 
 const std::string kData = MOTOMU_DATA_DIR;
 
-fs::path dir() { return test_support::scratchDir("test_output_safety_cli"); }
+fs::path dir() { return test_support::testDir(); }
 
 std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
 
@@ -135,12 +135,7 @@ TEST(OutputsOverInputs, TheFilesAScenarioNamesAreInputsToo) {
 /// `motomu ARGS` with the file-size limit of `ulimit -f BLOCKS` (512-byte blocks) and SIGXFSZ
 /// ignored: every write past the limit fails with EFBIG, as writes on a full disk fail.
 CliResult runLimited(const std::string& args, int blocks) {
-  const fs::path d = test_support::scratchDir("cli_runner");
-  const std::string out = (d / "limited_out.txt").string(), err = (d / "limited_err.txt").string();
-  const std::string cmd = "trap '' XFSZ; ulimit -f " + std::to_string(blocks) + "; '" + MOTOMU_CLI +
-                          "' " + args + " >'" + out + "' 2>'" + err + "'";
-  const int status = std::system(cmd.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, readTextFile(out), readTextFile(err)};
+  return test_support::runCli(args, "trap '' XFSZ; ulimit -f " + std::to_string(blocks) + "; ");
 }
 
 /// A one-second track at 50 kHz (a 200 kB WAV).

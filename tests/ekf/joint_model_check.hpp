@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "../common/derivative_check.hpp"
+#include "default_model.hpp"
 #include "motomu/core/config.hpp"
 #include "motomu/core/error.hpp"
 #include "motomu/ekf/ekf_core.hpp"
@@ -20,12 +21,7 @@ namespace motomu::ekf::test {
 
 using motomu::test::expectJacobianMatchesDifferences;
 
-/// The default model (sport tourer, rear tyre's simplified MF on both wheels).
-inline const EstimatorModel& defaultModel() {
-  static const EstimatorModel m =
-      EstimatorModel::fromConfig(ConfigMap(YAML::Load("simplified_mf: {}"), "<test>"));
-  return m;
-}
+using motomu::test_support::defaultModel;
 
 /// F = d transition / dx and H = d measurement / dx of `jm` at (x, u) by AD, each checked
 /// against central differences (relative tolerance `tol`); returned for further checks.

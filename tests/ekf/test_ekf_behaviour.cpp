@@ -9,6 +9,7 @@
 #include <limits>
 #include <vector>
 
+#include "default_model.hpp"
 #include "motomu/core/config.hpp"
 #include "motomu/ekf/friction_ekf.hpp"
 #include "motomu/ekf/friction_filter.hpp"
@@ -127,15 +128,11 @@ TEST(FrictionFilter, HoldKeepsMuAndALostChannelIsReadmitted) {
 // ---------------------------------------------------------------------------------------
 // The estimators on hand-made sample streams.
 
-const EstimatorModel& model() {
-  static const EstimatorModel m =
-      EstimatorModel::fromConfig(ConfigMap(YAML::Load("simplified_mf: {}"), "<test>"));
-  return m;
-}
+using test_support::defaultModel;
 
 /// A bike at constant speed v with free-rolling wheels (zero slip, a_x from drag).
 Sample cruise(double t, double v, double t1 = 0.0, double t2 = 0.0) {
-  const BikeParameters& b = model().bike;
+  const BikeParameters& b = defaultModel().bike;
   Sample s;
   s.t = t;
   s.T1 = t1;
@@ -150,7 +147,7 @@ TEST(PaperEkf, StructureFollowsTheTorquesWithHysteresis) {
   EkfOptions o = EkfOptions::defaults(EkfVariant::kSwitching);
   o.torque_on = 5.0;
   o.torque_off = 2.0;
-  PaperEkf ekf(model(), o);
+  PaperEkf ekf(defaultModel(), o);
   double t = 0.0;
   auto feed = [&](double t1, double t2) { return ekf.update(cruise(t += 1e-3, 20.0, t1, t2)); };
   ekf.update(cruise(0.0, 20.0));
@@ -187,7 +184,7 @@ TEST(PaperEkf, StructureFollowsTheTorquesWithHysteresis) {
 }
 
 TEST(PaperEkf, HandOverKeepsSpeedAndMuAndStartsOmegaFromItsMeasurement) {
-  PaperEkf ekf(model(), EkfOptions::defaults(EkfVariant::kSwitching));
+  PaperEkf ekf(defaultModel(), EkfOptions::defaults(EkfVariant::kSwitching));
   double t = 0.0;
   ekf.update(cruise(t, 20.0));
   for (int k = 0; k < 200; ++k) ekf.update(cruise(t += 1e-3, 20.0, 0.0, 10.0));
@@ -219,7 +216,7 @@ TEST(PaperEkf, HandOverKeepsSpeedAndMuAndStartsOmegaFromItsMeasurement) {
 }
 
 TEST(JointEkf, LockedWheelAndStandstillHoldMu) {
-  JointEkf ekf(model(), EkfOptions::defaults(EkfVariant::kJoint));
+  JointEkf ekf(defaultModel(), EkfOptions::defaults(EkfVariant::kJoint));
   double t = 0.0;
   ekf.update(cruise(t, 15.0));
   for (int k = 0; k < 50; ++k) ekf.update(cruise(t += 1e-3, 15.0));
@@ -238,7 +235,7 @@ TEST(JointEkf, LockedWheelAndStandstillHoldMu) {
   EXPECT_EQ(e.status, EstimateStatus::kHold);
   EXPECT_EQ(e.detail, "lock");
   // Standstill.
-  JointEkf still(model(), EkfOptions::defaults(EkfVariant::kJoint));
+  JointEkf still(defaultModel(), EkfOptions::defaults(EkfVariant::kJoint));
   still.update(cruise(0.0, 0.0));
   e = still.update(cruise(1e-3, 0.0));
   EXPECT_EQ(e.status, EstimateStatus::kHold);
@@ -246,7 +243,7 @@ TEST(JointEkf, LockedWheelAndStandstillHoldMu) {
 }
 
 TEST(JointEkf, MissingChannelsAndBadTorquesAreReported) {
-  JointEkf ekf(model(), EkfOptions::defaults(EkfVariant::kJoint));
+  JointEkf ekf(defaultModel(), EkfOptions::defaults(EkfVariant::kJoint));
   double t = 0.0;
   ekf.update(cruise(t, 20.0));
   Sample s = cruise(t += 1e-3, 20.0);
@@ -266,7 +263,7 @@ TEST(JointEkf, MissingChannelsAndBadTorquesAreReported) {
   // A gap longer than max_gap re-anchors the wheel states.
   const Estimate b = ekf.update(cruise(t += 0.5, 19.0));
   EXPECT_EQ(ekf.counters().gaps, 1);
-  EXPECT_NEAR(b.omega1, 19.0 / model().bike.radius_front, 0.2);
+  EXPECT_NEAR(b.omega1, 19.0 / defaultModel().bike.radius_front, 0.2);
   EXPECT_TRUE(std::isfinite(b.mu_max));
 }
 

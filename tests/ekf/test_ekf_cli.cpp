@@ -37,8 +37,7 @@ std::vector<std::string> readLines(const std::string& path) {
 class EstimateCli : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = fs::temp_directory_path() / ("motomu_ekf_cli_" + std::to_string(getpid()));
-    fs::create_directories(dir_);
+    dir_ = test_support::testDir();  // the suite's: removed when the suite ends
     Scenario s = Scenario::defaults();
     s.duration = 3.0;
     s.friction = {{1.5, 0.6}};
@@ -46,7 +45,6 @@ class EstimateCli : public ::testing::Test {
     samples_ = sim.log.samples.size();
     writeLogCsv(sim.log, (dir_ / "log.csv").string());
   }
-  static void TearDownTestSuite() { fs::remove_all(dir_); }
   static std::string path(const std::string& name) { return (dir_ / name).string(); }
 
   static fs::path dir_;

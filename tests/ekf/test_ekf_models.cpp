@@ -10,6 +10,7 @@
 #include <cmath>
 #include <string>
 
+#include "default_model.hpp"
 #include "derivative_check.hpp"
 #include "motomu/core/config.hpp"
 #include "motomu/ekf/ekf_core.hpp"
@@ -19,15 +20,10 @@
 namespace motomu::ekf {
 namespace {
 
-const EstimatorModel& model() {
-  // The default model (sport tourer, rear tyre's simplified MF on both wheels).
-  static const EstimatorModel m =
-      EstimatorModel::fromConfig(ConfigMap(YAML::Load("simplified_mf: {}"), "<test>"));
-  return m;
-}
+using test_support::defaultModel;
 
 const FrictionModel& friction() {
-  static const FrictionModel f(model(), FrictionModelSettings{});
+  static const FrictionModel f(defaultModel(), FrictionModelSettings{});
   return f;
 }
 
@@ -80,11 +76,11 @@ void expectJacobianMatches(const Fn& g, const Eigen::Matrix<double, N, 1>& x,
 TEST(EkfModels, JointJacobiansMatchFiniteDifferences) {
   const JointModel jm(friction());
   for (const Point& p : kPoints) {
-    ModelInput u = inputFor(p, 1e-3, model());
+    ModelInput u = inputFor(p, 1e-3, defaultModel());
     u.substeps = rk4Substeps(u.dt, jm.slipRate(u, p.vx), 2.0, 64);
     JointModel::StateT<double> x;
-    x << p.vx, omegaFor(p.vx, p.kappa1, model().bike.radius_front, model().v_min),
-        omegaFor(p.vx, p.kappa2, model().bike.radius_rear, model().v_min), p.mu;
+    x << p.vx, omegaFor(p.vx, p.kappa1, defaultModel().bike.radius_front, defaultModel().v_min),
+        omegaFor(p.vx, p.kappa2, defaultModel().bike.radius_rear, defaultModel().v_min), p.mu;
     expectJacobianMatches<4, 4>([&](const auto& s) { return jm.transition(s, u); }, x,
                                 p.name + " transition");
     expectJacobianMatches<4, 3>([&](const auto& s) { return jm.measurement(s, u); }, x,
@@ -96,11 +92,11 @@ TEST(EkfModels, SingleWheelJacobiansMatchFiniteDifferences) {
   for (Wheel w : {Wheel::kFront, Wheel::kRear}) {
     const SingleWheelModel sm(friction(), w);
     for (const Point& p : kPoints) {
-      ModelInput u = inputFor(p, 1e-3, model());
+      ModelInput u = inputFor(p, 1e-3, defaultModel());
       u.substeps = rk4Substeps(u.dt, sm.slipRate(u, p.vx), 2.0, 64);
       const double kappa = w == Wheel::kFront ? p.kappa1 : p.kappa2;
       SingleWheelModel::StateT<double> x;
-      x << p.vx, omegaFor(p.vx, kappa, sm.radius(), model().v_min), p.mu;
+      x << p.vx, omegaFor(p.vx, kappa, sm.radius(), defaultModel().v_min), p.mu;
       const std::string tag = p.name + (w == Wheel::kFront ? " front" : " rear");
       expectJacobianMatches<3, 3>([&](const auto& s) { return sm.transition(s, u); }, x,
                                   tag + " transition");
@@ -117,40 +113,45 @@ TEST(EkfModels, MeasuredAccelerationIsPlanarDynamics) {
   const SingleWheelModel rear(friction(), Wheel::kRear, /*free_wheel_inertia=*/false);
   const SingleWheelModel rear_inertia(friction(), Wheel::kRear, /*free_wheel_inertia=*/true);
   const Point p = kPoints[0];
-  const ModelInput u = inputFor(p, 1e-3, model());
-  const double w1 = p.vx / model().bike.radius_front;
-  const double w2 = omegaFor(p.vx, p.kappa2, model().bike.radius_rear, model().v_min);
+  const ModelInput u = inputFor(p, 1e-3, defaultModel());
+  const double w1 = p.vx / defaultModel().bike.radius_front;
+  const double w2 = omegaFor(p.vx, p.kappa2, defaultModel().bike.radius_rear, defaultModel().v_min);
   JointModel::StateT<double> xj;
   xj << p.vx, w1, w2, p.mu;
   SingleWheelModel::StateT<double> xs;
   xs << p.vx, w2, p.mu;
-  const double fx2 = model().rear.fx(u.op.fz.rear, p.kappa2, p.mu);
-  const double res = resistiveForce(model().bike, p.vx);
-  const double ax_expected = (fx2 - res) / model().bike.mass;
+  const double fx2 = defaultModel().rear.fx(u.op.fz.rear, p.kappa2, p.mu);
+  const double res = resistiveForce(defaultModel().bike, p.vx);
+  const double ax_expected = (fx2 - res) / defaultModel().bike.mass;
   EXPECT_NEAR(jm.measurement(xj, u)(joint::kAx), ax_expected, 1e-9);
   EXPECT_NEAR(rear.measurement(xs, u)(wheel::kAx), ax_expected, 1e-9);
   // With the free-rolling front wheel's inertia: (F_x2 - F_res) / (m + I_1 / r_1^2).
-  const BikeParameters& b = model().bike;
+  const BikeParameters& b = defaultModel().bike;
   const double m_eff = b.mass + b.inertia_front / (b.radius_front * b.radius_front);
   EXPECT_NEAR(rear_inertia.measurement(xs, u)(wheel::kAx), (fx2 - res) / m_eff, 1e-9);
   EXPECT_NEAR(rear_inertia.derivative(xs, u)(wheel::kVx), (fx2 - res) / m_eff, 1e-9);
-  const double dw2 = (p.t2 - model().bike.radius_rear * fx2) / model().bike.inertia_rear;
+  const double dw2 =
+      (p.t2 - defaultModel().bike.radius_rear * fx2) / defaultModel().bike.inertia_rear;
   EXPECT_NEAR(jm.derivative(xj, u)(joint::kOmega2), dw2, 1e-9);
   EXPECT_NEAR(rear.derivative(xs, u)(wheel::kOmega), dw2, 1e-9);
   EXPECT_EQ(jm.derivative(xj, u)(joint::kMu), 0.0);
-  // A positive drive torque speeds up the wheel relative to a free-rolling one, and the
-  // tyre force (positive slip) accelerates the bike.
-  EXPECT_GT(ax_expected, 0.0);
+  // Both wheels rolling freely (zero slip): no tyre force, a_x is the resistance alone; the
+  // rear wheel's drive slip adds the tyre force F_x2 (the drive point's slip is positive).
+  JointModel::StateT<double> rolling = xj;
+  rolling(joint::kOmega2) = p.vx / defaultModel().bike.radius_rear;
+  const double ax_rolling = jm.measurement(rolling, u)(joint::kAx);
+  EXPECT_NEAR(ax_rolling, -res / defaultModel().bike.mass, 1e-9);
+  EXPECT_GT(jm.measurement(xj, u)(joint::kAx), ax_rolling + 0.5);
 }
 
 /// Spectral radius of the discrete Jacobian of the joint model's motion states (v_x, omega_1,
 /// omega_2; mu_max is a constant with eigenvalue 1) at zero slip and speed v, heavy braking loads.
 double spectralRadius(const JointModel& jm, double v, double dt, int substeps, bool euler = false) {
   Point p{"", v, 0.0, 0.0, 1.0, -600.0, 0.0, -8.0};  // heavy braking loads the front tyre
-  ModelInput u = inputFor(p, dt, model());
+  ModelInput u = inputFor(p, dt, defaultModel());
   u.substeps = substeps;
   JointModel::StateT<double> x;
-  x << v, v / model().bike.radius_front, v / model().bike.radius_rear, 1.0;
+  x << v, v / defaultModel().bike.radius_front, v / defaultModel().bike.radius_rear, 1.0;
   Eigen::Matrix4d f;
   JointModel::StateT<double> value;
   if (euler) {
@@ -170,7 +171,7 @@ TEST(EkfModels, SubstepRuleKeepsTheSlipModeStableDownToStandstill) {
   // The sub-step rule: stable (spectral radius <= 1) at every speed, down to standstill.
   for (double v : {0.0, 0.3, 1.0, 2.0, 3.0, 5.0, 10.0, 20.0, 40.0}) {
     Point p{"", v, 0.0, 0.0, 1.0, -600.0, 0.0, -8.0};
-    const ModelInput u = inputFor(p, dt, model());
+    const ModelInput u = inputFor(p, dt, defaultModel());
     const int n = rk4Substeps(dt, jm.slipRate(u, v), 2.0, 64);
     EXPECT_LE(spectralRadius(jm, v, dt, n), 1.0) << "v = " << v << " n = " << n;
   }
@@ -190,10 +191,10 @@ TEST(EkfModels, SubstepCountFollowsTheSlipRate) {
   EXPECT_EQ(rk4Substeps(0.0, 1e6, 2.0, 16), 1);
   const JointModel jm(friction());
   Point p{"", 20.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0};
-  const ModelInput u = inputFor(p, 1e-3, model());
+  const ModelInput u = inputFor(p, 1e-3, defaultModel());
   // lambda = r^2 K_x / (I v): halving the speed doubles it; below v_min it saturates.
   EXPECT_NEAR(jm.slipRate(u, 10.0), 2.0 * jm.slipRate(u, 20.0), 1e-9);
-  EXPECT_EQ(jm.slipRate(u, 0.2), jm.slipRate(u, model().v_min));
+  EXPECT_EQ(jm.slipRate(u, 0.2), jm.slipRate(u, defaultModel().v_min));
 }
 
 }  // namespace

@@ -111,7 +111,7 @@ TEST(CliDiscovery, EveryOutOptionHasTheShortO) {
 }
 
 TEST(CliDiscovery, TheDescriptionKeyIsAStringOrAnError) {
-  const fs::path dir = test_support::scratchDir("cli_discovery");
+  const fs::path dir = test_support::testDir();
   const std::string good = (dir / "good.yaml").string(), bad = (dir / "bad.yaml").string();
   std::ofstream(good) << "type: ekf\nname: mine\ndescription: \"my EKF\"\n";
   std::ofstream(bad) << "type: ekf\nname: mine\ndescription: {text: my EKF}\n";

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <set>
 #include <sstream>
 #include <string>
@@ -55,7 +56,7 @@ class CompareTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     log_ = new MeasurementLog(shortLog());
-    dir_ = test_support::scratchDir("compare");
+    dir_ = test_support::testDir();
     writeLogCsv(*log_, (dir_ / "log.csv").string());
     MeasurementLog recorded = *log_;
     recorded.truth.clear();

@@ -31,7 +31,7 @@ std::string data(const std::string& relative) {
 class EstimateModelCli : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = test_support::scratchDir("estimate_model_cli");
+    dir_ = test_support::testDir();
     Scenario s = Scenario::defaults();
     s.duration = 3.0;
     writeLogCsv(simulate(s).log, (dir_ / "log.csv").string());
@@ -184,7 +184,7 @@ namespace motomu {
 namespace {
 
 TEST(EstimateFused, ALogWithoutRoadConditionsIsRefusedNotRunUnfused) {
-  const auto dir = test_support::scratchDir("estimate_fused");
+  const auto dir = test_support::testDir();
   const std::string scenario = (dir / "s.yaml").string(), log = (dir / "log.csv").string(),
                     wet = (dir / "wet.csv").string(), out = (dir / "est.csv").string();
   std::ofstream(scenario) << "name: s\nduration: 1.0\nroad:\n  segments:\n    - {t: 0.0, surface: "

@@ -34,7 +34,7 @@ const std::string kData = MOTOMU_DATA_DIR;
 const std::string kScenario = kData + "/benchmarks/scenarios/paper_sawtooth.yaml";
 
 fs::path scratch(const std::string& name) {
-  const fs::path d = test_support::scratchDir("run_reliability") / name;
+  const fs::path d = test_support::testDir() / name;
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

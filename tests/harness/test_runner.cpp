@@ -20,6 +20,7 @@
 #include "motomu/harness/summary.hpp"
 #include "motomu/simulation/scenario.hpp"
 #include "motomu/simulation/simulation.hpp"
+#include "temp_files.hpp"
 
 namespace motomu::harness {
 namespace {
@@ -138,12 +139,8 @@ std::string readFile(const fs::path& p) {
   return ss.str();
 }
 
-fs::path tempDir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("motomu_" + name + "_" + std::to_string(getpid()));
-  fs::remove_all(d);
-  return d;
-}
+/// A path in the test's own temporary directory, not yet created (a run's --out).
+fs::path tempDir(const std::string& name) { return test_support::testDir() / name; }
 
 /// Everything in a run directory that must not depend on jobs, shards or order.
 void expectSameOutputs(const fs::path& a, const fs::path& b) {
@@ -181,8 +178,6 @@ TEST(Runner, JobsOneAndTwoGiveIdenticalResults) {
   // The seeds differ (noise), the simulation is shared by the estimators.
   const std::string t_ekf = readFile(d1 / "traces/ekf.csv");
   EXPECT_GT(t_ekf.size(), 1000u);
-  fs::remove_all(d1);
-  fs::remove_all(d2);
 }
 
 TEST(Runner, EstimatorsModelTheScenariosBikeUnlessToldOtherwise) {
@@ -218,7 +213,6 @@ TEST(Runner, EstimatorsModelTheScenariosBikeUnlessToldOtherwise) {
   EXPECT_EQ(by_scenario.second, named.second);
   // ... and not the config's default bike (the sport tourer).
   EXPECT_NE(by_scenario.second, by_config.second);
-  fs::remove_all(dir);
 }
 
 TEST(Runner, ShardsMergeToTheSameOutputs) {
@@ -261,7 +255,6 @@ TEST(Runner, ShardsMergeToTheSameOutputs) {
   const fs::path again = tempDir("again");
   mergeShards({whole.string()}, again.string(), false);
   expectSameOutputs(whole, again);
-  for (const auto& d : {whole, s1, s2, s3, merged, again}) fs::remove_all(d);
 }
 
 TEST(Runner, ShardsOfDifferentSuitesDoNotMerge) {
@@ -284,7 +277,6 @@ TEST(Runner, ShardsOfDifferentSuitesDoNotMerge) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("different suite or settings"), std::string::npos);
   }
-  for (const auto& d : {da, db, out}) fs::remove_all(d);
 }
 
 TEST(Runner, CachedTruthAndResampledSeedsEqualAFreshSimulation) {
@@ -365,7 +357,6 @@ TEST(Runner, FailingSimulationIsReportedNotCounted) {
   EXPECT_EQ(summary["cases"]["failed"], 4);
   const std::string md = comparisonMarkdown(summary);
   EXPECT_NE(md.find("4 of 8 cases failed"), std::string::npos) << md;
-  fs::remove_all(d);
 }
 
 TEST(Cli, RunShardsAndMergeFromTheCommandLine) {
@@ -386,7 +377,6 @@ TEST(Cli, RunShardsAndMergeFromTheCommandLine) {
   EXPECT_NE(readFile(d / "merge.txt").find("| ekf-paper | ekf-paper |"), std::string::npos);
   EXPECT_NE(
       std::system((base + "--shard 3/2 --out " + (d / "c").string() + " 2> /dev/null").c_str()), 0);
-  fs::remove_all(d);
 }
 
 TEST(Cli, BadRunArgumentsExitTwoNamingTheOption) {

@@ -105,11 +105,7 @@ TEST_P(ShippedEstimatorSafety, CorruptedLogNeverGivesNan) {
   // NaN time, a gap) on a short log.
   SimulationResult sim = simulateSawtooth(0.9, 3.0, {{1.5, 0.6}}, 7);
   std::vector<Sample> samples = sim.log.samples;
-  struct Corrupter : EstimatorConformance {
-    using EstimatorConformance::corrupt;
-    void TestBody() override {}
-  };
-  Corrupter::corrupt(&samples);
+  corruptSamples(&samples);
   auto est = make();
   expectFinite(samples, run(*est, samples));
 }

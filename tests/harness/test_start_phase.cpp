@@ -18,6 +18,7 @@
 #include "motomu/harness/summary.hpp"
 #include "motomu/simulation/scenario.hpp"
 #include "motomu/simulation/simulation.hpp"
+#include "temp_files.hpp"
 
 namespace motomu::harness {
 namespace {
@@ -40,10 +41,9 @@ TEST(RandomStartDelay, DeterministicInsideOnePeriodOnThePlantGrid) {
   EXPECT_THROW(randomStartDelay(1, 2.0, -1.0), std::invalid_argument);
 }
 
+/// A fresh directory in the test's own temporary directory.
 fs::path tempDir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("motomu_phase_" + name + "_" + std::to_string(getpid()));
-  fs::remove_all(d);
+  const fs::path d = test_support::testDir() / name;
   fs::create_directories(d);
   return d;
 }
@@ -88,7 +88,6 @@ TEST(RandomStartPhase, KeyIsStrictAndOffByDefault) {
     EXPECT_NE(what.find("random_start_phase"), std::string::npos) << what;
     EXPECT_NE(what.find("braking"), std::string::npos) << what;
   }
-  fs::remove_all(dir);
 }
 
 /// A case result's JSON without its wall-clock fields.
@@ -145,7 +144,6 @@ TEST(RandomStartPhase, EachSeedItsPhaseTheSameSeedBitForBit) {
   // ... the friction steps stay the scenario's (the same step times for every seed).
   EXPECT_EQ(runner.info().scenarios[0].step_times, std::vector<double>{12.0});
   EXPECT_NE(withoutTiming(first[0]), withoutTiming(second[0]));
-  fs::remove_all(dir);
 }
 
 TEST(RandomStartPhase, OffIsTheRunWithoutTheKey) {
@@ -165,7 +163,6 @@ TEST(RandomStartPhase, OffIsTheRunWithoutTheKey) {
   const RunOutput rb = runSuite(off, o);
   EXPECT_EQ(stripTiming(ra.summary), stripTiming(rb.summary));
   EXPECT_FALSE(ra.summary["settings"]["random_start_phase"].get<bool>());
-  fs::remove_all(dir);
 }
 
 }  // namespace

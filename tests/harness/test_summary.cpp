@@ -13,6 +13,7 @@
 #include "motomu/harness/report.hpp"
 #include "motomu/harness/results.hpp"
 #include "motomu/harness/summary.hpp"
+#include "temp_files.hpp"
 
 namespace motomu::harness {
 namespace {
@@ -269,9 +270,7 @@ TEST(Exporters, AFailedReportLeavesNoComparisonWithoutSummary) {
   const RunInfo info = makeInfo();
   const std::vector<CaseResult> results = makeResults(info);
   const json s = buildSummary(info, results, 1.0, 1);
-  const fs::path dir =
-      fs::temp_directory_path() / ("motomu_summary_fail_" + std::to_string(getpid()));
-  fs::remove_all(dir);
+  const fs::path dir = test_support::testDir() / "report";
   // The last file of the report (summary.json) fails as on a full disk: none of the report's
   // files may appear, and the error names the reason.
   motomu::testing::setOutputWriteFailure(ENOSPC, "summary.json");
@@ -300,8 +299,7 @@ TEST(Exporters, SummaryRoundTripAndTables) {
   const RunInfo info = makeInfo();
   const std::vector<CaseResult> results = makeResults(info);
   const json s = buildSummary(info, results, 1.0, 1);
-  const fs::path dir = fs::temp_directory_path() / ("motomu_summary_" + std::to_string(getpid()));
-  fs::remove_all(dir);
+  const fs::path dir = test_support::testDir() / "report";
   writeReport(dir.string(), info, results, s, /*figures=*/false);
   const json back = readSummaryJson((dir / "summary.json").string());
   EXPECT_EQ(back, s);
@@ -348,15 +346,13 @@ TEST(Exporters, SummaryRoundTripAndTables) {
   int rows = 0;
   for (std::string l; std::getline(trace, l);) ++rows;
   EXPECT_EQ(rows, 31);
-  fs::remove_all(dir);
 }
 
 TEST(Exporters, FiguresAreRenderedWithGnuplot) {
   const RunInfo info = makeInfo();
   const std::vector<CaseResult> results = makeResults(info);
   const json s = buildSummary(info, results, 1.0, 1);
-  const fs::path dir = fs::temp_directory_path() / ("motomu_figures_" + std::to_string(getpid()));
-  fs::remove_all(dir);
+  const fs::path dir = test_support::testDir() / "report";
   const std::vector<std::string> warnings = writeReport(dir.string(), info, results, s, true);
   for (const auto& w : warnings) ADD_FAILURE() << w;
   for (const char* f : {"tyre_curves.png", "estimates.png", "delays.png", "sweep.png"}) {
@@ -412,7 +408,6 @@ TEST(Exporters, FiguresAreRenderedWithGnuplot) {
   // Median, min, max over the converged seeds per estimator (fast: 1.5 and 2.5 s; slow: one
   // seed, 3 s); no information delays in these results.
   EXPECT_EQ(row, "\"10s:1.0→0.5\" 2 1.5 2.5 3 3 3 ? ?");
-  fs::remove_all(dir);
 }
 
 TEST(Exporters, CaseResultAndShardFileRoundTrip) {
@@ -423,8 +418,7 @@ TEST(Exporters, CaseResultAndShardFileRoundTrip) {
     const CaseResult back = caseResultFromJson(nlohmann::json::parse(j.dump()));
     EXPECT_EQ(toJson(back), j);
   }
-  const fs::path path =
-      fs::temp_directory_path() / ("motomu_shard_" + std::to_string(getpid()) + ".jsonl");
+  const fs::path path = test_support::tempPath("shard.jsonl");
   writeShardFile(path.string(), info, 1, 1, {0, 1, 2, 3, 4, 5, 6, 7}, results, 3.5);
   const ShardFile f = readShardFile(path.string());
   EXPECT_EQ(f.info.toJson(), info.toJson());
@@ -433,7 +427,6 @@ TEST(Exporters, CaseResultAndShardFileRoundTrip) {
   ASSERT_EQ(f.results.size(), results.size());
   EXPECT_EQ(stripTiming(buildSummary(f.info, f.results, 0, 1)),
             stripTiming(buildSummary(info, results, 0, 1)));
-  fs::remove(path);
 }
 
 }  // namespace

@@ -19,7 +19,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using test_support::runCli;
-using test_support::scratchDir;
+using test_support::testDir;
 
 /// A run with one scenario (steps at 10 s: 1.0 -> 0.5 and 20 s: 0.5 -> 1.0, 30 s long),
 /// one estimator, grid {0.4, 0.8}, reference 0.6 (appended, not part of the objective), 1 seed.
@@ -164,7 +164,7 @@ std::string writeSplitSuite(const fs::path& dir, const std::string& extra) {
 }
 
 TEST(Tuning, SuitePartsKeepTrainingAndTestApart) {
-  const fs::path dir = fs::temp_directory_path() / "motomu_test_tuning_split";
+  const fs::path dir = testDir();
   const Suite s = Suite::fromFile(writeSplitSuite(dir, "holdout_seeds: 3\n"));
   ASSERT_EQ(s.scenario_roles.size(), 3u);
   EXPECT_EQ(s.scenario_roles[2], ScenarioRole::kBoth);
@@ -187,11 +187,10 @@ TEST(Tuning, SuitePartsKeepTrainingAndTestApart) {
   Suite plain = s0;
   plain.scenario_roles.assign(plain.scenarios.size(), ScenarioRole::kBoth);
   EXPECT_THROW(plain.part(SuitePart::kTest), InputError);
-  fs::remove_all(dir);
 }
 
 TEST(Tuning, BadTuningBlocksNameTheKey) {
-  const fs::path dir = fs::temp_directory_path() / "motomu_test_tuning_bad";
+  const fs::path dir = testDir();
   auto message = [&](const std::string& extra) -> std::string {
     try {
       Suite::fromFile(writeSplitSuite(dir, extra));
@@ -207,7 +206,6 @@ TEST(Tuning, BadTuningBlocksNameTheKey) {
   EXPECT_NE(message("tuning: {evaluations: 0}\n").find("tuning.evaluations"), std::string::npos);
   EXPECT_NE(message("tuning: {params: {ekf: []}}\n").find("tuning.params.ekf"), std::string::npos);
   EXPECT_NE(message("scenarios_extra: 1\n").find("scenarios_extra"), std::string::npos);
-  fs::remove_all(dir);
 }
 
 TEST(Tuning, TruthsSimulatedAheadGiveTheSameCasesAsTheRunner) {
@@ -230,7 +228,7 @@ TEST(Tuning, TruthsSimulatedAheadGiveTheSameCasesAsTheRunner) {
 }
 
 TEST(Tuning, SearchImprovesTheTrainingObjectiveAndScoresTheHeldOutPart) {
-  const fs::path dir = fs::temp_directory_path() / "motomu_test_tuning_search";
+  const fs::path dir = testDir();
   const Suite s = Suite::fromFile(writeSplitSuite(dir, "holdout_seeds: 1\n"));
   TuningOptions opt;
   opt.estimator = "ekf";
@@ -259,11 +257,10 @@ TEST(Tuning, SearchImprovesTheTrainingObjectiveAndScoresTheHeldOutPart) {
   EXPECT_TRUE(j["params"].contains("q_mu"));
   EXPECT_TRUE(j["objective"]["test"]["tuned"].is_number());
   EXPECT_TRUE(j["objective"]["train"]["default"].is_number());
-  fs::remove_all(dir);
 }
 
 TEST(Tuning, CliWritesAConfigThatEstimateAccepts) {
-  const fs::path dir = scratchDir("tuning_cli");
+  const fs::path dir = testDir();
   const std::string suite = writeSplitSuite(dir, "holdout_seeds: 1\n");
   const std::string out = (dir / "tuned.yaml").string();
   const std::string report = (dir / "tune.json").string();
@@ -297,7 +294,6 @@ TEST(Tuning, CliWritesAConfigThatEstimateAccepts) {
     EXPECT_EQ(weight.exit_code, 2) << w;
     EXPECT_NE(weight.err.find("--safety-weight"), std::string::npos) << weight.err;
   }
-  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -161,7 +161,7 @@ TEST(BikeSimplifiedFit, CachesPerBikeAndTyres) {
 
 EstimatorModel modelFrom(const std::string& yaml, const ModelFiles& replace = {},
                          const SimplifiedMfFitter& fitter = cachedSimplifiedMfFitter()) {
-  const std::filesystem::path dir = test_support::scratchDir("bike_fit");
+  const std::filesystem::path dir = test_support::testDir();
   const std::string path = (dir / "model.yaml").string();
   std::ofstream(path) << yaml;
   return EstimatorModel::fromConfig(ConfigMap(loadYamlFile(path), path), "", replace, fitter);

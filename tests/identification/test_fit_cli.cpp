@@ -26,7 +26,7 @@ struct Files {
 
 Files writePoints(const std::string& name, const std::string& body) {
   Files f;
-  f.dir = test_support::scratchDir("fit_cli_" + name);
+  f.dir = test_support::tempDir("fit_cli_" + name);
   f.points = (f.dir / "points.csv").string();
   f.out = (f.dir / "FITTED.tir").string();
   f.report = (f.dir / "FIT.json").string();
@@ -112,7 +112,7 @@ TEST(FitCli, BadInputExitsTwoNamingFileLineAndKey) {
 }
 
 TEST(FitCli, SimplifiedWritesYamlAndReducesTheMismatch) {
-  const auto dir = test_support::scratchDir("fit_cli_simplified");
+  const auto dir = test_support::testDir();
   const std::string scenario = (dir / "short.yaml").string(), out = (dir / "s.yaml").string();
   std::ofstream(scenario) << "name: short\nduration: 12.0\nmanoeuvre: {type: sawtooth, "
                              "excitation: 0.8, segment: 2.0}\nfriction:\n  - {t: 0.0, lambda_mux: "
@@ -215,7 +215,7 @@ namespace {
 TEST(FitCli, GlobalEndsInTheBetterFitAndIntervalsStayInTheBounds) {
   const std::string tir = std::string(MOTOMU_DATA_DIR) + "/data/tyres/rear_180_55_ZR17.tir";
   const std::string data = std::string(MOTOMU_DATA_DIR) + "/data/road_tests/wet_concrete.csv";
-  const auto dir = test_support::scratchDir("fit_cli_global_bounds");
+  const auto dir = test_support::testDir();
   auto rmseOf = [&](const std::string& extra, const std::string& name) {
     const std::string report = (dir / (name + ".json")).string();
     const auto r =
@@ -240,7 +240,7 @@ TEST(FitCli, GlobalEndsInTheBetterFitAndIntervalsStayInTheBounds) {
 }
 
 TEST(FitCli, SimplifiedStrideLeavingTooFewPointsIsRefused) {
-  const auto dir = test_support::scratchDir("fit_cli_stride");
+  const auto dir = test_support::testDir();
   const std::string scenario = (dir / "short.yaml").string(), out = (dir / "s.yaml").string();
   std::ofstream(scenario) << "name: short\nduration: 2.0\nmanoeuvre: {type: sawtooth, "
                              "excitation: 0.8, segment: 1.0}\n";

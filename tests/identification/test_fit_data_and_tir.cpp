@@ -142,7 +142,7 @@ TEST(TirWriter, FittedFileReproducesTheFit) {
   MfFitOptions o;
   o.parameters = {"LMUX", "LKX", "PDX2"};
   const MfFitResult r = fitMagicFormula(MfTyre::fromFile(base_path), d, o);
-  const auto dir = test_support::scratchDir("tir_round_trip");
+  const auto dir = test_support::testDir();
   const std::string out = (dir / "FITTED.tir").string();
   std::map<std::string, double> values;
   for (const FittedParameter& p : r.parameters) values[p.name] = p.value;

@@ -14,17 +14,14 @@
 
 #include "motomu/core/error.hpp"
 #include "motomu/log/log.hpp"
+#include "temp_files.hpp"
 
 namespace motomu {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string tempPath(const std::string& name) {
-  return (fs::temp_directory_path() /
-          ("motomu_test_log_" + std::to_string(static_cast<long>(::getpid())) + "_" + name))
-      .string();
-}
+using test_support::tempPath;
 
 MeasurementLog randomLog(std::size_t n, bool truth) {
   std::mt19937_64 rng(7);

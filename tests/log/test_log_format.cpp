@@ -11,18 +11,14 @@
 
 #include "motomu/core/error.hpp"
 #include "motomu/log/log_format.hpp"
+#include "temp_files.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
 fs::path writeFile(const std::string& name, const std::string& text) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("motomu_log_format_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  const fs::path p = dir / name;
-  std::ofstream(p) << text;
-  return p;
+  return motomu::test_support::writeTempFile(name, text);
 }
 
 const char* kDescription = R"(rate: 1000

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "default_model.hpp"
 #include "estimator_conformance.hpp"
 #include "motomu/core/config.hpp"
 #include "motomu/core/error.hpp"
@@ -188,9 +189,7 @@ TEST(CeresSolver, OptionsValidate) {
   EXPECT_THROW(CeresSolver{o}, std::invalid_argument);
 }
 
-EstimatorModel testModel() {
-  return EstimatorModel::fromConfig(ConfigMap(YAML::Load("{same_tyres: false}"), "<test>"));
-}
+using test_support::perWheelModel;
 
 MheOptions shippedOptions() {
   const std::string file = MOTOMU_DATA_DIR "/benchmarks/estimators/mhe.yaml";
@@ -220,7 +219,7 @@ struct BackendRun {
 };
 
 BackendRun run(const MheOptions& o, const std::vector<Sample>& samples) {
-  MheEstimator est(testModel(), o);
+  MheEstimator est(perWheelModel(), o);
   BackendRun r;
   for (const Sample& s : samples) {
     const Estimate e = est.update(s);
@@ -314,7 +313,7 @@ TEST(MheCeres, BudgetGivesTimeoutAndThePropagatedEstimate) {
   MheOptions o = shippedOptions();
   o.solver = NlpBackend::kCeres;
   o.ipopt.budget_ms = 1e-6;  // the first time check of every solve stops it
-  MheEstimator est(testModel(), o);
+  MheEstimator est(perWheelModel(), o);
   const std::vector<Sample> samples = shortLog();
   const std::size_t per_node = static_cast<std::size_t>(std::lround(1000.0 / o.rate));
   double mu0 = std::nan("");
@@ -479,7 +478,7 @@ TEST(CeresTinySolver, BudgetGivesTimeoutAndThePropagatedEstimate) {
   o.solver = NlpBackend::kCeres;
   o.ceres.minimizer = "tiny";
   o.ipopt.budget_ms = 1e-6;  // expired before the first round
-  MheEstimator est(testModel(), o);
+  MheEstimator est(perWheelModel(), o);
   const std::vector<Sample> samples = shortLog();
   const std::size_t per_node = static_cast<std::size_t>(std::lround(1000.0 / o.rate));
   double mu0 = std::nan("");

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "default_model.hpp"
 #include "estimator_conformance.hpp"  // simulateSawtooth
 #include "motomu/core/config.hpp"
 #include "motomu/core/error.hpp"
@@ -21,9 +22,7 @@ namespace motomu {
 namespace mhe {
 namespace {
 
-EstimatorModel testModel() {
-  return EstimatorModel::fromConfig(ConfigMap(YAML::Load("{same_tyres: false}"), "<test>"));
-}
+using test_support::perWheelModel;
 
 FullInformationOptions readOptions(const std::string& yaml) {
   const ConfigMap map(YAML::Load(yaml), "fi.yaml", "options");
@@ -86,7 +85,7 @@ std::vector<Sample> shortLog() {
 }
 
 std::vector<Estimate> runWith(const std::string& yaml, const std::vector<Sample>& samples) {
-  FullInformationEstimator est(testModel(), readOptions(yaml));
+  FullInformationEstimator est(perWheelModel(), readOptions(yaml));
   std::vector<Estimate> out;
   for (const Sample& s : samples) out.push_back(est.update(s));
   return out;

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "../common/error_logs.hpp"
+#include "default_model.hpp"
 #include "mhe_model_check.hpp"
 #include "motomu/core/config.hpp"
 #include "motomu/core/error.hpp"
@@ -22,11 +23,7 @@
 namespace motomu::mhe {
 namespace {
 
-const EstimatorModel& model() {
-  static const EstimatorModel m = EstimatorModel::fromConfig(
-      ConfigMap(YAML::Load("{simplified_mf: {}, same_tyres: false}"), "<test>"));
-  return m;
-}
+using test_support::perWheelModel;
 
 MotorcycleModelSettings settings() {
   MotorcycleModelSettings s;
@@ -41,15 +38,15 @@ MotorcycleModelSettings settings() {
 using Model = MotorcycleMheModel<false, 1, MheErrors::kAll>;
 
 void checkDerivatives(const std::string& what, double slip1, double slip2, double t1, double t2) {
-  const Model m(model(), settings());
+  const Model m(perWheelModel(), settings());
   std::vector<MheSample> s(5);
   for (MheSample& x : s) {
     x.h = 1e-3;
     x.t1 = t1;
     x.t2 = t2;
     x.ax = -1.0;
-    x.omega1 = 20.0 * (1.0 + slip1) / model().bike.radius_front;
-    x.omega2 = 20.0 * (1.0 + slip2) / model().bike.radius_rear;
+    x.omega1 = 20.0 * (1.0 + slip1) / perWheelModel().bike.radius_front;
+    x.omega2 = 20.0 * (1.0 + slip2) / perWheelModel().bike.radius_rear;
   }
   const MheInterval d = m.makeInterval(s, 20.0, 0.0, 1.1, 1.1, 0.1);
   constexpr int NX = Model::kStates, NP = Model::kParams, NA = NX + NP;
@@ -77,7 +74,7 @@ TEST(MheErrors, DerivativesMatchFiniteDifferences) {
 }
 
 TEST(MheErrors, BoundsRandomWalksAndKnownParameters) {
-  const Model m(model(), settings());
+  const Model m(perWheelModel(), settings());
   constexpr int e = Model::kErrorParam;
   EXPECT_EQ(e, 2);
   EXPECT_DOUBLE_EQ(m.paramLower()(e + 2), 0.8);   // rho
@@ -93,7 +90,7 @@ TEST(MheErrors, BoundsRandomWalksAndKnownParameters) {
   EXPECT_TRUE(known[e + 3]);   // c_1 fixed
   EXPECT_TRUE(known[e + 4]);
   // With the errors at their nominal values the model is the plain one.
-  const MotorcycleMheModel<false, 1> plain(model(), settings());
+  const MotorcycleMheModel<false, 1> plain(perWheelModel(), settings());
   std::vector<MheSample> s(3);
   for (MheSample& x : s) {
     x.t1 = -300.0;
@@ -143,7 +140,7 @@ TEST(MheErrors, RadiusAndBrakeGainAreFoundAndMuMaxKept) {
   o.ipopt.budget_ms = 0.0;
   o.radius_scale.mode = AxOffsetMode::kEstimate;
   o.torque_scale.mode = AxOffsetMode::kEstimate;
-  MheEstimator clean(model(), o), erroneous(model(), o);
+  MheEstimator clean(perWheelModel(), o), erroneous(perWheelModel(), o);
   const Estimate ec = runWithErrors(false, &clean);
   const Estimate ee = runWithErrors(true, &erroneous);
   ASSERT_TRUE(ee.radius_scale.estimated && ee.torque_scale_front.estimated);

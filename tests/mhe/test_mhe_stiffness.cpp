@@ -9,6 +9,7 @@
 #include <cmath>
 #include <vector>
 
+#include "default_model.hpp"
 #include "mhe_model_check.hpp"
 #include "motomu/core/config.hpp"
 #include "motomu/estimation/estimator_factory.hpp"
@@ -17,11 +18,7 @@
 namespace motomu::mhe {
 namespace {
 
-const EstimatorModel& model() {
-  static const EstimatorModel m = EstimatorModel::fromConfig(
-      ConfigMap(YAML::Load("{simplified_mf: {}, same_tyres: false}"), "<test>"));
-  return m;
-}
+using test_support::perWheelModel;
 
 MotorcycleModelSettings settings() {
   MotorcycleModelSettings s;
@@ -35,15 +32,15 @@ MotorcycleModelSettings settings() {
 template <int NK>
 void checkDerivatives(double slip1, double slip2, double t1, double t2) {
   using Model = MotorcycleMheModel<false, NK>;
-  const Model m(model(), settings());
+  const Model m(perWheelModel(), settings());
   std::vector<MheSample> s(5);
   for (MheSample& x : s) {
     x.h = 1e-3;
     x.t1 = t1;
     x.t2 = t2;
     x.ax = -1.0;
-    x.omega1 = 20.0 * (1.0 + slip1) / model().bike.radius_front;
-    x.omega2 = 20.0 * (1.0 + slip2) / model().bike.radius_rear;
+    x.omega1 = 20.0 * (1.0 + slip1) / perWheelModel().bike.radius_front;
+    x.omega2 = 20.0 * (1.0 + slip2) / perWheelModel().bike.radius_rear;
   }
   const MheInterval d = m.makeInterval(s, 20.0, 0.0, 1.1, 0.9);
   constexpr int NX = Model::kStates, NP = Model::kParams, NA = NX + NP;
@@ -64,14 +61,14 @@ TEST(MheStiffness, DerivativesMatchFiniteDifferences) {
 }
 
 TEST(MheStiffness, ParametersHaveTrueBoundsAndARandomWalk) {
-  const MotorcycleMheModel<false, 2> m(model(), settings());
+  const MotorcycleMheModel<false, 2> m(perWheelModel(), settings());
   EXPECT_DOUBLE_EQ(m.paramLower()(1), 0.6);
   EXPECT_DOUBLE_EQ(m.paramUpper()(2), 1.4);
   EXPECT_DOUBLE_EQ(m.paramLower()(0), settings().shared.mu_lower);
   MheInterval d;
   d.duration = 0.04;
   EXPECT_NEAR(m.parameterSigma(d)(1), std::sqrt(2e-5 * 0.04), 1e-15);
-  const MotorcycleMheModel<true, 1> rw(model(), settings());
+  const MotorcycleMheModel<true, 1> rw(perWheelModel(), settings());
   EXPECT_EQ(rw.kParams, 1);
   EXPECT_DOUBLE_EQ(rw.paramUpper()(0), 1.4);
 }

@@ -8,6 +8,7 @@
 #include <random>
 #include <vector>
 
+#include "default_model.hpp"
 #include "derivative_check.hpp"
 #include "motomu/core/config.hpp"
 #include "motomu/estimation/estimator_factory.hpp"
@@ -17,10 +18,7 @@
 namespace motomu::mhe {
 namespace {
 
-EstimatorModel testModel() {
-  return EstimatorModel::fromConfig(
-      ConfigMap(YAML::Load("{simplified_mf: {}, same_tyres: false}"), "<test>"));
-}
+using test_support::perWheelModel;
 
 /// Three intervals of ten 1 kHz samples with a braking and a driving torque and noisy
 /// measurements around a trajectory at about 20 m/s.
@@ -65,7 +63,7 @@ struct Fixture {
   using Model = MotorcycleMheModel<RW>;
   using Nlp = WindowNlp<Model>;
   static constexpr int NA = Nlp::NA;
-  Model model{testModel(), MotorcycleModelSettings{}};
+  Model model{perWheelModel(), MotorcycleModelSettings{}};
   std::vector<MheInterval> intervals;
   std::vector<const MheInterval*> ptrs;
   typename Nlp::VecA mean;

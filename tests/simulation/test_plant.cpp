@@ -13,6 +13,7 @@
 #include <string>
 
 #include "motomu/simulation/simulation.hpp"
+#include "temp_files.hpp"
 
 namespace motomu {
 namespace {
@@ -198,11 +199,7 @@ TEST(Plant, HardBrakingLocksTheFrontWheelWithoutNaN) {
 /// Writes a torque file and returns a torque_csv scenario using it.
 Scenario torqueScenario(const std::string& name, const std::string& csv, double duration,
                         double speed) {
-  const std::string path =
-      (std::filesystem::temp_directory_path() /
-       ("motomu_test_plant_" + std::to_string(static_cast<long>(::getpid())) + "_" + name + ".csv"))
-          .string();
-  std::ofstream(path) << csv;
+  const std::string path = test_support::writeTempFile(name + ".csv", csv).string();
   Scenario s = quiet(ManoeuvreType::kTorqueCsv, duration, speed);
   s.manoeuvre.torque_file = path;
   s.manoeuvre.torque_table = TorqueTable::fromCsvFile(path);

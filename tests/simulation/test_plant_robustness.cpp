@@ -16,6 +16,7 @@
 
 #include "motomu/core/error.hpp"
 #include "motomu/simulation/simulation.hpp"
+#include "temp_files.hpp"
 
 namespace motomu {
 namespace {
@@ -163,9 +164,7 @@ TEST(PlantFuzz, NonFiniteInputsAreErrorsNotNaN) {
 }
 
 TEST(PlantFuzz, NonFiniteTorquesInATorqueFileAreInputErrors) {
-  const std::string path = (std::filesystem::temp_directory_path() /
-                            ("motomu_fuzz_" + std::to_string(::getpid()) + "_torque.csv"))
-                               .string();
+  const std::string path = test_support::tempPath("torque.csv").string();
   struct Case {
     const char* row;
     const char* column;

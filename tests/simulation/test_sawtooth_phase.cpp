@@ -13,6 +13,7 @@
 #include "motomu/core/error.hpp"
 #include "motomu/simulation/simulation.hpp"
 #include "motomu/tyre/tyre.hpp"
+#include "temp_files.hpp"
 
 namespace motomu {
 namespace {
@@ -105,10 +106,8 @@ TEST(SawtoothPhase, NoDelayAndStepsOnSegmentBoundariesAreTheDefaultRunBitForBit)
 }
 
 std::string writeScenario(const std::string& name, const std::string& manoeuvre) {
-  const std::string path =
-      (std::filesystem::temp_directory_path() / ("motomu_phase_" + name + ".yaml")).string();
-  std::ofstream(path) << "duration: 4.0\nmanoeuvre:\n" << manoeuvre;
-  return path;
+  return test_support::writeTempFile(name + ".yaml", "duration: 4.0\nmanoeuvre:\n" + manoeuvre)
+      .string();
 }
 
 TEST(SawtoothPhase, YamlKeysAreStrict) {

@@ -10,6 +10,7 @@
 
 #include "motomu/core/error.hpp"
 #include "motomu/simulation/scenario.hpp"
+#include "temp_files.hpp"
 
 namespace motomu {
 namespace {
@@ -19,12 +20,7 @@ namespace fs = std::filesystem;
 std::string broken(const std::string& name) {
   return std::string(MOTOMU_TEST_DATA_DIR) + "/scenarios_broken/" + name;
 }
-/// A per-process temporary file (ctest runs test cases in parallel processes).
-std::string tempPath(const std::string& name) {
-  return (fs::temp_directory_path() /
-          ("motomu_test_scenario_" + std::to_string(static_cast<long>(::getpid())) + "_" + name))
-      .string();
-}
+using test_support::tempPath;
 std::string repo(const std::string& relative) {
   return std::string(MOTOMU_DATA_DIR) + "/" + relative;
 }

@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 using test_support::CliResult;
 using test_support::readTextFile;
 
-fs::path tempDir() { return test_support::scratchDir("test_simulate_cli"); }
+fs::path tempDir() { return test_support::testDir(); }
 
 /// A short sawtooth with one friction step, next to the shipped data (default bike/tyres).
 std::string shortScenario() {

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "motomu/simulation/simulation.hpp"
+#include "temp_files.hpp"
 
 namespace motomu {
 namespace {
@@ -109,10 +110,9 @@ TEST(SimulateTruth, TruthSamplesAreTheExactSignals) {
 }
 
 TEST(SimulateTruth, OpenLoopManoeuvreWithTorqueNoiseResamplesExactly) {
-  const std::string path = (std::filesystem::temp_directory_path() /
-                            ("motomu_truth_" + std::to_string(::getpid()) + "_torque.csv"))
-                               .string();
-  std::ofstream(path) << "t,T1,T2\n0,0,0\n1,0,150\n2,-200,0\n3,-200,0\n";
+  const std::string path =
+      test_support::writeTempFile("torque.csv", "t,T1,T2\n0,0,0\n1,0,150\n2,-200,0\n3,-200,0\n")
+          .string();
   Scenario s = Scenario::defaults();
   s.duration = 3.0;
   s.manoeuvre.type = ManoeuvreType::kTorqueCsv;

@@ -13,17 +13,14 @@
 #include "motomu/log/log.hpp"
 #include "motomu/simulation/scenario.hpp"
 #include "motomu/simulation/surface.hpp"
+#include "temp_files.hpp"
 
 namespace motomu {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string tempPath(const std::string& name) {
-  return (fs::temp_directory_path() /
-          ("motomu_test_surface_" + std::to_string(static_cast<long>(::getpid())) + "_" + name))
-      .string();
-}
+using test_support::tempPath;
 
 std::string loadError(const std::string& yaml) {
   const std::string path = tempPath("bad.yaml");

@@ -23,7 +23,7 @@ namespace fs = std::filesystem;
 using test_support::CliResult;
 using test_support::readTextFile;
 
-fs::path tempDir() { return test_support::scratchDir("test_tyre_cli"); }
+fs::path tempDir() { return test_support::testDir(); }
 
 std::string writeFile(const std::string& name, const std::string& text) {
   const fs::path p = tempDir() / name;

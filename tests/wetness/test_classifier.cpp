@@ -133,7 +133,7 @@ TEST(WetnessClassifier, TrainedModelSeparatesClassesAndRoundTrips) {
   EXPECT_LT(m.decide(m.classes[0].intercept_db, m.speed_ref_mps).water_probability,
             m.decide(mid, m.speed_ref_mps).water_probability);
   EXPECT_EQ(m.decide(m.classes[0].intercept_db, 20).water_mm, 0.0);
-  const auto dir = motomu::test_support::scratchDir("wetness_model");
+  const auto dir = motomu::test_support::testDir();
   const std::string path = (dir / "m.yaml").string();
   m.writeYamlFile(path);
   const mw::WetnessModel r = mw::WetnessModel::fromYamlFile(path);

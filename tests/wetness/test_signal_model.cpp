@@ -175,7 +175,7 @@ TEST(WetnessSignalModel, TreadWaterRisesFastAndDriesOverRevolutions) {
 }
 
 TEST(WetnessSignalModel, FilesAreStrict) {
-  const auto dir = motomu::test_support::scratchDir("wetness_model_files");
+  const auto dir = motomu::test_support::testDir();
   const std::string data = std::string(MOTOMU_DATA_DIR) + "/data/wetness/";
   EXPECT_NO_THROW(mw::loadSensorParameters(data + "sensor.yaml"));
   const mw::Powertrain p = mw::loadPowertrain(data + "sport_tourer_powertrain.yaml");

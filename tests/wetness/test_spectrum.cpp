@@ -119,7 +119,7 @@ TEST(WetnessSpectrum, MatchesScipyWelch) {
   if (!std::filesystem::exists(py)) GTEST_SKIP() << "no system python3 at " << py;
   if (std::system(("'" + py + "' -c 'import scipy.signal, numpy' 2>/dev/null").c_str()) != 0)
     GTEST_SKIP() << py << " lacks numpy/scipy (Debian python3-scipy)";
-  const auto dir = motomu::test_support::scratchDir("wetness_scipy");
+  const auto dir = motomu::test_support::testDir();
   const double fs = 48000;
   const auto x = sinePlusNoise(20000, fs, 0.7, 3000.0, 0.2, 5);
   {

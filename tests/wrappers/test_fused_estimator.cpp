@@ -19,6 +19,7 @@
 #include "motomu/simulation/road_signal.hpp"
 #include "motomu/simulation/surface.hpp"
 #include "motomu/wrappers/fused_estimator.hpp"
+#include "temp_files.hpp"
 
 namespace motomu {
 namespace {
@@ -54,11 +55,7 @@ EstimatorRegistry registry() {
   return r;
 }
 
-std::string tempPath(const std::string& name) {
-  return (fs::temp_directory_path() /
-          ("motomu_test_fusion_" + std::to_string(static_cast<long>(::getpid())) + "_" + name))
-      .string();
-}
+using test_support::tempPath;
 
 /// A fused Recorder with options o and the shipped fender classifier; *rec is the inner.
 fusion::FusedEstimator makeFused(Recorder** rec, const fusion::FusionOptions& o) {
