@@ -166,7 +166,7 @@ TEST_P(BadLogFile, MessageNamesFileLineAndColumn) {
     FAIL() << "no error";
   } catch (const InputError& e) {
     const std::string msg = e.what();
-    EXPECT_NE(msg.find("_broken.csv"), std::string::npos) << msg;
+    EXPECT_NE(msg.find(path + ":"), std::string::npos) << msg;  // the file, then the line
     EXPECT_NE(msg.find(GetParam().location), std::string::npos) << msg;
     EXPECT_NE(msg.find(GetParam().what), std::string::npos) << msg;
   }
