@@ -14,17 +14,14 @@
 
 #include "motomu/core/error.hpp"
 #include "motomu/log/log.hpp"
+#include "temp_files.hpp"
 
 namespace motomu {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string tempPath(const std::string& name) {
-  return (fs::temp_directory_path() /
-          ("motomu_test_log_" + std::to_string(static_cast<long>(::getpid())) + "_" + name))
-      .string();
-}
+using test_support::tempPath;
 
 MeasurementLog randomLog(std::size_t n, bool truth) {
   std::mt19937_64 rng(7);
@@ -169,7 +166,7 @@ TEST_P(BadLogFile, MessageNamesFileLineAndColumn) {
     FAIL() << "no error";
   } catch (const InputError& e) {
     const std::string msg = e.what();
-    EXPECT_NE(msg.find("_broken.csv"), std::string::npos) << msg;
+    EXPECT_NE(msg.find(path + ":"), std::string::npos) << msg;  // the file, then the line
     EXPECT_NE(msg.find(GetParam().location), std::string::npos) << msg;
     EXPECT_NE(msg.find(GetParam().what), std::string::npos) << msg;
   }
