@@ -157,6 +157,13 @@ class Runner : public MheEstimator::Impl {
       // Solved: the last node. Otherwise the previous solution propagated by the model (the
       // horizon keeps it as its trajectory and warm start).
       setFromNode();
+      if constexpr (RW) {
+        if (o_.jump_threshold > 0.0 && step.status == SolveStatus::kSolved &&
+            ++solves_since_jump_test_ >= o_.jump_period) {
+          solves_since_jump_test_ = 0;
+          if (jumpTest()) detail = "downward jump of mu_max";
+        }
+      }
       // Too slow to tell anything about mu_max: hold it. The same test (measured wheel
       // speed) as for the restart, so the two cannot alternate.
       if (o_.v_hold > 0.0 && hasWheelSpeed(s) && measuredSpeed(s) < o_.v_hold) enterHold(s.t);
@@ -387,6 +394,24 @@ class Runner : public MheEstimator::Impl {
     }
   }
 
+  /// The downward jump test of mu_max (MheOptions::jump_threshold) on the window just solved;
+  /// true when it found a jump (the belief about mu_max replaced, the window restarted).
+  bool jumpTest() {
+    const double mu_hat = horizon_->lastNode()(kMu);
+    const double j0 = horizon_->lastObjective();
+    const double start_mu = std::max(MheOptions::kJumpStartRatio * mu_hat, o_.mu_lower);
+    if (!std::isfinite(j0) || start_mu >= MheOptions::kJumpRatio * mu_hat) return false;
+    ++stats.jump_tests;
+    const typename Horizon::Alternative alt = horizon_->solveUninformed(kMu, start_mu);
+    if (alt.status != SolveStatus::kSolved || !std::isfinite(alt.objective)) return false;
+    const double mu_1 = alt.last(kMu);
+    if (!(j0 - alt.objective > o_.jump_threshold && mu_1 <= MheOptions::kJumpRatio * mu_hat))
+      return false;
+    ++stats.jumps;
+    inform(mu_1, o_.mu_sigma0);
+    return true;
+  }
+
   /// The estimate of the accelerometer offset b (its known value when not estimated: 0
   /// unless setSlowParameters gave one).
   double offset() const { return e_[0]; }
@@ -443,8 +468,9 @@ class Runner : public MheEstimator::Impl {
   double last_t2_time_ = -std::numeric_limits<double>::infinity();
   PlantState<double> state_ = PlantState<double>::Zero();
   double mu_ = 1.0, mu_var_ = 0.16;
-  double k_[2] = {1.0, 1.0};      ///< stiffness scales (NK of them used)
-  double k_var_[2] = {0.0, 0.0};  ///< their variances
+  int solves_since_jump_test_ = 0;  ///< MheOptions::jump_period
+  double k_[2] = {1.0, 1.0};        ///< stiffness scales (NK of them used)
+  double k_var_[2] = {0.0, 0.0};    ///< their variances
   double e_[theta::kErrorCount] = {0.0, 0.0, 1.0, 1.0, 1.0};  ///< sensor and road errors
   double e_var_[theta::kErrorCount] = {};                     ///< their variances
 };

@@ -42,12 +42,14 @@ const OptionTable<MheOptions>& MheOptions::table() {
   constexpr OptionScale kLin = OptionScale::kLinear, kLog = OptionScale::kLog;
   static const OptionTable<O> t = {
       integerOption<O>("horizon", &O::horizon, 1, 500),
+      integerOption<O>("jump_period", &O::jump_period, 1, 1000),
       realOption<O>("rate", &O::rate, 1.0, 1e4, kLog),
       realOption<O>("vx_min", &O::vx_min, 1e-6, 10.0, kLog),
       realOption<O>("fixed_mu_sigma", &O::fixed_mu_sigma, 1e-6, 10.0, kLog),
       realOption<O>("fixed_vx_sigma", &O::fixed_vx_sigma, 1e-6, 100.0, kLog),
       realOption<O>("fixed_omega_sigma", &O::fixed_omega_sigma, 1e-6, 1000.0, kLog),
       realOption<O>("huber_delta", &O::huber_delta, 0.0, 1e3, kLin),
+      realOption<O>("jump_threshold", &O::jump_threshold, 0.0, 1e4, kLin),
       realOption<O>(
           "budget_ms", [](O& o) -> double& { return o.ipopt.budget_ms; }, 0.0, 1e4, kLin),
   };

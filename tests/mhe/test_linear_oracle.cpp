@@ -340,5 +340,57 @@ TEST(LinearOracle, FixedArrivalWeightIsUsedAsGiven) {
   EXPECT_EQ(mhe.arrivalFallbacks(), 0);
 }
 
+/// solveUninformed's likelihood ratio J_0 - J_1: on a linear-Gaussian model whose arrival cost
+/// is the exact prior (EKF arrival with the filtered mean, the truth drawn from the initial
+/// prior), the state component's prior agrees with the data as the model says, and
+/// 2 (J_0 - J_1) is chi^2 with one degree of freedom: mean 1. After the true component jumps
+/// by 40 of its process sigmas, the ratio is large.
+TEST(LinearOracle, UninformedResolveGivesTheChiSquareLikelihoodRatio) {
+  LinearModel<0> model;
+  HorizonOptions o;
+  o.horizon = 3;
+  o.ipopt.tol = 1e-10;
+  o.ipopt.acceptable_tol = 1e-9;
+  o.ipopt.max_iter = 50;
+  using MH = MovingHorizon<LinearModel<0>>;
+  const MH::MatA p_init = MH::MatA::Identity() * 0.5;
+  const Eigen::Matrix2d l_init = Eigen::LLT<Eigen::Matrix2d>(p_init).matrixL();
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> n01;
+  double sum = 0.0;
+  int count = 0;
+  for (int run = 0; run < 40; ++run) {
+    MH mhe(model, o, MH::VecX(0.0, 0.0), MH::VecP(), p_init, MH::MatA::Identity());
+    Eigen::Vector2d x_true = l_init * Eigen::Vector2d(n01(rng), n01(rng));
+    const bool jump = run == 0;
+    double ratio_after_jump = 0.0;
+    for (int k = 0; k < 12; ++k) {
+      if (jump && k == 8) x_true(1) += 40.0 * model.q(1);
+      LinearModel<0>::Interval d;
+      d.u = std::sin(0.3 * k + run);
+      d.y = model.c * x_true + model.r * n01(rng);
+      x_true = model.a * x_true + model.b * d.u +
+               Eigen::Vector2d(model.q(0) * n01(rng), model.q(1) * n01(rng));
+      ASSERT_EQ(mhe.push(d).status, SolveStatus::kSolved);
+      const auto alt = mhe.solveUninformed(1, -5.0);  // the start does not matter for a QP
+      ASSERT_EQ(alt.status, SolveStatus::kSolved) << "run " << run << " step " << k;
+      const double ratio = mhe.lastObjective() - alt.objective;
+      ASSERT_GE(ratio, -1e-8) << "run " << run << " step " << k;
+      if (!jump && k >= o.horizon) {
+        sum += 2.0 * ratio;
+        ++count;
+      }
+      if (jump && k >= 8) ratio_after_jump = std::max(ratio_after_jump, ratio);
+    }
+    if (jump) {
+      EXPECT_GT(ratio_after_jump, 10.0);
+    }
+  }
+  EXPECT_NEAR(sum / count, 1.0, 0.25) << count << " ratios";
+  EXPECT_THROW(MH(model, o, MH::VecX(0.0, 0.0), MH::VecP(), p_init, MH::MatA::Identity())
+                   .solveUninformed(2, 0.0),
+               std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace motomu::mhe

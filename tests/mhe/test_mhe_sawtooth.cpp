@@ -9,6 +9,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -64,6 +65,56 @@ TEST(MheSawtooth, EveryFrictionWindowEndsInsideTenPercent) {
     EXPECT_LE(worst, 0.10) << "window ending at t = " << t_end << " (mu_max "
                            << sim.log.truth[end].mu_max << ", estimate " << mu[end] << ")";
   }
+}
+
+/// The shipped `mhe-fitted` without its budget, with `jump_threshold` h (0: off).
+std::unique_ptr<Estimator> fittedMhe(double jump_threshold) {
+  const std::string file = MOTOMU_DATA_DIR "/benchmarks/estimators/mhe-fitted.yaml";
+  YAML::Node root = loadYamlFile(file);
+  root["options"]["budget_ms"] = 0;
+  root["options"]["jump_threshold"] = jump_threshold;
+  EstimatorRegistry registry;
+  registerEstimators(registry);
+  return registry.build(ConfigMap(root, file));
+}
+
+TEST(MheJumpTest, FindsALargeDownwardStepThatTheWindowMissesAndNothingElse) {
+  // The road drops from LMUX 1.0 to 0.25 at 8 s; the rider then uses 0.8 of the new potential,
+  // which the model at mu_hat ~ 1.3 sees in its tyres' linear range. Without the test mu_hat
+  // stays above twice the road's for seconds; with it the belief is replaced within 1 s.
+  // Before the step (8 s of sawtooth at e = 0.8 on the file's road) it never fires, and the
+  // second solves leave the estimate as it was.
+  Scenario sc = Scenario::fromYamlFile(MOTOMU_DATA_DIR "/benchmarks/scenarios/paper_sawtooth.yaml");
+  sc.setExcitation(0.8);
+  sc.duration = 11.0;
+  sc.friction = {{0.0, 1.0}, {8.0, 0.25}};
+  const SimulationResult sim = simulate(sc);
+  ASSERT_FALSE(sim.stopped_early);
+  auto plain = fittedMhe(0.0);
+  auto jump = fittedMhe(10.0);
+  const auto& jump_mhe = dynamic_cast<const MheEstimator&>(*jump);
+  double plain_at = 0.0, jump_at = 0.0, truth_at = 0.0;
+  for (std::size_t k = 0; k < sim.log.samples.size(); ++k) {
+    const Sample& s = sim.log.samples[k];
+    const Estimate a = plain->update(s);
+    const Estimate b = jump->update(s);
+    ASSERT_TRUE(std::isfinite(b.mu_max));
+    if (s.t < 8.0) {
+      ASSERT_EQ(jump_mhe.statistics().jumps, 0) << "false jump at t = " << s.t;
+      ASSERT_EQ(a.mu_max, b.mu_max) << s.t;  // the test changes nothing else
+    }
+    if (std::abs(s.t - 9.0) < 5e-4) {
+      plain_at = a.mu_max;
+      jump_at = b.mu_max;
+      truth_at = sim.log.truth[k].mu_max;
+    }
+  }
+  ASSERT_GT(truth_at, 0.0);
+  std::printf("at 9 s: truth %.3f, plain %.3f, jump test %.3f (%ld jumps)\n", truth_at, plain_at,
+              jump_at, jump_mhe.statistics().jumps);
+  EXPECT_GT(plain_at, 2.0 * truth_at);
+  EXPECT_NEAR(jump_at, truth_at, 0.15 * truth_at);
+  EXPECT_GE(jump_mhe.statistics().jumps, 1);
 }
 
 }  // namespace

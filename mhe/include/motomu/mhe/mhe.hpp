@@ -41,6 +41,21 @@ struct MheOptions : EstimatorOptions {
   double fixed_omega_sigma = 1.0;  ///< rad/s
 
   double huber_delta = 0.0;  ///< > 0: Huber measurement cost with this threshold (whitened)
+  /// > 0: the downward jump test of mu_max (random-walk mu only) with this threshold h on the
+  /// window's generalised likelihood ratio. Every jump_period-th solve the window is solved a
+  /// second time without the arrival cost's information about mu_max, from mu_max =
+  /// kJumpStartRatio mu_hat at every node (from below, where a saturated tyre's cost has a
+  /// clear slope), giving J_1 beside the solve's own J_0; when
+  ///   J_0 - J_1 > h   and   mu_1 <= kJumpRatio mu_hat
+  /// (mu_1 the second solve's last node) the belief about mu_max is replaced by N(mu_1,
+  /// mu_sigma0^2) as inform() does. Why: at a mu_hat far above a new road's, the model's tyre
+  /// is in its linear range, where the slip hardly depends on mu_max, so the window's own
+  /// solve sees no slope towards the new road and mu_hat walks down at the random walk's pace.
+  /// 0: off.
+  double jump_threshold = 0.0;
+  int jump_period = 1;  ///< solves between two jump tests (1: after every solve)
+  static constexpr double kJumpStartRatio = 0.25;  ///< start of the second solve, times mu_hat
+  static constexpr double kJumpRatio = 0.8;        ///< the smallest jump the test reports
   HessianMode hessian = HessianMode::kGaussNewton;
   bool warm_start_duals = true;  ///< warm start: primal (false) or primal-dual (true)
   IpoptOptions ipopt;            ///< incl. budget_ms, the per-update wall-clock budget
@@ -77,7 +92,9 @@ struct MheStatistics {
   long failures = 0;  ///< failed / non-finite solves
   long timeouts = 0;
   long arrival_fallbacks = 0;
-  long restarts = 0;  ///< window restarts after a sample gap
+  long restarts = 0;    ///< window restarts after a sample gap
+  long jump_tests = 0;  ///< second solves of the jump test (MheOptions::jump_threshold)
+  long jumps = 0;       ///< downward jumps of mu_max the jump test found
   long iterations = 0;
   double solve_us = 0.0;  ///< sum of the Ipopt solve wall times
   double eval_us = 0.0;   ///< part of solve_us in the NLP evaluations (model, AD, Hessian)

@@ -23,8 +23,10 @@
 #include <array>
 #include <cmath>
 #include <deque>
+#include <limits>
 #include <map>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -157,6 +159,43 @@ class MovingHorizon {
     return (i >= frozen_from_ && i < frozen_to_) || known_[static_cast<std::size_t>(i)];
   }
 
+  /// Outcome of solveUninformed().
+  struct Alternative {
+    SolveStatus status = SolveStatus::kFailed;
+    double objective = 0.0;  ///< its window cost J_1
+    VecX last;               ///< its last node
+  };
+  /// The current window re-solved with no arrival information about state component i (its
+  /// arrival variance inflated by kUninformedVariance, so the arrival cost of the other
+  /// components is their marginal), started from the current trajectory with component i of
+  /// every node at `start`. The horizon is not changed. With J_0 = lastObjective(), the
+  /// generalised likelihood ratio of "the prior on component i is wrong" is J_0 - J_1 >= 0
+  /// (for a linear-Gaussian model 1/2 chi^2 with one degree of freedom under the prior).
+  /// @throws std::invalid_argument unless 0 <= i < NX.
+  Alternative solveUninformed(int i, double start) {
+    if (i < 0 || i >= NX) throw std::invalid_argument("solveUninformed: no such state");
+    Alternative alt;
+    MatA cov = arrival_cov_, weight;
+    cov(i, i) += kUninformedVariance;
+    if (!factor(cov, &weight)) return alt;
+    std::unique_ptr<Nlp> nlp = makeNlp(weight);
+    Eigen::VectorXd z0 = trajectory();
+    for (std::size_t k = 0; k < nodes_.size(); ++k)
+      z0(static_cast<Eigen::Index>(k) * NX + i) = start;
+    nlp->setStart(z0);
+    if (options_.warm_start_duals) setCentralMultipliers(nlp.get(), z0);
+    const SolveResult r = solver_->solve(*nlp);
+    alt.status = r.status;
+    alt.objective = r.objective;
+    if (r.status == SolveStatus::kSolved)
+      alt.last = Eigen::Map<const VecX>(r.x.data() + (nodes_.size() - 1) * NX);
+    return alt;
+  }
+  /// Arrival variance added to a component solveUninformed() takes as unknown.
+  static constexpr double kUninformedVariance = 1e6;
+  /// The window cost J_0 of the last solve (NaN when it did not succeed).
+  double lastObjective() const { return last_objective_; }
+
   const VecX& lastNode() const { return nodes_.back(); }
   const VecP& params() const { return p_; }
   const std::deque<VecX>& nodes() const { return nodes_; }
@@ -201,10 +240,12 @@ class MovingHorizon {
     return it->second;
   }
 
-  std::unique_ptr<Nlp> makeNlp() {
+  std::unique_ptr<Nlp> makeNlp() { return makeNlp(arrival_weight_); }
+  /// The window NLP with arrival weight W (W^T W the arrival information).
+  std::unique_ptr<Nlp> makeNlp(const MatA& weight) {
     std::vector<const Interval*> ptrs;
     for (const Interval& d : intervals_) ptrs.push_back(&d);
-    auto nlp = std::make_unique<Nlp>(model_, ptrs, arrival_mean_, arrival_weight_, options_.loss,
+    auto nlp = std::make_unique<Nlp>(model_, ptrs, arrival_mean_, weight, options_.loss,
                                      options_.hessian, &pattern(static_cast<int>(ptrs.size())));
     if constexpr (NP > 0) {
       if (anyFrozen()) {
@@ -281,16 +322,7 @@ class MovingHorizon {
       nlp->seedBlock(static_cast<int>(k), prev_blocks_[k]);
     if (new_block_ok_) nlp->seedBlock(nlp->numIntervals() - 1, new_block_);
     if (options_.warm_start_duals && zl_.size() != nodes_.size()) {
-      // No duals yet (first solve, after a failure): the barrier's central path z s = mu_init.
-      Eigen::VectorXd lo(z0.size()), hi(z0.size()), zl, zu;
-      nlp->bounds(lo.data(), hi.data(), nullptr, nullptr);
-      zl = Eigen::VectorXd::Zero(z0.size()), zu = Eigen::VectorXd::Zero(z0.size());
-      const double mu = options_.ipopt.mu_init;
-      for (Eigen::Index i = 0; i < z0.size(); ++i) {
-        if (lo(i) > -kNoBound) zl(i) = mu / std::max(z0(i) - lo(i), 1e-8);
-        if (hi(i) < kNoBound) zu(i) = mu / std::max(hi(i) - z0(i), 1e-8);
-      }
-      nlp->setStartMultipliers(zl, zu);
+      setCentralMultipliers(nlp.get(), z0);  // no duals yet (first solve, after a failure)
     } else if (options_.warm_start_duals) {
       Eigen::VectorXd zl(z0.size()), zu(z0.size());
       for (std::size_t k = 0; k < nodes_.size(); ++k) {
@@ -304,6 +336,8 @@ class MovingHorizon {
       nlp->setStartMultipliers(zl, zu);
     }
     const SolveResult r = solver_->solve(*nlp);
+    last_objective_ =
+        r.status == SolveStatus::kSolved ? r.objective : std::numeric_limits<double>::quiet_NaN();
     step->status = r.status;
     step->status_text = r.status_text;
     step->iterations = r.iterations;
@@ -328,6 +362,19 @@ class MovingHorizon {
     }
     lin_z0_ = stack(nodes_[0], p_);
     lin_x1_ = nodes_[1];
+  }
+
+  /// Start multipliers on the barrier's central path, z s = mu_init, at the start z0.
+  void setCentralMultipliers(Nlp* nlp, const Eigen::VectorXd& z0) const {
+    Eigen::VectorXd lo(z0.size()), hi(z0.size());
+    nlp->bounds(lo.data(), hi.data(), nullptr, nullptr);
+    Eigen::VectorXd zl = Eigen::VectorXd::Zero(z0.size()), zu = Eigen::VectorXd::Zero(z0.size());
+    const double mu = options_.ipopt.mu_init;
+    for (Eigen::Index i = 0; i < z0.size(); ++i) {
+      if (lo(i) > -kNoBound) zl(i) = mu / std::max(z0(i) - lo(i), 1e-8);
+      if (hi(i) < kNoBound) zu(i) = mu / std::max(hi(i) - z0(i), 1e-8);
+    }
+    nlp->setStartMultipliers(zl, zu);
   }
 
   void storeDuals(const SolveResult& r) {
@@ -449,6 +496,7 @@ class MovingHorizon {
   VecA lin_z0_;
   VecX lin_x1_;
   int arrival_fallbacks_ = 0;
+  double last_objective_ = std::numeric_limits<double>::quiet_NaN();
   int frozen_from_ = 0, frozen_to_ = 0;                     ///< freezeParameters()
   std::array<bool, static_cast<std::size_t>(NP)> known_{};  ///< setKnownParameters()
   bool any_known_ = false;
