@@ -40,6 +40,9 @@ options:
   fixed_omega_sigma: 1.0
   fixed_mu_sigma: 0.3
   huber_delta: 0           # 0: least squares; > 0: Huber threshold (whitened residual)
+  jump_threshold: 0        # > 0: downward jump test of mu_max with this likelihood-ratio threshold
+  jump_period: 1           # solves between two jump tests
+  jump_solver: ceres       # ceres | ipopt: the jump test's second solve
   hessian: gauss-newton    # gauss-newton | exact
   warm_start: primal-dual  # primal | primal-dual (shifted bound multipliers)
   budget_ms: 20            # wall-clock budget per solve (checked every Ipopt iteration)

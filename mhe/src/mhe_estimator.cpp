@@ -322,6 +322,8 @@ class Runner : public MheEstimator::Impl {
       p_fixed(NX + kE + i, NX + kE + i) = sd * sd;
     }
     horizon_ = std::make_unique<Horizon>(model_, hopt_, x0, p0, p_init, p_fixed);
+    if (RW && o_.jump_threshold > 0.0 && o_.jump_solver != o_.solver)
+      horizon_->setAlternativeSolver(makeNlpSolver(o_.jump_solver, o_.ipopt, o_.ceres));
     if constexpr (NE > 0) horizon_->setKnownParameters(model_.knownParameters());
     pending_.clear();
     utilisation_.clear();
@@ -403,11 +405,23 @@ class Runner : public MheEstimator::Impl {
     if (!std::isfinite(j0) || start_mu >= MheOptions::kJumpRatio * mu_hat) return false;
     ++stats.jump_tests;
     const typename Horizon::Alternative alt = horizon_->solveUninformed(kMu, start_mu);
-    if (alt.status != SolveStatus::kSolved || !std::isfinite(alt.objective)) return false;
-    const double mu_1 = alt.last(kMu);
-    if (!(j0 - alt.objective > o_.jump_threshold && mu_1 <= MheOptions::kJumpRatio * mu_hat))
+    const double mu_1 = alt.status == SolveStatus::kSolved ? alt.last(kMu) : mu_hat;
+    if (!std::isfinite(alt.objective) || !(mu_1 <= MheOptions::kJumpRatio * mu_hat)) {
+      jump_evidence_ = 0.0;  // no lower road in this window
       return false;
+    }
+    const double ratio = std::max(0.0, j0 - alt.objective);
+    if (o_.jump_accumulate) {
+      // The share of the window's intervals that are new since the last test, so that
+      // overlapping windows do not count the same data twice.
+      const double share = std::min(1.0, static_cast<double>(o_.jump_period) / o_.horizon);
+      jump_evidence_ = std::max(0.0, jump_evidence_ + share * ratio - MheOptions::kJumpDrift);
+    } else {
+      jump_evidence_ = ratio;
+    }
+    if (!(jump_evidence_ > o_.jump_threshold)) return false;
     ++stats.jumps;
+    jump_evidence_ = 0.0;
     inform(mu_1, o_.mu_sigma0);
     return true;
   }
@@ -469,6 +483,7 @@ class Runner : public MheEstimator::Impl {
   PlantState<double> state_ = PlantState<double>::Zero();
   double mu_ = 1.0, mu_var_ = 0.16;
   int solves_since_jump_test_ = 0;  ///< MheOptions::jump_period
+  double jump_evidence_ = 0.0;      ///< the jump test's statistic (MheOptions::jump_accumulate)
   double k_[2] = {1.0, 1.0};        ///< stiffness scales (NK of them used)
   double k_var_[2] = {0.0, 0.0};    ///< their variances
   double e_[theta::kErrorCount] = {0.0, 0.0, 1.0, 1.0, 1.0};  ///< sensor and road errors

@@ -113,6 +113,10 @@ std::optional<OptionViolation> MheOptions::firstViolation() const {
   if (!(load_floor > 0.0 && load_floor < 0.5)) {
     return OptionViolation{"load_floor", "must be in (0, 0.5)"};
   }
+  if (jump_threshold > 0.0 && mu_model != MuModel::kRandomWalk) {
+    return OptionViolation{"jump_threshold",
+                           "needs mu_model: random-walk (the test replaces the node state mu_max)"};
+  }
   for (const auto& [key, block] : errorStateBlocks(*this)) {
     if (block->learn_below != ErrorStateOptions::kAlwaysLearnt) {
       return OptionViolation{std::string(key) + ".learn_below",
@@ -168,6 +172,10 @@ MheOptions MheOptions::fromConfig(const ConfigMap& map) {
   }
   o.solver = map.choice("solver", "ipopt", {"ipopt", "ceres"}) == "ceres" ? NlpBackend::kCeres
                                                                           : NlpBackend::kIpopt;
+  o.jump_accumulate = map.boolean("jump_accumulate", o.jump_accumulate);
+  o.jump_solver = map.choice("jump_solver", "ceres", {"ipopt", "ceres"}) == "ceres"
+                      ? NlpBackend::kCeres
+                      : NlpBackend::kIpopt;
   if (map.has("ceres")) {
     const ConfigMap cm = map.map("ceres");
     readOptions(cm, ceresTable(), &o.ceres);

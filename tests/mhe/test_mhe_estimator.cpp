@@ -125,6 +125,10 @@ TEST(MheOptions, UnknownAndBadKeysAreInputErrorsNamingTheKey) {
   expectError("{mu_min: 0.5}", "mu_lower");  // the former name, refused with the new one
   expectError("{ipopt: {tol: 1e-2, acceptable_tol: 1e-3}}", "ipopt");
   expectError("{budget_ms: -1}", "budget_ms");
+  expectError("{jump_threshold: -1}", "jump_threshold");
+  expectError("{jump_threshold: 10, mu_model: constant}", "jump_threshold");
+  expectError("{jump_period: 0}", "jump_period");
+  expectError("{jump_solver: snopt}", "jump_solver");
   // The accelerometer offset is a joint-EKF state; the MHE says so instead of ignoring it.
   expectError("{ax_offset: {mode: learn}}", "ax_offset.mode");
   expectError("{radius_scale: {sigma0: -1}}", "radius_scale.sigma0");

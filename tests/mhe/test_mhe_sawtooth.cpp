@@ -67,18 +67,27 @@ TEST(MheSawtooth, EveryFrictionWindowEndsInsideTenPercent) {
   }
 }
 
-/// The shipped `mhe-fitted` without its budget, with `jump_threshold` h (0: off).
-std::unique_ptr<Estimator> fittedMhe(double jump_threshold) {
+/// The shipped `mhe-fitted` without its budget, with the jump test's options (threshold 0: off).
+struct JumpOptions {
+  double threshold = 0.0;
+  int period = 1;
+  bool accumulate = false;
+};
+std::unique_ptr<Estimator> fittedMhe(const JumpOptions& jump) {
   const std::string file = MOTOMU_DATA_DIR "/benchmarks/estimators/mhe-fitted.yaml";
   YAML::Node root = loadYamlFile(file);
   root["options"]["budget_ms"] = 0;
-  root["options"]["jump_threshold"] = jump_threshold;
+  root["options"]["jump_threshold"] = jump.threshold;
+  root["options"]["jump_period"] = jump.period;
+  root["options"]["jump_accumulate"] = jump.accumulate;
   EstimatorRegistry registry;
   registerEstimators(registry);
   return registry.build(ConfigMap(root, file));
 }
 
-TEST(MheJumpTest, FindsALargeDownwardStepThatTheWindowMissesAndNothingElse) {
+class MheJumpTest : public ::testing::TestWithParam<JumpOptions> {};
+
+TEST_P(MheJumpTest, FindsALargeDownwardStepThatTheWindowMissesAndNothingElse) {
   // The road drops from LMUX 1.0 to 0.25 at 8 s; the rider then uses 0.8 of the new potential,
   // which the model at mu_hat ~ 1.3 sees in its tyres' linear range. Without the test mu_hat
   // stays above twice the road's for seconds; with it the belief is replaced within 1 s.
@@ -90,8 +99,8 @@ TEST(MheJumpTest, FindsALargeDownwardStepThatTheWindowMissesAndNothingElse) {
   sc.friction = {{0.0, 1.0}, {8.0, 0.25}};
   const SimulationResult sim = simulate(sc);
   ASSERT_FALSE(sim.stopped_early);
-  auto plain = fittedMhe(0.0);
-  auto jump = fittedMhe(10.0);
+  auto plain = fittedMhe(JumpOptions{});
+  auto jump = fittedMhe(GetParam());
   const auto& jump_mhe = dynamic_cast<const MheEstimator&>(*jump);
   double plain_at = 0.0, jump_at = 0.0, truth_at = 0.0;
   for (std::size_t k = 0; k < sim.log.samples.size(); ++k) {
@@ -110,12 +119,19 @@ TEST(MheJumpTest, FindsALargeDownwardStepThatTheWindowMissesAndNothingElse) {
     }
   }
   ASSERT_GT(truth_at, 0.0);
-  std::printf("at 9 s: truth %.3f, plain %.3f, jump test %.3f (%ld jumps)\n", truth_at, plain_at,
-              jump_at, jump_mhe.statistics().jumps);
+  std::printf("at 9 s: truth %.3f, plain %.3f, jump test %.3f (%ld jumps, %ld tests)\n", truth_at,
+              plain_at, jump_at, jump_mhe.statistics().jumps, jump_mhe.statistics().jump_tests);
   EXPECT_GT(plain_at, 2.0 * truth_at);
   EXPECT_NEAR(jump_at, truth_at, 0.15 * truth_at);
   EXPECT_GE(jump_mhe.statistics().jumps, 1);
+  EXPECT_GT(jump_mhe.statistics().jump_tests, 0);
 }
+
+INSTANTIATE_TEST_SUITE_P(EverySolveAndAccumulated, MheJumpTest,
+                         ::testing::Values(JumpOptions{10.0, 1, false}, JumpOptions{10.0, 5, true}),
+                         [](const ::testing::TestParamInfo<JumpOptions>& info) {
+                           return info.param.accumulate ? "Accumulated" : "EverySolve";
+                         });
 
 }  // namespace
 }  // namespace motomu::mhe

@@ -54,6 +54,15 @@ struct MheOptions : EstimatorOptions {
   /// 0: off.
   double jump_threshold = 0.0;
   int jump_period = 1;  ///< solves between two jump tests (1: after every solve)
+  /// The solver of the jump test's second solve (Ceres: TinySolver with the `ceres:` options,
+  /// about a quarter of Ipopt's cost for these small windows; docs/mhe.md).
+  NlpBackend jump_solver = NlpBackend::kCeres;
+  /// Accumulate the evidence over tests (a CUSUM of the ratios of the successive windows while
+  /// each finds a lower road, each ratio weighted by the share of new intervals
+  /// min(1, jump_period / horizon), minus kJumpDrift per test) instead of one window's ratio:
+  ///   S <- max(0, S + min(1, P/N) (J_0 - J_1) - kJumpDrift),   jump when S > h.
+  bool jump_accumulate = false;
+  static constexpr double kJumpDrift = 1.0;  ///< per test, twice the ratio's mean under no jump
   static constexpr double kJumpStartRatio = 0.25;  ///< start of the second solve, times mu_hat
   static constexpr double kJumpRatio = 0.8;        ///< the smallest jump the test reports
   HessianMode hessian = HessianMode::kGaussNewton;

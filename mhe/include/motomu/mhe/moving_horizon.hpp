@@ -184,12 +184,16 @@ class MovingHorizon {
       z0(static_cast<Eigen::Index>(k) * NX + i) = start;
     nlp->setStart(z0);
     if (options_.warm_start_duals) setCentralMultipliers(nlp.get(), z0);
-    const SolveResult r = solver_->solve(*nlp);
+    const SolveResult r = (alternative_solver_ ? alternative_solver_ : solver_)->solve(*nlp);
     alt.status = r.status;
     alt.objective = r.objective;
     if (r.status == SolveStatus::kSolved)
       alt.last = Eigen::Map<const VecX>(r.x.data() + (nodes_.size() - 1) * NX);
     return alt;
+  }
+  /// The solver of solveUninformed() (default: the window's own).
+  void setAlternativeSolver(std::unique_ptr<NlpSolver> solver) {
+    alternative_solver_ = std::move(solver);
   }
   /// Arrival variance added to a component solveUninformed() takes as unknown.
   static constexpr double kUninformedVariance = 1e6;
@@ -478,6 +482,7 @@ class MovingHorizon {
   Model model_;
   HorizonOptions options_;
   std::unique_ptr<NlpSolver> solver_;
+  std::unique_ptr<NlpSolver> alternative_solver_;  ///< of solveUninformed(); null: solver_
   std::deque<Interval> intervals_;
   std::deque<VecX> nodes_;
   VecP p_;
