@@ -42,6 +42,7 @@ options:
   huber_delta: 0           # 0: least squares; > 0: Huber threshold (whitened residual)
   jump_threshold: 0        # > 0: downward jump test of mu_max with this likelihood-ratio threshold
   jump_period: 1           # solves between two jump tests
+  jump_accumulate: false   # accumulate the evidence over windows (a CUSUM) or test each alone
   jump_solver: ceres       # ceres | ipopt: the jump test's second solve
   hessian: gauss-newton    # gauss-newton | exact
   warm_start: primal-dual  # primal | primal-dual (shifted bound multipliers)

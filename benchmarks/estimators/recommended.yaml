@@ -17,11 +17,19 @@
 # need `type: aligned` around it (docs/sensors.md; recommended_production.yaml shows how).
 type: two-timescale
 name: recommended
-description: "The default: mhe-fitted with the slip stiffness of each tyre learnt over 20 s windows (two-timescale)"
-# mhe-fitted keeps its 20 ms wall-clock budget per solve (a hard real-time bound; a solve
-# stopped by the clock depends on the machine's load, so the suites replace the fast part by
-# {use: mhe-fitted, options: {budget_ms: 0}} for results identical across runs).
-fast: mhe-fitted
+description: "The default: mhe-fitted with a downward jump test and the slip stiffness of each tyre learnt over 20 s windows (two-timescale)"
+# The fast part is mhe-fitted with the downward jump test of mu_max (docs/mhe.md): every 5th
+# solve (0.2 s) the window is solved again without its prior on mu_max, from a quarter of
+# mu_hat, and the evidence for a lower road is accumulated; past 10 the belief is replaced.
+# It ends the seconds of over-estimation after a large downward step, which the window alone
+# cannot see while the rider's forces sit in the model tyre's linear range (training: max
+# over-estimation on the robustness scenarios 3.56 -> 1.60 s, every other cell the same or
+# better). mhe-fitted keeps its 20 ms wall-clock budget per solve (a hard real-time bound; a
+# solve stopped by the clock depends on the machine's load, so the suites set budget_ms: 0
+# in the fast part for results identical across runs).
+fast:
+  use: mhe-fitted
+  options: {jump_threshold: 10, jump_period: 5, jump_accumulate: true}
 slow:
   window_s: 20              # s, data span of one solve
   period_s: 5               # s, between two solves

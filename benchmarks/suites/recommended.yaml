@@ -67,7 +67,7 @@ scenarios:
   - {file: ../scenarios/low_grip/test_b.yaml, name: low_grip.test_b, role: test}
 estimators:
   # The MHEs without the wall-clock budget (deterministic results, as in paper.yaml).
-  - {use: recommended, name: recommended, fast: {use: mhe-fitted, options: {budget_ms: 0}}}
+  - {use: recommended, name: recommended, fast: {use: mhe-fitted, options: {budget_ms: 0, jump_threshold: 10, jump_period: 5, jump_accumulate: true}}}
   - {use: mhe, name: mhe, options: {budget_ms: 0}}
   - {use: mhe-fitted, name: mhe-fitted, options: {budget_ms: 0}}
   - {use: mhe-fitted, name: mhe-fitted-k, options: {budget_ms: 0, slip_stiffness: {mode: estimate}}}

@@ -2,8 +2,9 @@
 # part only (docs/two_timescale.md, "Choosing the options"):
 #   motomu run benchmarks/suites/two_timescale_training.yaml --part train
 # The scenarios and seeds are recommended.yaml's (its held-out part scores the choice; do not
-# choose on `--part test`). w20-q1e-4 is recommended.yaml; w40-ekf has the joint EKF as the
-# fast part. About 30 min on the 2-core machine (8 estimators x 96 cases).
+# choose on `--part test`). w20-q1e-4-z3-jump is recommended.yaml (w20-q1e-4-z3 without the
+# fast part's jump test, w20-q1e-4 also without adopt's significance test); w40-ekf has the
+# joint EKF as the fast part. About 40 min on the 2-core machine (10 estimators x 104 cases).
 name: two_timescale_training
 description: >-
   Slow-part variants of the two-timescale estimator on the training scenarios of the
@@ -91,6 +92,17 @@ estimators:
     fast: {use: mhe-fitted, options: {budget_ms: 0}}
     slow: {window_s: 20, period_s: 5, rate: 10, stride: 2, min_window_s: 2, mu_huber_delta: 1.0, slip_stiffness: {q: 1.0e-4}}
     adopt: {stiffness: 0.02}
+  # recommended before the jump test (the significance test of adopt), and with it.
+  - type: two-timescale
+    name: w20-q1e-4-z3
+    fast: {use: mhe-fitted, options: {budget_ms: 0}}
+    slow: {window_s: 20, period_s: 5, rate: 10, stride: 2, min_window_s: 2, mu_huber_delta: 1.0, slip_stiffness: {q: 1.0e-4}}
+    adopt: {stiffness: 0.02, significance: 3}
+  - type: two-timescale
+    name: w20-q1e-4-z3-jump
+    fast: {use: mhe-fitted, options: {budget_ms: 0, jump_threshold: 10, jump_period: 5, jump_accumulate: true}}
+    slow: {window_s: 20, period_s: 5, rate: 10, stride: 2, min_window_s: 2, mu_huber_delta: 1.0, slip_stiffness: {q: 1.0e-4}}
+    adopt: {stiffness: 0.02, significance: 3}
 random_start_phase: true
 reference_excitation: 0.8
 sweep: [0.5, 0.6, 0.7, 0.8]
