@@ -157,6 +157,13 @@ class Runner : public MheEstimator::Impl {
       // Solved: the last node. Otherwise the previous solution propagated by the model (the
       // horizon keeps it as its trajectory and warm start).
       setFromNode();
+      if constexpr (RW) {
+        if (o_.jump_threshold > 0.0 && step.status == SolveStatus::kSolved &&
+            ++solves_since_jump_test_ >= o_.jump_period) {
+          solves_since_jump_test_ = 0;
+          if (jumpTest()) detail = "downward jump of mu_max";
+        }
+      }
       // Too slow to tell anything about mu_max: hold it. The same test (measured wheel
       // speed) as for the restart, so the two cannot alternate.
       if (o_.v_hold > 0.0 && hasWheelSpeed(s) && measuredSpeed(s) < o_.v_hold) enterHold(s.t);
@@ -315,6 +322,8 @@ class Runner : public MheEstimator::Impl {
       p_fixed(NX + kE + i, NX + kE + i) = sd * sd;
     }
     horizon_ = std::make_unique<Horizon>(model_, hopt_, x0, p0, p_init, p_fixed);
+    if (RW && o_.jump_threshold > 0.0 && o_.jump_solver != o_.solver)
+      horizon_->setAlternativeSolver(makeNlpSolver(o_.jump_solver, o_.ipopt, o_.ceres));
     if constexpr (NE > 0) horizon_->setKnownParameters(model_.knownParameters());
     pending_.clear();
     utilisation_.clear();
@@ -387,6 +396,36 @@ class Runner : public MheEstimator::Impl {
     }
   }
 
+  /// The downward jump test of mu_max (MheOptions::jump_threshold) on the window just solved;
+  /// true when it found a jump (the belief about mu_max replaced, the window restarted).
+  bool jumpTest() {
+    const double mu_hat = horizon_->lastNode()(kMu);
+    const double j0 = horizon_->lastObjective();
+    const double start_mu = std::max(MheOptions::kJumpStartRatio * mu_hat, o_.mu_lower);
+    if (!std::isfinite(j0) || start_mu >= MheOptions::kJumpRatio * mu_hat) return false;
+    ++stats.jump_tests;
+    const typename Horizon::Alternative alt = horizon_->solveUninformed(kMu, start_mu);
+    const double mu_1 = alt.status == SolveStatus::kSolved ? alt.last(kMu) : mu_hat;
+    if (!std::isfinite(alt.objective) || !(mu_1 <= MheOptions::kJumpRatio * mu_hat)) {
+      jump_evidence_ = 0.0;  // no lower road in this window
+      return false;
+    }
+    const double ratio = std::max(0.0, j0 - alt.objective);
+    if (o_.jump_accumulate) {
+      // The share of the window's intervals that are new since the last test, so that
+      // overlapping windows do not count the same data twice.
+      const double share = std::min(1.0, static_cast<double>(o_.jump_period) / o_.horizon);
+      jump_evidence_ = std::max(0.0, jump_evidence_ + share * ratio - MheOptions::kJumpDrift);
+    } else {
+      jump_evidence_ = ratio;
+    }
+    if (!(jump_evidence_ > o_.jump_threshold)) return false;
+    ++stats.jumps;
+    jump_evidence_ = 0.0;
+    inform(mu_1, o_.mu_sigma0);
+    return true;
+  }
+
   /// The estimate of the accelerometer offset b (its known value when not estimated: 0
   /// unless setSlowParameters gave one).
   double offset() const { return e_[0]; }
@@ -443,8 +482,10 @@ class Runner : public MheEstimator::Impl {
   double last_t2_time_ = -std::numeric_limits<double>::infinity();
   PlantState<double> state_ = PlantState<double>::Zero();
   double mu_ = 1.0, mu_var_ = 0.16;
-  double k_[2] = {1.0, 1.0};      ///< stiffness scales (NK of them used)
-  double k_var_[2] = {0.0, 0.0};  ///< their variances
+  int solves_since_jump_test_ = 0;  ///< MheOptions::jump_period
+  double jump_evidence_ = 0.0;      ///< the jump test's statistic (MheOptions::jump_accumulate)
+  double k_[2] = {1.0, 1.0};        ///< stiffness scales (NK of them used)
+  double k_var_[2] = {0.0, 0.0};    ///< their variances
   double e_[theta::kErrorCount] = {0.0, 0.0, 1.0, 1.0, 1.0};  ///< sensor and road errors
   double e_var_[theta::kErrorCount] = {};                     ///< their variances
 };

@@ -42,12 +42,14 @@ const OptionTable<MheOptions>& MheOptions::table() {
   constexpr OptionScale kLin = OptionScale::kLinear, kLog = OptionScale::kLog;
   static const OptionTable<O> t = {
       integerOption<O>("horizon", &O::horizon, 1, 500),
+      integerOption<O>("jump_period", &O::jump_period, 1, 1000),
       realOption<O>("rate", &O::rate, 1.0, 1e4, kLog),
       realOption<O>("vx_min", &O::vx_min, 1e-6, 10.0, kLog),
       realOption<O>("fixed_mu_sigma", &O::fixed_mu_sigma, 1e-6, 10.0, kLog),
       realOption<O>("fixed_vx_sigma", &O::fixed_vx_sigma, 1e-6, 100.0, kLog),
       realOption<O>("fixed_omega_sigma", &O::fixed_omega_sigma, 1e-6, 1000.0, kLog),
       realOption<O>("huber_delta", &O::huber_delta, 0.0, 1e3, kLin),
+      realOption<O>("jump_threshold", &O::jump_threshold, 0.0, 1e4, kLin),
       realOption<O>(
           "budget_ms", [](O& o) -> double& { return o.ipopt.budget_ms; }, 0.0, 1e4, kLin),
   };
@@ -111,6 +113,10 @@ std::optional<OptionViolation> MheOptions::firstViolation() const {
   if (!(load_floor > 0.0 && load_floor < 0.5)) {
     return OptionViolation{"load_floor", "must be in (0, 0.5)"};
   }
+  if (jump_threshold > 0.0 && mu_model != MuModel::kRandomWalk) {
+    return OptionViolation{"jump_threshold",
+                           "needs mu_model: random-walk (the test replaces the node state mu_max)"};
+  }
   for (const auto& [key, block] : errorStateBlocks(*this)) {
     if (block->learn_below != ErrorStateOptions::kAlwaysLearnt) {
       return OptionViolation{std::string(key) + ".learn_below",
@@ -166,6 +172,10 @@ MheOptions MheOptions::fromConfig(const ConfigMap& map) {
   }
   o.solver = map.choice("solver", "ipopt", {"ipopt", "ceres"}) == "ceres" ? NlpBackend::kCeres
                                                                           : NlpBackend::kIpopt;
+  o.jump_accumulate = map.boolean("jump_accumulate", o.jump_accumulate);
+  o.jump_solver = map.choice("jump_solver", "ceres", {"ipopt", "ceres"}) == "ceres"
+                      ? NlpBackend::kCeres
+                      : NlpBackend::kIpopt;
   if (map.has("ceres")) {
     const ConfigMap cm = map.map("ceres");
     readOptions(cm, ceresTable(), &o.ceres);
