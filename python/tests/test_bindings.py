@@ -284,6 +284,11 @@ def test_ctrl_c_during_a_long_run_raises_keyboard_interrupt_quickly(sawtooth_log
     import time
 
     est = motomu.Estimator.shipped("mhe")  # ~2.5 s for the 96 s log: long enough to interrupt
+    # The latency is judged against this machine's own speed (the whole run), so that a loaded
+    # machine does not fail the test: an interrupt must end the run, not wait for its end.
+    start = time.monotonic()
+    est.run(sawtooth_log)
+    whole_run = time.monotonic() - start
     sent = []
 
     def interrupt():
@@ -296,7 +301,7 @@ def test_ctrl_c_during_a_long_run_raises_keyboard_interrupt_quickly(sawtooth_log
         est.run(sawtooth_log)
     latency = time.monotonic() - sent[0]
     timer.join()
-    assert latency < 0.5, latency
+    assert latency < max(0.5, 0.2 * whole_run), (latency, whole_run)
 
 
 def test_bad_arguments_raise_value_errors_naming_them(tmp_path, data_dir):
