@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "motomu/core/config.hpp"
+#include "motomu/core/statistics.hpp"
 #include "motomu/estimation/estimator_factory.hpp"
 #include "motomu/mhe/mhe.hpp"
 #include "sawtooth_stream.hpp"
@@ -66,11 +67,9 @@ double threadCpuMicroseconds() {
   return 1e6 * static_cast<double>(ts.tv_sec) + 1e-3 * static_cast<double>(ts.tv_nsec);
 }
 
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5));
-  return v[k];
+/// A quantile of the timings (motomu::quantile, linear between order statistics); 0 if none.
+double quantileOf(const std::vector<double>& v, double q) {
+  return motomu::quantile(v, q).value_or(0.0);
 }
 
 void mheUpdate(benchmark::State& state, motomu::StiffnessMode stiffness, bool errors = false) {
@@ -114,16 +113,16 @@ void mheUpdate(benchmark::State& state, motomu::StiffnessMode stiffness, bool er
   }
   const motomu::mhe::MheStatistics& after = est->statistics();
   const double solves = static_cast<double>(solve_us.size());
-  state.counters["median_us"] = quantile(solve_us, 0.5);
-  state.counters["p90_us"] = quantile(solve_us, 0.9);
-  state.counters["p99_us"] = quantile(solve_us, 0.99);
-  state.counters["max_us"] = quantile(solve_us, 1.0);
-  state.counters["cpu_median_us"] = quantile(solve_cpu_us, 0.5);
-  state.counters["cpu_p99_us"] = quantile(solve_cpu_us, 0.99);
+  state.counters["median_us"] = quantileOf(solve_us, 0.5);
+  state.counters["p90_us"] = quantileOf(solve_us, 0.9);
+  state.counters["p99_us"] = quantileOf(solve_us, 0.99);
+  state.counters["max_us"] = quantileOf(solve_us, 1.0);
+  state.counters["cpu_median_us"] = quantileOf(solve_cpu_us, 0.5);
+  state.counters["cpu_p99_us"] = quantileOf(solve_cpu_us, 0.99);
   state.counters["iter_mean"] = static_cast<double>(iterations) / std::max(1.0, solves);
   state.counters["eval_share"] =
       (after.eval_us - before.eval_us) / std::max(1e-9, after.solve_us - before.solve_us);
-  state.counters["between_us"] = quantile(cheap_us, 0.5);
+  state.counters["between_us"] = quantileOf(cheap_us, 0.5);
   state.counters["timeouts"] = static_cast<double>(after.timeouts - before.timeouts);
   state.counters["failures"] = static_cast<double>(after.failures - before.failures);
   state.counters["s_per_sim_s"] = 1e-6 * total_us / std::max(1e-9, t_last - t_first);

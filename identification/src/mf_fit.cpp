@@ -17,6 +17,7 @@
 #include <unsupported/Eigen/AutoDiff>
 
 #include "motomu/core/error.hpp"
+#include "motomu/core/statistics.hpp"
 
 namespace motomu::identification {
 
@@ -477,8 +478,7 @@ MfFitResult fitMagicFormula(const MfTyre& base, const FitData& data, const MfFit
       problem.evaluate(x, r, nullptr);
       std::vector<double> a(r.data(), r.data() + m);
       for (double& v : a) v = std::abs(v);
-      std::nth_element(a.begin(), a.begin() + m / 2, a.end());
-      return std::max(1.345 * 1.4826 * a[m / 2], 1e-12);
+      return std::max(1.345 * 1.4826 * median(a).value_or(0.0), 1e-12);
     };
     double delta = options.huber_delta > 0 ? options.huber_delta : robustDelta(best.x);
     for (int round = 0; round < 5; ++round) {

@@ -196,14 +196,6 @@ TEST(Metrics, RmseSkipsTheFirstSecond) {
   EXPECT_GT(*all.rmse, 1.0);
 }
 
-TEST(Metrics, MedianAndMax) {
-  EXPECT_FALSE(median({}).has_value());
-  EXPECT_DOUBLE_EQ(*median({3.0, 1.0, 2.0}), 2.0);
-  EXPECT_DOUBLE_EQ(*median({4.0, 1.0, 2.0, 3.0}), 2.5);
-  EXPECT_FALSE(maxOf({}).has_value());
-  EXPECT_DOUBLE_EQ(*maxOf({1.0, 7.0, 2.0}), 7.0);
-}
-
 TEST(Threshold, LowestValueAtAndAboveWhichAllMeetTheRequirement) {
   // Non-monotone: 0.5 passes, 0.6 fails, 0.7+ pass -> threshold 0.7, not 0.5.
   const std::vector<SweepCount> pts = {

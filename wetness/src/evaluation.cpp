@@ -10,6 +10,7 @@
 
 #include "motomu/core/config.hpp"
 #include "motomu/core/error.hpp"
+#include "motomu/core/statistics.hpp"
 
 namespace motomu::wetness {
 
@@ -135,17 +136,6 @@ double EvaluationResult::classAccuracy() const {
   return n ? static_cast<double>(ok) / n : 0.0;
 }
 
-namespace {
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const auto i = static_cast<std::size_t>(pos);
-  const double f = pos - static_cast<double>(i);
-  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
-}
-}  // namespace
-
 EvaluationResult evaluateOnSuite(const WetnessSuite& suite, const WetnessModel& model) {
   EvaluationResult res;
   std::vector<double> windows{model.analysis.window_s};
@@ -244,8 +234,9 @@ EvaluationResult evaluateOnSuite(const WetnessSuite& suite, const WetnessModel& 
       sc.direction = dir == 0 ? "dry->wet" : "wet->dry";
       sc.transitions = dir == 0 ? up_n : down_n;
       sc.detected = d.size();
-      sc.median_s = quantile(d, 0.5), sc.p90_s = quantile(d, 0.9);
-      sc.max_s = d.empty() ? 0 : *std::max_element(d.begin(), d.end());
+      sc.median_s = median(d).value_or(0.0);
+      sc.p90_s = quantile(d, 0.9).value_or(0.0);
+      sc.max_s = maxOf(d).value_or(0.0);
       res.delays.push_back(sc);
     }
   return res;

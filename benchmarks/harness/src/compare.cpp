@@ -11,6 +11,7 @@
 
 #include "motomu/core/data_dir.hpp"
 #include "motomu/core/error.hpp"
+#include "motomu/core/statistics.hpp"
 #include "motomu/estimation/estimator_factory.hpp"
 #include "motomu/harness/report.hpp"
 #include "motomu/harness/runner.hpp"

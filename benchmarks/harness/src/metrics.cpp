@@ -139,18 +139,6 @@ std::vector<double> stepTimesFromTruth(const std::vector<double>& t,
   return steps;
 }
 
-std::optional<double> median(std::vector<double> values) {
-  if (values.empty()) return std::nullopt;
-  std::sort(values.begin(), values.end());
-  const std::size_t n = values.size();
-  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
-
-std::optional<double> maxOf(const std::vector<double>& values) {
-  if (values.empty()) return std::nullopt;
-  return *std::max_element(values.begin(), values.end());
-}
-
 std::optional<double> excitationThreshold(std::vector<SweepCount> points, double required) {
   std::sort(points.begin(), points.end(),
             [](const SweepCount& a, const SweepCount& b) { return a.excitation < b.excitation; });

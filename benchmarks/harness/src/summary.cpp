@@ -21,6 +21,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "motomu/core/statistics.hpp"
 #include "motomu/harness/information.hpp"
 
 namespace motomu::harness {

@@ -83,11 +83,6 @@ RunMetrics computeRunMetrics(const std::vector<double>& t, const std::vector<dou
 std::vector<double> stepTimesFromTruth(const std::vector<double>& t,
                                        const std::vector<double>& mu_true);
 
-/// Median of the values (mean of the two middle values for an even count); nullopt if empty.
-std::optional<double> median(std::vector<double> values);
-/// Largest value; nullopt if empty.
-std::optional<double> maxOf(const std::vector<double>& values);
-
 /// Converged steps at one grid value of the excitation sweep (all seeds, all scenarios).
 struct SweepCount {
   double excitation = 0.0;
