@@ -43,28 +43,6 @@ const char* toString(GlobalAlgorithm a) {
   return "?";
 }
 
-double Loss::rho(double r) const {
-  const double a = std::abs(r);
-  if (function == LossFunction::kSquared || a <= delta) return 0.5 * r * r;
-  return delta * (a - 0.5 * delta);
-}
-
-double Loss::psi(double r) const {
-  if (function == LossFunction::kSquared || std::abs(r) <= delta) return r;
-  return r > 0 ? delta : -delta;
-}
-
-double Loss::weight(double r) const {
-  const double a = std::abs(r);
-  if (function == LossFunction::kSquared || a <= delta) return 1.0;
-  return delta / a;
-}
-
-double Loss::psiDerivative(double r) const {
-  if (function == LossFunction::kSquared || std::abs(r) <= delta) return 1.0;
-  return 0.0;
-}
-
 double costAndGradient(const LeastSquaresProblem& problem, const Loss& loss,
                        const Eigen::VectorXd& x, Eigen::VectorXd* gradient) {
   Eigen::VectorXd r(problem.residualCount());

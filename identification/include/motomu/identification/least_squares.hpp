@@ -11,6 +11,8 @@
 #include <Eigen/Core>
 #include <string>
 
+#include "motomu/core/huber.hpp"
+
 namespace motomu::identification {
 
 /// r(x) in R^m and its Jacobian J = dr/dx (exact, e.g. by AD).
@@ -27,15 +29,18 @@ class LeastSquaresProblem {
 enum class LossFunction { kSquared, kHuber };
 const char* toString(LossFunction loss);
 
-/// rho(r), psi(r) = rho'(r) and the IRLS weight psi(r)/r of a loss.
+/// rho(r), psi(r) = rho'(r) and the IRLS weight psi(r)/r of a loss: the Huber loss of
+/// core/huber.hpp with threshold delta, or the plain square r^2 / 2.
 struct Loss {
   LossFunction function = LossFunction::kSquared;
   double delta = 1.0;  ///< Huber threshold (units of r), > 0
-  double rho(double r) const;
-  double psi(double r) const;
-  double weight(double r) const;
+  /// The loss as a HuberLoss (threshold 0, the plain square, for kSquared).
+  HuberLoss huber() const { return {function == LossFunction::kHuber ? delta : 0.0}; }
+  double rho(double r) const { return huber().value(r); }
+  double psi(double r) const { return huber().derivative(r); }
+  double weight(double r) const { return huber().weight(r); }
   /// psi'(r): 1 for squared; 1 inside the Huber threshold, 0 outside.
-  double psiDerivative(double r) const;
+  double psiDerivative(double r) const { return huber().secondDerivative(r); }
 };
 
 enum class LocalAlgorithm {
