@@ -401,17 +401,18 @@ py::object optionalValue(const std::optional<double>& v) {
   return v ? py::object(py::float_(*v)) : py::object(py::none());
 }
 
+/// A visited field as a Python value (an unset optional as None).
+py::object fieldValue(const std::optional<double>& v) { return optionalValue(v); }
+template <class T>
+py::object fieldValue(const T& v) {
+  return py::cast(v);
+}
+
+/// The window as a dict with the keys and order of a case's JSON (visitFields).
 py::dict windowDict(const motomu::harness::WindowMetrics& w) {
   py::dict d;
-  d["index"] = w.index;
-  d["t_start"] = w.t_start;
-  d["mu_before"] = w.mu_before;
-  d["mu_after"] = w.mu_after;
-  d["converged"] = w.converged;
-  d["delay_s"] = optionalValue(w.delay_s);
-  d["first_entry_s"] = optionalValue(w.first_entry_s);
-  d["samples"] = w.samples;
-  d["overestimate_s"] = w.overestimate_s;
+  motomu::harness::visitFields(
+      w, [&d](const char* name, const auto& field) { d[name] = fieldValue(field); });
   return d;
 }
 
@@ -454,10 +455,8 @@ py::dict runMetricsDict(const motomu::harness::RunMetrics& r) {
   py::list windows;
   for (const auto& w : r.windows) windows.append(windowDict(w));
   d["windows"] = windows;
-  d["rmse"] = optionalValue(r.rmse);
-  d["max_abs_error"] = optionalValue(r.max_abs_error);
-  d["steps"] = r.steps;
-  d["converged_steps"] = r.converged_steps;
+  motomu::harness::visitFields(
+      r, [&d](const char* name, const auto& field) { d[name] = fieldValue(field); });
   d["converged_fraction"] = r.convergedFraction();
   return d;
 }

@@ -229,11 +229,15 @@ def test_metrics_score_exactly_as_the_suite(tmp_path, data_dir):
             est = motomu.Estimator.shipped(name).run(log)
             metrics = motomu.metrics.run_metrics(log["t"], log["mu_max"], est["mu_max"],
                                                  band=run["band"], step_times=sc.step_times)
-            # The information delays (tyre known and unknown) come from the truth, not from the
-            # trace: not trace metrics.
+            # The same keys as the case's JSON (one field list); the information delays (tyre
+            # known and unknown) come from the truth, not from the trace: None from a trace.
+            assert [sorted(w) for w in metrics["windows"]] == [sorted(w) for w in case["windows"]]
+            for w in metrics["windows"]:
+                assert w["info_delay_s"] is None and w["info_delay_unknown_tyre_s"] is None
             windows = [{k: v for k, v in w.items() if not k.startswith("info_delay")}
                        for w in case["windows"]]
-            assert metrics["windows"] == windows
+            assert [{k: v for k, v in w.items() if not k.startswith("info_delay")}
+                    for w in metrics["windows"]] == windows
             assert metrics["rmse"] == case["rmse"]
             delays = motomu.metrics.adaption_delays(log["t"], log["mu_max"], est["mu_max"],
                                                     band=run["band"])

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <string_view>
 
 #include "motomu/core/error.hpp"
 #include "motomu/core/output_file.hpp"
@@ -18,6 +19,17 @@ json optNum(const std::optional<double>& v) {
 std::optional<double> numOpt(const json& j) {
   if (j.is_null()) return std::nullopt;
   return j.get<double>();
+}
+/// A visited field as JSON (an unset or non-finite optional as null) and back.
+json fieldJson(const std::optional<double>& v) { return optNum(v); }
+template <class T>
+json fieldJson(const T& v) {
+  return json(v);
+}
+void readField(const json& j, std::optional<double>& field) { field = numOpt(j); }
+template <class T>
+void readField(const json& j, T& field) {
+  field = j.get<T>();
 }
 
 json histogramJson(const LogHistogram& h) {
@@ -166,23 +178,13 @@ json toJson(const CaseResult& r) {
   j["message"] = r.message;
   json w = json::array();
   for (const auto& x : r.metrics.windows) {
-    w.push_back({{"index", x.index},
-                 {"t_start", x.t_start},
-                 {"mu_before", x.mu_before},
-                 {"mu_after", x.mu_after},
-                 {"converged", x.converged},
-                 {"delay_s", optNum(x.delay_s)},
-                 {"first_entry_s", optNum(x.first_entry_s)},
-                 {"samples", x.samples},
-                 {"overestimate_s", x.overestimate_s},
-                 {"info_delay_s", optNum(x.info_delay_s)},
-                 {"info_delay_unknown_tyre_s", optNum(x.info_delay_unknown_tyre_s)}});
+    json window = json::object();
+    visitFields(
+        x, [&window](const char* name, const auto& field) { window[name] = fieldJson(field); });
+    w.push_back(std::move(window));
   }
   j["windows"] = w;
-  j["rmse"] = optNum(r.metrics.rmse);
-  j["max_abs_error"] = optNum(r.metrics.max_abs_error);
-  j["steps"] = r.metrics.steps;
-  j["converged_steps"] = r.metrics.converged_steps;
+  visitFields(r.metrics, [&j](const char* name, const auto& field) { j[name] = fieldJson(field); });
   j["simulated_s"] = r.simulated_s;
   j["compute_s"] = r.compute_s;
   j["replay_s"] = r.replay_s;
@@ -228,26 +230,14 @@ CaseResult caseResultFromJson(const json& j) {
   r.message = j.at("message").get<std::string>();
   for (const auto& x : j.at("windows")) {
     WindowMetrics w;
-    w.index = x.at("index").get<int>();
-    w.t_start = x.at("t_start").get<double>();
-    w.mu_before = x.at("mu_before").get<double>();
-    w.mu_after = x.at("mu_after").get<double>();
-    w.converged = x.at("converged").get<bool>();
-    w.delay_s = numOpt(x.at("delay_s"));
-    w.first_entry_s = numOpt(x.at("first_entry_s"));
-    w.samples = x.at("samples").get<int>();
-    w.overestimate_s = x.at("overestimate_s").get<double>();
-    w.info_delay_s = numOpt(x.at("info_delay_s"));
-    // Shards written before the unknown-tyre bound have none.
-    if (x.contains("info_delay_unknown_tyre_s")) {
-      w.info_delay_unknown_tyre_s = numOpt(x.at("info_delay_unknown_tyre_s"));
-    }
+    visitFields(w, [&x](const char* name, auto& field) {
+      // Shards written before the unknown-tyre bound have none.
+      if (std::string_view(name) == "info_delay_unknown_tyre_s" && !x.contains(name)) return;
+      readField(x.at(name), field);
+    });
     r.metrics.windows.push_back(w);
   }
-  r.metrics.rmse = numOpt(j.at("rmse"));
-  r.metrics.max_abs_error = numOpt(j.at("max_abs_error"));
-  r.metrics.steps = j.at("steps").get<int>();
-  r.metrics.converged_steps = j.at("converged_steps").get<int>();
+  visitFields(r.metrics, [&j](const char* name, auto& field) { readField(j.at(name), field); });
   if (j.contains("stiffness")) {
     const json& k = j.at("stiffness");
     const auto num = [](const json& v) { return v.is_null() ? NAN : v.get<double>(); };

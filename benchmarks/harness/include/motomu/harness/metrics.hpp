@@ -7,6 +7,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace motomu::harness {
@@ -44,6 +45,26 @@ struct WindowMetrics {
   bool downward() const { return index >= 1 && mu_after < mu_before; }
 };
 
+/// Calls visit(name, field) for every field of a window, in this order, with the names of a
+/// case's JSON (cases/*.jsonl, docs/harness.md) and of the Python window dict: the one field
+/// list of the JSON writer, the JSON reader and the Python bindings. W is WindowMetrics (the
+/// reader fills the fields) or const WindowMetrics.
+template <class W, class Visitor>
+std::enable_if_t<std::is_same_v<std::remove_const_t<W>, WindowMetrics>> visitFields(
+    W& w, Visitor&& visit) {
+  visit("index", w.index);
+  visit("t_start", w.t_start);
+  visit("mu_before", w.mu_before);
+  visit("mu_after", w.mu_after);
+  visit("converged", w.converged);
+  visit("delay_s", w.delay_s);
+  visit("first_entry_s", w.first_entry_s);
+  visit("samples", w.samples);
+  visit("overestimate_s", w.overestimate_s);
+  visit("info_delay_s", w.info_delay_s);
+  visit("info_delay_unknown_tyre_s", w.info_delay_unknown_tyre_s);
+}
+
 /// Metrics of one run (one estimator on one measurement log).
 struct RunMetrics {
   std::vector<WindowMetrics> windows;   ///< initial window first (if it has samples), then steps
@@ -55,6 +76,18 @@ struct RunMetrics {
   /// converged_steps / steps (1 when there is no step: nothing to converge to).
   double convergedFraction() const;
 };
+
+/// Calls visit(name, field) for the run's own fields (not its windows, which have their
+/// visitFields), with the names of a case's JSON and of the Python metrics dict. R is
+/// RunMetrics or const RunMetrics.
+template <class R, class Visitor>
+std::enable_if_t<std::is_same_v<std::remove_const_t<R>, RunMetrics>> visitFields(R& r,
+                                                                                 Visitor&& visit) {
+  visit("rmse", r.rmse);
+  visit("max_abs_error", r.max_abs_error);
+  visit("steps", r.steps);
+  visit("converged_steps", r.converged_steps);
+}
 
 /// Metrics of one window [begin, end) of the sample arrays (all of the same length).
 /// Adaption delay: the earliest sample time t_j >= t_s such that every sample j..end-1 lies in
