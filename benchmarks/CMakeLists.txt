@@ -4,10 +4,8 @@ motomu_add_library(harness DIR ${CMAKE_CURRENT_SOURCE_DIR}/harness)
 # The harness is the config layer: its headers take YAML nodes (suite, tuning) and JSON results.
 target_link_libraries(motomu_harness PUBLIC motomu::estimators motomu::simulation motomu::config
                                      nlohmann_json::nlohmann_json
-                                     PRIVATE motomu::wrappers fmt::fmt)
-# NLopt (the tuner's search) stays private: no harness header includes it.
-pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt_cxx)
-target_link_libraries(motomu_harness PRIVATE PkgConfig::NLOPT)
+                                     PRIVATE motomu::wrappers motomu::identification fmt::fmt)
+# The tuner's search runs through identification's NLopt adapter: NLopt is linked there only.
 
 # The motomu CLI: one cmd_*.cpp per subcommand.
 file(GLOB MOTOMU_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)

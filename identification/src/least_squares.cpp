@@ -1,15 +1,16 @@
 /// @file least_squares.cpp
-/// Bounded robust least squares: Levenberg-Marquardt on the exact Jacobian and an adapter to
-/// NLopt's local gradient and global algorithms (NLopt only here, never in a header).
+/// Bounded robust least squares: Levenberg-Marquardt on the exact Jacobian; NLopt's local
+/// gradient and global algorithms through the one NLopt adapter (nlopt_adapter.hpp).
 #include "motomu/identification/least_squares.hpp"
 
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <nlopt.hpp>
 #include <stdexcept>
 #include <vector>
+
+#include "motomu/identification/nlopt_adapter.hpp"
 
 namespace motomu::identification {
 
@@ -177,35 +178,6 @@ SolveResult levenbergMarquardt(const LeastSquaresProblem& problem, const Eigen::
   return out;
 }
 
-const char* resultName(nlopt::result r) {
-  switch (r) {
-    case nlopt::FAILURE:
-      return "FAILURE";
-    case nlopt::INVALID_ARGS:
-      return "INVALID_ARGS";
-    case nlopt::OUT_OF_MEMORY:
-      return "OUT_OF_MEMORY";
-    case nlopt::ROUNDOFF_LIMITED:
-      return "ROUNDOFF_LIMITED";
-    case nlopt::FORCED_STOP:
-      return "FORCED_STOP";
-    case nlopt::SUCCESS:
-      return "SUCCESS";
-    case nlopt::STOPVAL_REACHED:
-      return "STOPVAL_REACHED";
-    case nlopt::FTOL_REACHED:
-      return "FTOL_REACHED";
-    case nlopt::XTOL_REACHED:
-      return "XTOL_REACHED";
-    case nlopt::MAXEVAL_REACHED:
-      return "MAXEVAL_REACHED";
-    case nlopt::MAXTIME_REACHED:
-      return "MAXTIME_REACHED";
-    default:
-      return "UNKNOWN";
-  }
-}
-
 /// F in the unit box u in [0, 1]^n, x = lower + (upper - lower) u; keeps the best point seen
 /// (NLopt may throw after having found it).
 class UnitBoxObjective {
@@ -248,26 +220,23 @@ class UnitBoxObjective {
   double best_cost_ = std::numeric_limits<double>::infinity();
 };
 
-double unitBoxCallback(const std::vector<double>& u, std::vector<double>& grad, void* data) {
-  return (*static_cast<UnitBoxObjective*>(data))(u, grad);
-}
-
-/// Runs an NLopt optimiser on the objective from u0; fills the result with the best point.
-SolveResult runNlopt(nlopt::opt& opt, UnitBoxObjective& objective, std::vector<double> u) {
+/// Runs NLopt (options' algorithm and stopping rules, on the unit box) on the objective from
+/// u; fills the result with the best point.
+SolveResult runNlopt(NloptOptions options, UnitBoxObjective& objective, std::vector<double> u) {
   const std::size_t n = u.size();
-  opt.set_lower_bounds(std::vector<double>(n, 0.0));
-  opt.set_upper_bounds(std::vector<double>(n, 1.0));
-  opt.set_min_objective(unitBoxCallback, &objective);
+  options.lower.assign(n, 0.0);
+  options.upper.assign(n, 1.0);
   SolveResult out;
-  double f = 0.0;
   try {
-    out.status = resultName(opt.optimize(u, f));
-  } catch (const nlopt::roundoff_limited&) {
-    out.status = "ROUNDOFF_LIMITED";
-  } catch (const nlopt::forced_stop&) {
-    out.status = "FORCED_STOP";
+    out.status = nloptMinimise(
+                     options,
+                     [&objective](const std::vector<double>& x, std::vector<double>& grad) {
+                       return objective(x, grad);
+                     },
+                     u)
+                     .result;
   } catch (const std::exception&) {
-    out.status = "FAILURE";
+    out.status = "FAILURE";  // the objective threw
   }
   out.x = objective.bestX().size() ? objective.bestX() : objective.toX(u);
   out.cost = objective.bestCost();
@@ -290,16 +259,15 @@ SolveResult solveLocal(const LeastSquaresProblem& problem, const Eigen::VectorXd
     if (!std::isfinite(lower(j)) || !std::isfinite(upper(j)))
       throw std::invalid_argument("least squares: NLopt local algorithms need finite bounds");
   }
-  const nlopt::algorithm a = options.algorithm == LocalAlgorithm::kSlsqp   ? nlopt::LD_SLSQP
-                             : options.algorithm == LocalAlgorithm::kLbfgs ? nlopt::LD_LBFGS
-                                                                           : nlopt::LD_MMA;
-  const unsigned n = static_cast<unsigned>(problem.parameterCount());
-  nlopt::opt opt(a, n);
-  opt.set_xtol_rel(options.x_tolerance);
-  opt.set_ftol_rel(options.f_tolerance);
-  opt.set_maxeval(10 * options.max_iterations);
+  NloptOptions nlopt;
+  nlopt.algorithm = options.algorithm == LocalAlgorithm::kSlsqp   ? NloptAlgorithm::kLdSlsqp
+                    : options.algorithm == LocalAlgorithm::kLbfgs ? NloptAlgorithm::kLdLbfgs
+                                                                  : NloptAlgorithm::kLdMma;
+  nlopt.x_tolerance_rel = options.x_tolerance;
+  nlopt.f_tolerance_rel = options.f_tolerance;
+  nlopt.max_evaluations = 10 * options.max_iterations;
   UnitBoxObjective objective(problem, options.loss, lower, upper);
-  return runNlopt(opt, objective, objective.toU(x0.cwiseMax(lower).cwiseMin(upper)));
+  return runNlopt(nlopt, objective, objective.toU(x0.cwiseMax(lower).cwiseMin(upper)));
 }
 
 SolveResult solveGlobal(const LeastSquaresProblem& problem, const Eigen::VectorXd& lower,
@@ -312,22 +280,18 @@ SolveResult solveGlobal(const LeastSquaresProblem& problem, const Eigen::VectorX
   }
   if (options.algorithm == GlobalAlgorithm::kNone)
     throw std::invalid_argument("least squares: solveGlobal needs a global algorithm");
-  nlopt::srand(options.seed);
   UnitBoxObjective objective(problem, options.loss, lower, upper);
-  const unsigned un = static_cast<unsigned>(n);
+  NloptOptions nlopt;
+  nlopt.seed = options.seed;
+  nlopt.max_evaluations = options.max_evaluations;
   if (options.algorithm == GlobalAlgorithm::kCrs2) {
-    nlopt::opt opt(nlopt::GN_CRS2_LM, un);
-    opt.set_maxeval(options.max_evaluations);
-    opt.set_ftol_rel(1e-10);
-    return runNlopt(opt, objective, std::vector<double>(n, 0.5));
+    nlopt.algorithm = NloptAlgorithm::kGnCrs2Lm;
+    nlopt.f_tolerance_rel = 1e-10;
+  } else {
+    nlopt.algorithm = NloptAlgorithm::kGMlslLds;
+    nlopt.local = NloptLocalOptions{NloptAlgorithm::kLdLbfgs, 1e-6, 200};
   }
-  nlopt::opt opt(nlopt::G_MLSL_LDS, un);
-  nlopt::opt local(nlopt::LD_LBFGS, un);
-  local.set_xtol_rel(1e-6);
-  local.set_maxeval(200);
-  opt.set_local_optimizer(local);
-  opt.set_maxeval(options.max_evaluations);
-  return runNlopt(opt, objective, std::vector<double>(n, 0.5));
+  return runNlopt(nlopt, objective, std::vector<double>(n, 0.5));
 }
 
 }  // namespace motomu::identification

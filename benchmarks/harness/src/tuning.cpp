@@ -6,10 +6,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <memory>
-#include <nlopt.hpp>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -18,6 +18,7 @@
 #include "motomu/core/error.hpp"
 #include "motomu/estimators/registry.hpp"
 #include "motomu/harness/runner.hpp"
+#include "motomu/identification/nlopt_adapter.hpp"
 
 namespace motomu::harness {
 
@@ -115,44 +116,26 @@ class PartEvaluator {
   std::vector<Task> tasks_;
 };
 
-nlopt::algorithm nloptAlgorithm(TuningAlgorithm a) {
-  switch (a) {
-    case TuningAlgorithm::kBobyqa:
-      return nlopt::LN_BOBYQA;
-    case TuningAlgorithm::kNelderMead:
-      return nlopt::LN_NELDERMEAD;
-    case TuningAlgorithm::kDirect:
-      return nlopt::GN_DIRECT_L;
-    case TuningAlgorithm::kCrs2:
-      return nlopt::GN_CRS2_LM;
-    case TuningAlgorithm::kSubplex:
-      break;
-  }
-  return nlopt::LN_SBPLX;
+/// NLopt's algorithm of each TuningAlgorithm, in the enum's order.
+constexpr identification::NloptAlgorithm kSearchAlgorithms[] = {
+    identification::NloptAlgorithm::kLnSbplx, identification::NloptAlgorithm::kLnBobyqa,
+    identification::NloptAlgorithm::kLnNelderMead, identification::NloptAlgorithm::kGnDirectL,
+    identification::NloptAlgorithm::kGnCrs2Lm};
+static_assert(sizeof(kSearchAlgorithms) / sizeof(kSearchAlgorithms[0]) ==
+                  static_cast<std::size_t>(TuningAlgorithm::kCrs2) + 1,
+              "one NLopt algorithm per TuningAlgorithm");
+
+identification::NloptAlgorithm nloptAlgorithm(TuningAlgorithm a) {
+  return kSearchAlgorithms[static_cast<std::size_t>(a)];
 }
 
-std::string nloptResult(nlopt::result r) {
-  switch (r) {
-    case nlopt::SUCCESS:
-      return "success";
-    case nlopt::STOPVAL_REACHED:
-      return "stopval_reached";
-    case nlopt::FTOL_REACHED:
-      return "ftol_reached";
-    case nlopt::XTOL_REACHED:
-      return "xtol_reached";
-    case nlopt::MAXEVAL_REACHED:
-      return "maxeval_reached";
-    case nlopt::MAXTIME_REACHED:
-      return "maxtime_reached";
-    case nlopt::FORCED_STOP:
-      return "forced_stop";
-    case nlopt::ROUNDOFF_LIMITED:
-      return "roundoff_limited";
-    default:
-      break;
-  }
-  return "failure";
+/// The report's status: NLopt's result name in lower case ("xtol_reached", "forced_stop"), or
+/// "nlopt: " and NLopt's message when it failed.
+std::string tuningStatus(const identification::NloptOutcome& o) {
+  if (!o.message.empty() && o.result != "FORCED_STOP") return "nlopt: " + o.message;
+  std::string s = o.result;
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
 }
 
 /// Parameter values from the search vector (log-space entries exponentiated, integers rounded).
@@ -383,72 +366,51 @@ TuningResult tuneEstimator(const Suite& suite, const TuningOptions& options) {
   r.train_default = train_eval.evaluate(withParameters(it->config, r.params, initial));
 
   const std::size_t n = r.params.size();
-  nlopt::opt opt(nloptAlgorithm(options.algorithm), static_cast<unsigned>(n));
-  std::vector<double> lb(n), ub(n), x(n), step(n);
+  identification::NloptOptions search;
+  search.algorithm = nloptAlgorithm(options.algorithm);
+  search.lower.resize(n);
+  search.upper.resize(n);
+  std::vector<double> x(n), step(n);
   for (std::size_t i = 0; i < n; ++i) {
-    lb[i] = toSearch(r.params[i], r.params[i].lower);
-    ub[i] = toSearch(r.params[i], r.params[i].upper);
+    search.lower[i] = toSearch(r.params[i], r.params[i].lower);
+    search.upper[i] = toSearch(r.params[i], r.params[i].upper);
     x[i] = toSearch(r.params[i], r.params[i].initial);
-    step[i] = 0.25 * (ub[i] - lb[i]);
+    step[i] = 0.25 * (search.upper[i] - search.lower[i]);
   }
-  opt.set_lower_bounds(lb);
-  opt.set_upper_bounds(ub);
-  opt.set_maxeval(options.evaluations);
-  opt.set_xtol_abs(1e-3);
+  search.max_evaluations = options.evaluations;
+  search.x_tolerance_abs = 1e-3;
   if (options.algorithm != TuningAlgorithm::kDirect &&
       options.algorithm != TuningAlgorithm::kCrs2) {
-    opt.set_initial_step(step);
+    search.initial_step = step;
   }
-  nlopt::srand(options.seed);
+  search.seed = options.seed;
 
-  struct SearchState {
-    TuningResult* result;
-    const TuningOptions* options;
-    PartEvaluator* eval;
-    const YAML::Node* base;
-    double best = std::numeric_limits<double>::infinity();
-    std::vector<double> best_values;
-    std::string error;
-  } state{&r, &options, &train_eval, &it->config, std::numeric_limits<double>::infinity(), {}, ""};
   // The start point is the first evaluation of every local method: reuse its value.
-  state.best = r.train_default.value;
-  state.best_values = initial;
-
-  auto objective = [](const std::vector<double>& xs, std::vector<double>&, void* data) -> double {
-    auto* s = static_cast<SearchState*>(data);
+  double best = r.train_default.value;
+  std::vector<double> best_values = initial;
+  const auto objective = [&](const std::vector<double>& xs, std::vector<double>&) -> double {
     const auto e0 = Clock::now();
-    try {
-      const std::vector<double> values = fromSearch(s->result->params, xs);
-      TuningEvaluation ev;
-      ev.index = static_cast<int>(s->result->history.size()) + 1;
-      ev.values = values;
-      ev.objective = s->eval->evaluate(withParameters(*s->base, s->result->params, values));
-      if (ev.objective.value < s->best) {
-        s->best = ev.objective.value;
-        s->best_values = values;
-      }
-      ev.best = s->best;
-      ev.wall_s = secondsSince(e0);
-      s->result->history.push_back(ev);
-      if (s->options->progress) s->options->progress(ev);
-      return ev.objective.value;
-    } catch (const std::exception& e) {
-      s->error = e.what();
-      throw nlopt::forced_stop();
+    const std::vector<double> values = fromSearch(r.params, xs);
+    TuningEvaluation ev;
+    ev.index = static_cast<int>(r.history.size()) + 1;
+    ev.values = values;
+    ev.objective = train_eval.evaluate(withParameters(it->config, r.params, values));
+    if (ev.objective.value < best) {
+      best = ev.objective.value;
+      best_values = values;
     }
+    ev.best = best;
+    ev.wall_s = secondsSince(e0);
+    r.history.push_back(ev);
+    if (options.progress) options.progress(ev);
+    return ev.objective.value;
   };
-  opt.set_min_objective(objective, &state);
-  double fx = 0.0;
   try {
-    r.status = nloptResult(opt.optimize(x, fx));
-  } catch (const nlopt::forced_stop&) {
-    if (!state.error.empty()) throw std::runtime_error("tuning stopped: " + state.error);
-    r.status = "forced_stop";
-  } catch (const std::exception& e) {
-    if (!state.error.empty()) throw std::runtime_error("tuning stopped: " + state.error);
-    r.status = std::string("nlopt: ") + e.what();
+    r.status = tuningStatus(identification::nloptMinimise(search, objective, x));
+  } catch (const std::exception& e) {  // an evaluation failed
+    throw std::runtime_error(std::string("tuning stopped: ") + e.what());
   }
-  r.tuned = state.best_values;
+  r.tuned = best_values;
   r.tuned_config = withParameters(it->config, r.params, r.tuned);
   // Re-score the best values on both parts (the training score is identical by determinism).
   r.train_tuned = train_eval.evaluate(r.tuned_config);
