@@ -16,6 +16,7 @@
 #include <tuple>
 #include <unsupported/Eigen/AutoDiff>
 
+#include "motomu/core/covariance.hpp"
 #include "motomu/core/error.hpp"
 #include "motomu/core/statistics.hpp"
 
@@ -557,7 +558,7 @@ MfFitResult fitMagicFormula(const MfTyre& base, const FitData& data, const MfFit
   result.residual_scale = std::sqrt(s2);
   const Eigen::MatrixXd a_inv = scaled.llt().solve(Eigen::MatrixXd::Identity(n, n));
   Eigen::MatrixXd cov = s2 * (d.asDiagonal() * a_inv * d.asDiagonal());
-  cov = 0.5 * (cov + cov.transpose()).eval();
+  symmetrize(cov);
   result.covariance = cov;
   result.correlation.resize(n, n);
   for (int j = 0; j < n; ++j) {

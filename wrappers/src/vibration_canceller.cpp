@@ -10,6 +10,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "motomu/core/covariance.hpp"
+
 namespace motomu {
 
 namespace {
@@ -294,7 +296,7 @@ double VibrationCanceller::filter(double t, double ax, double omega2, bool level
   k_ /= lambda + phi_.dot(k_);
   theta_ += k_ * (ax - phi_.dot(theta_));
   p_ -= k_ * (p_ * phi_).transpose();
-  p_ = 0.5 * (p_ + p_.transpose()).eval();
+  symmetrize(p_);
   // The regressor [1, cos, sin, ...] keeps exciting every parameter while the crank turns, so
   // P stays bounded under the forgetting.
   p_ /= lambda;

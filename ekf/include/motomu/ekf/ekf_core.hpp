@@ -21,6 +21,7 @@
 #include <cmath>
 
 #include "motomu/core/autodiff.hpp"
+#include "motomu/core/covariance.hpp"
 
 namespace motomu::ekf {
 
@@ -77,7 +78,7 @@ class ExtendedKalmanFilter {
     valueAndJacobian<kN, kN>([&](const auto& xs) { return model.transition(xs, u); }, x, &xn, &f);
     x = xn;
     P = f * P * f.transpose() + q;
-    symmetrize();
+    motomu::symmetrize(P);
   }
 
   /// Measurement update, Simon eqs. 13.49 / 5.19, on the rows that are measured and pass the gate:
@@ -151,8 +152,6 @@ class ExtendedKalmanFilter {
     return report;
   }
 
-  void symmetrize() { P = 0.5 * (P + P.transpose()).eval(); }
-
  private:
   /// The correction on the selected rows (R rows, at most MaxR) given H, H P and
   /// S = H P H^T + R of those rows: false if S is not positive definite.
@@ -182,9 +181,7 @@ class ExtendedKalmanFilter {
     Eigen::Matrix<double, kN, R, 0, kN, MaxR> k = kt.transpose();
     for (int i = 0; i < kN; ++i) k.row(i) *= gain_mask(i);
     x += k * nu;
-    const Cov a = Cov::Identity() - k * hs;
-    P = a * P * a.transpose() + k * rs * k.transpose();
-    symmetrize();
+    josephUpdate(P, k, hs, rs);
     return true;
   }
 };

@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "motomu/core/covariance.hpp"
 #include "motomu/estimation/friction_model.hpp"
 #include "motomu/log/log.hpp"
 #include "motomu/simulation/sensors.hpp"
@@ -64,16 +65,14 @@ class CrbRecursion {
     const Eigen::LLT<Eigen::Matrix<double, M, M>> llt(s);
     if (llt.info() != Eigen::Success) return false;
     const Eigen::Matrix<double, N, M> k = llt.solve(h * p_).transpose();  // P H^T S^-1
-    const Matrix a = Matrix::Identity() - k * h;
-    Matrix p = a * p_ * a.transpose() + k * r * k.transpose();
-    p_ = 0.5 * (p + p.transpose());
+    josephUpdate(p_, k, h, r);
     return true;
   }
   /// P <- F P F^T; returns false (P unchanged) if F is not finite.
   bool predict(const Matrix& f) {
     if (!f.allFinite()) return false;
-    const Matrix p = f * p_ * f.transpose();
-    p_ = 0.5 * (p + p.transpose());
+    p_ = f * p_ * f.transpose();
+    symmetrize(p_);
     return true;
   }
   /// P_ii <- P_ii + variance: process noise on entry i (a random walk). Ignored unless
