@@ -20,7 +20,7 @@ set(rules
     "estimators|estimators|core estimation estimators|tyre vehicle wetness ekf mhe wrappers identification"
     "simulation|simulation|core tyre vehicle estimation log wetness simulation|"
     "identification|identification|core tyre vehicle estimation identification|log"
-    "harness|benchmarks/harness|core tyre vehicle estimation log wetness simulation estimators harness|ekf mhe wrappers")
+    "harness|benchmarks/harness|core tyre vehicle estimation log wetness simulation estimators harness|ekf mhe wrappers identification")
 # What no public header may include: the parsers and solvers, and the parsing API over
 # yaml-cpp (config.hpp and the option readers: for */src/ only). Excepted: the parsing API
 # itself and the harness, whose headers take YAML nodes.
