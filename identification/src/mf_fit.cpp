@@ -16,7 +16,9 @@
 #include <tuple>
 #include <unsupported/Eigen/AutoDiff>
 
+#include "motomu/core/covariance.hpp"
 #include "motomu/core/error.hpp"
+#include "motomu/core/statistics.hpp"
 
 namespace motomu::identification {
 
@@ -477,8 +479,7 @@ MfFitResult fitMagicFormula(const MfTyre& base, const FitData& data, const MfFit
       problem.evaluate(x, r, nullptr);
       std::vector<double> a(r.data(), r.data() + m);
       for (double& v : a) v = std::abs(v);
-      std::nth_element(a.begin(), a.begin() + m / 2, a.end());
-      return std::max(1.345 * 1.4826 * a[m / 2], 1e-12);
+      return std::max(1.345 * 1.4826 * median(a).value_or(0.0), 1e-12);
     };
     double delta = options.huber_delta > 0 ? options.huber_delta : robustDelta(best.x);
     for (int round = 0; round < 5; ++round) {
@@ -557,7 +558,7 @@ MfFitResult fitMagicFormula(const MfTyre& base, const FitData& data, const MfFit
   result.residual_scale = std::sqrt(s2);
   const Eigen::MatrixXd a_inv = scaled.llt().solve(Eigen::MatrixXd::Identity(n, n));
   Eigen::MatrixXd cov = s2 * (d.asDiagonal() * a_inv * d.asDiagonal());
-  cov = 0.5 * (cov + cov.transpose()).eval();
+  symmetrize(cov);
   result.covariance = cov;
   result.correlation.resize(n, n);
   for (int j = 0; j < n; ++j) {
