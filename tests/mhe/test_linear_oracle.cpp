@@ -98,16 +98,18 @@ struct Kalman {
   }
 };
 
+/// Window options solved to 1e-10 (the oracles compare to 1e-6 and tighter).
+HorizonOptions tightOptions(int horizon) {
+  HorizonOptions o = tightOptions(horizon);
+  return o;
+}
+
 template <int NP>
 void runOracle(int horizon, ArrivalMean mean_mode, int steps, double tol) {
   LinearModel<NP> model;
-  HorizonOptions o;
-  o.horizon = horizon;
+  HorizonOptions o = tightOptions(horizon);
   o.arrival = ArrivalMode::kEkf;
   o.arrival_mean = mean_mode;
-  o.ipopt.tol = 1e-10;
-  o.ipopt.acceptable_tol = 1e-9;
-  o.ipopt.max_iter = 50;
   using MH = MovingHorizon<LinearModel<NP>>;
   typename MH::VecX x0(0.5, -0.2);
   typename MH::VecP p0 = MH::VecP::Constant(0.3);
@@ -180,11 +182,7 @@ TEST(LinearOracle, WindowConstantParameterEqualsAugmentedKalmanFilterAtHorizonOn
 /// the random walk alone, uncorrelated with x. Then released, it is estimated again.
 void runFrozenOracle(int horizon) {
   LinearModel<1> model;
-  HorizonOptions o;
-  o.horizon = horizon;
-  o.ipopt.tol = 1e-10;
-  o.ipopt.acceptable_tol = 1e-9;
-  o.ipopt.max_iter = 50;
+  HorizonOptions o = tightOptions(horizon);
   using MH = MovingHorizon<LinearModel<1>>;
   const MH::VecX x0(0.5, -0.2);
   const MH::VecP p0 = MH::VecP::Constant(0.3);
@@ -250,11 +248,8 @@ TEST(LinearOracle, SmoothedArrivalDiffersFromKalmanFilterForLongerHorizons) {
   // Guard against a test that cannot fail: with N > 1 the smoothed mean double-counts the
   // window's data, so the oracle must detect a difference there.
   LinearModel<0> model;
-  HorizonOptions o;
-  o.horizon = 4;
+  HorizonOptions o = tightOptions(4);
   o.arrival_mean = ArrivalMean::kSmoothed;
-  o.ipopt.tol = 1e-10;
-  o.ipopt.acceptable_tol = 1e-9;
   using MH = MovingHorizon<LinearModel<0>>;
   MH mhe(model, o, MH::VecX(0.5, -0.2), MH::VecP(), MH::MatA::Identity() * 0.5,
          MH::MatA::Identity());
@@ -275,10 +270,7 @@ TEST(LinearOracle, SmoothedArrivalDiffersFromKalmanFilterForLongerHorizons) {
 
 TEST(LinearOracle, FailedArrivalUpdateFallsBackToTheFixedWeightAndIsCounted) {
   LinearModel<0> model;
-  HorizonOptions o;
-  o.horizon = 1;
-  o.ipopt.tol = 1e-10;
-  o.ipopt.acceptable_tol = 1e-9;
+  HorizonOptions o = tightOptions(1);
   using MH = MovingHorizon<LinearModel<0>>;
   const MH::MatA fixed = MH::MatA::Identity() * 3.0;
   MH mhe(model, o, MH::VecX(0.5, -0.2), MH::VecP(), MH::MatA::Identity() * 0.5, fixed);
@@ -307,11 +299,8 @@ TEST(LinearOracle, FailedArrivalUpdateFallsBackToTheFixedWeightAndIsCounted) {
 
 TEST(LinearOracle, FixedArrivalWeightIsUsedAsGiven) {
   LinearModel<0> model;
-  HorizonOptions o;
-  o.horizon = 1;
+  HorizonOptions o = tightOptions(1);
   o.arrival = ArrivalMode::kFixed;
-  o.ipopt.tol = 1e-10;
-  o.ipopt.acceptable_tol = 1e-9;
   using MH = MovingHorizon<LinearModel<0>>;
   // Correlated and unlike both the initial covariance and what the EKF update would give.
   MH::MatA fixed;
@@ -347,11 +336,7 @@ TEST(LinearOracle, FixedArrivalWeightIsUsedAsGiven) {
 /// by 40 of its process sigmas, the ratio is large.
 TEST(LinearOracle, UninformedResolveGivesTheChiSquareLikelihoodRatio) {
   LinearModel<0> model;
-  HorizonOptions o;
-  o.horizon = 3;
-  o.ipopt.tol = 1e-10;
-  o.ipopt.acceptable_tol = 1e-9;
-  o.ipopt.max_iter = 50;
+  HorizonOptions o = tightOptions(3);
   using MH = MovingHorizon<LinearModel<0>>;
   const MH::MatA p_init = MH::MatA::Identity() * 0.5;
   const Eigen::Matrix2d l_init = Eigen::LLT<Eigen::Matrix2d>(p_init).matrixL();
