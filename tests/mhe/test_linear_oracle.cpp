@@ -100,7 +100,11 @@ struct Kalman {
 
 /// Window options solved to 1e-10 (the oracles compare to 1e-6 and tighter).
 HorizonOptions tightOptions(int horizon) {
-  HorizonOptions o = tightOptions(horizon);
+  HorizonOptions o;
+  o.horizon = horizon;
+  o.ipopt.tol = 1e-10;
+  o.ipopt.acceptable_tol = 1e-9;
+  o.ipopt.max_iter = 50;
   return o;
 }
 
