@@ -13,6 +13,7 @@
 #include "motomu/core/error.hpp"
 #include "motomu/core/output_file.hpp"
 #include "motomu/core/output_guard.hpp"
+#include "motomu/core/path_checks.hpp"
 #include "motomu/harness/suite.hpp"
 #include "motomu/harness/tuning.hpp"
 
@@ -42,7 +43,7 @@ void relocateModelPaths(YAML::Node config, const std::string& from_file,
     if (!it->second.IsScalar()) continue;
     const std::string value = it->second.Scalar();
     const std::string resolved = resolvePath(value, from_file);
-    if (value.empty() || !fs::is_regular_file(resolved)) continue;
+    if (value.empty() || !isRegularFile(resolved)) continue;
     it->second = fs::relative(fs::absolute(resolved), to_dir).string();
   }
 }

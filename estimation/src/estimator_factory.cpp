@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "motomu/core/config.hpp"
+#include "motomu/core/path_checks.hpp"
 
 namespace motomu {
 
@@ -88,11 +89,10 @@ EstimatorModel EstimatorModel::fromConfig(const ConfigMap& map, const std::strin
 namespace {
 /// A replacing file (ModelFiles) that is not a readable file: an InputError naming it.
 void checkReplacement(const std::string& path, const char* what) {
-  if (path.empty() || std::filesystem::is_regular_file(path)) return;
-  throw InputError(
-      path, 0, "",
-      std::string("cannot read the ") + what + " file" +
-          (std::filesystem::exists(path) ? " (not a regular file)" : " (no such file)"));
+  if (path.empty() || isRegularFile(path)) return;
+  throw InputError(path, 0, "",
+                   std::string("cannot read the ") + what + " file" +
+                       (pathExists(path) ? " (not a regular file)" : " (no such file)"));
 }
 }  // namespace
 
@@ -129,7 +129,7 @@ EstimatorModel EstimatorModel::fromConfig(const ConfigMap& map, const std::strin
       }
     }
     const std::string path = map.path("simplified_mf_file");
-    if (!std::filesystem::is_regular_file(path)) {
+    if (!isRegularFile(path)) {
       map.fail("simplified_mf_file", "cannot read '" + path + "' (a motomu fit --simplified file)");
     }
     const bool same_given = map.has("same_tyres");
@@ -311,7 +311,7 @@ ConfigMap innerEstimatorConfig(const ConfigMap& config, const std::string& key) 
     const ConfigMap use(node, config.file(), where);
     const std::string name = use.string("use");
     const std::string path = dataPath("benchmarks/estimators/" + name + ".yaml");
-    if (!std::filesystem::exists(path)) {
+    if (!pathExists(path)) {
       use.fail("use", "no shipped estimator named '" + name + "' (" + path + ")");
     }
     YAML::Node base = YAML::Clone(loadYamlFile(path));
@@ -339,7 +339,7 @@ ConfigMap innerEstimatorConfig(const ConfigMap& config, const std::string& key) 
   } else {
     path = dataPath("benchmarks/estimators/" + text + ".yaml");
   }
-  if (!std::filesystem::exists(path)) {
+  if (!pathExists(path)) {
     ConfigMap::failAt(node, config.file(), where, "estimator file not found: " + path);
   }
   return ConfigMap(loadYamlFile(path), path);

@@ -7,6 +7,7 @@
 #include "motomu/core/config.hpp"
 #include "motomu/core/data_dir.hpp"
 #include "motomu/core/error.hpp"
+#include "motomu/core/path_checks.hpp"
 #include "motomu/ekf/register.hpp"
 #include "motomu/identification/bike_simplified_fit.hpp"
 #include "motomu/mhe/register.hpp"
@@ -61,7 +62,7 @@ std::vector<ShippedEstimator> shippedEstimators() {
 std::string estimatorConfigPath(const std::string& name) {
   namespace fs = std::filesystem;
   const fs::path file = fs::path(dataPath("benchmarks/estimators")) / (name + ".yaml");
-  if (fs::exists(file)) return file.string();
+  if (pathExists(file)) return file.string();
   std::string available;
   for (const std::string& n : shippedEstimatorNames()) {
     available += (available.empty() ? "" : ", ") + n;

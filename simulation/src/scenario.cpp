@@ -12,6 +12,7 @@
 
 #include "motomu/core/config.hpp"
 #include "motomu/core/data_dir.hpp"
+#include "motomu/core/path_checks.hpp"
 #include "motomu/log/log.hpp"
 
 namespace motomu {
@@ -109,7 +110,7 @@ int decimationFor(double step, double rate) {
 }
 
 std::string requireFile(const ConfigMap& map, const std::string& key, const std::string& path) {
-  if (!std::filesystem::exists(path)) map.fail(key, "file not found: " + path);
+  if (!pathExists(path)) map.fail(key, "file not found: " + path);
   return path;
 }
 }  // namespace

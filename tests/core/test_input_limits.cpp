@@ -1,8 +1,9 @@
 /// @file test_input_limits.cpp
 /// Finite but absurd or malformed input is refused where it is read: plausible ranges of the
 /// Magic Formula coefficients and scaling factors, the finiteness grid at load time, duplicate
-/// YAML keys, a directory where a YAML file is expected, integer ranges named as written, the
-/// log reader's byte-order mark and wide headers, and the memory a scenario needs.
+/// YAML keys, a directory where a YAML file is expected, a file name the system refuses, integer
+/// ranges named as written, the log reader's byte-order mark and wide headers, and the memory a
+/// scenario needs.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -168,6 +169,25 @@ TEST(StrictYaml, ADirectoryIsRefusedWithItsName) {
     EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos) << e.what();
   }
   EXPECT_THROW(Scenario::fromYamlFile(dir), InputError);
+}
+
+TEST(StrictYaml, AFileNameTheSystemRefusesIsAnInputError) {
+  // A component longer than NAME_MAX (255) makes std::filesystem's throwing queries raise
+  // filesystem_error (ENAMETOOLONG); a reader of user input reports it as a missing file.
+  const std::string long_name(300, 'b');
+  for (const std::string key : {"bike", "front_tyre", "rear_tyre"}) {
+    const std::string path =
+        writeFile("scenario_long_" + key + ".yaml", key + ": " + long_name + ".yaml\n");
+    try {
+      Scenario::fromYamlFile(path);
+      ADD_FAILURE() << key << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("file not found"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(loadYamlFile((test_support::testDir() / (long_name + ".yaml")).string()),
+               InputError);
 }
 
 TEST(StrictYaml, IntegerRangeErrorsShowTheValueAsWritten) {

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <string>
 
+#include "motomu/core/config.hpp"
 #include "motomu/core/error.hpp"
 #include "motomu/estimation/estimator_factory.hpp"
 #include "motomu/estimators/registry.hpp"
@@ -245,6 +246,31 @@ TEST(Suite, BadEstimatorOptionsFailBeforeAnyCase) {
 
 namespace motomu::harness {
 namespace {
+
+TEST(Suite, FileNamesTheSystemRefusesAreInputErrors) {
+  // Names longer than NAME_MAX make std::filesystem's throwing queries raise filesystem_error;
+  // every estimator-config reader reports them as a file it cannot find, naming the key.
+  const std::string name(300, 'n');
+  const struct {
+    std::string yaml, key;
+  } cases[] = {
+      {"{type: fused, name: f, inner: " + name + ".yaml}", "inner"},
+      {"{type: fused, name: f, inner: {use: " + name + "}}", "use"},
+      {"{type: fused, name: f, inner: mhe, fusion: {classifier: " + name + ".yaml}}",
+       "classifier"},
+      {"{type: ekf, name: e, model: {simplified_mf_file: " + name + "}}", "simplified_mf_file"},
+      {"{type: ekf, name: e, model: {bike: " + name + ".yaml}}", name},
+  };
+  for (const auto& c : cases) {
+    try {
+      estimatorRegistry().build(ConfigMap(YAML::Load(c.yaml), "<test>"));
+      ADD_FAILURE() << "accepted: " << c.yaml.substr(0, 60);
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(c.key), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(estimatorConfigPath(name), InputError);
+}
 
 TEST(Suite, ShippedConfigWithOverrides) {
   const std::string path = testing::TempDir() + "/use_suite.yaml";

@@ -61,6 +61,7 @@ INSTANTIATE_TEST_SUITE_P(
         BrokenCase{"out_of_range.yaml", "out_of_range.yaml:2", "initial_speed", "out of range"},
         BrokenCase{"bad_type.yaml", "bad_type.yaml:3", "duration", "expected a number"},
         BrokenCase{"missing_bike.yaml", "missing_bike.yaml:2", "bike", "file not found"},
+        BrokenCase{"long_file_name.yaml", "long_file_name.yaml:2", "bike", "file not found"},
         BrokenCase{"friction_order.yaml", "friction_order.yaml:5", "friction[2].t", "increasing"},
         BrokenCase{"friction_lambda_zero.yaml", "friction_lambda_zero.yaml:3",
                    "friction[0].lambda_mux", "out of range"},

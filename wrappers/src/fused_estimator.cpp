@@ -13,6 +13,7 @@
 
 #include "motomu/core/config.hpp"
 #include "motomu/core/error.hpp"
+#include "motomu/core/path_checks.hpp"
 
 namespace motomu::fusion {
 
@@ -188,7 +189,7 @@ std::unique_ptr<Estimator> buildFused(const ConfigMap& config, const EstimatorRe
   const ConfigMap f = config.map("fusion");
   FusionOptions o;
   o.classifier = f.path("classifier", dataPath("data/wetness/fender.yaml"));
-  if (!std::filesystem::exists(o.classifier)) {
+  if (!pathExists(o.classifier)) {
     f.fail("classifier", "classifier model not found: " + o.classifier);
   }
   if (f.has("prior")) {

@@ -15,6 +15,7 @@
 
 #include "motomu/core/error.hpp"
 #include "motomu/core/output_file.hpp"
+#include "motomu/core/path_checks.hpp"
 #include "motomu/estimation/estimator_factory.hpp"
 #include "motomu/harness/report.hpp"
 
@@ -37,7 +38,7 @@ void writeText(const fs::path& path, const std::string& text) {
 }  // namespace
 
 std::string runGnuplot(const std::string& vars, const std::string& script, const fs::path& log) {
-  if (!fs::exists(script)) return "gnuplot script missing: " + script;
+  if (!pathExists(script)) return "gnuplot script missing: " + script;
   const pid_t pid = fork();
   if (pid < 0) return "fork failed for gnuplot";
   if (pid == 0) {

@@ -17,6 +17,7 @@
 
 #include "motomu/core/config.hpp"
 #include "motomu/core/error.hpp"
+#include "motomu/core/path_checks.hpp"
 #include "motomu/estimators/registry.hpp"
 #include "motomu/harness/information.hpp"
 #include "motomu/harness/report.hpp"
@@ -706,7 +707,7 @@ RunOutput mergeShards(const std::vector<std::string>& inputs, const std::string&
   std::vector<std::string> files;
   for (const auto& in : inputs) {
     const fs::path p(in);
-    if (fs::is_directory(p / "cases")) {
+    if (isDirectory(p / "cases")) {
       std::vector<std::string> found;
       for (const auto& e : fs::directory_iterator(p / "cases")) {
         if (e.path().extension() == ".jsonl") found.push_back(e.path().string());
@@ -714,7 +715,7 @@ RunOutput mergeShards(const std::vector<std::string>& inputs, const std::string&
       std::sort(found.begin(), found.end());
       if (found.empty()) throw InputError(in, 0, "", "no shard files in " + (p / "cases").string());
       files.insert(files.end(), found.begin(), found.end());
-    } else if (fs::is_regular_file(p)) {
+    } else if (isRegularFile(p)) {
       files.push_back(p.string());
     } else {
       throw InputError(in, 0, "", "neither a run directory (with cases/) nor a shard file");
