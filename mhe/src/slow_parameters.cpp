@@ -648,6 +648,15 @@ class SlowRunner final : public SlowParameterEstimator::Impl {
         e.covariance[j * SlowParameters::kCount + l] = cov(i, m);
       }
     }
+    if constexpr (Trend) {
+      for (int i = 0; i < 2; ++i) {
+        if (pinned_[i]) continue;
+        e.trend_given[i] = true;
+        e.trend[i] = p(kRate + i);
+        e.trend_sigma[i] = std::sqrt(std::max(cov(kRate + i, kRate + i), 0.0));
+        e.trend_covariance[i] = cov(i, kRate + i);
+      }
+    }
   }
 
   SlowParameterOptions o_;

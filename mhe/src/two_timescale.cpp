@@ -41,9 +41,21 @@ bool AdoptionOptions::significant(int j, double value, double sigma) const {
   return std::abs(value - SlowParameters::nominal(j)) > significance * sigma;
 }
 
+std::pair<double, double> AdoptionOptions::learnt(const SlowParameterEstimate& est, int j) const {
+  const double v = est.parameters.value[j], sigma = est.sigma[j];
+  const bool stiffness =
+      j == SlowParameters::kStiffnessFront || j == SlowParameters::kStiffnessRear;
+  if (!stiffness || !(trend_significance > 0.0) || !est.trend_given[j]) return {v, sigma};
+  const double r = est.trend[j], sr = est.trend_sigma[j];
+  if (std::abs(r) > trend_significance * sr) return {v, sigma};
+  const double half = 0.5 * est.span_s;
+  const double var = sigma * sigma + half * half * sr * sr - 2.0 * half * est.trend_covariance[j];
+  return {v - r * half, std::sqrt(std::max(var, 0.0))};
+}
+
 double AdoptionOptions::handedOn(const SlowParameterEstimate& est, int j,
                                  const SlowParameterOptions& o) const {
-  const double v = est.parameters.value[j];
+  const auto [v, sigma] = learnt(est, j);
   const bool stiffness =
       j == SlowParameters::kStiffnessFront || j == SlowParameters::kStiffnessRear;
   const bool direction = drift_direction == DriftDirection::kBoth || est.rate[j] > 0.0;
@@ -52,7 +64,7 @@ double AdoptionOptions::handedOn(const SlowParameterEstimate& est, int j,
     const double lead = std::clamp(est.t + 0.5 * o.period_s - est.center_t[j], 0.0, o.window_s);
     return std::clamp(v + est.rate[j] * lead, o.slip_stiffness.min, o.slip_stiffness.max);
   }
-  return significant(j, v, est.sigma[j]) ? v : SlowParameters::nominal(j);
+  return significant(j, v, sigma) ? v : SlowParameters::nominal(j);
 }
 
 void AdoptionOptions::validate() const {
@@ -68,6 +80,8 @@ void AdoptionOptions::validate() const {
     throw std::invalid_argument("adopt.significance must be in [0, 10]");
   if (!(drift_significance >= 0.0 && drift_significance <= 10.0))
     throw std::invalid_argument("adopt.drift_significance must be in [0, 10]");
+  if (!(trend_significance >= 0.0 && trend_significance <= 10.0))
+    throw std::invalid_argument("adopt.trend_significance must be in [0, 10]");
 }
 
 TwoTimescaleEstimator::TwoTimescaleEstimator(std::unique_ptr<Estimator> fast,
@@ -98,7 +112,7 @@ Estimate TwoTimescaleEstimator::update(const Sample& sample) {
     SlowParameters next = adopted_;
     bool any = false;
     for (int j = 0; est.available && j < SlowParameters::kCount; ++j) {
-      if (est.parameters.given[j] && est.sigma[j] <= adopt_.threshold(j)) {
+      if (est.parameters.given[j] && adopt_.learnt(est, j).second <= adopt_.threshold(j)) {
         next.set(j, adopt_.handedOn(est, j, slow_->options()));
         any = true;
       }
@@ -166,6 +180,7 @@ std::unique_ptr<Estimator> buildTwoTimescale(const ConfigMap& config,
     adopt.torque_scale = a.number("torque_scale", adopt.torque_scale, 1e-6, 10.0);
     adopt.significance = a.number("significance", adopt.significance, 0.0, 10.0);
     adopt.drift_significance = a.number("drift_significance", adopt.drift_significance, 0.0, 10.0);
+    adopt.trend_significance = a.number("trend_significance", adopt.trend_significance, 0.0, 10.0);
     adopt.drift_direction = a.choice("drift_direction", "both", {"both", "stiffening"}) == "both"
                                 ? DriftDirection::kBoth
                                 : DriftDirection::kStiffening;

@@ -487,7 +487,9 @@ TEST(CeresTinySolver, BudgetGivesTimeoutAndThePropagatedEstimate) {
     ASSERT_TRUE(std::isfinite(e.mu_max) && std::isfinite(e.vx));
     if (k == 0) mu0 = e.mu_max;
     EXPECT_EQ(e.mu_max, mu0);
-    if (k > 0 && k % per_node == 0) EXPECT_EQ(e.status, EstimateStatus::kTimeout) << k;
+    if (k > 0 && k % per_node == 0) {
+      EXPECT_EQ(e.status, EstimateStatus::kTimeout) << k;
+    }
   }
   EXPECT_EQ(est.statistics().timeouts, est.statistics().solves);
 }

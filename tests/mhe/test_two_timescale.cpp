@@ -322,6 +322,56 @@ TEST(SlowParameters, DriftBetweenChainedSolvesIsTheTyresRate) {
   }
 }
 
+TEST(SlowParameters, TheInWindowTrendIsTheTyresRate) {
+  // The warming tyre of the test above (0.006 /s from 0.9) with stiffness_trend over a 10 s
+  // window: the rate r_i inside it is the tyre's (significant), and k_i at the window's end
+  // is the tyre's there (no lag);
+  // on a constant tyre the rate is no rate (within 3 sigma), so the adoption rule hands on
+  // the value at the span's middle.
+  const std::string base =
+      "{window_s: 10, period_s: 2, min_window_s: 2, sigma_ax: 0.1, sigma_omega1: 0.05, "
+      "sigma_omega2: 0.05, q_vx: 1.0e-3, q_omega: 1.0e-2, slip_stiffness: {sigma0: 0.1}";
+  const mhe::SlowParameterOptions o = slowOptions(base + ", stiffness_trend: true}");
+  const double rate = 0.006;
+  std::mt19937 rng(11);
+  const std::vector<Sample> log = ownModelLog(0.9, 0.9, 0.9, 30.01, o, &rng,
+                                              std::numeric_limits<double>::infinity(), 1.0, rate);
+  mhe::SlowParameterEstimator slow(fittedModel(), o);
+  const auto solves = runSlow(&slow, log);
+  ASSERT_GE(solves.size(), 10u);
+  const mhe::SlowParameterEstimate& last = solves.back();
+  ASSERT_NEAR(last.t, 30.0, 0.1);
+  mhe::AdoptionOptions rule;
+  rule.trend_significance = 3.0;
+  for (int i = 0; i < 2; ++i) {
+    const double k_end = 0.9 + rate * last.t;
+    std::printf("k%d: end %.4f (std %.4f), rate %.5f (std %.5f), tyre %.4f\n", i + 1,
+                last.parameters.value[i], last.sigma[i], last.trend[i], last.trend_sigma[i], k_end);
+    ASSERT_TRUE(last.trend_given[i]);
+    EXPECT_NEAR(last.trend[i], rate, 0.25 * rate) << "k" << i + 1;
+    EXPECT_GT(std::abs(last.trend[i]), 3.0 * last.trend_sigma[i]) << "k" << i + 1;
+    EXPECT_NEAR(last.parameters.value[i], k_end, 0.01) << "k" << i + 1;
+    EXPECT_EQ(rule.learnt(last, i).first, last.parameters.value[i]) << "k" << i + 1;
+  }
+  std::mt19937 rng2(12);
+  const std::vector<Sample> still = ownModelLog(0.9, 0.9, 0.9, 30.01, o, &rng2);
+  mhe::SlowParameterEstimator constant(fittedModel(), o);
+  const auto c = runSlow(&constant, still);
+  ASSERT_FALSE(c.empty());
+  for (int i = 0; i < 2; ++i) {
+    ASSERT_TRUE(c.back().trend_given[i]);
+    EXPECT_LT(std::abs(c.back().trend[i]), 3.0 * c.back().trend_sigma[i]) << "k" << i + 1;
+    const auto [k_m, sigma_m] = rule.learnt(c.back(), i);
+    EXPECT_NEAR(k_m, 0.9, 3.0 * sigma_m) << "k" << i + 1;
+    EXPECT_LT(sigma_m, c.back().sigma[i]) << "k" << i + 1;  // the middle is the best-known time
+  }
+  // Without the trend nothing is given.
+  mhe::SlowParameterEstimator plain(fittedModel(), slowOptions(base + "}"));
+  const auto p = runSlow(&plain, still);
+  ASSERT_FALSE(p.empty());
+  EXPECT_FALSE(p.back().trend_given[0]);
+}
+
 TEST(SlowParameters, OptionsAreStrict) {
   const auto fails = [](const std::string& yaml, const std::string& key) {
     try {
@@ -610,6 +660,48 @@ TEST(TwoTimescale, ASignificantDriftCarriesTheStiffnessForward) {
   EXPECT_EQ(rule.handedOn(est, 0, slow), 1.0);
 }
 
+TEST(TwoTimescale, AnInsignificantTrendHandsOnTheValueAtTheSpansMiddle) {
+  // A 20 s span ending at 40 s with k_1 = 0.95 at its end: a rate of +0.005 /s with std 0.001
+  // (z = 5) is a drifting tyre, handed on at the end; +0.001 /s (z = 1) is no drift, handed on
+  // as the middle's k_m = 0.95 - 0.001 * 10 = 0.94 with
+  //   sigma_m^2 = 0.01^2 + 10^2 0.001^2 - 20 * 8e-6 = 4e-5.
+  mhe::SlowParameterOptions slow = slowOptions("{window_s: 20, period_s: 5}");
+  mhe::SlowParameterEstimate est;
+  est.available = true;
+  est.t = 40.0;
+  est.span_s = 20.0;
+  for (int i = 0; i < 2; ++i) {
+    est.parameters.set(i, 0.95);
+    est.sigma[i] = 0.01;
+    est.trend_given[i] = true;
+    est.trend_sigma[i] = 0.001;
+    est.trend_covariance[i] = 8e-6;
+  }
+  est.trend[0] = 0.005;
+  est.trend[1] = 0.001;
+  mhe::AdoptionOptions rule;
+  EXPECT_EQ(rule.learnt(est, 1).first, 0.95);  // trend_significance 0: always the end
+  EXPECT_EQ(rule.learnt(est, 1).second, 0.01);
+  rule.trend_significance = 3.0;
+  EXPECT_EQ(rule.learnt(est, 0).first, 0.95);
+  EXPECT_EQ(rule.learnt(est, 0).second, 0.01);
+  EXPECT_NEAR(rule.learnt(est, 1).first, 0.94, 1e-12);
+  EXPECT_NEAR(rule.learnt(est, 1).second, std::sqrt(4e-5), 1e-12);
+  EXPECT_NEAR(rule.handedOn(est, 1, slow), 0.94, 1e-12);
+  // The significance test against the presumed 1 uses sigma_m: 0.994 at the middle (z = 0.9)
+  // is handed on as 1.
+  est.parameters.value[1] = 1.004;
+  rule.significance = 3.0;
+  EXPECT_EQ(rule.handedOn(est, 1, slow), 1.0);
+  EXPECT_EQ(rule.handedOn(est, 0, slow), 0.95);
+  // Without a trend (or for the errors) the rule changes nothing.
+  est.trend_given[1] = false;
+  EXPECT_EQ(rule.learnt(est, 1).first, 1.004);
+  est.parameters.set(SlowParameters::kAxOffset, 0.3);
+  est.sigma[SlowParameters::kAxOffset] = 0.02;
+  EXPECT_EQ(rule.learnt(est, SlowParameters::kAxOffset).first, 0.3);
+}
+
 TEST(TwoTimescale, BadConfigsNameFileLineAndKey) {
   const auto fails = [](const std::string& yaml, const std::string& key, int line) {
     try {
@@ -631,6 +723,8 @@ TEST(TwoTimescale, BadConfigsNameFileLineAndKey) {
         "adopt.drift_significance", 4);
   fails("type: two-timescale\nfast: ekf\nadopt:\n  drift_direction: up\n", "adopt.drift_direction",
         4);
+  fails("type: two-timescale\nfast: ekf\nadopt:\n  trend_significance: -0.5\n",
+        "adopt.trend_significance", 4);
   fails("type: two-timescale\nfast: ekf\nslow:\n  forgetting_s: -2\n", "slow.forgetting_s", 4);
   fails("type: two-timescale\n\nfast: ekf-paper\n", "fast", 3);  // cannot take k
   fails("type: two-timescale\nfast:\n  type: ekf\n  options:\n    q_mu: -1\n", "fast.options.q_mu",

@@ -121,6 +121,13 @@ struct SlowParameterEstimate {
   /// (theta_w the window's estimate without its prior a, independent of theta_p).
   double rate[SlowParameters::kCount] = {0, 0, 0, 0, 0, 0};
   double rate_sigma[SlowParameters::kCount] = {0, 0, 0, 0, 0, 0};  ///< 1/s, std of rate
+  /// With `stiffness_trend`: the in-window rate r_i of k_i (k_i(t') = k_i + r_i (t' - t) over
+  /// the span, parameters.value the value at its end t), its std and the covariance of k_i
+  /// with r_i, for i = front, rear; trend_given false without the trend or for a pinned k_i.
+  bool trend_given[2] = {false, false};
+  double trend[2] = {0, 0};             ///< 1/s
+  double trend_sigma[2] = {0, 0};       ///< 1/s
+  double trend_covariance[2] = {0, 0};  ///< 1/s, cov(k_i, r_i)
 };
 
 /// Counters over the life of a slow estimator.

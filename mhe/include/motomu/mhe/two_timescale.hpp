@@ -20,6 +20,7 @@
 
 #include <memory>
 #include <string_view>
+#include <utility>
 
 #include "motomu/estimation/estimator.hpp"
 #include "motomu/estimation/estimator_factory.hpp"
@@ -60,18 +61,29 @@ struct AdoptionOptions {
   /// forward, either overshoots once the drift stops (for about a window). Carrying only a
   /// rising k keeps both the lag and the overshoot on the stiff side.
   DriftDirection drift_direction = DriftDirection::kBoth;
+  /// `trend_significance`: with the slow estimator's `stiffness_trend`, z_t of the test
+  /// |r_i| > z_t sigma_r,i on the in-window rate of k_i (SlowParameterEstimate::trend). Where it
+  /// passes, the learnt k_i is the trend's value at the span's end (a drifting tyre, no lag);
+  /// where it does not, the value at the middle of the span s,
+  ///   k_m = k_i - r_i s / 2,   sigma_m^2 = sigma_k^2 + (s / 2)^2 sigma_r^2 - s cov(k_i, r_i)
+  /// (about what a constant k over the window gives: a rate the data do not show moves
+  /// nothing). 0: always the value at the end. In [0, 10].
+  double trend_significance = 0.0;
+  /// The learnt value of entry j of `est` and its std before the tests below: the estimate at
+  /// the span's end, or k_m of trend_significance.
+  std::pair<double, double> learnt(const SlowParameterEstimate& est, int j) const;
   /// The threshold of SlowParameters entry j.
   double threshold(int j) const;
   /// Whether a learnt entry j with this value and std is handed on as it is (true) or as its
   /// nominal value (false); only asked when sigma <= threshold(j).
   bool significant(int j, double value, double sigma) const;
   /// The value of learnt entry j of `est` handed to the fast estimator: carried forward by its
-  /// drift where that is significant (drift_significance), else the learnt or the nominal
-  /// value (significant()); `slow` gives period_s, window_s and k's bounds. Only asked when
-  /// sigma_j <= threshold(j).
+  /// drift where that is significant (drift_significance), else the learnt value (learnt())
+  /// or the nominal one (significant()); `slow` gives period_s, window_s and k's bounds. Only
+  /// asked when the std of learnt() is at most threshold(j).
   double handedOn(const SlowParameterEstimate& est, int j, const SlowParameterOptions& slow) const;
   /// @throws std::invalid_argument naming the field unless every threshold is in (0, 10] and
-  /// significance and drift_significance in [0, 10].
+  /// significance, drift_significance and trend_significance in [0, 10].
   void validate() const;
 };
 
