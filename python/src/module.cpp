@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -85,6 +86,27 @@ py::dict logToDict(const motomu::MeasurementLog& log) {
       out[kTruthColumns[c]] = a;
     }
   }
+  if (!log.conditions.empty()) {
+    // The CSV's road-condition columns: NaN on the rows without a report.
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    auto k = newArray(n), height = newArray(n), confidence = newArray(n), water = newArray(n);
+    double *pk = k.mutable_data(), *ph = height.mutable_data(), *pc = confidence.mutable_data(),
+           *pw = water.mutable_data();
+    std::fill(pk, pk + n, nan);
+    std::fill(ph, ph + n, nan);
+    std::fill(pc, pc + n, nan);
+    std::fill(pw, pw + n, nan);
+    for (const motomu::ConditionSample& c : log.conditions) {
+      pk[c.row] = c.wet_class;
+      ph[c.row] = c.water_height_mm;
+      pc[c.row] = c.wet_confidence;
+      pw[c.row] = c.wet_water_probability;
+    }
+    out["wet_class"] = k;
+    out["water_height_mm"] = height;
+    out["wet_confidence"] = confidence;
+    out["wet_water_probability"] = water;
+  }
   return out;
 }
 
@@ -118,6 +140,58 @@ Array column(const py::handle& log, const char* name, py::ssize_t* n) {
 /// What to read from a mapping of arrays.
 enum class TruthColumns { kSkip, kReadWhenComplete };
 
+bool hasColumn(const py::handle& log, const char* name) {
+  try {
+    py::object value = log[py::str(name)];  // the accessor looks up on conversion
+    return true;
+  } catch (py::error_already_set&) {
+    return false;  // any lookup failure (dict, DataFrame, record array)
+  }
+}
+
+/// The road-condition columns of a mapping of arrays into `out.conditions`, as readLogCsv
+/// reads them (log.hpp): read when wet_class, water_height_mm and wet_confidence are all
+/// present; a row with wet_class NaN carries no report; wet_water_probability optional.
+/// ValueError naming the column and the row for a value readLogCsv would refuse.
+void readConditions(const py::handle& log, py::ssize_t n, motomu::MeasurementLog& out) {
+  const char* const names[] = {"wet_class", "water_height_mm", "wet_confidence"};
+  for (const char* c : names) {
+    if (!hasColumn(log, c)) return;
+  }
+  const Array k = column(log, names[0], &n), height = column(log, names[1], &n),
+              confidence = column(log, names[2], &n);
+  std::optional<Array> water;
+  if (hasColumn(log, "wet_water_probability")) water = column(log, "wet_water_probability", &n);
+  const auto bad = [](const char* name, std::size_t row, const char* expected, double v) {
+    throw py::value_error(std::string("log column '") + name + "', row " + std::to_string(row) +
+                          ": expected " + expected + ", got " + std::to_string(v));
+  };
+  for (std::size_t r = 0; r < static_cast<std::size_t>(n); ++r) {
+    const double cls = k.data()[r];
+    if (std::isnan(cls)) continue;
+    if (!(cls >= -1 && cls <= 3 && cls == std::floor(cls))) {
+      bad(names[0], r, "-1 (no class), 0 dry, 1 damp, 2 wet or 3 ponding (NaN: no report)", cls);
+    }
+    motomu::ConditionSample c;
+    c.row = r;
+    c.wet_class = static_cast<int>(cls);
+    c.water_height_mm = height.data()[r];
+    c.wet_confidence = confidence.data()[r];
+    if (!(c.water_height_mm >= 0.0)) bad(names[1], r, "a number >= 0", c.water_height_mm);
+    if (!(c.wet_confidence >= 0.0 && c.wet_confidence <= 1.0)) {
+      bad(names[2], r, "a number in [0, 1]", c.wet_confidence);
+    }
+    if (water) {
+      c.wet_water_probability = water->data()[r];
+      if (!std::isnan(c.wet_water_probability) &&
+          !(c.wet_water_probability >= 0.0 && c.wet_water_probability <= 1.0)) {
+        bad("wet_water_probability", r, "a number in [0, 1] or NaN", c.wet_water_probability);
+      }
+    }
+    out.conditions.push_back(c);
+  }
+}
+
 /// A mapping of arrays (dict, pandas DataFrame, numpy structured array) -> log.
 motomu::MeasurementLog dictToLog(const py::handle& log, TruthColumns truth_columns) {
   motomu::MeasurementLog out;
@@ -131,6 +205,7 @@ motomu::MeasurementLog dictToLog(const py::handle& log, TruthColumns truth_colum
     const auto member = kSampleMembers[c];
     for (std::size_t i = 0; i < size; ++i) out.samples[i].*member = p[i];
   }
+  readConditions(log, n, out);
   if (truth_columns == TruthColumns::kSkip) return out;
   bool truth = true;
   for (const char* c : kTruthColumns) {
@@ -272,9 +347,14 @@ constexpr int kStatusWidth = 7;  // longest status word ("missing", "timeout")
 /// initial state; the state update() continues is not touched). Signals (Ctrl-C) are checked
 /// every kSignalCheck samples with the GIL taken back briefly: KeyboardInterrupt within
 /// milliseconds, not when the loop ends.
-py::dict runEstimator(PyEstimator& est, const motomu::MeasurementLog& log) {
+py::dict runEstimator(PyEstimator& est, const motomu::MeasurementLog& log,
+                      const std::string& log_file) {
   constexpr std::size_t kSignalCheck = 1000;
   const std::unique_ptr<motomu::Estimator> estimator = est.fresh();
+  // As `motomu estimate` (harness::replayLog): a fused estimator is fed the road-condition
+  // reports on their rows, and a log without any is refused (InputError, key wet_class), never
+  // run unfused.
+  motomu::harness::requireRoadConditions(*estimator, log, log_file);
   const std::size_t n = log.samples.size();
   auto t = newArray(n), mu = newArray(n), sigma = newArray(n), vx = newArray(n), w1 = newArray(n),
        w2 = newArray(n), us = newArray(n);
@@ -288,12 +368,7 @@ py::dict runEstimator(PyEstimator& est, const motomu::MeasurementLog& log) {
   auto* pst = static_cast<char32_t*>(status.mutable_data());
   {
     py::gil_scoped_release release;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (i % kSignalCheck == kSignalCheck - 1) {
-        py::gil_scoped_acquire acquire;
-        if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-      }
-      const motomu::Estimate e = estimator->update(log.samples[i]);
+    motomu::harness::replayLog(*estimator, log, [&](std::size_t i, const motomu::Estimate& e) {
       checkFinite(e, est);
       pt[i] = e.t;
       pmu[i] = e.mu_max;
@@ -305,7 +380,11 @@ py::dict runEstimator(PyEstimator& est, const motomu::MeasurementLog& log) {
       pit[i] = e.iterations;
       const char* word = motomu::toString(e.status);
       for (int c = 0; c < kStatusWidth && word[c]; ++c) pst[i * kStatusWidth + c] = word[c];
-    }
+      if (i % kSignalCheck == kSignalCheck - 1) {
+        py::gil_scoped_acquire acquire;
+        if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+      }
+    });
   }
   py::dict out;
   out["t"] = t;
@@ -863,14 +942,18 @@ PYBIND11_MODULE(motomu, m) {
             std::optional<std::string> f;
             if (format && !format->is_none()) f = fsPath(*format);
             const motomu::MeasurementLog l = loadLog(log, f);
-            return runEstimator(e, l);
+            const bool file = py::isinstance<py::str>(log) || py::hasattr(log, "__fspath__");
+            return runEstimator(e, l, file ? fsPath(log) : std::string());
           },
           py::arg("log"), py::arg("format") = py::none(),
           "Replays a whole log (mapping of arrays, canonical CSV path, or logger CSV path with\n"
           "format=DESCRIPTION.yaml) in C++ on a fresh estimator of this config: every run starts\n"
           "from the config's initial state and leaves the state of update() as it was. Returns\n"
           "t, mu_max, mu_sigma, vx, omega1, omega2, update_us (float64), iterations (int32) and\n"
-          "status (str) arrays. Ctrl-C raises KeyboardInterrupt within a few thousand samples.")
+          "status (str) arrays. A fused estimator (type fused) replays the log's road-condition\n"
+          "columns wet_class, water_height_mm, wet_confidence[, wet_water_probability] and\n"
+          "refuses a log without them (InputError, key wet_class), as `motomu estimate`.\n"
+          "Ctrl-C raises KeyboardInterrupt within a few thousand samples.")
       .def(
           "reset", [](PyEstimator& e) { e.estimator = e.fresh(); },
           "Back to the config's initial state: the next update() is the first sample again.");
@@ -885,10 +968,12 @@ PYBIND11_MODULE(motomu, m) {
         std::vector<std::string> paths;
         for (const py::handle& e : estimators) paths.push_back(compareConfigPath(e));
         motomu::MeasurementLog l;
+        std::string log_file;  // empty for a mapping of arrays
         if (py::isinstance<py::str>(log) || py::hasattr(log, "__fspath__")) {
           std::optional<std::string> f;
           if (format && !format->is_none()) f = fsPath(*format);
           l = loadLog(log, f);
+          log_file = fsPath(log);
         } else {
           if (format && !format->is_none()) {
             throw py::value_error("format= applies to a log file path, not to arrays");
@@ -902,6 +987,7 @@ PYBIND11_MODULE(motomu, m) {
           std::vector<motomu::harness::LoadedEstimator> loaded;
           for (const std::string& p : paths) {
             loaded.push_back(motomu::harness::loadEstimator(p, replace));
+            motomu::harness::requireRoadConditions(*loaded.back().estimator, l, log_file);
           }
           c = motomu::harness::compareEstimators(l, loaded, jobs ? *jobs : defaultJobs());
         }
@@ -944,15 +1030,32 @@ PYBIND11_MODULE(motomu, m) {
         }
         options.jobs = jobs ? *jobs : defaultJobs();
         options.figures = figures;
+        // Ctrl-C: the harness asks every few ms (between samples in process) with the GIL
+        // released; the GIL is taken back briefly to run the signal handlers. A handler's
+        // exception (KeyboardInterrupt) stops the run and is raised here after the cleanup.
+        std::optional<py::error_already_set> interrupt;
+        options.cancelled = [&interrupt]() {
+          py::gil_scoped_acquire acquire;
+          if (PyErr_CheckSignals() == 0) return false;
+          interrupt.emplace();  // fetches (and clears) the handler's exception
+          return true;
+        };
         motomu::harness::RunOutput result;
+        const auto removeTemporary = [&tmp]() {
+          if (!tmp.is_none()) py::module_::import("shutil").attr("rmtree")(tmp, true);
+        };
         try {
           py::gil_scoped_release release;
           result = motomu::harness::runSuite(suite, options);
+        } catch (const motomu::harness::RunCancelled&) {
+          removeTemporary();
+          if (interrupt) throw *interrupt;
+          throw;
         } catch (...) {
-          if (!tmp.is_none()) py::module_::import("shutil").attr("rmtree")(tmp, true);
+          removeTemporary();
           throw;
         }
-        if (!tmp.is_none()) py::module_::import("shutil").attr("rmtree")(tmp, true);
+        removeTemporary();
         py::object summary = py::module_::import("json").attr("loads")(result.summary.dump());
         return summary;
       },
@@ -960,7 +1063,9 @@ PYBIND11_MODULE(motomu, m) {
       py::arg("quick") = false, py::arg("seeds") = py::none(), py::arg("out") = py::none(),
       py::arg("figures") = false,
       "Runs a benchmark suite like `motomu run` and returns summary.json as a dict. Without\n"
-      "out= the outputs go to a temporary directory that is removed afterwards.");
+      "out= the outputs go to a temporary directory that is removed afterwards. Ctrl-C\n"
+      "raises KeyboardInterrupt within milliseconds: the worker processes are killed, the\n"
+      "temporary directory removed, and an out= directory keeps no report.");
 
   // ---------------------------------------------------------------------------------- metrics
   py::module_ metrics = m.def_submodule(

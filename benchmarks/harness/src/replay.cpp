@@ -50,7 +50,7 @@ void requireRoadConditions(const Estimator& estimator, const MeasurementLog& log
                            const std::string& log_file) {
   if (dynamic_cast<const fusion::FusedEstimator*>(&estimator) && log.conditions.empty() &&
       !log.samples.empty()) {
-    throw InputError(log_file, 1, "wet_class",
+    throw InputError(log_file, log_file.empty() ? 0 : 1, "wet_class",
                      "a fused estimator needs the road-condition columns wet_class, "
                      "water_height_mm, wet_confidence with at least one value "
                      "(docs/fusion.md; `motomu simulate --wetness` writes them): expected "

@@ -497,6 +497,9 @@ void SuiteRunner::replayCase(const CaseSpec& c, const CaseSpec& first, CaseResul
     }
     std::size_t next_window = 0;
     for (std::size_t i = 0; i < n; ++i) {
+      if (cancelled_ && i % kCancelCheckSamples == kCancelCheckSamples - 1 && cancelled_()) {
+        throw RunCancelled();
+      }
       const auto t0 = Clock::now();
       if (windows) {
         while (next_window < windows->size() && (*windows)[next_window].t <= t[i]) {
@@ -520,6 +523,8 @@ void SuiteRunner::replayCase(const CaseSpec& c, const CaseSpec& first, CaseResul
       }
       ++r.statuses[toString(e.status)];
     }
+  } catch (const RunCancelled&) {
+    throw;  // the run stops; not a failed estimator
   } catch (const std::exception& e) {
     r.message = std::string("estimator failed: ") + e.what();
     return;
@@ -562,6 +567,7 @@ std::vector<CaseResult> SuiteRunner::runTask(const std::vector<CaseSpec>& cases)
   if (cache_->group != first.group) simulation_s = simulateGroup(first);
   if (cache_->error.empty() && cache_->sim) simulation_s += updateInformationBound(first);
   for (const CaseSpec& c : cases) {
+    if (cancelled_ && cancelled_()) throw RunCancelled();
     const auto replay_t0 = Clock::now();
     CaseResult r;
     r.id = c.id;
@@ -683,9 +689,12 @@ RunOutput runSuite(const Suite& suite, const RunOptions& options) {
   std::vector<Task> tasks = makeTasks(out.info, mine);
   ProgressFunction progress;
   if (options.progress) progress = stderrProgressBar();
+  // In process the replay loops ask as well; a worker never calls the caller's function.
+  if (options.jobs <= 0) runner.setCancel(options.cancelled);
   out.results = runTasks(
       all, tasks, [&](const std::vector<CaseSpec>& c) { return runner.runTask(c); }, options.jobs,
-      progress);
+      progress, options.cancelled);
+  if (options.cancelled && options.cancelled()) throw RunCancelled();  // before any output
   for (auto& r : out.results) {
     if (r.estimator.empty()) r.estimator = out.info.estimator_names[all[r.id].estimator];
   }

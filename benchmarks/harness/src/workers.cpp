@@ -47,6 +47,8 @@ std::vector<CaseResult> runOne(const std::vector<CaseSpec>& cases, const Task& t
     std::vector<CaseResult> r = fn(specs);
     if (r.size() != specs.size()) throw std::logic_error("task returned a wrong result count");
     return r;
+  } catch (const RunCancelled&) {
+    throw;  // the run stops; not a failed case
   } catch (const std::exception& e) {
     return failedResults(cases, task.case_ids, std::string("task failed: ") + e.what());
   }
@@ -113,11 +115,58 @@ constexpr int kForwardedSignals[] = {SIGINT, SIGTERM, SIGHUP};
   }
 }
 
+/// The parent's side of the worker processes while runTasks runs: the signal dispositions it
+/// changed are restored, and every worker still alive is killed (SIGKILL) and reaped, on any
+/// way out (normal end: none is alive; RunCancelled or another exception: all of them).
+class WorkerPool {
+ public:
+  explicit WorkerPool(bool forward_signals) : forward_signals_(forward_signals) {
+    // A worker that died must not kill us with SIGPIPE when we write its next task.
+    struct sigaction ignore {};
+    ignore.sa_handler = SIG_IGN;
+    sigemptyset(&ignore.sa_mask);
+    sigaction(SIGPIPE, &ignore, &old_pipe_);
+    g_worker_count = 0;
+    if (!forward_signals_) return;
+    // A signal to the parent alone (kill PID, a batch system's SIGTERM) must not leave the
+    // workers computing: forward it. SIGKILL cannot be caught: the workers get
+    // PR_SET_PDEATHSIG instead.
+    struct sigaction forward {};
+    forward.sa_handler = forwardToWorkers;
+    sigemptyset(&forward.sa_mask);
+    for (int i = 0; i < 3; ++i) sigaction(kForwardedSignals[i], &forward, &old_forwarded_[i]);
+  }
+  WorkerPool(const WorkerPool&) = delete;
+  WorkerPool& operator=(const WorkerPool&) = delete;
+  ~WorkerPool() {
+    for (Worker& w : workers) {
+      if (w.task_fd >= 0) close(w.task_fd);
+      if (w.result_fd >= 0) close(w.result_fd);
+      if (w.pid > 0) {
+        kill(w.pid, SIGKILL);
+        while (waitpid(w.pid, nullptr, 0) < 0 && errno == EINTR) {
+        }
+      }
+    }
+    if (forward_signals_) {
+      for (int i = 0; i < 3; ++i) sigaction(kForwardedSignals[i], &old_forwarded_[i], nullptr);
+    }
+    g_worker_count = 0;
+    sigaction(SIGPIPE, &old_pipe_, nullptr);
+  }
+  std::vector<Worker> workers;
+
+ private:
+  bool forward_signals_;
+  struct sigaction old_pipe_ {};
+  struct sigaction old_forwarded_[3]{};
+};
+
 }  // namespace
 
 std::vector<CaseResult> runTasks(const std::vector<CaseSpec>& cases, std::vector<Task> tasks,
-                                 const TaskFunction& fn, int jobs,
-                                 const ProgressFunction& progress) {
+                                 const TaskFunction& fn, int jobs, const ProgressFunction& progress,
+                                 const CancelFunction& cancelled) {
   std::stable_sort(tasks.begin(), tasks.end(),
                    [](const Task& a, const Task& b) { return a.cost > b.cost; });
   int total = 0;
@@ -129,25 +178,16 @@ std::vector<CaseResult> runTasks(const std::vector<CaseSpec>& cases, std::vector
     for (auto& x : r) results.push_back(std::move(x));
     if (progress) progress(done, total);
   };
+  const auto stopRequested = [&cancelled]() { return cancelled && cancelled(); };
   if (jobs <= 0) {
-    for (const auto& t : tasks) collect(runOne(cases, t, fn));
+    for (const auto& t : tasks) {
+      if (stopRequested()) throw RunCancelled();
+      collect(runOne(cases, t, fn));
+    }
   } else {
-    // A worker that died must not kill us with SIGPIPE when we write its next task.
-    struct sigaction ignore {
-    }, old{};
-    ignore.sa_handler = SIG_IGN;
-    sigaction(SIGPIPE, &ignore, &old);
-    // A signal to the parent alone (kill PID, a batch system's SIGTERM) must not leave the
-    // workers computing: forward it. SIGKILL cannot be caught: the workers get
-    // PR_SET_PDEATHSIG instead.
-    struct sigaction forward {};
-    forward.sa_handler = forwardToWorkers;
-    sigemptyset(&forward.sa_mask);
-    struct sigaction old_forwarded[3];
-    g_worker_count = 0;
-    for (int i = 0; i < 3; ++i) sigaction(kForwardedSignals[i], &forward, &old_forwarded[i]);
+    WorkerPool pool(/*forward_signals=*/!cancelled);
+    std::vector<Worker>& workers = pool.workers;
     const pid_t parent = getpid();
-    std::vector<Worker> workers;
     auto publishPids = [&workers]() {
       // Block the forwarded signals while the table changes.
       sigset_t block, previous;
@@ -221,6 +261,7 @@ std::vector<CaseResult> runTasks(const std::vector<CaseSpec>& cases, std::vector
       return false;
     };
     while (alive()) {
+      if (stopRequested()) throw RunCancelled();  // ~WorkerPool kills and reaps the workers
       std::vector<pollfd> fds;
       std::vector<std::size_t> index;
       for (std::size_t i = 0; i < workers.size(); ++i) {
@@ -229,7 +270,7 @@ std::vector<CaseResult> runTasks(const std::vector<CaseSpec>& cases, std::vector
           index.push_back(i);
         }
       }
-      if (poll(fds.data(), fds.size(), -1) < 0) {
+      if (poll(fds.data(), fds.size(), cancelled ? kCancelPollMs : -1) < 0) {
         if (errno == EINTR) continue;
         throw std::runtime_error(std::string("poll: ") + std::strerror(errno));
       }
@@ -271,6 +312,8 @@ std::vector<CaseResult> runTasks(const std::vector<CaseSpec>& cases, std::vector
           w.task = -1;
         }
         if (next < tasks.size()) {
+          // A Ctrl-C reaches the workers too: no new worker for a run being stopped.
+          if (stopRequested()) throw RunCancelled();
           Worker fresh = spawn();
           w = fresh;
           publishPids();
@@ -278,9 +321,6 @@ std::vector<CaseResult> runTasks(const std::vector<CaseSpec>& cases, std::vector
         }
       }
     }
-    sigaction(SIGPIPE, &old, nullptr);
-    g_worker_count = 0;
-    for (int i = 0; i < 3; ++i) sigaction(kForwardedSignals[i], &old_forwarded[i], nullptr);
   }
   std::sort(results.begin(), results.end(),
             [](const CaseResult& a, const CaseResult& b) { return a.id < b.id; });

@@ -43,8 +43,9 @@ std::string estimatorConfigFor(const std::string& name, const std::string& confi
 
 /// A fused estimator without road-condition values would run unfused without a word and look
 /// like a fused result: refused.
-/// @throws InputError (file `log_file`, line 1, key wet_class) when `estimator` is a
-///   fusion::FusedEstimator and `log` has samples but no road-condition values.
+/// @throws InputError (file `log_file`, line 1 (its header), key wet_class; line 0 when
+///   `log_file` is empty: a log in memory) when `estimator` is a fusion::FusedEstimator and
+///   `log` has samples but no road-condition values.
 void requireRoadConditions(const Estimator& estimator, const MeasurementLog& log,
                            const std::string& log_file);
 

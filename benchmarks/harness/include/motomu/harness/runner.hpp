@@ -8,6 +8,7 @@
 #include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -38,14 +39,38 @@ struct Task {
 using TaskFunction = std::function<std::vector<CaseResult>(const std::vector<CaseSpec>&)>;
 /// Called after each finished task with (cases done, cases total).
 using ProgressFunction = std::function<void(int, int)>;
+/// Asked by a run whether to stop now (true: stop). Called only in the process and on the
+/// thread that started the run (never in a worker), at least every kCancelPollMs while workers
+/// compute, and between cases (between every kCancelCheckSamples samples of a replay) in
+/// process. An empty function: the run is never cancelled.
+using CancelFunction = std::function<bool()>;
+/// Longest wait of the parent between two calls of a CancelFunction while workers compute [ms].
+constexpr int kCancelPollMs = 50;
+/// Samples replayed in process between two calls of a CancelFunction (jobs = 0).
+constexpr std::size_t kCancelCheckSamples = 2000;
+
+/// A run stopped because its CancelFunction returned true. Every worker process has been
+/// killed and reaped; runSuite has written nothing of the run's report.
+class RunCancelled : public std::runtime_error {
+ public:
+  RunCancelled() : std::runtime_error("run cancelled") {}
+};
 
 /// Runs `tasks` in `jobs` forked worker processes (jobs = 0: in this process), dispatching
 /// longest first to whichever worker is free. A worker that dies (signal, exit) turns the cases
 /// of its task into failed results naming the signal, and is replaced. Results are returned
 /// sorted by case id.
+///
+/// Signals: without `cancelled`, SIGINT/SIGTERM/SIGHUP to the parent are forwarded to the
+/// workers and the parent then dies of the signal (the CLI). With `cancelled`, the caller keeps
+/// its own signal handlers (the function is how they stop the run, e.g. Python's
+/// KeyboardInterrupt); the workers still die with the parent (PR_SET_PDEATHSIG).
+/// @throws RunCancelled when `cancelled` returns true: the workers are killed (SIGKILL) and
+///   reaped first. On any other exception the workers are killed and reaped as well.
 std::vector<CaseResult> runTasks(const std::vector<CaseSpec>& cases, std::vector<Task> tasks,
                                  const TaskFunction& fn, int jobs,
-                                 const ProgressFunction& progress = {});
+                                 const ProgressFunction& progress = {},
+                                 const CancelFunction& cancelled = {});
 
 /// Relative cost of one replay of an estimator type, used only to order the dispatch (heavy
 /// tasks first, so the cheap ones fill the gaps at the end): types starting with "mhe" 50,
@@ -76,6 +101,10 @@ class SuiteRunner {
   /// so that workers forked afterwards (runTasks) share them and every case costs only
   /// resample() and the replay (used by `motomu tune`, which replays the same cases many times).
   void precomputeTruths();
+  /// Asked every kCancelCheckSamples samples of a replay (and before each case) by the
+  /// following runTask calls in this process; true throws RunCancelled out of runTask. Set it
+  /// only where runTask runs in the process that owns the function (jobs = 0).
+  void setCancel(CancelFunction cancelled) { cancelled_ = std::move(cancelled); }
   /// Replaces the config of estimator `index` (suite order) for the following runTask calls.
   /// @throws std::out_of_range for a bad index.
   void setEstimatorConfig(int index, const YAML::Node& config);
@@ -97,6 +126,7 @@ class SuiteRunner {
   RunInfo info_;
   std::vector<Scenario> scenarios_;
   std::unique_ptr<Cache> cache_;
+  CancelFunction cancelled_;
 };
 
 struct RunOptions {
@@ -107,6 +137,11 @@ struct RunOptions {
   bool progress = false;  ///< progress bar on stderr
   bool figures = true;
   std::string figure_format = "png";  ///< png | svg | pdf (FigureOptions::format)
+  /// Stops the run when it returns true (runTasks: polled by the parent, never in a worker;
+  /// in process between cases and every kCancelCheckSamples samples): runSuite then throws
+  /// RunCancelled with every worker gone and nothing of the report written (the output
+  /// directory keeps no report of an earlier run either). Empty: the CLI's signal forwarding.
+  CancelFunction cancelled;
 };
 
 struct RunOutput {
@@ -120,6 +155,7 @@ struct RunOutput {
 
 /// Runs a suite (or one shard of it) and writes the outputs: always DIR/cases/shard-K-of-N.jsonl;
 /// for a whole run (N = 1) also the report (summary.json, tables, traces, figures).
+/// @throws RunCancelled when options.cancelled returns true before the outputs are written.
 RunOutput runSuite(const Suite& suite, const RunOptions& options);
 
 /// Combines the shard files found in DIR/cases/*.jsonl of every dir (or given directly as
