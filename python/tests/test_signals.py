@@ -150,7 +150,13 @@ def test_a_terminal_ctrl_c_to_the_process_group_ends_in_keyboard_interrupt(tmp_p
         workers = children(proc.pid)
         sent = time.monotonic()
         os.killpg(proc.pid, signal.SIGINT)
-        rest, _ = proc.communicate(timeout=60)
+        # The rest through the same buffered reader (communicate() would skip what readline
+        # has buffered already); a hung interpreter is killed by the watchdog.
+        watchdog = threading.Timer(60, os.killpg, (proc.pid, signal.SIGKILL))
+        watchdog.start()
+        rest = proc.stdout.read()
+        proc.wait()
+        watchdog.cancel()
     finally:
         if proc.poll() is None:
             os.killpg(proc.pid, signal.SIGKILL)
@@ -163,4 +169,4 @@ def test_a_terminal_ctrl_c_to_the_process_group_ends_in_keyboard_interrupt(tmp_p
     assert workers, "the interrupt came before any worker ran"
     assert not [p for p in workers if os.path.exists(f"/proc/{p}")], workers
     temporaries = [l.split()[1] for l in lines if l.startswith("TMP")]
-    assert len(temporaries) == 2 and not [d for d in temporaries if os.path.exists(d)]
+    assert len(temporaries) == 2 and not [d for d in temporaries if os.path.exists(d)], lines

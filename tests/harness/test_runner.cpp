@@ -90,6 +90,69 @@ TEST(Workers, SameResultsForAnyJobCountAndFailuresReported) {
   EXPECT_EQ(dumpAll(runTasks(cases, tasks, fakeTask, 5)), dumpAll(one));
 }
 
+/// Pids of this process's children (zombies included), from /proc.
+std::vector<pid_t> childProcesses() {
+  std::vector<pid_t> out;
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream stat(e.path() / "stat");
+    std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+    const std::size_t paren = text.rfind(')');
+    if (paren == std::string::npos) continue;
+    std::istringstream rest(text.substr(paren + 1));
+    std::string state;
+    long ppid = 0;
+    rest >> state >> ppid;
+    if (ppid == getpid()) out.push_back(static_cast<pid_t>(std::stol(name)));
+  }
+  return out;
+}
+
+/// A case that never ends (a worker computing when the run is cancelled).
+std::vector<CaseResult> endlessTask(const std::vector<CaseSpec>&) {
+  for (;;) pause();
+}
+
+TEST(Workers, ACancelledRunThrowsWithEveryWorkerGone) {
+  const auto cases = fakeCases(8);
+  std::vector<Task> tasks;
+  for (int g = 0; g < 4; ++g) tasks.push_back({{2 * g, 2 * g + 1}, 1.0});
+  ASSERT_TRUE(childProcesses().empty());
+  // The parent asks while the workers compute: the third question says stop. Without the
+  // cancellation the run would never end (every task is endless).
+  int asked = 0;
+  std::vector<pid_t> seen;
+  const CancelFunction cancel = [&]() {
+    if (++asked == 2) seen = childProcesses();
+    return asked >= 3;
+  };
+  EXPECT_THROW(runTasks(cases, tasks, endlessTask, 2, {}, cancel), RunCancelled);
+  EXPECT_EQ(asked, 3);
+  EXPECT_EQ(seen.size(), 2u);             // both workers were running
+  EXPECT_TRUE(childProcesses().empty());  // killed and reaped
+  for (pid_t p : seen) EXPECT_FALSE(fs::exists("/proc/" + std::to_string(p)));
+  // The signal handling is the CLI's again afterwards: a run without cancellation is whole.
+  EXPECT_EQ(runTasks(cases, tasks, fakeTask, 2).size(), 8u);
+
+  // In process: asked before every task; the tasks after the answer never run.
+  int run = 0;
+  asked = 0;
+  const TaskFunction counting = [&](const std::vector<CaseSpec>& specs) {
+    ++run;
+    return fakeTask(specs);
+  };
+  EXPECT_THROW(runTasks(cases, tasks, counting, 0, {}, [&]() { return ++asked >= 3; }),
+               RunCancelled);
+  EXPECT_EQ(run, 2);
+  // A RunCancelled out of a task stops the run, not turned into a failed case.
+  EXPECT_THROW(
+      runTasks(
+          cases, tasks,
+          [](const std::vector<CaseSpec>&) -> std::vector<CaseResult> { throw RunCancelled(); }, 0),
+      RunCancelled);
+}
+
 TEST(Workers, TasksAreSplitByCost) {
   RunInfo info;
   info.estimator_names = {"a", "m", "b", "m2"};
