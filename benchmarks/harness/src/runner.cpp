@@ -496,10 +496,8 @@ void SuiteRunner::replayCase(const CaseSpec& c, const CaseSpec& first, CaseResul
       windows = wetnessWindows(*fused, first, t);
     }
     std::size_t next_window = 0;
+    auto last_cancel_check = Clock::now();
     for (std::size_t i = 0; i < n; ++i) {
-      if (cancelled_ && i % kCancelCheckSamples == kCancelCheckSamples - 1 && cancelled_()) {
-        throw RunCancelled();
-      }
       const auto t0 = Clock::now();
       if (windows) {
         while (next_window < windows->size() && (*windows)[next_window].t <= t[i]) {
@@ -507,7 +505,13 @@ void SuiteRunner::replayCase(const CaseSpec& c, const CaseSpec& first, CaseResul
         }
       }
       const Estimate e = est->update(log.samples[i]);
-      const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+      const auto t1 = Clock::now();
+      const double us = std::chrono::duration<double, std::micro>(t1 - t0).count();
+      // Outside the timed update; the clock is read anyway.
+      if (cancelled_ && t1 - last_cancel_check >= std::chrono::milliseconds(kCancelPollMs)) {
+        last_cancel_check = t1;
+        if (cancelled_()) throw RunCancelled();
+      }
       mu_hat[i] = e.mu_max;
       sigma[i] = e.mu_sigma;
       if (c.trace && e.stiffness_count > 0) {

@@ -40,14 +40,14 @@ using TaskFunction = std::function<std::vector<CaseResult>(const std::vector<Cas
 /// Called after each finished task with (cases done, cases total).
 using ProgressFunction = std::function<void(int, int)>;
 /// Asked by a run whether to stop now (true: stop). Called only in the process and on the
-/// thread that started the run (never in a worker), at least every kCancelPollMs while workers
-/// compute, and between cases (between every kCancelCheckSamples samples of a replay) in
-/// process. An empty function: the run is never cancelled.
+/// thread that started the run (never in a worker): at least every kCancelPollMs while workers
+/// compute; in process (jobs = 0) before every task and case, and during a replay between two
+/// samples once kCancelPollMs have passed since the last call. An empty function: the run is
+/// never cancelled.
 using CancelFunction = std::function<bool()>;
-/// Longest wait of the parent between two calls of a CancelFunction while workers compute [ms].
+/// Longest time between two calls of a CancelFunction [ms] (while workers compute, and between
+/// the samples of an in-process replay; a single sample or simulation is not interrupted).
 constexpr int kCancelPollMs = 50;
-/// Samples replayed in process between two calls of a CancelFunction (jobs = 0).
-constexpr std::size_t kCancelCheckSamples = 2000;
 
 /// A run stopped because its CancelFunction returned true. Every worker process has been
 /// killed and reaped; runSuite has written nothing of the run's report.
@@ -101,8 +101,8 @@ class SuiteRunner {
   /// so that workers forked afterwards (runTasks) share them and every case costs only
   /// resample() and the replay (used by `motomu tune`, which replays the same cases many times).
   void precomputeTruths();
-  /// Asked every kCancelCheckSamples samples of a replay (and before each case) by the
-  /// following runTask calls in this process; true throws RunCancelled out of runTask. Set it
+  /// Asked before each case and, during a replay, between two samples every kCancelPollMs by
+  /// the following runTask calls in this process; true throws RunCancelled out of runTask. Set it
   /// only where runTask runs in the process that owns the function (jobs = 0).
   void setCancel(CancelFunction cancelled) { cancelled_ = std::move(cancelled); }
   /// Replaces the config of estimator `index` (suite order) for the following runTask calls.
@@ -138,7 +138,7 @@ struct RunOptions {
   bool figures = true;
   std::string figure_format = "png";  ///< png | svg | pdf (FigureOptions::format)
   /// Stops the run when it returns true (runTasks: polled by the parent, never in a worker;
-  /// in process between cases and every kCancelCheckSamples samples): runSuite then throws
+  /// in process between cases and every kCancelPollMs of a replay): runSuite then throws
   /// RunCancelled with every worker gone and nothing of the report written (the output
   /// directory keeps no report of an earlier run either). Empty: the CLI's signal forwarding.
   CancelFunction cancelled;
