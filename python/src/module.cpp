@@ -242,6 +242,30 @@ std::string fsPath(const py::object& p) {
   return py::str(py::module_::import("os").attr("fspath")(p));
 }
 
+/// Ctrl-C for a harness run that holds no GIL (run_suite, compare): the harness asks
+/// function() every few ms in the calling thread (never in a worker); it takes the GIL back
+/// briefly and runs the signal handlers. A handler's exception (KeyboardInterrupt) stops the
+/// run (harness::RunCancelled) and is kept for rethrow(), raised after the cleanup.
+class SignalCheck {
+ public:
+  motomu::harness::CancelFunction function() {
+    return [this]() {
+      py::gil_scoped_acquire acquire;
+      if (PyErr_CheckSignals() == 0) return false;
+      raised_.emplace();  // fetches (and clears) the handler's exception
+      return true;
+    };
+  }
+  /// The handler's exception; with the GIL held, after RunCancelled.
+  [[noreturn]] void rethrow() const {
+    if (raised_) throw *raised_;
+    throw std::runtime_error("run cancelled");
+  }
+
+ private:
+  std::optional<py::error_already_set> raised_;
+};
+
 // ---------------------------------------------------------------------------------- Estimator
 
 struct PyEstimator {
@@ -982,14 +1006,18 @@ PYBIND11_MODULE(motomu, m) {
         }
         const motomu::ModelFiles replace = modelFiles(bike, front_tyre, rear_tyre);
         motomu::harness::Comparison c;
-        {
+        SignalCheck signals;  // Ctrl-C: KeyboardInterrupt with every worker gone
+        try {
           py::gil_scoped_release release;
           std::vector<motomu::harness::LoadedEstimator> loaded;
           for (const std::string& p : paths) {
             loaded.push_back(motomu::harness::loadEstimator(p, replace));
             motomu::harness::requireRoadConditions(*loaded.back().estimator, l, log_file);
           }
-          c = motomu::harness::compareEstimators(l, loaded, jobs ? *jobs : defaultJobs());
+          c = motomu::harness::compareEstimators(l, loaded, jobs ? *jobs : defaultJobs(), {},
+                                                 signals.function());
+        } catch (const motomu::harness::RunCancelled&) {
+          signals.rethrow();
         }
         return comparisonDict(c);
       },
@@ -1002,7 +1030,8 @@ PYBIND11_MODULE(motomu, m) {
       "ending in .yaml/.yml or holding '/', or a path-like). Returns {'columns': the\n"
       "estimates.csv columns as arrays, 'estimators': [{name, column, type, config,\n"
       "real_time, statuses, update_us_mean, metrics}], 'step_times'}; metrics as\n"
-      "metrics.run_metrics, None without truth. jobs: worker processes (default: CPUs).");
+      "metrics.run_metrics, None without truth. jobs: worker processes (default: CPUs).\n"
+      "Ctrl-C raises KeyboardInterrupt within milliseconds, with every worker gone.");
 
   // ---------------------------------------------------------------------------------- suites
   m.def(
@@ -1030,16 +1059,8 @@ PYBIND11_MODULE(motomu, m) {
         }
         options.jobs = jobs ? *jobs : defaultJobs();
         options.figures = figures;
-        // Ctrl-C: the harness asks every few ms (between samples in process) with the GIL
-        // released; the GIL is taken back briefly to run the signal handlers. A handler's
-        // exception (KeyboardInterrupt) stops the run and is raised here after the cleanup.
-        std::optional<py::error_already_set> interrupt;
-        options.cancelled = [&interrupt]() {
-          py::gil_scoped_acquire acquire;
-          if (PyErr_CheckSignals() == 0) return false;
-          interrupt.emplace();  // fetches (and clears) the handler's exception
-          return true;
-        };
+        SignalCheck signals;  // Ctrl-C: KeyboardInterrupt after the cleanup
+        options.cancelled = signals.function();
         motomu::harness::RunOutput result;
         const auto removeTemporary = [&tmp]() {
           if (!tmp.is_none()) py::module_::import("shutil").attr("rmtree")(tmp, true);
@@ -1049,8 +1070,7 @@ PYBIND11_MODULE(motomu, m) {
           result = motomu::harness::runSuite(suite, options);
         } catch (const motomu::harness::RunCancelled&) {
           removeTemporary();
-          if (interrupt) throw *interrupt;
-          throw;
+          signals.rethrow();
         } catch (...) {
           removeTemporary();
           throw;

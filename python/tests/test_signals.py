@@ -170,3 +170,32 @@ def test_a_terminal_ctrl_c_to_the_process_group_ends_in_keyboard_interrupt(tmp_p
     assert not [p for p in workers if os.path.exists(f"/proc/{p}")], workers
     temporaries = [l.split()[1] for l in lines if l.startswith("TMP")]
     assert len(temporaries) == 2 and not [d for d in temporaries if os.path.exists(d)], lines
+
+
+@pytest.mark.parametrize("jobs", [2, 0])
+def test_ctrl_c_stops_compare_with_every_worker_gone(sawtooth_log, jobs):
+    estimators = ["mhe", "ekf"]  # the MHE: ~2.5 s over the 96 s log
+    start = time.monotonic()
+    motomu.compare(sawtooth_log, estimators=estimators, jobs=jobs)
+    whole_run = time.monotonic() - start
+    sent, workers = [], []
+
+    def interrupt():
+        workers.extend(children(os.getpid()))
+        sent.append(time.monotonic())
+        os.kill(os.getpid(), signal.SIGINT)
+
+    timer = threading.Timer(0.3 * whole_run, interrupt)
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            motomu.compare(sawtooth_log, estimators=estimators, jobs=jobs)
+    finally:
+        timer.cancel()
+        timer.join()
+    latency = time.monotonic() - sent[0]
+    assert latency < max(0.5, 0.2 * whole_run), (latency, whole_run)
+    if jobs > 0:
+        assert workers, "the interrupt came before any worker ran"
+    assert not [p for p in workers if os.path.exists(f"/proc/{p}")], workers
+    assert not children(os.getpid())

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
@@ -46,7 +47,8 @@ std::string compareColumnName(const std::string& name) {
 }
 
 Comparison compareEstimators(const MeasurementLog& log, std::vector<LoadedEstimator>& estimators,
-                             int jobs, const MetricOptions& metric_options) {
+                             int jobs, const MetricOptions& metric_options,
+                             const CancelFunction& cancelled) {
   metric_options.validate();
   Comparison c;
   c.metric_options = metric_options;
@@ -103,16 +105,26 @@ Comparison compareEstimators(const MeasurementLog& log, std::vector<LoadedEstima
     tasks[i].case_ids = {static_cast<int>(i)};
     tasks[i].cost = estimators[i].traits.relative_cost;
   }
+  // In process the replay asks `cancelled` itself (a worker never calls the caller's function).
+  const CancelFunction in_process = jobs <= 0 ? cancelled : CancelFunction();
   const TaskFunction replay = [&](const std::vector<CaseSpec>& specs) {
     std::vector<CaseResult> out;
     for (const CaseSpec& spec : specs) {
+      auto last_check = std::chrono::steady_clock::now();
       CaseResult r;
       r.id = spec.id;
       r.estimator = estimators[spec.estimator].name;
       r.trace.resize(n);
       try {
         replayLog(*estimators[spec.estimator].estimator, log,
-                  [&r](std::size_t row, const Estimate& e) {
+                  [&](std::size_t row, const Estimate& e) {
+                    if (in_process && row % 256 == 255) {
+                      const auto now = std::chrono::steady_clock::now();
+                      if (now - last_check >= std::chrono::milliseconds(kCancelPollMs)) {
+                        last_check = now;
+                        if (in_process()) throw RunCancelled();
+                      }
+                    }
                     TraceRow& x = r.trace[row];
                     x.t = e.t;
                     x.mu_hat = e.mu_max;
@@ -122,6 +134,8 @@ Comparison compareEstimators(const MeasurementLog& log, std::vector<LoadedEstima
                     ++r.statuses[toString(e.status)];
                   });
         r.ok = true;
+      } catch (const RunCancelled&) {
+        throw;  // the comparison stops; not a failed estimator
       } catch (const std::exception& e) {
         r.ok = false;
         r.message = e.what();
@@ -131,7 +145,7 @@ Comparison compareEstimators(const MeasurementLog& log, std::vector<LoadedEstima
     }
     return out;
   };
-  const std::vector<CaseResult> results = runTasks(cases, tasks, replay, jobs);
+  const std::vector<CaseResult> results = runTasks(cases, tasks, replay, jobs, {}, cancelled);
 
   for (std::size_t i = 0; i < estimators.size(); ++i) {
     const CaseResult& r = results[i];

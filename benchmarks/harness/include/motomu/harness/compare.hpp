@@ -11,6 +11,7 @@
 
 #include "motomu/harness/metrics.hpp"
 #include "motomu/harness/replay.hpp"
+#include "motomu/harness/runner.hpp"
 #include "motomu/log/log.hpp"
 
 namespace motomu::harness {
@@ -54,10 +55,14 @@ inline constexpr double kStandardGravity = 9.81;
 /// one task ordered by its relative cost; 0: in this process) and scores the estimates with
 /// `metric_options` when the log has truth columns. The estimators are used (updated) only
 /// inside the workers; with jobs > 0 the caller's objects stay as built.
+/// `cancelled` as in runTasks (asked by the parent while workers compute; with jobs = 0
+/// between two samples of a replay every kCancelPollMs).
 /// @throws InputError naming the config (key `name`) when two estimators share a column
-///   name; std::runtime_error naming the estimator when one fails on the log.
+///   name; std::runtime_error naming the estimator when one fails on the log; RunCancelled
+///   when `cancelled` returned true (every worker gone).
 Comparison compareEstimators(const MeasurementLog& log, std::vector<LoadedEstimator>& estimators,
-                             int jobs, const MetricOptions& metric_options = {});
+                             int jobs, const MetricOptions& metric_options = {},
+                             const CancelFunction& cancelled = {});
 
 /// The column suffix of an estimator name: every character outside [A-Za-z0-9_.+-] becomes
 /// '_' (a name "ekf, tuned" gives "ekf__tuned").
