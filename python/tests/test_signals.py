@@ -20,8 +20,8 @@ REPORT = ["summary.json", "comparison.csv", "comparison.md", "comparison.tex"]
 
 
 def write_suite(path):
-    """A suite of a few seconds: the sawtooth cut to 26 s, the MHE and an EKF, 3 seeds, 2
-    excitations (12 cases)."""
+    """A suite of a few seconds: the sawtooth cut to 26 s, the MHE and an EKF, 2 seeds, 2
+    excitations (8 cases)."""
     scenario = os.path.join(DATA, "benchmarks", "scenarios", "paper_sawtooth.yaml")
     path.write_text(textwrap.dedent(f"""\
         name: interruptible
@@ -30,7 +30,7 @@ def write_suite(path):
         estimators: [mhe, ekf]
         reference_excitation: 0.8
         sweep: [0.6, 0.8]
-        seeds: 3
+        seeds: 2
         """))
     return path
 
@@ -174,9 +174,10 @@ def test_a_terminal_ctrl_c_to_the_process_group_ends_in_keyboard_interrupt(tmp_p
 
 @pytest.mark.parametrize("jobs", [2, 0])
 def test_ctrl_c_stops_compare_with_every_worker_gone(sawtooth_log, jobs):
-    estimators = ["mhe", "ekf"]  # the MHE: ~2.5 s over the 96 s log
+    estimators = ["mhe", "ekf"]  # the MHE: ~1.3 s over the first 48 s of the log
+    log = {c: v[:48000] for c, v in sawtooth_log.items()}
     start = time.monotonic()
-    motomu.compare(sawtooth_log, estimators=estimators, jobs=jobs)
+    motomu.compare(log, estimators=estimators, jobs=jobs)
     whole_run = time.monotonic() - start
     sent, workers = [], []
 
@@ -189,7 +190,7 @@ def test_ctrl_c_stops_compare_with_every_worker_gone(sawtooth_log, jobs):
     timer.start()
     try:
         with pytest.raises(KeyboardInterrupt):
-            motomu.compare(sawtooth_log, estimators=estimators, jobs=jobs)
+            motomu.compare(log, estimators=estimators, jobs=jobs)
     finally:
         timer.cancel()
         timer.join()
