@@ -19,6 +19,15 @@ from conftest import DATA
 REPORT = ["summary.json", "comparison.csv", "comparison.md", "comparison.tex"]
 
 
+@pytest.fixture(autouse=True)
+def keyboard_interrupt_on_sigint():
+    """Python's own SIGINT handler, also when the test was started with SIGINT ignored (a
+    shell's background job: Python then installs none)."""
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, previous)
+
+
 def write_suite(path):
     """A suite of a few seconds: the sawtooth cut to 26 s, the MHE and an EKF, 2 seeds, 2
     excitations (8 cases)."""
@@ -118,8 +127,9 @@ def test_a_terminal_ctrl_c_to_the_process_group_ends_in_keyboard_interrupt(tmp_p
     start, and the interpreter ends with KeyboardInterrupt after its `finally`."""
     suite = write_suite(tmp_path / "suite.yaml")
     script = textwrap.dedent(f"""\
-        import sys, tempfile, time
+        import signal, sys, tempfile, time
         import motomu
+        signal.signal(signal.SIGINT, signal.default_int_handler)  # also if started ignored
         real = tempfile.mkdtemp
         def mkdtemp(*a, **k):
             d = real(*a, **k)
