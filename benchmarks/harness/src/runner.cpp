@@ -496,6 +496,7 @@ void SuiteRunner::replayCase(const CaseSpec& c, const CaseSpec& first, CaseResul
       windows = wetnessWindows(*fused, first, t);
     }
     std::size_t next_window = 0;
+    auto last_cancel_check = Clock::now();
     for (std::size_t i = 0; i < n; ++i) {
       const auto t0 = Clock::now();
       if (windows) {
@@ -504,7 +505,13 @@ void SuiteRunner::replayCase(const CaseSpec& c, const CaseSpec& first, CaseResul
         }
       }
       const Estimate e = est->update(log.samples[i]);
-      const double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+      const auto t1 = Clock::now();
+      const double us = std::chrono::duration<double, std::micro>(t1 - t0).count();
+      // Outside the timed update; the clock is read anyway.
+      if (cancelled_ && t1 - last_cancel_check >= std::chrono::milliseconds(kCancelPollMs)) {
+        last_cancel_check = t1;
+        if (cancelled_()) throw RunCancelled();
+      }
       mu_hat[i] = e.mu_max;
       sigma[i] = e.mu_sigma;
       if (c.trace && e.stiffness_count > 0) {
@@ -520,6 +527,8 @@ void SuiteRunner::replayCase(const CaseSpec& c, const CaseSpec& first, CaseResul
       }
       ++r.statuses[toString(e.status)];
     }
+  } catch (const RunCancelled&) {
+    throw;  // the run stops; not a failed estimator
   } catch (const std::exception& e) {
     r.message = std::string("estimator failed: ") + e.what();
     return;
@@ -562,6 +571,7 @@ std::vector<CaseResult> SuiteRunner::runTask(const std::vector<CaseSpec>& cases)
   if (cache_->group != first.group) simulation_s = simulateGroup(first);
   if (cache_->error.empty() && cache_->sim) simulation_s += updateInformationBound(first);
   for (const CaseSpec& c : cases) {
+    if (cancelled_ && cancelled_()) throw RunCancelled();
     const auto replay_t0 = Clock::now();
     CaseResult r;
     r.id = c.id;
@@ -683,9 +693,12 @@ RunOutput runSuite(const Suite& suite, const RunOptions& options) {
   std::vector<Task> tasks = makeTasks(out.info, mine);
   ProgressFunction progress;
   if (options.progress) progress = stderrProgressBar();
+  // In process the replay loops ask as well; a worker never calls the caller's function.
+  if (options.jobs <= 0) runner.setCancel(options.cancelled);
   out.results = runTasks(
       all, tasks, [&](const std::vector<CaseSpec>& c) { return runner.runTask(c); }, options.jobs,
-      progress);
+      progress, options.cancelled);
+  if (options.cancelled && options.cancelled()) throw RunCancelled();  // before any output
   for (auto& r : out.results) {
     if (r.estimator.empty()) r.estimator = out.info.estimator_names[all[r.id].estimator];
   }
