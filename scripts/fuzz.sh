@@ -2,9 +2,12 @@
 # libFuzzer runs of the input readers (docs/reliability.md): builds the fuzz targets in the
 # sanitizer build ${MOTOMU_SANITIZE_BUILD_DIR:-build-asan} (scripts/sanitize_build.sh: clang,
 # -DMOTOMU_FUZZ=ON) and runs each for SECONDS (default 30) or, with --runs N, for N executions.
-# Seeds: the shipped and the broken test files; the growing corpus and any crash input stay in
-# the build directory (corpus/, artifacts/).
-#   bash scripts/fuzz.sh [SECONDS] [--runs N] [TARGET...]
+# `--runs ci` gives each target its own fixed count (below: about 25 s each on CI's 2-core
+# machine), so that a run does the same executions on every machine: what passes here passes
+# there (a time limit stops a slower machine at another input). Seeds: the shipped and the
+# broken test files; the growing corpus and any crash input stay in the build directory
+# (corpus/, artifacts/).
+#   bash scripts/fuzz.sh [SECONDS] [--runs N|ci] [TARGET...]
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build_dir="${MOTOMU_SANITIZE_BUILD_DIR:-$root/build-asan}"
@@ -21,6 +24,14 @@ done
 [ ${#targets[@]} -eq 0 ] && targets=(fuzz_tir fuzz_mf fuzz_yaml_config fuzz_log_csv)
 
 MOTOMU_SANITIZE_BUILD_DIR="$build_dir" bash "$root/scripts/sanitize_build.sh" "${targets[@]}"
+
+ci_runs_for() {
+  case "$1" in
+    fuzz_tir|fuzz_mf) echo 150000 ;;
+    fuzz_yaml_config) echo 4000 ;;
+    fuzz_log_csv) echo 120000 ;;
+  esac
+}
 
 seeds_for() {
   case "$1" in
@@ -42,6 +53,7 @@ for t in "${targets[@]}"; do
   mkdir -p "$corpus" "$artifacts"
   limit=(-max_total_time="$seconds")
   [ -n "$runs" ] && limit=(-runs="$runs")
+  [ "$runs" = "ci" ] && limit=(-runs="$(ci_runs_for "$t")")
   # shellcheck disable=SC2046
   # A fixed seed (MOTOMU_FUZZ_SEED, default 1): the same mutations on every machine.
   if ! "$build_dir/fuzz/$t" "${limit[@]}" -seed="${MOTOMU_FUZZ_SEED:-1}" -timeout=10 -rss_limit_mb=4096 -print_final_stats=1 \

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The README's test command: install what is missing, build, run every test (ctest); then the
 # same tests under AddressSanitizer + UndefinedBehaviorSanitizer (scripts/test_sanitize.sh, a
-# clang build in build-asan) and a 30 s libFuzzer run of each reader (scripts/fuzz.sh, same
-# build). docs/reliability.md has the stages, what each covers and their measured times.
+# clang build in build-asan) and a libFuzzer run of each reader with a fixed number of
+# executions (scripts/fuzz.sh --runs ci, same build). docs/reliability.md has the stages, what each covers and their measured times.
 # MOTOMU_TEST_FAST=1 runs the plain build and tests only. Extra arguments go to the plain ctest.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -11,5 +11,11 @@ bash "$root/scripts/build.sh"
 ctest --test-dir "$build_dir" --output-on-failure -j"$(nproc)" "$@"
 if [ "${MOTOMU_TEST_FAST:-0}" != "1" ]; then
   bash "$root/scripts/test_sanitize.sh"
-  bash "$root/scripts/fuzz.sh" "${MOTOMU_FUZZ_SECONDS:-30}"
+  # A fixed number of executions per reader (the same inputs on every machine);
+  # MOTOMU_FUZZ_SECONDS=S runs each for S seconds instead.
+  if [ -n "${MOTOMU_FUZZ_SECONDS:-}" ]; then
+    bash "$root/scripts/fuzz.sh" "$MOTOMU_FUZZ_SECONDS"
+  else
+    bash "$root/scripts/fuzz.sh" --runs ci
+  fi
 fi

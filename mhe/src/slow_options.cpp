@@ -60,6 +60,9 @@ const OptionTable<SlowParameterOptions>& SlowParameterOptions::table() {
       realOption<O>("trend_q", &O::trend_q, 1e-14, 1.0, kLog),
       realOption<O>("trend_bound", &O::trend_bound, 1e-5, 0.1, kLog),
       realOption<O>("forgetting_s", &O::forgetting_s, 0.0, 1e3, kLin),
+      realOption<O>("mu_change_threshold", &O::mu_change_threshold, 0.0, 2.0, kLin),
+      realOption<O>("mu_change_lookback_s", &O::mu_change_lookback_s, 0.01, 10.0, kLog),
+      realOption<O>("mu_change_sigma_scale", &O::mu_change_sigma_scale, 1.0, 1e3, kLog),
       realOption<O>("vx_min", &O::vx_min, 1e-6, 10.0, kLog),
   };
   return t;

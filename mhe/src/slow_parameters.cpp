@@ -24,7 +24,7 @@ namespace motomu::mhe {
 
 struct SlowParameterEstimator::Impl {
   virtual ~Impl() = default;
-  virtual bool update(const Sample& s) = 0;
+  virtual bool update(const Sample& s, double fast_mu) = 0;
   SlowParameterEstimate latest;
   SlowStatistics stats;
 };
@@ -38,6 +38,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 struct StoredSample {
   double t = 0.0, t1 = 0.0, t2 = 0.0;
   double ax = 0.0, omega1 = 0.0, omega2 = 0.0;
+  double fast_mu = std::numeric_limits<double>::quiet_NaN();  ///< the fast estimate, if given
   long index = 0;     ///< running number of the stored samples (identifies nodes across solves)
   bool node = false;  ///< a window node sits at this sample
 };
@@ -58,8 +59,9 @@ int paramOf(int j) {
 /// forgetting_s)) (1 without forgetting).
 struct SlowInterval {
   MheInterval d;
-  double tau = 0.0;          ///< s
-  double sqrt_weight = 1.0;  ///< scales the whitened measurement residuals
+  double tau = 0.0;             ///< s
+  double sqrt_weight = 1.0;     ///< scales the whitened measurement residuals
+  double mu_sigma_scale = 1.0;  ///< scales S_mu (a change point: mu_change_sigma_scale)
 };
 
 /// The window model: the MHE's model (Inner) with, when Trend, the stiffness scales linear in
@@ -100,7 +102,9 @@ class WindowModel {
     }
   }
   Eigen::Matrix<double, kStates, 1> processSigma(const Interval& d) const {
-    return inner_.processSigma(d.d);
+    Eigen::Matrix<double, kStates, 1> s = inner_.processSigma(d.d);
+    s(Inner::kMuIndex) *= d.mu_sigma_scale;
+    return s;
   }
   Eigen::Matrix<double, kStates, 1> stateLower() const { return inner_.stateLower(); }
   Eigen::Matrix<double, kStates, 1> stateUpper() const { return inner_.stateUpper(); }
@@ -176,7 +180,7 @@ class SlowRunner final : public SlowParameterEstimator::Impl {
     process_delta_(kMu) = o.mu_huber_delta;
   }
 
-  bool update(const Sample& in) override {
+  bool update(const Sample& in, double fast_mu) override {
     if (!std::isfinite(in.t) || (have_prev_ && !(in.t > prev_t_))) return false;
     const double h = have_prev_ ? in.t - prev_t_ : 0.0;
     const bool gap = have_prev_ && h > o_.max_gap;
@@ -189,6 +193,7 @@ class SlowRunner final : public SlowParameterEstimator::Impl {
     s.ax = plausible(in.ax, o_.ax_limit);
     s.omega1 = plausible(in.omega1, o_.omega_limit);
     s.omega2 = plausible(in.omega2, o_.omega_limit);
+    s.fast_mu = fast_mu;
     // Data the model cannot explain end the segment: an unknown torque or wheel speed (none
     // valid for longer than max_gap: a CAN bus's wheel speeds between its frames are only
     // missing measurements), a bike slower than v_hold, a sample gap. A segment starts at a
@@ -354,8 +359,22 @@ class SlowRunner final : public SlowParameterEstimator::Impl {
     SlowInterval w;
     w.tau = 0.5 * (samples_[first].t + samples_[last].t) - now;
     if (o_.forgetting_s > 0.0) w.sqrt_weight = std::exp(0.5 * w.tau / o_.forgetting_s);
+    if (o_.mu_change_threshold > 0.0 && isChangePoint(last))
+      w.mu_sigma_scale = o_.mu_change_sigma_scale;
     w.d = std::move(d);
     return w;
+  }
+
+  /// Whether the fast estimate moved by more than mu_change_threshold within the lookback
+  /// before sample `last` (a position in samples_; false where either value is unknown).
+  bool isChangePoint(std::size_t last) const {
+    const StoredSample& end = samples_[last];
+    const double from_t = end.t - o_.mu_change_lookback_s;
+    auto it = std::lower_bound(samples_.begin(), samples_.end(), from_t,
+                               [](const StoredSample& s, double t) { return s.t < t; });
+    if (it == samples_.end()) return false;
+    const double change = end.fast_mu - it->fast_mu;
+    return std::isfinite(change) && std::abs(change) > o_.mu_change_threshold;
   }
 
   /// The state of the previous solution at the node of sample `index`, if it had one there.
@@ -707,7 +726,13 @@ SlowParameterEstimator::SlowParameterEstimator(const EstimatorModel& model,
 
 SlowParameterEstimator::~SlowParameterEstimator() = default;
 
-bool SlowParameterEstimator::update(const Sample& sample) { return impl_->update(sample); }
+bool SlowParameterEstimator::update(const Sample& sample) {
+  return impl_->update(sample, std::numeric_limits<double>::quiet_NaN());
+}
+
+bool SlowParameterEstimator::update(const Sample& sample, double fast_mu) {
+  return impl_->update(sample, fast_mu);
+}
 
 const SlowParameterEstimate& SlowParameterEstimator::latest() const { return impl_->latest; }
 

@@ -107,7 +107,7 @@ TwoTimescaleEstimator::TwoTimescaleEstimator(std::unique_ptr<Estimator> fast,
 Estimate TwoTimescaleEstimator::update(const Sample& sample) {
   const auto start = std::chrono::steady_clock::now();
   Estimate e = fast_->update(sample);
-  if (slow_->update(sample)) {
+  if (slow_->update(sample, e.mu_max)) {
     const SlowParameterEstimate& est = slow_->latest();
     SlowParameters next = adopted_;
     bool any = false;

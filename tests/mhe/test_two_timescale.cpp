@@ -12,6 +12,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -208,6 +209,51 @@ std::vector<Sample> ownModelLog(double k1, double k2, double mu, double duration
   return out;
 }
 
+TEST(SlowParameters, FrictionStepsAsChangePointsKeepTheStiffnessAtLowExcitation) {
+  // At e = 0.6 a friction step 1.0 -> 0.4 inside the window moves k (the Huber increment still
+  // costs, and k can take part of the step); with the fast estimate's step as a change point
+  // (here the plant's mu_max 0.2 s late, a fast estimator that has seen the step) the window
+  // takes it in mu_max, and every solve with the step inside stays within 1 % of the solve
+  // before it, closer than without.
+  const SimulationResult sim =
+      simulatePlant(24.0, 1.0, 1.0, 0.0, {{0.0, 1.0}, {14.0, 0.4}}, 7, 0.6);
+  const std::string base = "{window_s: 10, period_s: 2";
+  const auto largestMove = [&](const std::string& yaml, bool fast_steps) {
+    mhe::SlowParameterEstimator slow(fittedModel(), slowOptions(yaml));
+    const auto& samples = sim.log.samples;
+    const auto& truth = sim.log.truth;
+    std::optional<mhe::SlowParameterEstimate> before;
+    double largest = 0.0;
+    int after = 0;
+    for (std::size_t j = 0; j < samples.size(); ++j) {
+      const std::size_t late = j >= 200 ? j - 200 : 0;
+      const double fast_mu =
+          fast_steps ? truth[late].mu_max : std::numeric_limits<double>::quiet_NaN();
+      if (!slow.update(samples[j], fast_mu) || !slow.latest().available) continue;
+      const mhe::SlowParameterEstimate& e = slow.latest();
+      if (std::abs(e.t - 14.0) < 0.06) before = e;
+      if (before && e.t > 14.5 && e.t - e.span_s < 14.0) {
+        ++after;
+        for (int i = 0; i < 2; ++i) {
+          largest = std::max(largest,
+                             std::abs(e.parameters.value[i] / before->parameters.value[i] - 1.0));
+        }
+      }
+    }
+    EXPECT_TRUE(before.has_value());
+    EXPECT_GE(after, 4);
+    return largest;
+  };
+  const double plain = largestMove(base + "}", false);
+  const double unknown = largestMove(base + ", mu_change_threshold: 0.15}", false);
+  const double known = largestMove(base + ", mu_change_threshold: 0.15}", true);
+  std::printf("largest move of k: %.4f plain, %.4f change points unknown, %.4f known\n", plain,
+              unknown, known);
+  EXPECT_EQ(unknown, plain);  // no fast estimate, no change point
+  EXPECT_LT(known, 0.01);
+  EXPECT_LT(known, 0.5 * plain);
+}
+
 TEST(SlowParameters, CovarianceIsConsistentOnItsOwnModel) {
   // k_1, k_2 drawn from the prior N(1, sigma0^2); NEES of the final estimate summed over the
   // seeds against the two-sided 95 % band of chi^2 with 2 x seeds degrees of freedom.
@@ -386,6 +432,9 @@ TEST(SlowParameters, OptionsAreStrict) {
   fails("{window_s: 5, period_s: 6}", "period_s");
   fails("{stride: 0}", "stride");
   fails("{mu_huber_delta: -1}", "mu_huber_delta");
+  fails("{mu_change_threshold: -0.1}", "mu_change_threshold");
+  fails("{mu_change_sigma_scale: 0.5}", "mu_change_sigma_scale");
+  fails("{mu_change_lookback_s: 0}", "mu_change_lookback_s");
   fails("{grade: {mode: estimate}}", "grade.mode");
   fails("{slip_stiffness: {per_tyre: false}}", "slip_stiffness.per_tyre");
   fails("{slip_stiffness: {linear_utilisation: 0.3}}", "slip_stiffness.linear_utilisation");

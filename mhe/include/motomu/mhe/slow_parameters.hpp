@@ -71,8 +71,17 @@ struct SlowParameterOptions : EstimatorOptions {
   /// the recent one's (a warming tyre), at the price of fewer effective samples. 0: every
   /// sample counts alike.
   double forgetting_s = 0.0;
-  double vx_min = 0.1;  ///< m/s, lower bound of v_x (a true NLP bound)
-  IpoptOptions ipopt;   ///< max_iter bounds the cost of a solve (no wall-clock budget)
+  /// > 0: friction steps as known change points. An interval (t_k, t_k+1] of the window is a
+  /// change point where the fast estimate mu_f handed to update() moved by more than this
+  /// within the lookback before its end,
+  ///   |mu_f(t_k+1) - mu_f(t_k+1 - mu_change_lookback_s)| > mu_change_threshold
+  /// and its mu_max increment's std is mu_change_sigma_scale times S_mu: the window takes the
+  /// step in mu_max at almost no cost, so the stiffness cannot trade part of it. 0: none.
+  double mu_change_threshold = 0.0;
+  double mu_change_lookback_s = 0.5;    ///< s, the lookback of mu_change_threshold
+  double mu_change_sigma_scale = 30.0;  ///< S_mu's factor at a change point
+  double vx_min = 0.1;                  ///< m/s, lower bound of v_x (a true NLP bound)
+  IpoptOptions ipopt;  ///< max_iter bounds the cost of a solve (no wall-clock budget)
 
   SlowParameterOptions();
   /// The numeric keys of the slow estimator's own options with their ranges.
@@ -158,6 +167,9 @@ class SlowParameterEstimator {
   /// Takes one sample (causal: it is stored, and a solve uses only samples up to it). Returns
   /// true when a solve ran at this sample (its result, if it succeeded, in latest()).
   bool update(const Sample& sample);
+  /// update() with the fast estimator's mu_max at this sample (the change points of
+  /// mu_change_threshold; NaN: none known).
+  bool update(const Sample& sample, double fast_mu);
   /// The last successful solve's estimate; before the first, the prior (available false).
   const SlowParameterEstimate& latest() const;
   const SlowStatistics& statistics() const;
