@@ -328,6 +328,8 @@ class Runner : public MheEstimator::Impl {
     pending_.clear();
     utilisation_.clear();
     utilisation_next_ = 0;
+    stats.jump_evidence = 0.0;  // the jump test starts afresh with the window
+    solves_since_jump_test_ = 0;
     t_node_ = s.t;
     if (std::isfinite(s.ax)) last_ax_ = s.ax;
   }
@@ -407,7 +409,7 @@ class Runner : public MheEstimator::Impl {
     const typename Horizon::Alternative alt = horizon_->solveUninformed(kMu, start_mu);
     const double mu_1 = alt.status == SolveStatus::kSolved ? alt.last(kMu) : mu_hat;
     if (!std::isfinite(alt.objective) || !(mu_1 <= MheOptions::kJumpRatio * mu_hat)) {
-      jump_evidence_ = 0.0;  // no lower road in this window
+      stats.jump_evidence = 0.0;  // no lower road in this window
       return false;
     }
     const double ratio = std::max(0.0, j0 - alt.objective);
@@ -415,13 +417,14 @@ class Runner : public MheEstimator::Impl {
       // The share of the window's intervals that are new since the last test, so that
       // overlapping windows do not count the same data twice.
       const double share = std::min(1.0, static_cast<double>(o_.jump_period) / o_.horizon);
-      jump_evidence_ = std::max(0.0, jump_evidence_ + share * ratio - MheOptions::kJumpDrift);
+      stats.jump_evidence =
+          std::max(0.0, stats.jump_evidence + share * ratio - MheOptions::kJumpDrift);
     } else {
-      jump_evidence_ = ratio;
+      stats.jump_evidence = ratio;
     }
-    if (!(jump_evidence_ > o_.jump_threshold)) return false;
+    if (!(stats.jump_evidence > o_.jump_threshold)) return false;
     ++stats.jumps;
-    jump_evidence_ = 0.0;
+    stats.jump_evidence = 0.0;
     inform(mu_1, o_.mu_sigma0);
     return true;
   }
@@ -483,7 +486,6 @@ class Runner : public MheEstimator::Impl {
   PlantState<double> state_ = PlantState<double>::Zero();
   double mu_ = 1.0, mu_var_ = 0.16;
   int solves_since_jump_test_ = 0;  ///< MheOptions::jump_period
-  double jump_evidence_ = 0.0;      ///< the jump test's statistic (MheOptions::jump_accumulate)
   double k_[2] = {1.0, 1.0};        ///< stiffness scales (NK of them used)
   double k_var_[2] = {0.0, 0.0};    ///< their variances
   double e_[theta::kErrorCount] = {0.0, 0.0, 1.0, 1.0, 1.0};  ///< sensor and road errors

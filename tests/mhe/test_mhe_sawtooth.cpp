@@ -127,6 +127,36 @@ TEST_P(MheJumpTest, FindsALargeDownwardStepThatTheWindowMissesAndNothingElse) {
   EXPECT_GT(jump_mhe.statistics().jump_tests, 0);
 }
 
+TEST(MheJumpEvidence, ARestartedWindowStartsWithoutEvidence) {
+  // The step of the test above with a threshold never reached: the accumulated evidence grows
+  // after the step; a sample gap (0.2 s > max_gap) restarts the window, and the new window
+  // starts with none (the evidence of the old window's data is not carried into it).
+  Scenario sc = Scenario::fromYamlFile(MOTOMU_DATA_DIR "/benchmarks/scenarios/paper_sawtooth.yaml");
+  sc.setExcitation(0.8);
+  sc.duration = 10.0;
+  sc.friction = {{0.0, 1.0}, {8.0, 0.25}};
+  const SimulationResult sim = simulate(sc);
+  ASSERT_FALSE(sim.stopped_early);
+  auto est = fittedMhe(JumpOptions{1e4, 5, true});
+  const auto& mhe = dynamic_cast<const MheEstimator&>(*est);
+  double before_gap = 0.0;
+  bool restarted = false;
+  for (const Sample& s : sim.log.samples) {
+    if (s.t > 9.0 && s.t < 9.2) continue;  // the gap
+    const long restarts = mhe.statistics().restarts;
+    est->update(s);
+    if (s.t < 9.0) before_gap = mhe.statistics().jump_evidence;
+    if (mhe.statistics().restarts > restarts) {
+      restarted = true;
+      EXPECT_EQ(mhe.statistics().jump_evidence, 0.0) << "at t = " << s.t;
+    }
+  }
+  std::printf("evidence before the gap %.2f\n", before_gap);
+  EXPECT_TRUE(restarted);
+  EXPECT_GT(before_gap, 1.0);
+  EXPECT_EQ(mhe.statistics().jumps, 0);
+}
+
 INSTANTIATE_TEST_SUITE_P(EverySolveAndAccumulated, MheJumpTest,
                          ::testing::Values(JumpOptions{10.0, 1, false}, JumpOptions{10.0, 5, true}),
                          [](const ::testing::TestParamInfo<JumpOptions>& info) {

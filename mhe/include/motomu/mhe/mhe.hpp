@@ -104,6 +104,9 @@ struct MheStatistics {
   long restarts = 0;    ///< window restarts after a sample gap
   long jump_tests = 0;  ///< second solves of the jump test (MheOptions::jump_threshold)
   long jumps = 0;       ///< downward jumps of mu_max the jump test found
+  /// The jump test's statistic now (jump_accumulate: the CUSUM S, else the last Lambda); 0
+  /// after a jump and whenever the window (re)starts: a new window has no evidence yet.
+  double jump_evidence = 0.0;
   long iterations = 0;
   double solve_us = 0.0;  ///< sum of the Ipopt solve wall times
   double eval_us = 0.0;   ///< part of solve_us in the NLP evaluations (model, AD, Hessian)
