@@ -85,6 +85,15 @@ std::unique_ptr<Estimator> fittedMhe(const JumpOptions& jump) {
   return registry.build(ConfigMap(root, file));
 }
 
+/// paper_sawtooth at e = 0.8 whose road drops from LMUX 1.0 to 0.25 at 8 s.
+SimulationResult roadDropsAtEightSeconds(double duration) {
+  Scenario sc = Scenario::fromYamlFile(MOTOMU_DATA_DIR "/benchmarks/scenarios/paper_sawtooth.yaml");
+  sc.setExcitation(0.8);
+  sc.duration = duration;
+  sc.friction = {{0.0, 1.0}, {8.0, 0.25}};
+  return simulate(sc);
+}
+
 class MheJumpTest : public ::testing::TestWithParam<JumpOptions> {};
 
 TEST_P(MheJumpTest, FindsALargeDownwardStepThatTheWindowMissesAndNothingElse) {
@@ -93,11 +102,7 @@ TEST_P(MheJumpTest, FindsALargeDownwardStepThatTheWindowMissesAndNothingElse) {
   // stays above twice the road's for seconds; with it the belief is replaced within 1 s.
   // Before the step (8 s of sawtooth at e = 0.8 on the file's road) it never fires, and the
   // second solves leave the estimate as it was.
-  Scenario sc = Scenario::fromYamlFile(MOTOMU_DATA_DIR "/benchmarks/scenarios/paper_sawtooth.yaml");
-  sc.setExcitation(0.8);
-  sc.duration = 11.0;
-  sc.friction = {{0.0, 1.0}, {8.0, 0.25}};
-  const SimulationResult sim = simulate(sc);
+  const SimulationResult sim = roadDropsAtEightSeconds(11.0);
   ASSERT_FALSE(sim.stopped_early);
   auto plain = fittedMhe(JumpOptions{});
   auto jump = fittedMhe(GetParam());
@@ -131,11 +136,7 @@ TEST(MheJumpEvidence, ARestartedWindowStartsWithoutEvidence) {
   // The step of the test above with a threshold never reached: the accumulated evidence grows
   // after the step; a sample gap (0.2 s > max_gap) restarts the window, and the new window
   // starts with none (the evidence of the old window's data is not carried into it).
-  Scenario sc = Scenario::fromYamlFile(MOTOMU_DATA_DIR "/benchmarks/scenarios/paper_sawtooth.yaml");
-  sc.setExcitation(0.8);
-  sc.duration = 10.0;
-  sc.friction = {{0.0, 1.0}, {8.0, 0.25}};
-  const SimulationResult sim = simulate(sc);
+  const SimulationResult sim = roadDropsAtEightSeconds(10.0);
   ASSERT_FALSE(sim.stopped_early);
   auto est = fittedMhe(JumpOptions{1e4, 5, true});
   const auto& mhe = dynamic_cast<const MheEstimator&>(*est);
