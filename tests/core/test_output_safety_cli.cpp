@@ -251,7 +251,7 @@ TEST(PsdSegment, IsBoundedByTheSignalAndTheMemory) {
   fs::create_directories(sig.parent_path());
   ASSERT_EQ(runCli("wetness simulate " + q(shortTrack()) + " --out " + q(sig)).exit_code, 0);
   const std::string psd = "wetness psd " + q(sig) + " --out " + q(dir() / "psd" / "p.csv");
-  for (const std::string& bad : {"200000000", "2000000000", "16777217"}) {
+  for (const std::string bad : {"200000000", "2000000000", "16777217"}) {
     const CliResult r = runCli(psd + " --segment " + bad);
     EXPECT_EQ(r.exit_code, 2) << r.all();
     EXPECT_NE(r.err.find("key '--segment': segment: expected at most 16777216"), std::string::npos)

@@ -281,7 +281,9 @@ TEST(UnknownTyre, NeverTighterThanTheKnownTyreBound) {
     }
     EXPECT_GT(looser, 10) << "step " << j << ": the unknown tyre must cost some information";
     ASSERT_TRUE(known[j].has_value());
-    if (unknown.delay_s[j]) EXPECT_GE(*unknown.delay_s[j], *known[j]);
+    if (unknown.delay_s[j]) {
+      EXPECT_GE(*unknown.delay_s[j], *known[j]);
+    }
   }
   // The stiffness is learnt along the log: less uncertain at the second step than the first.
   EXPECT_LT(unknown.sigma_k_at_step[0][0], opt.prior_sigma_k);

@@ -66,7 +66,7 @@ InputError loadError(const std::string& path) {
 
 TEST(SuiteChecks, NamesThatEscapeTheResultsDirectoryAreRefused) {
   const fs::path d = scratch("names");
-  for (const std::string& name : {"../escaped", "\"\"", "a/b", ".hidden", "'a b'"}) {
+  for (const std::string name : {"../escaped", "\"\"", "a/b", ".hidden", "'a b'"}) {
     SCOPED_TRACE(name);
     const std::string p = writeFile(d / "s.yaml", suiteText(name, kScenario, "sweep: [0.8]\n"));
     const InputError e = loadError(p);

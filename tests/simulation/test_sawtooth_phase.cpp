@@ -36,7 +36,9 @@ TEST(SawtoothPhase, RampsStartAfterTheLeadInAndTheScheduleStays) {
     const SegmentResult& g = r.segments[i];
     EXPECT_NEAR(g.t_start, 1.234 + 2.0 * static_cast<double>(i), 1e-9) << i;
     EXPECT_EQ(g.kind, i % 2 == 0 ? SegmentKind::kDrive : SegmentKind::kBrake);
-    if (g.complete && !g.capped) EXPECT_NEAR(g.excitation, 0.8, 0.01) << i;
+    if (g.complete && !g.capped) {
+      EXPECT_NEAR(g.excitation, 0.8, 0.01) << i;
+    }
   }
   // The lead-in holds the speed without braking; the friction step is where the scenario says.
   for (std::size_t k = 0; k < r.log.samples.size(); ++k) {

@@ -195,7 +195,7 @@ void deepMerge(YAML::Node target, const YAML::Node& src) {
 std::string shippedConfigFor(const YAML::Node& node, const std::string& name, const ConfigMap& map,
                              const std::string& key) {
   if (name.find('/') != std::string::npos ||
-      name.size() > 5 && name.compare(name.size() - 5, 5, ".yaml") == 0) {
+      (name.size() > 5 && name.compare(name.size() - 5, 5, ".yaml") == 0)) {
     throw InputError(map.file(), lineOf(node), key,
                      "expected the name of a shipped estimator config (benchmarks/estimators/"
                      "NAME.yaml, e.g. ekf), got the path '" +
