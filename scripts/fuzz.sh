@@ -3,8 +3,8 @@
 # sanitizer build ${MOTOMU_SANITIZE_BUILD_DIR:-build-asan} (scripts/sanitize_build.sh: clang,
 # -DMOTOMU_FUZZ=ON) and runs each for SECONDS (default 30) or, with --runs N, for N executions.
 # `--runs ci` gives each target its own fixed count (below: about 25 s each on CI's 2-core
-# machine), so that a run does the same executions on every machine: what passes here passes
-# there (a time limit stops a slower machine at another input). Seeds: the shipped and the
+# machine), so that a slower machine runs as far as a faster one (a time limit stopped it at
+# other inputs). Seeds: the shipped and the
 # broken test files; the growing corpus and any crash input stay in the build directory
 # (corpus/, artifacts/).
 #   bash scripts/fuzz.sh [SECONDS] [--runs N|ci] [TARGET...]

@@ -11,7 +11,7 @@ bash "$root/scripts/build.sh"
 ctest --test-dir "$build_dir" --output-on-failure -j"$(nproc)" "$@"
 if [ "${MOTOMU_TEST_FAST:-0}" != "1" ]; then
   bash "$root/scripts/test_sanitize.sh"
-  # A fixed number of executions per reader (the same inputs on every machine);
+  # A fixed number of executions per reader (as far on a slow machine as on a fast one);
   # MOTOMU_FUZZ_SECONDS=S runs each for S seconds instead.
   if [ -n "${MOTOMU_FUZZ_SECONDS:-}" ]; then
     bash "$root/scripts/fuzz.sh" "$MOTOMU_FUZZ_SECONDS"
