@@ -67,3 +67,20 @@ def data_dir():
 def sawtooth_log():
     """The shipped 96 s scenario, seed 3, as the bindings simulate it."""
     return motomu.simulate(SCENARIO, seed=3)
+
+
+@pytest.fixture
+def made_temp_dirs(monkeypatch):
+    """The directories tempfile.mkdtemp makes during the test (run_suite's own temporary
+    output; other tests running beside this one make theirs in the same temp directory)."""
+    import tempfile
+
+    made = []
+    real_mkdtemp = tempfile.mkdtemp
+
+    def recording_mkdtemp(*args, **kwargs):
+        made.append(real_mkdtemp(*args, **kwargs))
+        return made[-1]
+
+    monkeypatch.setattr(tempfile, "mkdtemp", recording_mkdtemp)
+    return made

@@ -244,19 +244,8 @@ def test_metrics_score_exactly_as_the_suite(tmp_path, data_dir):
             assert delays == [w["delay_s"] for w in case["windows"] if w["index"] > 0]
 
 
-def test_run_suite_without_out_leaves_nothing(data_dir, monkeypatch):
-    import tempfile
-
-    # The directory run_suite itself made (other tests running beside this one make their own
-    # motomu-suite-* directories in the same temporary directory).
-    made = []
-    real_mkdtemp = tempfile.mkdtemp
-
-    def recording_mkdtemp(*args, **kwargs):
-        made.append(real_mkdtemp(*args, **kwargs))
-        return made[-1]
-
-    monkeypatch.setattr(tempfile, "mkdtemp", recording_mkdtemp)
+def test_run_suite_without_out_leaves_nothing(data_dir, made_temp_dirs):
+    made = made_temp_dirs  # the directory run_suite itself made
     summary = motomu.run_suite(os.path.join(data_dir, "benchmarks/suites/smoke.yaml"), jobs=2)
     assert json.dumps(summary)
     assert len(made) == 1 and os.path.basename(made[0]).startswith("motomu-suite-")

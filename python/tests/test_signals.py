@@ -6,7 +6,6 @@ import os
 import signal
 import subprocess
 import sys
-import tempfile
 import textwrap
 import threading
 import time
@@ -60,8 +59,20 @@ def children(pid):
     return found
 
 
+def interrupter(sent, workers):
+    """A timer callback: records this process's children (the workers) and the time, then
+    sends SIGINT to this process (a Ctrl-C)."""
+
+    def interrupt():
+        workers.extend(children(os.getpid()))
+        sent.append(time.monotonic())
+        os.kill(os.getpid(), signal.SIGINT)
+
+    return interrupt
+
+
 @pytest.mark.parametrize("jobs", [2, 0])
-def test_ctrl_c_stops_run_suite_cleans_up_and_raises_keyboard_interrupt(tmp_path, monkeypatch, jobs):
+def test_ctrl_c_stops_run_suite_cleans_up_and_raises_keyboard_interrupt(tmp_path, made_temp_dirs, jobs):
     suite = write_suite(tmp_path / "suite.yaml")
     out = tmp_path / "out"
     # The whole run on this machine, now: the interrupt is judged against it. It also leaves a
@@ -71,22 +82,11 @@ def test_ctrl_c_stops_run_suite_cleans_up_and_raises_keyboard_interrupt(tmp_path
     whole_run = time.monotonic() - start
     assert all((out / name).exists() for name in REPORT)
 
-    made = []
-    real_mkdtemp = tempfile.mkdtemp
-
-    def recording_mkdtemp(*args, **kwargs):
-        made.append(real_mkdtemp(*args, **kwargs))
-        return made[-1]
-
-    monkeypatch.setattr(tempfile, "mkdtemp", recording_mkdtemp)
+    made = made_temp_dirs
     for target in (None, out):
         made.clear()
         sent, workers = [], []
-
-        def interrupt():
-            workers.extend(children(os.getpid()))
-            sent.append(time.monotonic())
-            os.kill(os.getpid(), signal.SIGINT)
+        interrupt = interrupter(sent, workers)
 
         timer = threading.Timer(0.3 * whole_run, interrupt)
         finally_ran = False
@@ -190,11 +190,7 @@ def test_ctrl_c_stops_compare_with_every_worker_gone(sawtooth_log, jobs):
     motomu.compare(log, estimators=estimators, jobs=jobs)
     whole_run = time.monotonic() - start
     sent, workers = [], []
-
-    def interrupt():
-        workers.extend(children(os.getpid()))
-        sent.append(time.monotonic())
-        os.kill(os.getpid(), signal.SIGINT)
+    interrupt = interrupter(sent, workers)
 
     timer = threading.Timer(0.3 * whole_run, interrupt)
     timer.start()

@@ -256,8 +256,7 @@ TEST(Suite, FileNamesTheSystemRefusesAreInputErrors) {
   } cases[] = {
       {"{type: fused, name: f, inner: " + name + ".yaml}", "inner"},
       {"{type: fused, name: f, inner: {use: " + name + "}}", "use"},
-      {"{type: fused, name: f, inner: mhe, fusion: {classifier: " + name + ".yaml}}",
-       "classifier"},
+      {"{type: fused, name: f, inner: mhe, fusion: {classifier: " + name + ".yaml}}", "classifier"},
       {"{type: ekf, name: e, model: {simplified_mf_file: " + name + "}}", "simplified_mf_file"},
       {"{type: ekf, name: e, model: {bike: " + name + ".yaml}}", name},
   };
