@@ -81,6 +81,8 @@ add_subdirectory(estimators)
 add_subdirectory(simulation)
 add_subdirectory(identification)
 add_subdirectory(benchmarks)
+# The API reference of the public headers (`docs` target, when doxygen is found).
+include(cmake/MotomuDocs.cmake)
 if(MOTOMU_BUILD_PYTHON)
   add_subdirectory(python)
 endif()

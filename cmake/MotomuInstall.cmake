@@ -43,11 +43,15 @@ if(MOTOMU_CORE_TYPE STREQUAL "STATIC_LIBRARY")
 else()
   set(MOTOMU_STATIC_LIBRARIES OFF)
 endif()
+# The exported names (motomu::NAME), for the config's data registration on every target.
+list(TRANSFORM MOTOMU_EXPORTED_TARGETS REPLACE "^motomu_" "" OUTPUT_VARIABLE MOTOMU_EXPORT_NAMES)
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/motomuConfig.cmake.in
                               ${PROJECT_BINARY_DIR}/motomuConfig.cmake
                               INSTALL_DESTINATION ${MOTOMU_CMAKE_INSTALL_DIR}
                               PATH_VARS MOTOMU_DATA_SUBDIR)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/motomuConfigVersion.cmake
                                  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+# The source every consumer compiles to register the package's data (motomuConfig.cmake).
 install(FILES ${PROJECT_BINARY_DIR}/motomuConfig.cmake ${PROJECT_BINARY_DIR}/motomuConfigVersion.cmake
+              ${PROJECT_SOURCE_DIR}/cmake/motomu_package_data.cpp
         DESTINATION ${MOTOMU_CMAKE_INSTALL_DIR} COMPONENT development)

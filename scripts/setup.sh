@@ -8,7 +8,7 @@ packages=(
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   coinor-libipopt-dev libnlopt-cxx-dev libceres-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
-  gnuplot-nox
+  gnuplot-nox doxygen
   libfftw3-dev libsndfile1-dev python3-numpy python3-scipy
   clang libclang-rt-14-dev time
   pybind11-dev python3-dev python3-pytest python3-matplotlib

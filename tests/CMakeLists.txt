@@ -67,6 +67,7 @@ if(NOT MOTOMU_SANITIZE AND NOT MOTOMU_FUZZ)
   add_test(NAME package_consumer
            COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
                    -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/package-test/prefix
+                   -DCONFIGURED_PREFIX=${CMAKE_INSTALL_PREFIX}
                    -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DCONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
                    -DCXX=${CMAKE_CXX_COMPILER} -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/package_test.cmake)

@@ -56,11 +56,28 @@ const char* environmentDir() {
   return env != nullptr && *env != '\0' ? env : nullptr;
 }
 
+/// The installed package's data root (setPackageDataDir), a function-local static so that it is
+/// initialised on first use, whichever static initialiser registers it.
+std::string& packageDir() {
+  static std::string dir;
+  return dir;
+}
+
+/// `dir` by its real path when it holds the data (the build tree's share/motomu is a link: files
+/// are named by their real, source path), else nothing.
+std::string foundDir(const std::string& dir) {
+  if (dir.empty() || !holdsData(dir)) return {};
+  std::error_code ec;
+  const fs::path real = fs::canonical(dir, ec);
+  return ec ? dir : real.string();
+}
+
 }  // namespace
 
 std::vector<std::string> dataDirCandidates() {
   std::vector<std::string> out;
   if (const char* env = environmentDir()) out.emplace_back(env);
+  if (!packageDir().empty()) out.push_back(packageDir());
   const auto& relative = relativeCandidates();
   out.insert(out.end(), relative.begin(), relative.end());
   out.emplace_back(MOTOMU_INSTALL_DATA_DIR);
@@ -69,18 +86,21 @@ std::vector<std::string> dataDirCandidates() {
 
 std::string dataDir() {
   if (const char* env = environmentDir()) return env;
-  // The build tree's share/motomu is a link: name files by their real (source) path.
+  std::string found = foundDir(packageDir());
+  if (!found.empty()) return found;
   for (const std::string& dir : relativeCandidates()) {
-    if (!holdsData(dir)) continue;
-    std::error_code ec;
-    const fs::path real = fs::canonical(dir, ec);
-    return ec ? dir : real.string();
+    found = foundDir(dir);
+    if (!found.empty()) return found;
   }
   return MOTOMU_INSTALL_DATA_DIR;
 }
 
 std::string dataPath(const std::string& relative) {
   return (fs::path(dataDir()) / relative).lexically_normal().string();
+}
+
+void setPackageDataDir(const std::string& dir) {
+  packageDir() = dir.empty() ? std::string() : fs::path(dir).lexically_normal().string();
 }
 
 }  // namespace motomu

@@ -12,4 +12,9 @@ add_executable(friction_app friction_app.cpp)
 target_link_libraries(friction_app PRIVATE motomu::estimators motomu::ekf motomu::mhe)
 # The package's data location, for the run that points MOTOMU_DATA_DIR at it.
 target_compile_definitions(friction_app PRIVATE PACKAGE_DATA_DIR="${motomu_DATA_DIR}")
-install(TARGETS friction_app RUNTIME DESTINATION bin)
+
+# Reading a log from C++ (docs/architecture.md): readLogCsv and importLog, then the shipped EKF.
+add_executable(read_log read_log.cpp)
+target_link_libraries(read_log PRIVATE motomu::estimators motomu::log)
+
+install(TARGETS friction_app read_log RUNTIME DESTINATION bin)

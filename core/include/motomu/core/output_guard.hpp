@@ -15,7 +15,8 @@ struct NamedPath {
 };
 
 /// True when `a` and `b` are the same file: by device and inode when both exist, else by
-/// their canonical paths (symbolic links of the existing part resolved, `.` and `..` removed).
+/// their canonical paths (symbolic links of the existing part resolved, the components "." and
+/// ".." removed).
 bool sameFile(const std::string& a, const std::string& b);
 
 /// Refuses outputs that would replace an input or each other, and outputs that are

@@ -7,11 +7,13 @@
 /// eqs. 13.47-13.49) with the Joseph-form covariance update of eq. 5.19.
 ///
 /// A model provides
+/// @code
 ///   static constexpr int kStates, kMeasurements;   using Input = ...;
 ///   template <class T> Eigen::Matrix<T, kStates, 1> transition(
 ///       const Eigen::Matrix<T, kStates, 1>& x, const Input& u) const;       // x_k = f(x_{k-1}, u)
 ///   template <class T> Eigen::Matrix<T, kMeasurements, 1> measurement(
 ///       const Eigen::Matrix<T, kStates, 1>& x, const Input& u) const;       // y_k = h(x_k, u)
+/// @endcode
 /// Both are evaluated with double and with Eigen::AutoDiffScalar, so F = df/dx and H = dh/dx are
 /// exact Jacobians of the very functions the filter propagates. Fixed-size types throughout;
 /// a step allocates nothing on the heap.

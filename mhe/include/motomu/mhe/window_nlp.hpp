@@ -23,6 +23,7 @@
 /// only on N: block tridiagonal in the nodes plus dense rows for p.
 ///
 /// The Model concept (see MotorcycleMheModel and the linear model of the tests):
+/// @code
 ///   static constexpr int kStates, kParams;   using Interval = ...;
 ///   int residualCount(const Interval&) const;
 ///   template <class T> void evaluate(const Vec<T,NX>& x, const Vec<T,NP>& p, const Interval& d,
@@ -30,6 +31,7 @@
 ///   Vec<double,NX> processSigma(const Interval&) const;     // std of w_k per state
 ///   Vec<double,NP> parameterSigma(const Interval&) const;   // random walk of p between windows
 ///   Vec<double,NX> stateLower(), stateUpper();  Vec<double,NP> paramLower(), paramUpper();
+/// @endcode
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>

@@ -101,7 +101,7 @@ class OutputDirectoryLock {
     const std::string& dir, StaleShards shards, DirectoryLock lock = DirectoryLock::kExclusive);
 
 /// Writes every output of a run into `dir`: summary.json, comparison.{csv,md,tex},
-/// comparison_steps.csv, comparison_sweep.csv, traces/<estimator>.csv, figures/*.FORMAT
+/// comparison_steps.csv, comparison_sweep.csv, `traces/<estimator>.csv`, figures/*.FORMAT
 /// (`figure_format`: png | svg | pdf). Returns the figure warnings.
 std::vector<std::string> writeReport(const std::string& dir, const RunInfo& info,
                                      const std::vector<CaseResult>& results,
