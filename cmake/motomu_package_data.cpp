@@ -6,7 +6,7 @@
 /// first one open to programs), so the static libraries find the data of the prefix they were
 /// installed in, wherever the program runs. Internal linkage: any number of targets of one
 /// program may compile it.
-#include "motomu/core/data_dir.hpp"
+#include "motomu/core/package_data_dir.hpp"
 
 #ifndef MOTOMU_PACKAGE_DATA_DIR
 #error "MOTOMU_PACKAGE_DATA_DIR is set by motomuConfig.cmake"

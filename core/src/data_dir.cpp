@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <system_error>
 
+#include "motomu/core/package_data_dir.hpp"
+
 namespace motomu {
 namespace fs = std::filesystem;
 

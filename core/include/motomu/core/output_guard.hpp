@@ -15,8 +15,7 @@ struct NamedPath {
 };
 
 /// True when `a` and `b` are the same file: by device and inode when both exist, else by
-/// their canonical paths (symbolic links of the existing part resolved, the components "." and
-/// ".." removed).
+/// their canonical paths (symbolic links of the existing part resolved, "." and ".." removed).
 bool sameFile(const std::string& a, const std::string& b);
 
 /// Refuses outputs that would replace an input or each other, and outputs that are

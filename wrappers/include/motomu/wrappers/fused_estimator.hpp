@@ -158,13 +158,12 @@ class FusedEstimator final : public Estimator {
 };
 
 /// Reads a `type: fused` config: `name`, `inner` (an estimator name -> the shipped
-/// benchmarks/estimators/NAME.yaml, a path ending in .yaml relative to the file,
-/// {use: NAME, model: {...}, options: {...}} (the shipped file, those keys replaced), or an
-/// inline estimator config mapping; not itself fused) and `fusion:` with the keys `classifier`,
-/// `prior: {dry, damp, wet, ponding}`, `min_confidence`, `sigma`, `confirm_windows`,
-/// `vote_windows`, `min_prior_change` and
-/// `hold: {below, tau_s, classes: {dry, damp, wet, ponding}}`. The inner estimator is built with `context` (e.g. the bike of a suite case).
-/// Strict; errors name file, line, key. @throws InputError.
+/// benchmarks/estimators/NAME.yaml, a .yaml path relative to the file, `{use: NAME, model: {...},
+/// options: {...}}` (the shipped file, those keys replaced), or an inline estimator config; not
+/// fused) and `fusion:` with `classifier`, `prior: {dry, damp, wet, ponding}`, `min_confidence`,
+/// `sigma`, `confirm_windows`, `vote_windows`, `min_prior_change`, `hold: {below, tau_s, classes:
+/// {dry, damp, wet, ponding}}`. The inner estimator is built with `context` (e.g. the bike of a
+/// suite case). Strict; errors name file, line, key. @throws InputError.
 std::unique_ptr<Estimator> buildFused(const ConfigMap& config, const EstimatorRegistry& registry,
                                       const BuildContext& context = {});
 
