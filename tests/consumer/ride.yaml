@@ -1,4 +1,5 @@
-# The logger description of ride.csv (docs/log_import.md): 200 Hz rows, the torques at 100 Hz.
+# The logger description of ride.csv (docs/log_import.md): a made-up 1 s ride at 200 Hz rows, the
+# torques at 100 Hz, for the C++ example read_log.cpp (its numbers are no friction result).
 rate: 200
 time: {column: Time_ms, unit: ms}
 signals:
