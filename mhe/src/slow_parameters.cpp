@@ -17,6 +17,7 @@
 #include <optional>
 #include <vector>
 
+#include "motomu/core/covariance.hpp"
 #include "motomu/mhe/motorcycle_model.hpp"
 #include "motomu/mhe/window_nlp.hpp"
 
@@ -631,7 +632,7 @@ class SlowRunner final : public SlowParameterEstimator::Impl {
     const Eigen::MatrixXd sol = llt.solve(e);
     if (llt.info() != Eigen::Success || !sol.allFinite()) return false;
     MatP c = sol.template bottomRows<NP>();
-    c = 0.5 * (c + c.transpose());
+    symmetrize(c);
     for (int i = 0; i < NP; ++i) {
       if (!pinned_[i]) continue;
       c.row(i).setZero();

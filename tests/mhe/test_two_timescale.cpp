@@ -108,6 +108,13 @@ TEST(SlowParameters, RecoversPerTyreStiffnessAndTheAccelerometerOffset) {
     EXPECT_LT(e.sigma[j], 0.02);
   }
   EXPECT_EQ(slow.statistics().failures, 0);
+  // Every solve's covariance is exactly symmetric (symmetrised through a temporary).
+  constexpr int K = SlowParameters::kCount;
+  for (const mhe::SlowParameterEstimate& s : est) {
+    for (int i = 0; i < K; ++i) {
+      for (int j = 0; j < i; ++j) EXPECT_EQ(s.covariance[i * K + j], s.covariance[j * K + i]);
+    }
+  }
 }
 
 TEST(SlowParameters, WheelSpeedsOnlyEveryTenthSampleAreMissingMeasurementsNotGaps) {
