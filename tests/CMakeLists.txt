@@ -77,3 +77,18 @@ endif()
 add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
                                -P ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.cmake)
 set_tests_properties(layering PROPERTIES LABELS layout)
+
+# `motomu submit` end to end on a real single-node Slurm cluster (munged, slurmctld, slurmd on
+# localhost) that scripts/slurm_local.sh starts for the test program and stops afterwards
+# (label slurm; docs/cli.md, "Slurm: submit, status"). The script exits 77 with a banner when
+# no cluster can run here (a program missing, no root, container restrictions): ctest reports
+# that as SKIPPED, never as passed. Not in sanitizer/fuzz builds (the plain build covers it).
+if(NOT MOTOMU_SANITIZE AND NOT MOTOMU_FUZZ)
+  add_executable(test_slurm slurm/test_slurm_submit.cpp)
+  target_link_libraries(test_slurm PRIVATE motomu::harness motomu_test_support GTest::gtest_main)
+  add_dependencies(test_slurm motomu)
+  add_test(NAME slurm_submit_end_to_end
+           COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/slurm_local.sh $<TARGET_FILE:test_slurm>)
+  set_tests_properties(slurm_submit_end_to_end PROPERTIES LABELS slurm SKIP_RETURN_CODE 77
+                                                          TIMEOUT 900)
+endif()
