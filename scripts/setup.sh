@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package motomu's build, tests and benchmarks need.
+# munge and slurm-wlm: the single-node cluster of the Slurm test (scripts/slurm_local.sh; the
+# packages' own services need /etc/slurm/slurm.conf and are not used).
 # Idempotent: only missing packages are installed. Works as root; uses sudo otherwise.
 set -euo pipefail
 
@@ -12,6 +14,7 @@ packages=(
   libfftw3-dev libsndfile1-dev python3-numpy python3-scipy
   clang libclang-rt-14-dev time
   pybind11-dev python3-dev python3-pytest python3-matplotlib
+  munge slurm-wlm
 )
 
 missing=()

@@ -6,9 +6,10 @@
 # once `sinfo` shows the node idle, then stops the daemons and removes the directory (trap; the
 # daemons run in the foreground of this script's process group, so a killed test takes them along).
 #   bash scripts/slurm_local.sh COMMAND [ARGS...]
+# Root is not needed (SlurmUser = SlurmdUser = the current user, who alone submits).
 # Exit status: COMMAND's; 77 when the cluster cannot run here (a program missing, a daemon that
-# does not start, e.g. no root or container restrictions): then a banner on stderr says why
-# (ctest reports 77 as SKIPPED, tests/CMakeLists.txt). MOTOMU_SLURM_KEEP=1 keeps the directory.
+# does not start, e.g. container restrictions): then a banner on stderr says why (ctest reports
+# 77 as SKIPPED, tests/CMakeLists.txt). MOTOMU_SLURM_KEEP=1 keeps the directory.
 set -euo pipefail
 
 skip_code=77
@@ -30,18 +31,38 @@ if [ $# -eq 0 ]; then
   exit 2
 fi
 
-for program in munged mungekey slurmctld slurmd slurmstepd sbatch sinfo squeue scancel; do
+for program in munged mungekey slurmctld slurmd slurmstepd sbatch sinfo squeue scancel scontrol pgrep; do
   command -v "$program" >/dev/null 2>&1 || [ -x "/usr/sbin/$program" ] ||
     skip "'$program' not found (install munge and slurm-wlm: bash scripts/setup.sh)"
 done
 PATH="$PATH:/usr/sbin"
 
+user="$(id -un)"
 dir="$(mktemp -d /tmp/motomu-slurm.XXXXXX)"
+conf=""  # this cluster's slurm.conf once written (a SLURM_CONF of the caller is never touched)
 pids=()
 stop() {
   local status=$?
+  # Jobs still queued or running (a failed or interrupted test) are cancelled first: a
+  # slurmstepd whose slurmd is gone would wait for it forever.
+  if [ -n "$conf" ] && [ "${#pids[@]}" -gt 1 ]; then
+    SLURM_CONF="$conf" scancel --quiet --user="$user" 2>/dev/null || true
+    for _ in $(seq 20); do
+      [ -z "$(SLURM_CONF="$conf" squeue --noheader 2>/dev/null)" ] && break
+      sleep 0.5
+    done
+  fi
   for pid in "${pids[@]}"; do kill "$pid" 2>/dev/null || true; done
   for pid in "${pids[@]}"; do wait "$pid" 2>/dev/null || true; done
+  # Whatever of this cluster is left (a step daemon, a job's processes), found by its
+  # SLURM_CONF (this temporary path) and killed by its id.
+  if [ -n "$conf" ]; then
+    for environ in $(env -u SLURM_CONF grep -lzx "SLURM_CONF=$conf" /proc/[0-9]*/environ \
+      2>/dev/null || true); do
+      pid="${environ#/proc/}"
+      kill -9 "${pid%/environ}" 2>/dev/null || true
+    done
+  fi
   if [ "${MOTOMU_SLURM_KEEP:-0}" = "1" ]; then
     echo "slurm_local: kept $dir" >&2
   else
@@ -62,11 +83,16 @@ show_logs() {
   done
 }
 
-free_port() {
-  /usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])'
+# Two distinct free TCP ports on localhost (both held open until both are known).
+free_ports() {
+  /usr/bin/python3 -c '
+import socket
+held = [socket.socket() for _ in range(2)]
+for s in held:
+    s.bind(("127.0.0.1", 0))
+print(" ".join(str(s.getsockname()[1]) for s in held))'
 }
 
-user="$(id -un)"
 host="$(hostname -s)"
 cpus="$(nproc)"
 mkdir -p "$dir"/{munge,state,spool,log,run}
@@ -81,19 +107,22 @@ munged --foreground --force --socket="$socket" --key-file="$dir/munge/munge.key"
   --pid-file="$dir/munge/munged.pid" --seed-file="$dir/munge/munged.seed" \
   --log-file="$dir/log/munged.log" >>"$dir/log/munged.stdout.log" 2>&1 &
 pids+=($!)
-for _ in $(seq 50); do
+for _ in $(seq 100); do
   [ -S "$socket" ] && break
+  kill -0 "${pids[0]}" 2>/dev/null || break
   sleep 0.1
 done
 [ -S "$socket" ] || { show_logs; skip "munged did not start (see its log above)"; }
 
-export SLURM_CONF="$dir/slurm.conf"
-cat >"$SLURM_CONF" <<EOF
+read -r ctld_port slurmd_port < <(free_ports)
+conf="$dir/slurm.conf"
+export SLURM_CONF="$conf"
+cat >"$conf" <<EOF
 # Written by scripts/slurm_local.sh: one node on localhost, no cgroups, no accounting.
 ClusterName=motomu-local
 SlurmctldHost=$host(127.0.0.1)
-SlurmctldPort=$(free_port)
-SlurmdPort=$(free_port)
+SlurmctldPort=$ctld_port
+SlurmdPort=$slurmd_port
 SlurmUser=$user
 SlurmdUser=$user
 AuthType=auth/munge

@@ -9,6 +9,10 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build_dir="${MOTOMU_BUILD_DIR:-$root/build}"
 bash "$root/scripts/build.sh"
 ctest --test-dir "$build_dir" --output-on-failure -j"$(nproc)" "$@"
+# The Slurm test is reported SKIPPED (not passed) where no cluster can run: repeat its banner.
+if grep -q "SLURM TEST SKIPPED" "$build_dir/Testing/Temporary/LastTest.log" 2>/dev/null; then
+  grep -h -B1 -A3 "SLURM TEST SKIPPED" "$build_dir/Testing/Temporary/LastTest.log" >&2
+fi
 if [ "${MOTOMU_TEST_FAST:-0}" != "1" ]; then
   bash "$root/scripts/test_sanitize.sh"
   # A fixed number of executions per reader (as far on a slow machine as on a fast one);
