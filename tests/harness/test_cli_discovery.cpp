@@ -92,13 +92,21 @@ TEST(CliDiscovery, EstimateHelpNamesTheShippedEstimatorsInOrderAndTheUnits) {
 }
 
 TEST(CliDiscovery, EveryOutOptionHasTheShortO) {
-  const char* const commands[] = {"tyre",          "fit",
-                                  "simulate",      "import",
-                                  "estimate",      "compare",
-                                  "run",           "merge",
-                                  "tune",          "wetness simulate",
-                                  "wetness psd",   "wetness classify",
-                                  "wetness train", "wetness evaluate"};
+  const char* const commands[] = {"tyre",
+                                  "fit",
+                                  "simulate",
+                                  "import",
+                                  "estimate",
+                                  "compare",
+                                  "run",
+                                  "merge",
+                                  "tune",
+                                  "submit",
+                                  "wetness simulate",
+                                  "wetness psd",
+                                  "wetness classify",
+                                  "wetness train",
+                                  "wetness evaluate"};
   int with_out = 0;
   for (const char* c : commands) {
     const CliResult r = runCli(std::string(c) + " --help");
@@ -107,7 +115,7 @@ TEST(CliDiscovery, EveryOutOptionHasTheShortO) {
     ++with_out;
     EXPECT_NE(r.out.find("-o,--out"), std::string::npos) << c << ":\n" << r.out;
   }
-  EXPECT_GE(with_out, 12);
+  EXPECT_GE(with_out, 13);
 }
 
 TEST(CliDiscovery, TheDescriptionKeyIsAStringOrAnError) {
