@@ -73,22 +73,19 @@ bool allDigits(const std::string& s) {
 /// DAYS-HOURS:MINUTES, DAYS-HOURS:MINUTES:SECONDS (all numbers; not all zero).
 /// @throws InputError("command line", 0, "--time", ...) for anything else.
 void checkTime(const std::string& text) {
-  std::string rest = text;
+  // At most 9 digits per number: std::stol below cannot overflow.
+  const auto number = [](const std::string& p) { return allDigits(p) && p.size() <= 9; };
   const std::size_t dash = text.find('-');
-  bool days = false;
-  if (dash != std::string::npos) {
-    if (!allDigits(text.substr(0, dash)))
-      rest = "";  // refused below
-    else
-      rest = text.substr(dash + 1);
-    days = true;
-  }
+  const bool days = dash != std::string::npos;
+  // A bad day count leaves nothing to parse: refused below.
+  const std::string rest =
+      !days ? text : (number(text.substr(0, dash)) ? text.substr(dash + 1) : std::string());
   std::vector<std::string> parts;
   std::stringstream ss(rest);
   for (std::string p; std::getline(ss, p, ':');) parts.push_back(p);
   if (!rest.empty() && rest.back() == ':') parts.push_back("");
   bool ok = !rest.empty() && !parts.empty() && parts.size() <= 3;
-  for (const std::string& p : parts) ok = ok && allDigits(p) && p.size() <= 9;
+  for (const std::string& p : parts) ok = ok && number(p);
   if (ok) {
     bool zero = days ? std::stol(text.substr(0, dash)) == 0 : true;
     for (const std::string& p : parts) zero = zero && std::stol(p) == 0;

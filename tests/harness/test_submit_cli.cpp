@@ -66,6 +66,8 @@ TEST(SubmitCli, BadOptionsExitTwoNamingTheOption) {
       {"--shards 2 -o " + q(out) + " --time 0", "--time"},
       {"--shards 2 -o " + q(out) + " --time 1-", "--time"},
       {"--shards 2 -o " + q(out) + " --time ten", "--time"},
+      {"--shards 2 -o " + q(out) + " --time 99999999999999999999-1", "--time"},
+      {"--shards 2 -o " + q(out) + " --time 1--1", "--time"},
       {"--shards 2 -o " + q(out) + " --partition 'a b'", "--partition"},
       {"--shards 2 -o " + q(out) + " --cpus 0", "--cpus"},
       {"--shards 2 -o " + q(testDir() / "a%b"), "--out"},
