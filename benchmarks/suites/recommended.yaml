@@ -51,6 +51,13 @@ scenarios:
   - {file: ../scenarios/tyre_mismatch/asym_test_f120_r095.yaml, name: mismatch.asym_test_f120_r095, role: test}
   - {file: ../scenarios/tyre_mismatch/asym_test_f090_r125.yaml, name: mismatch.asym_test_f090_r125, role: test}
   - {file: ../scenarios/tyre_mismatch/asym_test_front_warmup.yaml, name: mismatch.asym_test_front_warmup, role: test}
+  # Fresh held-out tyres (docs/two_timescale.md, "How closely the fast part needs k"), written
+  # before the short-window design was scored on them; scored once since.
+  - {file: ../scenarios/tyre_mismatch/fresh_warmup_touring.yaml, name: fresh.warmup_touring, role: test}
+  - {file: ../scenarios/tyre_mismatch/fresh_rear_warmup.yaml, name: fresh.rear_warmup, role: test}
+  - {file: ../scenarios/tyre_mismatch/fresh_cooling.yaml, name: fresh.cooling, role: test}
+  - {file: ../scenarios/tyre_mismatch/fresh_f095_r112.yaml, name: fresh.f095_r112, role: test}
+  - {file: ../scenarios/tyre_mismatch/fresh_lkx_080.yaml, name: fresh.lkx_080, role: test}
   # Away from paper_sawtooth (benchmarks/suites/robustness.yaml's split).
   - {file: ../scenarios/robustness/train_touring.yaml, name: robustness.train_touring, role: train}
   - {file: ../scenarios/robustness/train_noise3.yaml, name: robustness.train_noise3, role: train}
