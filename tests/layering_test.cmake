@@ -12,7 +12,7 @@ set(rules
     "tyre|tyre|core tyre|"
     "vehicle|vehicle|core vehicle|"
     "estimation|estimation|core tyre vehicle estimation|"
-    "log|log|core estimation log|"
+    "log|log|core estimation log|vehicle"
     "wetness|wetness|core wetness|vehicle"
     "ekf|ekf|core tyre vehicle estimation ekf|"
     "mhe|mhe|core tyre vehicle estimation mhe|"

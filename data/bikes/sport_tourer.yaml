@@ -25,3 +25,13 @@ air_density: 1.2       # kg/m^3 (20 C, sea level)
 # e.g. in Cossalter ch. 2, give 0.015-0.02 at road speeds). Treated as speed independent.
 rolling_resistance: 0.015
 gravity: 9.81          # m/s^2
+# Drivetrain (optional; `motomu import` turns engine torque into rear-wheel torque with it,
+# docs/log_import.md). Not part of the table: assumption, typical of a 6-speed 1000-1300 cm^3
+# four-cylinder sport-tourer, the same as data/wetness/sport_tourer_powertrain.yaml. Overall
+# ratio of gear g = primary_ratio * gear_ratios[g-1] * final_ratio (12.5 in 1st, 4.66 in 6th).
+drivetrain:
+  primary_ratio: 1.6
+  gear_ratios: [2.8, 2.0, 1.6, 1.35, 1.17, 1.04]
+  final_ratio: 2.8
+  # efficiency: 1.0    # torque efficiency crank -> wheel; default 1 (lossless)
+# No `brakes:` block: the import's documented caliper defaults (assumptions) apply.

@@ -18,6 +18,8 @@
 
 #include "motomu/core/config.hpp"
 #include "motomu/core/error.hpp"
+#include "motomu/vehicle/bike_hardware.hpp"
+#include "motomu/vehicle/motorcycle.hpp"
 
 namespace motomu {
 
@@ -89,48 +91,236 @@ int keyLine(const YAML::Node& map, const std::string& key) {
   return 0;
 }
 
-SignalSource readSignal(const ConfigMap& signals, const std::string& name, int signals_line) {
+/// The description's bike file: its rolling radii and its drivetrain and calipers.
+struct BikeFile {
+  BikeParameters params;
+  BikeHardware hardware;
+};
+
+/// Throws for the first key of `m` not in `keys` (before a missing required key is named: a
+/// typo `Gain:` is "unknown key", not "gain missing").
+template <std::size_t N>
+void rejectUnknownKeys(const ConfigMap& m, const char* const (&keys)[N]) {
+  for (auto it = m.yaml().begin(); it != m.yaml().end(); ++it) {
+    const std::string key = it->first.IsScalar() ? it->first.Scalar() : "?";
+    if (std::find(std::begin(keys), std::end(keys), key) == std::end(keys)) {
+      std::string known;
+      for (const char* k : keys) known += (known.empty() ? "" : ", ") + std::string(k);
+      throw InputError(m.file(), nodeLine(it->first), m.qualified(key),
+                       "unknown key (known keys here: " + known + ")");
+    }
+  }
+}
+
+std::string numberText(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+
+/// The line of `key` in `m` (of `m` itself when absent).
+int lineIn(const ConfigMap& m, const std::string& key) {
+  const int l = keyLine(m.yaml(), key);
+  return l > 0 ? l : nodeLine(m.yaml());
+}
+
+/// A brake pressure column -> brake torque gain, N m per bar: `gain` when given, else the
+/// bike file's caliper, else the documented assumption (noted in `assumptions`).
+double brakeGain(const ConfigMap& m, const BikeFile* bike, bool front, std::string* origin,
+                 std::vector<std::string>* assumptions, const std::string& what) {
+  if (m.has("gain")) {
+    *origin = "gain";
+    return m.requiredNumber("gain", 1e-9, 1e9);
+  }
+  const BrakeCaliper* given = nullptr;
+  if (bike) given = front ? &bike->hardware.brake_front : &bike->hardware.brake_rear;
+  if (given && given->present()) {
+    *origin = "bike";
+    return given->torquePerPascal() * 1e5;
+  }
+  const BrakeCaliper c = front ? BrakeCaliper::assumedFront() : BrakeCaliper::assumedRear();
+  *origin = "assumed";
+  const double gain = c.torquePerPascal() * 1e5;
+  assumptions->push_back(
+      what + ": no gain and no " + (front ? "front" : "rear") + " caliper in " +
+      (bike ? "the bike file" : "a bike file (no `bike:`)") + ": ASSUMED " +
+      (front ? "twin 320 mm discs, 2 x 32 mm pistons per pad, pad friction 0.45, effective "
+               "radius 0.140 m"
+             : "one 250 mm disc, one 34 mm piston, pad friction 0.40, effective radius 0.105 m") +
+      " = " + numberText(gain) + " N m per bar (docs/log_import.md)");
+  return gain;
+}
+
+/// A pressure column (`brake_pressure: NAME, unit: ...`) of mapping `m`.
+ChannelSource pressureChannel(const ConfigMap& m) {
+  ChannelSource c;
+  c.column = m.string("brake_pressure");
+  c.key = m.qualified("brake_pressure");
+  c.line = lineIn(m, "brake_pressure");
+  c.unit = m.string("unit");
+  const UnitEntry* u = findUnit(kPressureUnits, c.unit);
+  if (!u) {
+    m.fail("unit",
+           "unknown pressure unit '" + c.unit + "'; expected one of " + unitList(kPressureUnits));
+  }
+  c.factor = u->factor;
+  c.scale = m.number("scale", 1.0);
+  c.offset = m.number("offset", 0.0);
+  if (c.scale == 0.0) m.fail("scale", "must not be 0");
+  return c;
+}
+
+/// T2 from engine torque: the drivetrain, the gear source and the clutch (into f->drive).
+void readEngineDrive(const ConfigMap& m, const BikeFile* bike, LogFormat* f) {
+  EngineDrive& d = f->drive;
+  if (!bike || !bike->hardware.drivetrain.present()) {
+    m.fail("engine_torque", std::string("engine torque needs the gear ratios: ") +
+                                (bike ? "the bike file " + f->bike + " has no `drivetrain:`"
+                                      : "no `bike:` file in the description") +
+                                " (drivetrain: {primary_ratio, gear_ratios, final_ratio})");
+  }
+  d.used = true;
+  const Drivetrain& t = bike->hardware.drivetrain;
+  for (int g = 1; g <= static_cast<int>(t.gear_ratios.size()); ++g) {
+    d.overall_ratios.push_back(t.overallRatio(g));
+  }
+  d.efficiency = t.efficiency;
+  if (t.efficiency == 1.0) {
+    f->assumptions.push_back(
+        "T2: drivetrain efficiency 1 (lossless; `drivetrain.efficiency` "
+        "in the bike file to change)");
+  }
+  if (!m.has("gear")) {
+    m.fail("gear",
+           "engine torque needs the engaged gear: gear: {column: NAME} (a gear channel, 0 = "
+           "neutral) or gear: {engine_speed: NAME, unit: rpm} (inferred)");
+  }
+  const ConfigMap g = m.map("gear");
+  static const char* const kGearKeys[] = {"column", "engine_speed", "unit",           "scale",
+                                          "offset", "tolerance",    "min_wheel_speed"};
+  rejectUnknownKeys(g, kGearKeys);
+  if (g.has("column") == g.has("engine_speed")) {
+    g.fail(g.has("column") ? "engine_speed" : "",
+           "give either column (a gear channel) or engine_speed (the gear inferred), not both");
+  }
+  if (g.has("column")) {
+    d.gear.column = g.string("column");
+    d.gear.key = g.qualified("column");
+    d.gear.line = lineIn(g, "column");
+  } else {
+    ChannelSource& e = d.engine_speed;
+    e.column = g.string("engine_speed");
+    e.key = g.qualified("engine_speed");
+    e.line = lineIn(g, "engine_speed");
+    e.unit = g.string("unit");
+    const UnitEntry* u = findUnit(kAngularUnits, e.unit);
+    if (!u) {
+      g.fail("unit", "unknown engine speed unit '" + e.unit + "'; expected one of " +
+                         unitList(kAngularUnits));
+    }
+    e.factor = u->factor;
+    e.scale = g.number("scale", 1.0);
+    e.offset = g.number("offset", 0.0);
+    if (e.scale == 0.0) g.fail("scale", "must not be 0");
+    d.tolerance = g.number("tolerance", 0.04, 1e-4, 0.2);
+    d.min_wheel_speed = g.number("min_wheel_speed", 3.0, 0.1, 100.0);
+    // Neighbouring ratios must be told apart: (1 + tol) / (1 - tol) < i_g / i_{g+1}.
+    for (std::size_t i = 0; i + 1 < d.overall_ratios.size(); ++i) {
+      const double gap = d.overall_ratios[i] / d.overall_ratios[i + 1];
+      if (!((1.0 + d.tolerance) / (1.0 - d.tolerance) < gap)) {
+        g.fail(g.has("tolerance") ? "tolerance" : "engine_speed",
+               "ratio tolerance " + numberText(d.tolerance) + " cannot tell gear " +
+                   std::to_string(i + 1) + " (" + numberText(d.overall_ratios[i]) + ") from gear " +
+                   std::to_string(i + 2) + " (" + numberText(d.overall_ratios[i + 1]) +
+                   "): expected tolerance < " + numberText((gap - 1.0) / (gap + 1.0)));
+      }
+    }
+  }
+  g.finish();
+  if (m.has("clutch")) {
+    const ConfigMap c = m.map("clutch");
+    static const char* const kClutchKeys[] = {"column", "open_above", "open_below"};
+    rejectUnknownKeys(c, kClutchKeys);
+    d.clutch.column = c.string("column");
+    d.clutch.key = c.qualified("column");
+    d.clutch.line = lineIn(c, "column");
+    if (c.has("open_above") == c.has("open_below")) {
+      c.fail(c.has("open_above") ? "open_below" : "",
+             "give open_above: X (open while the value is above X, e.g. 0.5 for a 0/1 switch) or "
+             "open_below: X, one of them");
+    }
+    d.clutch_open_above = c.has("open_above");
+    d.clutch_threshold = c.number(d.clutch_open_above ? "open_above" : "open_below");
+    c.finish();
+  }
+}
+
+SignalSource readSignal(const ConfigMap& signals, const std::string& name, int signals_line,
+                        const BikeFile* bike, LogFormat* f) {
   if (!signals.has(name)) {
     std::string what = std::string("no column for the ") + signalMeaning(name) + "; expected `" +
                        name + ": {column: NAME, unit: ...}`";
     if (name == "T1") {
-      what += " or the substitute `T1: {brake_pressure: NAME, unit: bar, gain: N m per bar}`";
+      what += " or the substitute `T1: {brake_pressure: NAME, unit: bar}`";
+    }
+    if (name == "T2") {
+      what += " or the substitute `T2: {engine_torque: NAME, unit: N m, gear: ...}`";
     }
     throw InputError(signals.file(), signals_line, signals.qualified(name), what);
   }
   const ConfigMap m = signals.map(name);
   // Unknown keys first: a typo (`Gain:`) is named as such, not as a missing `gain`.
-  static const char* const kKeys[] = {
-      "column",        "unit", "scale", "offset", "radius", "gain", "pulses_per_revolution",
-      "brake_pressure"};
-  for (auto it = m.yaml().begin(); it != m.yaml().end(); ++it) {
-    const std::string key = it->first.IsScalar() ? it->first.Scalar() : "?";
-    if (std::find(std::begin(kKeys), std::end(kKeys), key) == std::end(kKeys)) {
-      std::string known;
-      for (const char* k : kKeys) known += (known.empty() ? "" : ", ") + std::string(k);
-      throw InputError(signals.file(), nodeLine(it->first), m.qualified(key),
-                       "unknown key (known keys here: " + known + ")");
-    }
-  }
+  static const char* const kKeys[] = {"column",
+                                      "unit",
+                                      "scale",
+                                      "offset",
+                                      "radius",
+                                      "gain",
+                                      "pulses_per_revolution",
+                                      "teeth",
+                                      "brake_pressure",
+                                      "engine_torque",
+                                      "gear",
+                                      "clutch",
+                                      "rear_brake"};
+  rejectUnknownKeys(m, kKeys);
+  // Keys of another signal's form are errors too (a gear for the front brake).
+  auto only = [&](const char* key, bool allowed, const std::string& why) {
+    if (!allowed && m.has(key)) m.fail(key, why);
+  };
+  const bool is_torque = name == "T1" || name == "T2";
+  const bool is_wheel = name == "omega1" || name == "omega2";
+  const bool engine = name == "T2" && m.has("engine_torque");
+  const bool pressure = name == "T1" && m.has("brake_pressure");
+  only("brake_pressure", name == "T1",
+       name == "T2" ? "the rear brake pressure of T2 is rear_brake: {brake_pressure: NAME, unit: "
+                      "bar}"
+                    : "brake_pressure is a substitute of T1 only");
+  only("gain", pressure, "gain belongs to brake_pressure");
+  only("engine_torque", name == "T2", "engine_torque is a substitute of T2 only");
+  for (const char* k : {"gear", "clutch"})
+    only(k, engine, std::string(k) + " belongs to engine_torque");
+  only("rear_brake", name == "T2", "rear_brake belongs to T2");
+  only("radius", is_wheel, "radius belongs to wheel speeds");
+  only("teeth", is_wheel, "teeth belongs to wheel speeds");
+  only("pulses_per_revolution", is_wheel, "pulses_per_revolution belongs to wheel speeds");
   SignalSource src;
   src.signal = name;
   src.line = nodeLine(m.yaml());
-  const bool is_torque = name == "T1" || name == "T2";
-  const bool is_wheel = name == "omega1" || name == "omega2";
-  if (name == "T1" && m.has("brake_pressure")) {
-    if (m.has("column")) m.fail("column", "give either column or brake_pressure, not both");
+  if (pressure || engine) {
+    const char* main = pressure ? "brake_pressure" : "engine_torque";
+    if (m.has("column"))
+      m.fail("column", std::string("give either column or ") + main + ", not both");
+  }
+  if (pressure) {
     src.brake_pressure = true;
-    src.column = m.string("brake_pressure");
-    src.unit = m.string("unit");
-    const UnitEntry* u = findUnit(kPressureUnits, src.unit);
-    if (!u) {
-      m.fail("unit", "unknown pressure unit '" + src.unit + "'; expected one of " +
-                         unitList(kPressureUnits));
-    }
-    src.factor = u->factor;
-    src.gain = m.requiredNumber("gain", 1e-9, 1e9);
+    const ChannelSource c = pressureChannel(m);
+    src.column = c.column;
+    src.unit = c.unit;
+    src.factor = c.factor;
+    src.gain = brakeGain(m, bike, true, &src.gain_origin, &f->assumptions, "T1");
   } else {
-    src.column = m.string("column");
+    src.column = m.string(engine ? "engine_torque" : "column");
     src.unit = m.string("unit");
     const UnitEntry* u = nullptr;
     std::string expected;
@@ -141,29 +331,56 @@ SignalSource readSignal(const ConfigMap& signals, const std::string& name, int s
       u = findUnit(kAccelerationUnits, src.unit);
       expected = unitList(kAccelerationUnits);
     } else {
-      expected = unitList(kAngularUnits) + ", " + unitList(kPulseUnits) + " (with " +
-                 "pulses_per_revolution), " + unitList(kSpeedUnits) + " (with radius)";
+      expected = unitList(kAngularUnits) + ", " + unitList(kPulseUnits) + " (with " + "teeth), " +
+                 unitList(kSpeedUnits) + " (with radius)";
       if ((u = findUnit(kAngularUnits, src.unit))) {
         src.factor = u->factor;
       } else if ((u = findUnit(kPulseUnits, src.unit))) {
-        if (!m.has("pulses_per_revolution")) {
-          m.fail("pulses_per_revolution",
-                 "unit Hz (wheel pulses) needs pulses_per_revolution (pulses per wheel turn)");
+        // omega = 2 pi f / teeth (one pulse per tooth of the ABS tone ring).
+        if (m.has("teeth") && m.has("pulses_per_revolution")) {
+          m.fail("pulses_per_revolution", "give teeth or pulses_per_revolution, not both");
         }
-        src.factor = u->factor / m.requiredNumber("pulses_per_revolution", 1.0, 1e6);
+        const char* key = m.has("pulses_per_revolution") ? "pulses_per_revolution" : "teeth";
+        if (!m.has(key)) {
+          m.fail("teeth",
+                 "unit Hz (wheel pulses) needs teeth (tone-ring teeth: pulses per wheel "
+                 "turn; or pulses_per_revolution)");
+        }
+        src.factor = u->factor / m.requiredNumber(key, 1.0, 1e6);
       } else if ((u = findUnit(kSpeedUnits, src.unit))) {
-        if (!m.has("radius")) {
-          m.fail("radius",
-                 "unit " + src.unit + " (circumferential speed) needs the rolling radius in m");
+        const bool front = name == "omega1";
+        if (m.has("radius")) {
+          src.radius = m.requiredNumber("radius", 0.05, 2.0);
+        } else if (bike) {
+          src.radius = front ? bike->params.radius_front : bike->params.radius_rear;
+          src.radius_from_bike = true;
+        } else {
+          m.fail("radius", "unit " + src.unit +
+                               " (circumferential speed) needs the rolling radius in m (or a "
+                               "`bike:` file, whose radius is then used)");
         }
-        src.factor = u->factor / m.requiredNumber("radius", 0.05, 2.0);
+        src.factor = u->factor / src.radius;
       }
     }
     if (!u) {
-      m.fail("unit", "unknown unit '" + src.unit + "' for " + signalMeaning(name) +
+      m.fail("unit", "unknown unit '" + src.unit + "' for " +
+                         (engine ? std::string("the engine torque") : signalMeaning(name)) +
                          "; expected one of " + expected);
     }
     if (!is_wheel) src.factor = u->factor;
+  }
+  if (engine) {
+    src.engine_torque = true;
+    readEngineDrive(m, bike, f);
+  }
+  if (name == "T2" && m.has("rear_brake")) {
+    const ConfigMap r = m.map("rear_brake");
+    static const char* const kBrakeKeys[] = {"brake_pressure", "unit", "gain", "scale", "offset"};
+    rejectUnknownKeys(r, kBrakeKeys);
+    f->rear_brake = pressureChannel(r);
+    f->rear_brake_gain =
+        brakeGain(r, bike, false, &f->rear_brake_gain_origin, &f->assumptions, "T2 rear brake");
+    r.finish();
   }
   src.scale = m.number("scale", 1.0);
   src.offset = m.number("offset", 0.0);
@@ -302,10 +519,20 @@ LogFormat LogFormat::fromYamlFile(const std::string& path) {
     root.fail("signals",
               "required: signals: {T1: ..., T2: ..., ax: ..., omega1: ..., omega2: ...}");
   }
+  // The bike file: drivetrain ratios, brake calipers and rolling radii for the conversions
+  // (its own errors name it, its line and key).
+  BikeFile bike;
+  if (root.has("bike")) {
+    f.bike = root.path("bike");
+    if (!std::ifstream(f.bike)) root.fail("bike", "cannot open the bike file " + f.bike);
+    bike.params = BikeParameters::fromYamlFile(f.bike);
+    bike.hardware = BikeHardware::fromYamlFile(f.bike);
+  }
   const ConfigMap signals = root.map("signals");
   const int signals_line = keyLine(root.yaml(), "signals");
   for (const char* name : kSignalNames) {
-    f.signals.push_back(readSignal(signals, name, signals_line));
+    f.signals.push_back(
+        readSignal(signals, name, signals_line, f.bike.empty() ? nullptr : &bike, &f));
   }
   signals.finish();
   root.finish();
@@ -326,16 +553,65 @@ MeasurementLog importLog(const std::string& csv_path, const LogFormat& format,
   if (all.size() >= 3 && all.substr(0, 3) == "\xEF\xBB\xBF") all.remove_prefix(3);
 
   const std::size_t nsig = format.signals.size();
+  // Every column read: the five signals' own columns, then the further columns of derived
+  // signals (rear brake pressure, gear or engine speed, clutch). SI on reading.
+  struct Column {
+    std::string name, key;
+    int line = 0;
+    double factor = 1.0, scale = 1.0, offset = 0.0, gain = 0.0;  // gain: brake pressure only
+    const char* unit = "";
+    bool gear = false, raw = false;  // gear: integer 0..N; raw: kept as written (clutch)
+  };
+  std::vector<Column> cols;
+  for (const SignalSource& s : format.signals) {
+    Column c;
+    c.name = s.column;
+    c.key = "signals." + s.signal +
+            (s.brake_pressure  ? ".brake_pressure"
+             : s.engine_torque ? ".engine_torque"
+                               : ".column");
+    c.line = s.line;
+    c.factor = s.factor;
+    c.scale = s.scale;
+    c.offset = s.offset;
+    c.gain = s.brake_pressure ? s.gain : 0.0;
+    c.unit = s.unit.c_str();
+    cols.push_back(c);
+  }
+  auto addColumn = [&](const ChannelSource& ch, bool gear, bool raw) {
+    if (ch.column.empty()) return -1;
+    Column c;
+    c.name = ch.column;
+    c.key = ch.key;
+    c.line = ch.line;
+    c.factor = ch.factor;
+    c.scale = ch.scale;
+    c.offset = ch.offset;
+    c.unit = ch.unit.c_str();
+    c.gear = gear;
+    c.raw = raw;
+    cols.push_back(c);
+    return static_cast<int>(cols.size()) - 1;
+  };
+  const EngineDrive& drive = format.drive;
+  const int rear_brake_col = addColumn(format.rear_brake, false, false);
+  const int gear_col = drive.used ? addColumn(drive.gear, true, true) : -1;
+  const int engine_speed_col = drive.used ? addColumn(drive.engine_speed, false, false) : -1;
+  const int clutch_col = drive.used ? addColumn(drive.clutch, false, true) : -1;
+  const int n_gears = static_cast<int>(drive.overall_ratios.size());
+  const std::size_t ncol = cols.size();
+
   std::vector<std::string_view> fields;
   std::vector<std::string> header;
   int header_line = 0;
   int time_index = -1;
-  std::vector<int> index(nsig, -1);
+  std::vector<int> index(ncol, -1);
 
   ImportReport rep;
   rep.samples.assign(nsig, 0);
   rep.missing.assign(nsig, 0);
-  std::vector<double> held(nsig, kNaN), held_t(nsig, kNaN);
+  rep.gear_samples.assign(static_cast<std::size_t>(n_gears), 0);
+  std::vector<double> held(ncol, kNaN), held_t(ncol, kNaN);
 
   MeasurementLog log;
   // One output sample per row is the common case (grid rate = logger base rate).
@@ -352,13 +628,74 @@ MeasurementLog importLog(const std::string& csv_path, const LogFormat& format,
     const double tk = grid(kk);
     s.t = format.time_origin == TimeOrigin::kFirstRow ? static_cast<double>(kk) / format.rate : tk;
     double* out[5] = {&s.T1, &s.T2, &s.ax, &s.omega1, &s.omega2};
-    for (std::size_t i = 0; i < nsig; ++i) {
-      double v = held[i];
-      if (!(tk - held_t[i] <= dt_hold)) {  // never seen (NaN) or held too long
-        v = kNaN;
-        ++rep.missing[i];
+    // The held value of column i at t_k, NaN when never seen or held too long.
+    auto fresh = [&](int i) {
+      return tk - held_t[static_cast<std::size_t>(i)] <= dt_hold ? held[static_cast<std::size_t>(i)]
+                                                                 : kNaN;
+    };
+    for (std::size_t i = 0; i < nsig; ++i) *out[i] = fresh(static_cast<int>(i));
+    // T2 from engine torque: T2 = efficiency * i_g * T_e, NaN without a known engaged gear.
+    if (drive.used && !std::isnan(s.T2)) {
+      int gear = 0;
+      bool flagged = false;
+      if (clutch_col >= 0) {
+        const double c = fresh(clutch_col);
+        if (std::isnan(c)) {
+          s.T2 = kNaN;
+        } else if (drive.clutch_open_above ? c > drive.clutch_threshold
+                                           : c < drive.clutch_threshold) {
+          ++rep.clutch_open;
+          flagged = true;
+        }
       }
-      *out[i] = v;
+      if (!flagged && !std::isnan(s.T2)) {
+        if (gear_col >= 0) {
+          const double g = fresh(gear_col);
+          if (std::isnan(g)) {
+            s.T2 = kNaN;
+          } else if (g == 0.0) {
+            ++rep.neutral;
+            flagged = true;
+          } else {
+            gear = static_cast<int>(g);
+          }
+        } else {
+          const double we = fresh(engine_speed_col), w2 = s.omega2;
+          if (std::isnan(we) || std::isnan(w2)) {
+            s.T2 = kNaN;
+          } else if (std::abs(w2) < drive.min_wheel_speed) {
+            ++rep.slow;
+            flagged = true;
+          } else {
+            // Nearest overall ratio: g = argmin |ln((we / w2) / i_g)|.
+            const double ratio = we / w2;
+            double best = std::numeric_limits<double>::infinity();
+            for (int g = 1; g <= n_gears; ++g) {
+              const double err =
+                  std::abs(ratio / drive.overall_ratios[static_cast<std::size_t>(g - 1)] - 1.0);
+              if (err < best) {
+                best = err;
+                gear = g;
+              }
+            }
+            if (!(best <= drive.tolerance)) {
+              ++rep.no_gear_fits;
+              flagged = true;
+              gear = 0;
+            }
+          }
+        }
+      }
+      if (flagged) {
+        s.T2 = kNaN;
+      } else if (!std::isnan(s.T2)) {
+        s.T2 *= drive.efficiency * drive.overall_ratios[static_cast<std::size_t>(gear - 1)];
+        ++rep.gear_samples[static_cast<std::size_t>(gear - 1)];
+      }
+    }
+    if (rear_brake_col >= 0) s.T2 -= fresh(rear_brake_col);  // NaN when missing
+    for (std::size_t i = 0; i < nsig; ++i) {
+      if (std::isnan(*out[i])) ++rep.missing[i];
     }
     log.samples.push_back(s);
   };
@@ -412,16 +749,12 @@ MeasurementLog importLog(const std::string& csv_path, const LogFormat& format,
         }
       };
       unique(format.time_column, format.time_line, "time.column");
-      for (const SignalSource& s : format.signals) unique(s.column, s.line, "signals." + s.signal);
+      for (const Column& c : cols) unique(c.name, c.line, c.key);
       time_index = find(format.time_column);
       if (time_index < 0) missing(format.time_column, format.time_line, "time.column");
-      for (std::size_t i = 0; i < nsig; ++i) {
-        const SignalSource& s = format.signals[i];
-        index[i] = find(s.column);
-        if (index[i] < 0) {
-          missing(s.column, s.line,
-                  "signals." + s.signal + (s.brake_pressure ? ".brake_pressure" : ".column"));
-        }
+      for (std::size_t i = 0; i < ncol; ++i) {
+        index[i] = find(cols[i].name);
+        if (index[i] < 0) missing(cols[i].name, cols[i].line, cols[i].key);
       }
       continue;
     }
@@ -491,26 +824,32 @@ MeasurementLog importLog(const std::string& csv_path, const LogFormat& format,
     prev_line = line_no;
     ++rep.rows;
     while (grid(k) + kTimeTolerance < t) emit(k++);
-    for (std::size_t i = 0; i < nsig; ++i) {
+    for (std::size_t i = 0; i < ncol; ++i) {
       const std::string_view f = fields[static_cast<std::size_t>(index[i])];
       if (isNoValue(f)) continue;
       double raw = 0.0;
+      const Column& c = cols[i];
       if (!parseNumber(f, &raw)) {
         throw InputError(
-            csv_path, line_no, format.signals[i].column,
+            csv_path, line_no, c.name,
             "expected a number (or an empty field: no new value), got '" + std::string(f) + "'");
       }
-      const SignalSource& s = format.signals[i];
-      double v = s.factor * (s.scale * raw + s.offset);
-      if (s.brake_pressure) v = -s.gain * v;
+      if (c.gear && !(raw == std::floor(raw) && raw >= 0.0 && raw <= n_gears)) {
+        throw InputError(csv_path, line_no, c.name,
+                         "expected a gear 0 (neutral) .. " + std::to_string(n_gears) +
+                             " (the bike file's gears), got '" + std::string(f) + "'");
+      }
+      double v = c.raw ? raw : c.factor * (c.scale * raw + c.offset);
+      if (c.gain != 0.0) v = -c.gain * v;  // T1 from front brake pressure
+      if (static_cast<int>(i) == rear_brake_col) v *= format.rear_brake_gain;
       if (!std::isfinite(v)) {
-        throw InputError(csv_path, line_no, s.column,
-                         "'" + std::string(f) + "' " + s.unit +
+        throw InputError(csv_path, line_no, c.name,
+                         "'" + std::string(f) + "' " + c.unit +
                              " is not finite in SI units: expected a value the log can hold");
       }
       held[i] = v;
       held_t[i] = t;
-      ++rep.samples[i];
+      if (i < nsig) ++rep.samples[i];
     }
   }
   if (header_line == 0) throw InputError(csv_path, 0, "", "no header line");
