@@ -77,3 +77,13 @@ endif()
 add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
                                -P ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.cmake)
 set_tests_properties(layering PROPERTIES LABELS layout)
+
+# The logger-import example of docs/log_import.md (examples/logger_import/), run as documented;
+# Debian's python3 has PyYAML (make_ride_csv.py reads the example's bike file).
+find_program(MOTOMU_EXAMPLE_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+add_test(NAME logger_import_example
+         COMMAND ${CMAKE_COMMAND} -DMOTOMU=$<TARGET_FILE:motomu> -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/logger-import-example
+                 -DPYTHON=${MOTOMU_EXAMPLE_PYTHON}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/logger_example_test.cmake)
+set_tests_properties(logger_import_example PROPERTIES LABELS example TIMEOUT 300)
