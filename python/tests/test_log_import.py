@@ -207,7 +207,7 @@ BAD_CASES = [
     (lambda s: s.replace("  T1:     {column: BrakeTorque, unit: kN m}\n", ""), None,
      "ride.yaml:4", "signals.T1", "brake_pressure"),
     (lambda s: s.replace("unit: rpm}", "unit: Hz}"), None, "ride.yaml:7",
-     "signals.omega2.pulses_per_revolution", "needs pulses_per_revolution"),
+     "signals.omega2.teeth", "needs teeth"),
     (lambda s: s.replace("rate: 1000\n", "rate: 1000\nrat: 5\n"), None, "ride.yaml:3", "rat",
      "unknown"),
     (None, lambda rows: rows[:5] + [rows[6], rows[5]] + rows[7:], "ride.csv:7", "Time_ms",
