@@ -21,7 +21,8 @@ while [ $# -gt 0 ]; do
     *) seconds="$1"; shift ;;
   esac
 done
-[ ${#targets[@]} -eq 0 ] && targets=(fuzz_tir fuzz_mf fuzz_yaml_config fuzz_log_csv)
+[ ${#targets[@]} -eq 0 ] && targets=(fuzz_tir fuzz_mf fuzz_yaml_config fuzz_log_csv fuzz_signal
+  fuzz_log_import fuzz_fit_data fuzz_wetness_model)
 
 MOTOMU_SANITIZE_BUILD_DIR="$build_dir" bash "$root/scripts/sanitize_build.sh" "${targets[@]}"
 
@@ -30,6 +31,10 @@ ci_runs_for() {
     fuzz_tir|fuzz_mf) echo 150000 ;;
     fuzz_yaml_config) echo 4000 ;;
     fuzz_log_csv) echo 120000 ;;
+    fuzz_signal) echo SIGNAL_RUNS ;;
+    fuzz_log_import) echo IMPORT_RUNS ;;
+    fuzz_fit_data) echo FIT_RUNS ;;
+    fuzz_wetness_model) echo MODEL_RUNS ;;
   esac
 }
 
@@ -40,12 +45,21 @@ seeds_for() {
       echo "$root/benchmarks/scenarios $root/benchmarks/estimators $root/benchmarks/suites" \
            "$root/data/bikes $root/tests/data/scenarios_broken $root/tests/data/suites_broken" ;;
     fuzz_log_csv) echo "$root/fuzz/corpus/log $root/tests/data/scenarios_broken" ;;
+    # the first byte chooses the reader: the seeds carry it (fuzz/corpus/fuzz_signal)
+    fuzz_signal) echo "$root/fuzz/corpus/fuzz_signal" ;;
+    # description NUL CSV
+    fuzz_log_import) echo "$root/fuzz/corpus/fuzz_log_import" ;;
+    fuzz_fit_data) echo "$root/fuzz/corpus/fuzz_fit_data $root/data/road_tests" ;;
+    fuzz_wetness_model) echo "$root/fuzz/corpus/fuzz_wetness_model $root/data/wetness" ;;
   esac
 }
 
 # Leaks of the third-party solvers are not findings of the readers; ASan/UBSan reports are.
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=0:abort_on_error=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+# The targets write each input to a scratch file (fuzz/src/fuzz_support.hpp): on a memory file
+# system when there is one (on ext4 the rewritten file is flushed at close: most of the wall).
+if [ -z "${TMPDIR:-}" ] && [ -d /dev/shm ] && [ -w /dev/shm ]; then export TMPDIR=/dev/shm; fi
 status=0
 for t in "${targets[@]}"; do
   corpus="$build_dir/corpus/$t"
