@@ -4,7 +4,7 @@
 /// Only InputError may leave the reader. An accepted model has finite numbers in its
 /// documented ranges and builds a StreamingClassifier at some rate a recording may have
 /// (kMinSampleRateHz .. kMaxSampleRateHz). The signal: one analysis window plus two hops of
-/// seeded noise at the lowest such rate (at least 2.5 times the band's upper edge), its
+/// seeded noise at the lowest such rate (2.5 times the band's upper edge if possible), its
 /// amplitude (1e-6 .. 1e5 V) and speed (in and around the model's speeds) chosen by a hash of
 /// the input; skipped for windows over 2^16 samples. Every window with a class (ok,
 /// speed_out_of_range) has a finite band power, a class, a confidence in (0, 1], a water
@@ -57,9 +57,11 @@ uint64_t hashOf(const uint8_t* data, size_t size) {
 }
 
 void classify(const mw::WetnessModel& model, uint64_t h) {
-  // The lowest rate a recording may have that carries the band.
-  const double fs = std::max(mw::kMinSampleRateHz, std::ceil(2.5 * model.band_hi_hz));
-  if (fs > mw::kMaxSampleRateHz) std::abort();  // no recording can be classified with it
+  // The lowest rate a recording may have that carries the band (with a margin, if there is
+  // room below kMaxSampleRateHz).
+  if (!(2 * model.band_hi_hz <= mw::kMaxSampleRateHz)) std::abort();  // no recording carries it
+  const double fs = std::max(mw::kMinSampleRateHz,
+                             std::min(mw::kMaxSampleRateHz, std::ceil(2.5 * model.band_hi_hz)));
   const double window_samples = model.analysis.window_s * fs;
   if (window_samples > 65536) return;  // too slow for a fuzz execution
   std::unique_ptr<mw::StreamingClassifier> clf;

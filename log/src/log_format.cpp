@@ -459,6 +459,17 @@ MeasurementLog importLog(const std::string& csv_path, const LogFormat& format,
                            formatTime(t_prev) + " s of line " + std::to_string(prev_line));
     }
     if (rep.rows == 0) t_first = t;
+    // Logged times kept as they are: the grid t_first + k / rate must be resolved (else equal
+    // or unevenly rounded times are written, which the log reader refuses).
+    if (format.time_origin == TimeOrigin::kAsLogged &&
+        !(std::abs(t) * format.rate <= kMaxLoggedTimeSteps)) {
+      std::ostringstream msg;
+      msg << "line " << line_no << " of " << csv_path << " has t = " << formatTime(t) << " s: at "
+          << format.rate << " Hz the grid steps are not resolved in double "
+          << "precision (expected |t| x rate <= " << kMaxLoggedTimeSteps
+          << "); use origin first_row";
+      throw InputError(format.source, format.time_line, "time.origin", msg.str());
+    }
     // The output's size is known from the time column before a sample is made: a log longer
     // than a day (a unit typo: `unit: s` for milliseconds) or more samples than the memory
     // budget is refused here, not after the allocation.

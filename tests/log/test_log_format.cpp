@@ -136,4 +136,25 @@ TEST(LogImportLimits, SizeSpanUnitAndHeaderAreCheckedBeforeAllocating) {
   EXPECT_NE(e.find("lim.yaml:8: key 'signals.T1.Gain': unknown key"), std::string::npos) << e;
 }
 
+// Found by fuzz_log_import: logged times of 1e15 s kept as_logged at 1 kHz gave a grid
+// t_0 + k / rate of equal times (the double spacing at 1e15 is 0.125 s), written with exit 0
+// and then refused by the log reader.
+TEST(LogImportLimits, LoggedTimesMustResolveTheGrid) {
+  std::string desc = kDescription;
+  desc.replace(desc.find("unit: ms}"), 9, "unit: s, origin: as_logged}");
+  const std::string head = "ms,a,v,n,p,tq\n";
+  std::string e = importError(desc, head + "1e15,1,9,60,2,0.5\n1000000000000001,1,9,60,2,0.5\n");
+  EXPECT_NE(e.find("lim.yaml:3: key 'time.origin'"), std::string::npos) << e;
+  EXPECT_NE(e.find("line 2 of"), std::string::npos) << e;
+  // Epoch seconds at 1 kHz are resolved: increasing grid times, kept as logged.
+  const auto f = motomu::LogFormat::fromYamlFile(writeFile("lim.yaml", desc).string());
+  const auto log = motomu::importLog(
+      writeFile("lim.csv", head + "1798000000,1,9,60,2,0.5\n1798000000.01,1,9,60,2,0.5\n").string(),
+      f, nullptr);
+  ASSERT_EQ(log.samples.size(), 11u);
+  for (std::size_t k = 1; k < log.samples.size(); ++k)
+    EXPECT_GT(log.samples[k].t, log.samples[k - 1].t) << k;
+  EXPECT_DOUBLE_EQ(log.samples.front().t, 1798000000.0);
+}
+
 }  // namespace

@@ -218,3 +218,38 @@ TEST(WetnessClassifier, MemoryStaysFlatOverALongSignal) {
   EXPECT_LT(rss() - before, 1024);  // < 1 MiB growth after the first 80 s
   EXPECT_LE(out.capacity(), 64u);
 }
+
+// Found by fuzz_wetness_model: models the reader accepted but no classifier could be built
+// from at any rate a recording may have (a band above 500 kHz; a band narrower than one
+// frequency bin of the analysis segment, which StreamingClassifier refused with
+// std::invalid_argument).
+TEST(WetnessModelFile, BandsNoClassifierCanUseAreRefused) {
+  std::ifstream in(std::string(MOTOMU_DATA_DIR) + "/data/wetness/fender.yaml");
+  const std::string fender((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string band = "band_hz: [14500, 16500]";
+  ASSERT_NE(fender.find(band), std::string::npos);
+  auto withBand = [&](const std::string& b) {
+    return std::string(fender).replace(fender.find(band), band.size(), "band_hz: " + b);
+  };
+  for (const std::string b : {"[14500, 516500]", "[14500.2, 14500.5]", "[14500, 14609]"}) {
+    try {
+      mw::WetnessModel::fromYamlText(withBand(b), "m.yaml");
+      ADD_FAILURE() << b << " accepted";
+    } catch (const motomu::InputError& e) {
+      EXPECT_EQ(e.key(), "band_hz") << e.what();
+      EXPECT_EQ(e.line(), 15) << e.what();
+    }
+  }
+  // At the limits (500 kHz; 111 Hz wide, above 1.1 / segment_s = 110 Hz) the model is read and classifies.
+  for (const std::string b : {"[14500, 500000]", "[14500, 14611]"}) {
+    const mw::WetnessModel m = mw::WetnessModel::fromYamlText(withBand(b), "m.yaml");
+    for (const double fs : {1000.0 * std::ceil(2.5 * m.band_hi_hz / 1000), 1e6}) {
+      if (fs > 1e6 || fs / 2 < m.band_hi_hz) continue;
+      mw::StreamingClassifier c(m, fs);
+      const auto x = noise(static_cast<std::size_t>(0.15 * fs), 1e-3, 3);
+      std::vector<mw::WetnessEstimate> out;
+      c.push(x.data(), x.size(), 20.0, out);
+      EXPECT_FALSE(out.empty()) << b << " at " << fs << " Hz";
+    }
+  }
+}

@@ -13,12 +13,15 @@
 #include "motomu/core/config.hpp"
 #include "motomu/core/error.hpp"
 #include "motomu/core/output_file.hpp"
+#include "motomu/wetness/signal_io.hpp"
 
 namespace motomu::wetness {
 
 namespace {
 const char* kClassNames[] = {"dry", "damp", "wet", "ponding", "unknown"};
 constexpr double kClassEdgesMm[] = {0.0, 0.01, 0.2, 1.0, 50.0};
+/// A band is at least this times 1 / segment_s wide (the widest bin: 1.07 / segment_s).
+constexpr double kMinBandBins = 1.1;
 }  // namespace
 
 const char* toString(RoadClass c) { return kClassNames[static_cast<int>(c)]; }
@@ -349,6 +352,23 @@ WetnessModel modelFromNode(const YAML::Node& node, const std::string& path) {
   if (band.size() != 2 || !(band[0] >= 0 && band[1] > band[0]))
     map.fail("band_hz", "expected [lo, hi] with 0 <= lo < hi (Hz)");
   m.band_lo_hz = band[0], m.band_hi_hz = band[1];
+  // A band no recording carries (above half the highest sample rate), or narrower than a
+  // frequency bin fs / max(8, round(segment_s fs)) <= 1.07 / segment_s at some rate: no
+  // classifier could be built from the model.
+  if (!(m.band_hi_hz <= kMaxSampleRateHz / 2)) {
+    std::ostringstream e;
+    e << "expected an upper edge of at most " << kMaxSampleRateHz / 2
+      << " Hz (half the highest sample rate a recording may have), got " << m.band_hi_hz;
+    map.fail("band_hz", e.str());
+  }
+  if (!(m.band_hi_hz - m.band_lo_hz >= kMinBandBins / m.analysis.segment_s)) {
+    std::ostringstream e;
+    e << "expected a band at least " << kMinBandBins
+      << " / segment_s = " << kMinBandBins / m.analysis.segment_s
+      << " Hz wide (a frequency bin of the analysis segment at any rate), got "
+      << m.band_hi_hz - m.band_lo_hz << " Hz";
+    map.fail("band_hz", e.str());
+  }
   m.speed_ref_mps = map.requiredNumber("speed_ref_mps", 0.1, 100);
   m.speed_min_mps = map.number("speed_min_mps", m.speed_min_mps, 0, 100);
   const std::vector<double> tr = map.numberList("speed_trained_mps");

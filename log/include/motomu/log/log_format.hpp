@@ -72,6 +72,11 @@ struct LogFormat {
 
 /// Longest log importLog() accepts, s (24 h).
 constexpr double kMaxLogSpanS = 86400.0;
+/// With origin as_logged, the largest |t| rate of a row: beyond it the grid t_0 + k / rate is
+/// not resolved in double precision (a step of 1/rate shrinks to a few units in the last
+/// place, and at 1e15 s and 1 kHz to none: equal times). 1e13 keeps a step above 400 units in
+/// the last place (epoch seconds, 1.8e9 s, are fine up to 5 kHz).
+constexpr double kMaxLoggedTimeSteps = 1e13;
 
 /// What importLog() did, per signal in LogFormat::signals order.
 struct ImportReport {
@@ -100,7 +105,8 @@ struct ImportReport {
 /// a value that is not finite in SI units, a used column twice in the header, no data rows).
 /// Bounds, checked per row before the samples are made: a span of at most kMaxLogSpanS (the
 /// description's `time.unit` named), the samples within half of the physical memory (`rate`
-/// named), rows on average at most 1000 grid steps apart (`time.unit` named).
+/// named), rows on average at most 1000 grid steps apart (`time.unit` named), and with origin
+/// as_logged |t| rate <= kMaxLoggedTimeSteps (`time.origin` named).
 MeasurementLog importLog(const std::string& csv_path, const LogFormat& format,
                          ImportReport* report = nullptr);
 
