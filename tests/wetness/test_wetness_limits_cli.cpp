@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cli_runner.hpp"
@@ -131,6 +132,29 @@ TEST(WetnessLimits, SpeedAndTruthColumnsAreRangeCheckedWithLineAndKey) {
   EXPECT_EQ(r.exit_code, 2) << r.all();
   EXPECT_NE(r.err.find("bad.truth.csv:4: key 'water_height_mm'"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir() / "m.yaml"));
+}
+
+// Found by fuzz_signal: a truth file whose second row is not after the first was read, and
+// at() went back in time from the first row to the second (only the later rows were checked).
+TEST(WetnessLimits, TruthAndSpeedTimesMustIncreaseFromTheSecondRowOn) {
+  const std::string head = "t,water_height_mm,speed,gear\n";
+  const std::vector<std::pair<std::string, int>> cases = {
+      {"5,0,20,3\n1,0.05,20,3\n2,0.5,22,4\n", 3},  // the second row before the first
+      {"1,0,20,3\n1,0,20,3\n", 3},                 // the second row at the first's time
+      {"0,0,20,3\n1,0,20,3\n1,0,20,3\n", 4}};      // a later row (checked before too)
+  for (const auto& [rows, line] : cases) {
+    std::ofstream(dir() / "t.csv") << head << rows;
+    try {
+      mw::TruthTrace truth((dir() / "t.csv").string());
+      for (double t : {0.0, 1.0, 2.0, 5.0, 10.0}) truth.at(t);
+      ADD_FAILURE() << rows << " accepted";
+    } catch (const motomu::InputError& e) {
+      EXPECT_EQ(e.key(), "t") << e.what();
+      EXPECT_EQ(e.line(), line) << e.what();
+    }
+  }
+  std::ofstream(dir() / "s.csv") << "t,speed\n5,20\n1,20\n";
+  EXPECT_THROW(mw::SpeedTrace((dir() / "s.csv").string()), motomu::InputError);
 }
 
 TEST(WetnessLimits, WindowsWithoutASpeedOrWithAbsurdSamplesAreNeverOk) {

@@ -444,6 +444,9 @@ TruthTrace::TruthTrace(const std::string& path) : impl_(std::make_unique<Impl>()
   };
   if (!read(s.cur)) throw InputError(path, s.csv->line(), "", "expected truth rows");
   s.end = !read(s.next);
+  // The second row is checked here like every later one in at().
+  if (!s.end && !(s.next.t > s.cur.t))
+    throw InputError(path, s.csv->line(), "t", "expected increasing times");
   // keep the reader for later rows
   impl_->csv = std::move(s.csv);
 }
