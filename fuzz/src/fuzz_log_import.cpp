@@ -5,7 +5,8 @@
 /// has samples on the description's grid (t_k = t_0 + k / rate, finite, strictly increasing,
 /// t_0 = 0 for origin first_row), every value finite or NaN (missing), no truth, a report with
 /// per-signal counts no larger than the samples, a span of at most kMaxLogSpanS; and what
-/// writeLogCsv makes of it reads back (readLogCsv) with the same number of samples.
+/// writeLogCsv makes of it reads back (readLogCsv) with the same number of samples (checked up
+/// to 50,000 samples).
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -57,7 +58,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (!(report.t_last >= report.t_first) ||
         !(report.t_last - report.t_first <= motomu::kMaxLogSpanS))
       std::abort();
-    // What `motomu import` writes must pass motomu's own reader.
+    // What `motomu import` writes must pass motomu's own reader (up to 50,000 samples: a
+    // two-row log may span 1e6 grid samples, seconds of writing and reading under ASan).
+    if (log.samples.size() > 50000) return 0;
     const std::string out =
         (motomu::fuzz::scratchRoot() / "benchmarks" / "scenarios" / "fuzz_imported.csv").string();
     motomu::writeLogCsv(log, out);

@@ -146,12 +146,12 @@ TEST(LogImportLimits, LoggedTimesMustResolveTheGrid) {
   std::string e = importError(desc, head + "1e15,1,9,60,2,0.5\n1000000000000001,1,9,60,2,0.5\n");
   EXPECT_NE(e.find("lim.yaml:3: key 'time.origin'"), std::string::npos) << e;
   EXPECT_NE(e.find("line 2 of"), std::string::npos) << e;
-  // Epoch seconds at 1 kHz are resolved: increasing grid times, kept as logged.
+  // Epoch seconds at 1 kHz are resolved: increasing grid times, kept as logged (0.5 s: 501).
   const auto f = motomu::LogFormat::fromYamlFile(writeFile("lim.yaml", desc).string());
   const auto log = motomu::importLog(
-      writeFile("lim.csv", head + "1798000000,1,9,60,2,0.5\n1798000000.01,1,9,60,2,0.5\n").string(),
+      writeFile("lim.csv", head + "1798000000,1,9,60,2,0.5\n1798000000.5,1,9,60,2,0.5\n").string(),
       f, nullptr);
-  ASSERT_EQ(log.samples.size(), 11u);
+  ASSERT_EQ(log.samples.size(), 501u);
   for (std::size_t k = 1; k < log.samples.size(); ++k)
     EXPECT_GT(log.samples[k].t, log.samples[k - 1].t) << k;
   EXPECT_DOUBLE_EQ(log.samples.front().t, 1798000000.0);
