@@ -2,11 +2,11 @@
 # libFuzzer runs of the input readers (docs/reliability.md): builds the fuzz targets in the
 # sanitizer build ${MOTOMU_SANITIZE_BUILD_DIR:-build-asan} (scripts/sanitize_build.sh: clang,
 # -DMOTOMU_FUZZ=ON) and runs each for SECONDS (default 30) or, with --runs N, for N executions.
-# `--runs ci` gives each target its own fixed count (below: about 25 s each on CI's 2-core
-# machine), so that a slower machine runs as far as a faster one (a time limit stopped it at
-# other inputs). Seeds: the shipped and the
-# broken test files; the growing corpus and any crash input stay in the build directory
-# (corpus/, artifacts/).
+# `--runs ci` gives each target its own fixed count (below: about 20-25 s each on CI's 2-core
+# machine; how they were chosen: docs/reliability.md), so that a slower machine runs as far as
+# a faster one (a time limit stopped it at other inputs). Seeds: the shipped and the broken
+# test files and the small hand-made ones of fuzz/corpus/; the growing corpus and any crash
+# input stay in the build directory (corpus/, artifacts/).
 #   bash scripts/fuzz.sh [SECONDS] [--runs N|ci] [TARGET...]
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -31,10 +31,10 @@ ci_runs_for() {
     fuzz_tir|fuzz_mf) echo 150000 ;;
     fuzz_yaml_config) echo 4000 ;;
     fuzz_log_csv) echo 120000 ;;
-    fuzz_signal) echo SIGNAL_RUNS ;;
-    fuzz_log_import) echo IMPORT_RUNS ;;
-    fuzz_fit_data) echo FIT_RUNS ;;
-    fuzz_wetness_model) echo MODEL_RUNS ;;
+    fuzz_signal) echo 80000 ;;
+    fuzz_log_import) echo 22000 ;;
+    fuzz_fit_data) echo 80000 ;;
+    fuzz_wetness_model) echo 18000 ;;
   esac
 }
 
@@ -57,8 +57,9 @@ seeds_for() {
 # Leaks of the third-party solvers are not findings of the readers; ASan/UBSan reports are.
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=0:abort_on_error=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
-# The targets write each input to a scratch file (fuzz/src/fuzz_support.hpp): on a memory file
-# system when there is one (on ext4 the rewritten file is flushed at close: most of the wall).
+# Most targets write each input to a scratch file (fuzz/src/fuzz_support.hpp): on a memory file
+# system when there is one (2,000 executions of a file-writing target on the loaded machine:
+# 203 s wall in /tmp on ext4, 56 s in /dev/shm).
 if [ -z "${TMPDIR:-}" ] && [ -d /dev/shm ] && [ -w /dev/shm ]; then export TMPDIR=/dev/shm; fi
 status=0
 for t in "${targets[@]}"; do
