@@ -11,7 +11,7 @@ packages=(
   gnuplot-nox
   libfftw3-dev libsndfile1-dev python3-numpy python3-scipy
   clang libclang-rt-14-dev time
-  pybind11-dev python3-dev python3-pytest python3-matplotlib
+  pybind11-dev python3-dev python3-pytest python3-matplotlib python3-nbclient python3-ipykernel
 )
 
 missing=()

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <memory>
@@ -20,8 +21,10 @@
 
 #include "motomu/core/config.hpp"
 #include "motomu/core/error.hpp"
+#include "motomu/core/option_table.hpp"
 #include "motomu/estimation/estimator.hpp"
 #include "motomu/estimation/estimator_factory.hpp"
+#include "motomu/estimators/estimator_types.hpp"
 #include "motomu/estimators/registry.hpp"
 #include "motomu/harness/compare.hpp"
 #include "motomu/harness/metrics.hpp"
@@ -271,30 +274,165 @@ class SignalCheck {
 struct PyEstimator {
   std::unique_ptr<motomu::Estimator> estimator;
   std::string display_name;
-  std::string config_path;
+  std::string config_path;  ///< the config file, or "<dict>" for from_dict
+  YAML::Node config;        ///< the config as read at construction (fresh() builds from it)
   std::vector<motomu::EstimatorModel> models;  ///< every model built, each distinct one once
   motomu::ModelFiles replace;                  ///< the model files given (for fresh())
 
-  /// A new estimator of the same config in its initial state (run() replays on one; reset()).
+  /// A new estimator of the same config in its initial state (run() replays on one; reset()):
+  /// built from the config as read at construction, so a file edited since changes nothing.
   std::unique_ptr<motomu::Estimator> fresh() const {
     motomu::BuildContext context;
     context.replace = replace;
-    return motomu::estimatorRegistry().build(
-        motomu::ConfigMap(motomu::loadYamlFile(config_path), config_path), context);
+    return motomu::estimatorRegistry().build(motomu::ConfigMap(YAML::Clone(config), config_path),
+                                             context);
   }
 
-  /// Builds `path`; `replace` as `motomu estimate --bike/--front-tyre/--rear-tyre`.
-  static PyEstimator fromConfig(const std::string& path, const motomu::ModelFiles& replace = {}) {
-    motomu::harness::LoadedEstimator loaded = motomu::harness::loadEstimator(path, replace);
+  /// Builds `config` (the name `file` in its errors); `replace` as `motomu estimate
+  /// --bike/--front-tyre/--rear-tyre`.
+  static PyEstimator fromNode(const YAML::Node& config, const std::string& file,
+                              const motomu::ModelFiles& replace) {
+    motomu::harness::LoadedEstimator loaded =
+        motomu::harness::loadEstimatorConfig(YAML::Clone(config), file, replace);
     PyEstimator e;
     e.replace = replace;
+    e.config = YAML::Clone(config);
     e.estimator = std::move(loaded.estimator);
     e.display_name = std::move(loaded.name);
     e.config_path = std::move(loaded.config_path);
     e.models = std::move(loaded.models);
     return e;
   }
+
+  /// Builds the config file `path`.
+  static PyEstimator fromConfig(const std::string& path, const motomu::ModelFiles& replace = {}) {
+    return fromNode(motomu::loadYamlFile(path), path, replace);
+  }
 };
+
+/// The file name of a config given as a Python mapping (Estimator.from_dict) in its errors.
+constexpr const char* kDictConfig = "<dict>";
+
+/// A Python value of an estimator config as a YAML node, as the YAML reader would have made it
+/// from a file: mappings (str keys), lists and tuples, str, bool, int, float (NaN and the
+/// infinities as .nan, .inf, -.inf), None (null) and path-likes (their path). InputError (file
+/// "<dict>", line 0, the key path) for anything else.
+YAML::Node yamlFromPython(const py::handle& value, const std::string& key) {
+  const auto fail = [&key](const std::string& what) {
+    throw motomu::InputError(kDictConfig, 0, key, what);
+  };
+  if (value.is_none()) return YAML::Node(YAML::NodeType::Null);
+  if (PyBool_Check(value.ptr())) return YAML::Node(value.ptr() == Py_True ? "true" : "false");
+  if (py::isinstance<py::str>(value)) return YAML::Node(value.cast<std::string>());
+  if (PyFloat_Check(value.ptr())) {
+    const double v = value.cast<double>();
+    if (std::isnan(v)) return YAML::Node(".nan");
+    if (std::isinf(v)) return YAML::Node(v > 0 ? ".inf" : "-.inf");
+    return YAML::Node(py::repr(value).cast<std::string>());  // shortest round-trip text
+  }
+  if (PyIndex_Check(value.ptr())) {  // int, numpy integers
+    return YAML::Node(
+        py::str(py::module_::import("operator").attr("index")(value)).cast<std::string>());
+  }
+  if (py::isinstance(value, py::module_::import("numbers").attr("Real"))) {  // numpy floats
+    return yamlFromPython(py::float_(py::reinterpret_borrow<py::object>(value)), key);
+  }
+  if (py::hasattr(value, "__fspath__")) {
+    return YAML::Node(fsPath(py::reinterpret_borrow<py::object>(value)));
+  }
+  if (py::isinstance(value, py::module_::import("collections.abc").attr("Mapping"))) {
+    YAML::Node map(YAML::NodeType::Map);
+    for (const py::handle& k : py::iter(value)) {
+      if (!py::isinstance<py::str>(k)) {
+        fail("expected str keys, got " + py::repr(k).cast<std::string>() + " (a " +
+             py::str(py::type::of(k).attr("__name__")).cast<std::string>() + ")");
+      }
+      const std::string name = k.cast<std::string>();
+      map[name] = yamlFromPython(value[k], key.empty() ? name : key + "." + name);
+    }
+    return map;
+  }
+  if (py::isinstance<py::list>(value) || py::isinstance<py::tuple>(value)) {
+    YAML::Node seq(YAML::NodeType::Sequence);
+    std::size_t i = 0;
+    for (const py::handle& item : py::iter(value)) {
+      seq.push_back(yamlFromPython(item, key + "[" + std::to_string(i++) + "]"));
+    }
+    return seq;
+  }
+  throw motomu::InputError(kDictConfig, 0, key,
+                           "expected a mapping, list, str, number, bool or None, got a " +
+                               py::str(py::type::of(value).attr("__name__")).cast<std::string>());
+}
+
+/// The registered estimator types with their descriptions and numeric options, from the
+/// registry and the option tables the config readers check: the text of the Estimator
+/// docstrings (help(motomu.Estimator)). Options every table type has (same range) are listed
+/// once, after the types.
+std::string estimatorTypesDoc() {
+  const std::vector<motomu::EstimatorTypeInfo> types = motomu::estimatorTypes();
+  const auto describe = [](const motomu::NumericOption& o) {
+    char range[96];
+    std::snprintf(range, sizeof range, " [%g, %g]", o.min, o.max);
+    return o.key + range + (o.scale == motomu::OptionScale::kLog ? " log" : "") +
+           (o.kind == motomu::OptionKind::kInteger ? " int" : "");
+  };
+  const auto wrap = [](const std::vector<std::string>& items, const std::string& indent) {
+    std::string out, line = indent;
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      const std::string item = items[i] + (i + 1 < items.size() ? "," : "");
+      if (line.size() > indent.size() && line.size() + 1 + item.size() > 88) {
+        out += line + "\n";
+        line = indent;
+      }
+      line += (line.size() > indent.size() ? " " : "") + item;
+    }
+    return out + line + "\n";
+  };
+  // The options shared by every type with a table, with the same range.
+  std::vector<const motomu::EstimatorTypeInfo*> table_types;
+  for (const motomu::EstimatorTypeInfo& t : types) {
+    if (!t.wrapper) table_types.push_back(&t);
+  }
+  std::vector<std::string> common;
+  if (!table_types.empty()) {
+    for (const motomu::NumericOption& o : table_types.front()->numeric_options) {
+      const std::string d = describe(o);
+      bool everywhere = true;
+      for (const motomu::EstimatorTypeInfo* t : table_types) {
+        bool found = false;
+        for (const motomu::NumericOption& p : t->numeric_options) found |= describe(p) == d;
+        everywhere &= found;
+      }
+      if (everywhere) common.push_back(d);
+    }
+  }
+  std::string out =
+      "Estimator types (estimator_types()). Numeric `options:` keys with their valid ranges,\n"
+      "from the tables the config reader checks ([min, max] inclusive; log: searched on a log\n"
+      "scale; int: whole numbers; estimator_options(type) gives them as data):\n";
+  for (const motomu::EstimatorTypeInfo& t : types) {
+    out += "  " + t.type + ": " + t.description + "\n";
+    if (t.wrapper) {
+      out += "      (its own blocks around inner configs: no numeric option table)\n";
+      continue;
+    }
+    std::vector<std::string> own;
+    for (const motomu::NumericOption& o : t.numeric_options) {
+      const std::string d = describe(o);
+      if (std::find(common.begin(), common.end(), d) == common.end()) own.push_back(d);
+    }
+    out += wrap(own, "      ");
+  }
+  if (!common.empty()) {
+    std::string list;
+    for (std::size_t i = 0; i < table_types.size(); ++i) {
+      list += (i ? ", " : "") + table_types[i]->type;
+    }
+    out += "  and every one of " + list + ":\n" + wrap(common, "      ");
+  }
+  return out;
+}
 
 /// The bike=, front_tyre=, rear_tyre= arguments (path-like or None) as ModelFiles.
 motomu::ModelFiles modelFiles(const py::object& bike, const py::object& front_tyre,
@@ -668,10 +806,67 @@ PYBIND11_MODULE(motomu, m) {
   m.def("data_path", &motomu::dataPath, py::arg("relative"),
         "Absolute path of a shipped file, e.g. "
         "data_path('benchmarks/scenarios/paper_sawtooth.yaml').");
+  // Docstrings generated from the registry and its option tables (static: pybind11 keeps the
+  // pointers).
+  static const std::string types_doc = estimatorTypesDoc();
+  static const std::string estimator_types_doc =
+      "The registered estimator types, sorted as the registry lists them.\n\n" + types_doc;
   m.def(
       "estimator_types", [] { return motomu::estimatorRegistry().types(); },
-      "The registered estimator types (ekf-paper, ekf, mhe, full-information, aligned, "
-      "fused).");
+      estimator_types_doc.c_str());
+  m.def(
+      "estimator_options",
+      [](const std::string& type) {
+        std::string known;
+        for (const motomu::EstimatorTypeInfo& t : motomu::estimatorTypes()) {
+          if (t.type != type) {
+            known += (known.empty() ? "" : ", ") + t.type;
+            continue;
+          }
+          py::list out;
+          for (const motomu::NumericOption& o : t.numeric_options) {
+            py::dict d;
+            d["key"] = o.key;
+            d["min"] = o.min;
+            d["max"] = o.max;
+            d["scale"] = o.scale == motomu::OptionScale::kLog ? "log" : "linear";
+            d["kind"] = o.kind == motomu::OptionKind::kInteger ? "integer" : "real";
+            out.append(d);
+          }
+          return out;
+        }
+        throw py::value_error("unknown estimator type '" + type + "' (known: " + known + ")");
+      },
+      py::arg("type"),
+      "The numeric `options:` keys of an estimator type with their valid ranges, from the table\n"
+      "its config reader checks (the ranges `motomu tune` searches): a list of {key, min, max,\n"
+      "scale: 'linear'|'log', kind: 'real'|'integer'}; empty for a wrapper type (aligned,\n"
+      "fused, two-timescale). ValueError for an unknown type.");
+  m.def(
+      "shipped_estimators",
+      [] {
+        std::vector<motomu::ShippedEstimator> shipped;
+        {
+          py::gil_scoped_release release;
+          shipped = motomu::shippedEstimators();
+        }
+        py::list out;
+        for (const motomu::ShippedEstimator& e : shipped) {
+          py::dict d;
+          d["name"] = e.name;
+          d["type"] = e.type;
+          d["description"] = e.description;
+          d["path"] = e.path;
+          d["default"] = e.name == motomu::kDefaultEstimator;
+          out.append(d);
+        }
+        return out;
+      },
+      "Every shipped estimator config (benchmarks/estimators/*.yaml in the data directory),\n"
+      "sorted by name, as `motomu estimators` lists them: a list of {name, type, description\n"
+      "(its one-line `description:`), path, default (True for the one Estimator.shipped()\n"
+      "builds without a name)}. InputError naming file, line and key for a config that cannot\n"
+      "be read.");
 
   // ---------------------------------------------------------------------------------- Tyre
   py::class_<motomu::MfTyre>(m, "Tyre",
@@ -902,9 +1097,41 @@ PYBIND11_MODULE(motomu, m) {
                " status=" + motomu::toString(e.status) + ">";
       });
 
-  py::class_<PyEstimator>(m, "Estimator",
-                          "A friction-potential estimator of any registered type (ekf-paper, "
-                          "ekf, mhe, full-information, aligned, fused).")
+  static const std::string estimator_doc =
+      "A friction-potential estimator of any registered type, built from an estimator config\n"
+      "(a YAML file, a shipped name or a dict; docs/python.md):\n"
+      "Estimator.shipped(name), Estimator.from_config(path), Estimator.from_dict(config).\n\n" +
+      types_doc;
+  static const std::string from_config_doc =
+      "Builds from an estimator config YAML (as `motomu estimate --config`); bike=,\n"
+      "front_tyre=, rear_tyre= replace the model's files (as --bike, --front-tyre,\n"
+      "--rear-tyre).\n\n" +
+      types_doc;
+  static const std::string from_dict_doc =
+      "Builds from an estimator config given as a mapping, exactly as from_config builds the\n"
+      "same keys read from a file: {'type': 'ekf', 'name': ..., 'model': {...}, 'options':\n"
+      "{...}} (nested dicts, lists, str, int, float, bool, None, path-likes). The same checks\n"
+      "and messages as a file: InputError with file '<dict>', line 0 and the key path (e.g.\n"
+      "'options.q_mu'); relative paths in it (model files, an inner config) are relative to the\n"
+      "working directory. The mapping is copied: changing it later changes nothing (reset()\n"
+      "and run() rebuild from the copy). bike=, front_tyre=, rear_tyre= as in from_config.\n\n" +
+      types_doc;
+  std::string shipped_names;
+  try {
+    for (const std::string& n : motomu::shippedEstimatorNames()) {
+      shipped_names += (shipped_names.empty() ? "" : ", ") + n;
+    }
+  } catch (const std::exception&) {
+    shipped_names.clear();  // no data directory: the docstring names none
+  }
+  static const std::string shipped_doc =
+      "A shipped config: benchmarks/estimators/NAME.yaml (default: the recommended one);\n"
+      "bike=, front_tyre=, rear_tyre= as in from_config. shipped_estimators() lists them with\n"
+      "their descriptions" +
+      (shipped_names.empty() ? std::string(".") : "; installed: " + shipped_names + ".") + "\n\n" +
+      types_doc;
+
+  py::class_<PyEstimator>(m, "Estimator", estimator_doc.c_str())
       .def_static(
           "from_config",
           [](const py::object& path, const py::object& bike, const py::object& front_tyre,
@@ -913,9 +1140,24 @@ PYBIND11_MODULE(motomu, m) {
           },
           py::arg("path"), py::kw_only(), py::arg("bike") = py::none(),
           py::arg("front_tyre") = py::none(), py::arg("rear_tyre") = py::none(),
-          "Builds from an estimator config YAML (as `motomu estimate --config`); bike=,\n"
-          "front_tyre=, rear_tyre= replace the model's files (as --bike, --front-tyre, "
-          "--rear-tyre).")
+          from_config_doc.c_str())
+      .def_static(
+          "from_dict",
+          [](const py::object& config, const py::object& bike, const py::object& front_tyre,
+             const py::object& rear_tyre) {
+            if (!py::isinstance(config, py::module_::import("collections.abc").attr("Mapping"))) {
+              throw motomu::InputError(
+                  kDictConfig, 0, "",
+                  "expected an estimator config mapping (a dict), got a " +
+                      py::str(py::type::of(config).attr("__name__")).cast<std::string>());
+            }
+            const YAML::Node node = yamlFromPython(config, "");
+            return PyEstimator::fromNode(node, kDictConfig,
+                                         modelFiles(bike, front_tyre, rear_tyre));
+          },
+          py::arg("config"), py::kw_only(), py::arg("bike") = py::none(),
+          py::arg("front_tyre") = py::none(), py::arg("rear_tyre") = py::none(),
+          from_dict_doc.c_str())
       .def_static(
           "shipped",
           [](const std::optional<std::string>& name, const py::object& bike,
@@ -926,8 +1168,7 @@ PYBIND11_MODULE(motomu, m) {
           },
           py::arg("name") = py::none(), py::kw_only(), py::arg("bike") = py::none(),
           py::arg("front_tyre") = py::none(), py::arg("rear_tyre") = py::none(),
-          "A shipped config: benchmarks/estimators/NAME.yaml (default: the recommended one);\n"
-          "bike=, front_tyre=, rear_tyre= as in from_config.")
+          shipped_doc.c_str())
       .def_property_readonly("model",
                              [](const PyEstimator& e) {
                                return e.models.empty() ? py::object(py::none())

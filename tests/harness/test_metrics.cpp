@@ -136,19 +136,59 @@ TEST(Metrics, WindowEndsAtNextStep) {
   EXPECT_DOUBLE_EQ(m.convergedFraction(), 0.5);
 }
 
-TEST(Metrics, StepAtTheEndOfTheRun) {
+TEST(Metrics, StepAtTheEndOfTheRunIsNotScored) {
+  // A step at the last sample (a one-sample window) and one a sample before the end: shorter
+  // than kMinWindowS, not scored (not "not converged"); a step after the end: not observable.
+  for (const double ts : {5.0, 4.9}) {
+    Trace tr(5.0, 1.0);
+    tr.setTrue(ts, 0.5);  // mu_hat stays 1.0: out of the new band
+    const RunMetrics m = computeRunMetrics(tr.t, tr.mu, tr.hat, {ts, 7.0}, {});
+    ASSERT_EQ(m.windows.size(), 1u) << ts;
+    EXPECT_EQ(m.windows[0].index, 0);
+    EXPECT_EQ(m.steps, 0);
+    EXPECT_EQ(m.converged_steps, 0);
+    EXPECT_DOUBLE_EQ(m.convergedFraction(), 1.0);
+  }
+  // 0.6 s before the end: scored, and judged on its 7 samples.
   Trace tr(5.0, 1.0);
-  tr.setTrue(5.0, 0.5);  // step at the last sample: a one-sample window
-  const RunMetrics m = computeRunMetrics(tr.t, tr.mu, tr.hat, {5.0, 7.0}, {});
-  // The step at 7 s lies after the last sample: not observable, skipped.
+  tr.setTrue(4.4, 0.5);
+  const RunMetrics m = computeRunMetrics(tr.t, tr.mu, tr.hat, {4.4}, {});
   ASSERT_EQ(m.windows.size(), 2u);
+  EXPECT_EQ(m.windows[1].index, 1);
+  EXPECT_EQ(m.windows[1].samples, 7);
   EXPECT_EQ(m.steps, 1);
-  EXPECT_EQ(m.windows[1].samples, 1);
-  EXPECT_FALSE(m.windows[1].converged);  // mu_hat is still 1.0, true is 0.5
-  tr.hat.back() = 0.5;
-  const RunMetrics m2 = computeRunMetrics(tr.t, tr.mu, tr.hat, {5.0}, {});
+  EXPECT_FALSE(m.windows[1].converged);
+  tr.setHat(4.8, 6.0, 0.5);
+  const RunMetrics m2 = computeRunMetrics(tr.t, tr.mu, tr.hat, {4.4}, {});
   ASSERT_TRUE(m2.windows[1].converged);
-  EXPECT_NEAR(*m2.windows[1].delay_s, 0.0, 1e-12);
+  EXPECT_NEAR(*m2.windows[1].delay_s, 0.4, 1e-9);
+}
+
+TEST(Metrics, WindowsShorterThanTheMinimumAreDroppedAndKeepTheIndices) {
+  // Steps at 0.3 s (initial window 0.3 s), 3.0 s and 3.2 s (window 0.2 s), 3.7 s (0.5 s:
+  // exactly the minimum, scored), end 6.0 s.
+  ASSERT_DOUBLE_EQ(kMinWindowS, 0.5);
+  Trace tr(6.0, 1.0);
+  tr.setTrue(0.3, 0.8);
+  tr.setTrue(3.0, 0.5);
+  tr.setTrue(3.2, 0.9);
+  tr.setTrue(3.7, 0.6);
+  const std::vector<double> steps = {0.3, 3.0, 3.2, 3.7};
+  EXPECT_EQ(scoredWindows(steps, 0.0, 6.0), (std::vector<bool>{false, true, false, true, true}));
+  const RunMetrics m = computeRunMetrics(tr.t, tr.mu, tr.hat, steps, {});
+  ASSERT_EQ(m.windows.size(), 3u);
+  EXPECT_EQ(m.windows[0].index, 1);
+  EXPECT_EQ(m.windows[0].samples, 27);  // 0.3 ... 2.9: the dropped window is not merged in
+  EXPECT_EQ(m.windows[1].index, 3);
+  EXPECT_EQ(m.windows[1].samples, 5);
+  EXPECT_DOUBLE_EQ(m.windows[1].mu_before, 0.5);
+  EXPECT_DOUBLE_EQ(m.windows[1].mu_after, 0.9);
+  EXPECT_EQ(m.windows[2].index, 4);
+  EXPECT_DOUBLE_EQ(m.windows[2].mu_before, 0.9);
+  EXPECT_EQ(m.steps, 3);
+  // Unobservable steps are not windows at all (element k: the k-th observable step).
+  EXPECT_EQ(scoredWindows({0.0, 2.0, 9.0}, 0.0, 6.0), (std::vector<bool>{true, true}));
+  EXPECT_EQ(scoredWindows({}, 0.0, 0.4), (std::vector<bool>{false}));
 }
 
 TEST(Metrics, StepAtTheFirstSampleIsTheInitialCondition) {
@@ -161,10 +201,11 @@ TEST(Metrics, StepAtTheFirstSampleIsTheInitialCondition) {
 }
 
 TEST(Metrics, SampleJustBeforeTheStepTimeWithinRoundingBelongsToTheStep) {
-  std::vector<double> t = {0.0, 0.1, 0.2, 0.30000000000000004 - 1e-15, 0.4, 0.5};
+  // Samples every 0.1 s (times scaled by 10 to keep windows above kMinWindowS).
+  std::vector<double> t = {0.0, 1.0, 2.0, 3.0000000000000004 - 1e-14, 4.0, 5.0};
   std::vector<double> mu = {1.0, 1.0, 1.0, 0.5, 0.5, 0.5};
   std::vector<double> hat = {1.0, 1.0, 1.0, 0.5, 0.5, 0.5};
-  const RunMetrics m = computeRunMetrics(t, mu, hat, {0.30000000000000004}, {0.1, 0.0});
+  const RunMetrics m = computeRunMetrics(t, mu, hat, {3.0000000000000004}, {0.1, 0.0});
   ASSERT_EQ(m.windows.size(), 2u);
   EXPECT_DOUBLE_EQ(m.windows[1].mu_before, 1.0);
   EXPECT_DOUBLE_EQ(m.windows[1].mu_after, 0.5);

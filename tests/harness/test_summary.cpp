@@ -251,6 +251,40 @@ TEST(Summary, AggregatesPerTheRules) {
   EXPECT_TRUE(fast["rmse"].is_number());
 }
 
+TEST(Summary, AStepAtTheEndOfTheRunIsNoStep) {
+  // A third step at the last sample (30 s): its one-sample window is shorter than
+  // kMinWindowS, so no run scores it and the summary counts two steps, not a third one that
+  // never converged.
+  RunInfo info = makeInfo();
+  info.scenarios[0].step_times = {10.0, 20.0, 30.0};
+  info.scenarios[0].step_lambda = {0.5, 1.0, 0.4};
+  EXPECT_EQ(info.scenarios[0].scoredSteps(), 2);
+  std::vector<CaseResult> results;
+  for (const CaseSpec& c : enumerateCases(info)) {
+    CaseResult r = makeResult(c, info.estimator_names[c.estimator], 1.0);
+    std::vector<double> t, mu, hat;
+    for (int i = 0; i <= 300; ++i) {
+      const double ti = i * 0.1;
+      t.push_back(ti);
+      const double m = ti < 10 ? 1.0 : ti < 20 ? 0.5 : ti < 30 - 1e-9 ? 1.0 : 0.4;
+      mu.push_back(m);
+      hat.push_back(ti < 10 || (ti >= 11 && ti < 20) ? std::min(m, 1.0) : ti >= 21 ? 1.0 : 0.7);
+    }
+    r.metrics = computeRunMetrics(t, mu, hat, info.scenarios[0].step_times, {0.10, 1.0});
+    results.push_back(r);
+  }
+  const json s = buildSummary(info, results, 1.0, 1);
+  const json& fast = s["estimators"]["fast"];
+  ASSERT_EQ(fast["steps"].size(), 2u);
+  EXPECT_DOUBLE_EQ(fast["steps"][1]["t"].get<double>(), 20.0);
+  EXPECT_DOUBLE_EQ(fast["converged_fraction"].get<double>(), 1.0);
+  EXPECT_EQ(fast["runs"], 4);  // 2 seeds x 2 steps at the reference
+  EXPECT_EQ(fast["sweep"][1]["steps"], 4);
+  EXPECT_EQ(fast["sweep"][1]["converged"], 4);
+  EXPECT_EQ(s["information"]["steps"].size(), 2u);
+  EXPECT_EQ(s["information"]["sweep"][1]["steps"], 4);
+}
+
 TEST(Summary, ResultOrderDoesNotMatterAndGapsAreErrors) {
   const RunInfo info = makeInfo();
   std::vector<CaseResult> results = makeResults(info);

@@ -276,10 +276,15 @@ std::string comparisonMarkdown(const Comparison& c, const std::string& log_name)
   out += fmt::format("{} samples, t = {:g} .. {:g} s", c.t.size(), c.t.empty() ? 0.0 : c.t.front(),
                      c.t.empty() ? 0.0 : c.t.back());
   if (c.hasTruth()) {
-    out += fmt::format(
-        "; truth mu_max in the log: {} friction step(s), band ±{:g} %, RMSE after {:g} s "
-        "(docs/harness.md, \"Metric rules\")",
-        c.step_times.size(), 100.0 * c.metric_options.band, c.metric_options.rmse_skip_s);
+    const std::vector<bool> scored = scoredWindows(c.step_times, c.t.front(), c.t.back());
+    const auto n_scored = std::count(scored.begin() + 1, scored.end(), true);
+    out += fmt::format("; truth mu_max in the log: {} friction step(s)", c.step_times.size());
+    if (n_scored != static_cast<long>(c.step_times.size())) {
+      out +=
+          fmt::format(" ({} scored: a window shorter than {:g} s is not)", n_scored, kMinWindowS);
+    }
+    out += fmt::format(", band ±{:g} %, RMSE after {:g} s (docs/harness.md, \"Metric rules\")",
+                       100.0 * c.metric_options.band, c.metric_options.rmse_skip_s);
   } else {
     out += "; no truth columns: estimates only, no metrics";
   }

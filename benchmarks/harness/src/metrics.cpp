@@ -68,6 +68,33 @@ WindowMetrics windowMetrics(const std::vector<double>& t, const std::vector<doub
   return w;
 }
 
+namespace {
+/// The observable steps of a run from t_first to t_last, sorted: t_first < t_s <= t_last (a
+/// step at the first sample is the initial condition, one after the last is never seen).
+std::vector<double> observableSteps(const std::vector<double>& step_times, double t_first,
+                                    double t_last) {
+  std::vector<double> steps;
+  for (double ts : step_times) {
+    if (ts > t_first + kTimeTol && ts <= t_last + kTimeTol) steps.push_back(ts);
+  }
+  std::sort(steps.begin(), steps.end());
+  return steps;
+}
+}  // namespace
+
+std::vector<bool> scoredWindows(const std::vector<double>& step_times, double t_first,
+                                double t_last) {
+  const std::vector<double> steps = observableSteps(step_times, t_first, t_last);
+  const auto spans = [](double from, double to) { return to - from >= kMinWindowS - kTimeTol; };
+  std::vector<bool> out;
+  out.reserve(steps.size() + 1);
+  out.push_back(spans(t_first, steps.empty() ? t_last : steps.front()));
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    out.push_back(spans(steps[k], k + 1 < steps.size() ? steps[k + 1] : t_last));
+  }
+  return out;
+}
+
 RunMetrics computeRunMetrics(const std::vector<double>& t, const std::vector<double>& mu_true,
                              const std::vector<double>& mu_hat,
                              const std::vector<double>& step_times, const MetricOptions& options) {
@@ -78,25 +105,22 @@ RunMetrics computeRunMetrics(const std::vector<double>& t, const std::vector<dou
   RunMetrics run;
   if (t.empty()) return run;
   const double t0 = t.front(), t_last = t.back();
-  // Observable steps: t0 < t_s <= t_last (a step at the first sample is the initial condition).
-  std::vector<double> steps;
-  for (double ts : step_times) {
-    if (ts > t0 + kTimeTol && ts <= t_last + kTimeTol) steps.push_back(ts);
-  }
-  std::sort(steps.begin(), steps.end());
+  const std::vector<double> steps = observableSteps(step_times, t0, t_last);
   // Window boundaries as sample indices: first sample with t >= t_s.
   // A sample within kTimeTol of t_s counts as at t_s (sample times are sums of steps).
   auto firstAtOrAfter = [&](double ts) {
     return static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), ts - kTimeTol) -
                                     t.begin());
   };
+  const std::vector<bool> scored = scoredWindows(steps, t0, t_last);
   const std::size_t first_step = steps.empty() ? t.size() : firstAtOrAfter(steps.front());
-  if (first_step > 0) {
+  if (first_step > 0 && scored[0]) {
     WindowMetrics w = windowMetrics(t, mu_true, mu_hat, 0, first_step, t0, options.band);
     w.index = 0;
     run.windows.push_back(w);
   }
   for (std::size_t k = 0; k < steps.size(); ++k) {
+    if (!scored[k + 1]) continue;  // shorter than kMinWindowS: not scored
     const std::size_t b = firstAtOrAfter(steps[k]);
     const std::size_t e = k + 1 < steps.size() ? firstAtOrAfter(steps[k + 1]) : t.size();
     WindowMetrics w = windowMetrics(t, mu_true, mu_hat, b, e, steps[k], options.band);

@@ -14,7 +14,11 @@
 namespace motomu::harness {
 
 LoadedEstimator loadEstimator(const std::string& path, const ModelFiles& replace) {
-  const YAML::Node config = loadYamlFile(path);
+  return loadEstimatorConfig(loadYamlFile(path), path, replace);
+}
+
+LoadedEstimator loadEstimatorConfig(const YAML::Node& config, const std::string& path,
+                                    const ModelFiles& replace) {
   LoadedEstimator loaded;
   BuildContext context;
   context.replace = replace;

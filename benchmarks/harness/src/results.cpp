@@ -1,6 +1,7 @@
 /// @file results.cpp
 #include "motomu/harness/results.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <string_view>
@@ -45,6 +46,11 @@ LogHistogram histogramFromJson(const json& j) {
                                  j.at("sum").get<double>());
 }
 }  // namespace
+
+int ScenarioInfo::scoredSteps() const {
+  const std::vector<bool> scored = scoredWindowFlags();
+  return static_cast<int>(std::count(scored.begin() + 1, scored.end(), true));
+}
 
 int RunInfo::caseCount() const {
   return static_cast<int>(scenarios.size() * excitations.size()) * seeds *

@@ -152,11 +152,16 @@ static json informationSummary(const RunInfo& info, const std::vector<CaseResult
   }
   for (const auto& [g, r] : groups) {
     const CaseSpec& c = *group_spec[g];
-    const int n_steps = static_cast<int>(info.scenarios[c.scenario].step_times.size());
-    for (int b = 0; b < 2; ++b) counts[b][c.excitation_index].total += n_steps;
+    const ScenarioInfo& si = info.scenarios[c.scenario];
+    const int n_steps = static_cast<int>(si.step_times.size());
+    const std::vector<bool> scored = si.scoredWindowFlags();  // kMinWindowS
+    for (int b = 0; b < 2; ++b) counts[b][c.excitation_index].total += si.scoredSteps();
     const bool ref = c.excitation_index == info.reference_index;
     if (ref) {
-      for (int j = 0; j < n_steps; ++j) ++per_step_runs[c.scenario][j];
+      for (int j = 0; j < n_steps; ++j) {
+        if (j + 1 < static_cast<int>(scored.size()) && scored[j + 1])
+          ++per_step_runs[c.scenario][j];
+      }
     }
     if (!r) continue;
     for (const auto& w : r->metrics.windows) {
@@ -173,7 +178,9 @@ static json informationSummary(const RunInfo& info, const std::vector<CaseResult
   json steps = json::array();
   std::vector<double> all[2];
   for (std::size_t s = 0; s < info.scenarios.size(); ++s) {
+    const std::vector<bool> scored = info.scenarios[s].scoredWindowFlags();
     for (std::size_t j = 0; j < per_step[0][s].size(); ++j) {
+      if (j + 1 >= scored.size() || !scored[j + 1]) continue;  // not scored: no entry
       const auto& v = per_step[0][s][j];
       const auto& u = per_step[1][s][j];
       all[0].insert(all[0].end(), v.begin(), v.end());
@@ -309,7 +316,7 @@ class EstimatorSummary {
 
   void add(const CaseSpec& c, const CaseResult& r) {
     comp_all_ += r.compute_s;
-    const int n_steps = static_cast<int>(info_.scenarios[c.scenario].step_times.size());
+    const std::vector<bool> scored = info_.scenarios[c.scenario].scoredWindowFlags();
     if (!r.ok) {
       failed_.push_back({{"id", c.id},
                          {"scenario", info_.scenarios[c.scenario].name},
@@ -317,8 +324,8 @@ class EstimatorSummary {
                          {"excitation", c.excitation},
                          {"message", r.message}});
     }
-    addToSweep(c, r, n_steps);
-    if (c.excitation_index == info_.reference_index) addAtReference(c, r, n_steps);
+    addToSweep(c, r, info_.scenarios[c.scenario].scoredSteps());
+    if (c.excitation_index == info_.reference_index) addAtReference(c, r, scored);
   }
 
   json toJson() const {
@@ -341,6 +348,7 @@ class EstimatorSummary {
   /// Sweep counts at every excitation, and the bound check over all converged steps: delay
   /// below the information delay by more than the trace resolution (or converged where the
   /// bound has no delay).
+  /// `n_steps`: the scenario's scored steps (ScenarioInfo::scoredSteps).
   void addToSweep(const CaseSpec& c, const CaseResult& r, int n_steps) {
     const int x = c.excitation_index;
     counts_[x].total += n_steps;
@@ -379,8 +387,10 @@ class EstimatorSummary {
   }
 
   /// Per step (and the initial window), errors, timing and statuses at the reference excitation.
-  void addAtReference(const CaseSpec& c, const CaseResult& r, int n_steps) {
-    for (int j = 0; j <= n_steps; ++j) {
+  /// `scored`: the scenario's scoredWindowFlags() (a window not scored is no step of any run).
+  void addAtReference(const CaseSpec& c, const CaseResult& r, const std::vector<bool>& scored) {
+    for (int j = 0; j < static_cast<int>(scored.size()); ++j) {
+      if (!scored[j]) continue;
       const WindowMetrics* w = r.ok ? findWindow(r, j) : nullptr;
       if (r.ok) {
         acc_[c.scenario][j].add(w);
@@ -417,7 +427,9 @@ class EstimatorSummary {
     json initial = json::array();
     for (std::size_t s = 0; s < info_.scenarios.size(); ++s) {
       const ScenarioInfo& si = info_.scenarios[s];
+      const std::vector<bool> scored = si.scoredWindowFlags();
       for (std::size_t j = 0; j < acc_[s].size(); ++j) {
+        if (j >= scored.size() || !scored[j]) continue;  // shorter than kMinWindowS
         json st;
         st["scenario"] = si.name;
         st["index"] = static_cast<int>(j);

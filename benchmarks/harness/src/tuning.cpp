@@ -179,8 +179,8 @@ ObjectiveValue tuningObjective(const RunInfo& info, const std::vector<CaseResult
     const ScenarioInfo& si = info.scenarios[c.scenario];
     if (!r.ok) {
       ++o.failed_cases;
-      o.steps += static_cast<int>(si.step_times.size());
-      delay_sum += static_cast<double>(si.step_times.size());
+      o.steps += si.scoredSteps();
+      delay_sum += static_cast<double>(si.scoredSteps());
       continue;
     }
     for (const WindowMetrics& w : r.metrics.windows) {

@@ -101,11 +101,30 @@ WindowMetrics windowMetrics(const std::vector<double>& t, const std::vector<doub
                             const std::vector<double>& mu_hat, std::size_t begin, std::size_t end,
                             double t_s, double band);
 
+/// The shortest window that is scored, s. A window spans T = t_s(k+1) - t_s(k) (the initial
+/// window t_s(1) - t_0, the last one t_last - t_s(k): the run's last sample time); one with
+/// T < kMinWindowS (1e-9 s tolerance) is dropped: not a window of RunMetrics, not a step of
+/// `steps`/`converged_steps`, of a suite's summary or of a comparison. Such a window (e.g. a
+/// step at the very end of a run: one sample) says nothing about adaption: 0.5 s is below
+/// every adaption delay measured on the quick paper suite (shortest 0.64 s, the MHE), so it
+/// could only be "converged" by the previous estimate lying in the new band, or else be scored
+/// "not converged" whatever the estimator does. docs/harness.md, "Metric rules".
+inline constexpr double kMinWindowS = 0.5;
+
+/// Which windows of a run from t_first to t_last with the friction steps `step_times` are
+/// scored: element 0 the initial window, element k (1-based) the window of the k-th
+/// observable step (t_first < t_s <= t_last, sorted; WindowMetrics::index), true when its span
+/// is at least kMinWindowS. The one rule of computeRunMetrics and of the suite
+/// summary (which counts a scenario's steps with t_first = 0, t_last = its duration).
+std::vector<bool> scoredWindows(const std::vector<double>& step_times, double t_first,
+                                double t_last);
+
 /// All metrics of a run. `step_times` are the instants t_s of the friction steps (ascending);
 /// a step at or after the last sample time is not observable and is skipped; a step before or
 /// at the first sample is not a step (it is the initial condition). The window of step k is
 /// the samples with t_s(k) <= t < t_s(k+1) (the last window runs to the end of the run); a
-/// sample time within 1e-9 s of t_s counts as at t_s (delays are clamped at 0).
+/// sample time within 1e-9 s of t_s counts as at t_s (delays are clamped at 0). Windows
+/// shorter than kMinWindowS are dropped (scoredWindows); the others keep their index k.
 RunMetrics computeRunMetrics(const std::vector<double>& t, const std::vector<double>& mu_true,
                              const std::vector<double>& mu_hat,
                              const std::vector<double>& step_times, const MetricOptions& options);

@@ -5,6 +5,8 @@
 /// and tyre files), then the log replayed sample by sample, a fused estimator fed the log's
 /// road-condition reports on their rows.
 
+#include <yaml-cpp/yaml.h>
+
 #include <functional>
 #include <memory>
 #include <string>
@@ -33,6 +35,15 @@ struct LoadedEstimator {
 /// replaces the bike and tyre files of its model (BuildContext::replace).
 /// @throws InputError naming file, line and key for a bad or missing config or model file.
 LoadedEstimator loadEstimator(const std::string& path, const ModelFiles& replace = {});
+
+/// loadEstimator for a config already in memory (Python `Estimator.from_dict`): `config` the
+/// whole estimator config node, `file` the name its InputErrors give and relative to which its
+/// paths resolve (a path, or a label such as "<dict>": paths then relative to the working
+/// directory). The same reader, checks and messages as a file; loadEstimator(path) is this on
+/// loadYamlFile(path). @throws InputError naming `file`, the line (0 for a node built in
+/// code) and the key path.
+LoadedEstimator loadEstimatorConfig(const YAML::Node& config, const std::string& file,
+                                    const ModelFiles& replace = {});
 
 /// The config path of `motomu estimate`'s choice: `config` when given, else the shipped
 /// config `name` (benchmarks/estimators/NAME.yaml), else the shipped default

@@ -24,6 +24,11 @@ struct ScenarioInfo {
   std::vector<double> step_times;   ///< friction steps (changes of lambda_mux), ascending
   std::vector<double> step_lambda;  ///< lambda_mux after each step
   double initial_lambda = 1.0;
+  /// Which windows of the scenario's runs are scored (element 0 the initial window, j step j):
+  /// scoredWindows(step_times, 0, duration_s), the rule of computeRunMetrics (kMinWindowS).
+  std::vector<bool> scoredWindowFlags() const { return scoredWindows(step_times, 0.0, duration_s); }
+  /// The steps scored (a step less than kMinWindowS before the next one or the end is not).
+  int scoredSteps() const;
 };
 
 /// A mu-kappa curve of one tyre at one load and road scaling (Fig. 1 of the paper).
