@@ -271,6 +271,24 @@ class SignalCheck {
 
 // ---------------------------------------------------------------------------------- Estimator
 
+/// The file name of a config given as a Python mapping (Estimator.from_dict) in its errors.
+constexpr const char* kDictConfig = "<dict>";
+
+/// Runs `build` (a config of `file` being built); for a config from a mapping (kDictConfig) its
+/// InputErrors lose the line: yaml-cpp gives a node made in code the mark of line 1, which no
+/// line of the mapping is. Errors of other files (a model file it names) keep theirs.
+template <class Build>
+auto withDictLines(const std::string& file, Build&& build) {
+  try {
+    return build();
+  } catch (const motomu::InputError& e) {
+    if (file != kDictConfig || e.file() != kDictConfig || e.line() == 0) throw;
+    const std::string prefix = motomu::InputError::format(e.file(), e.line(), e.key(), "");
+    const std::string what = std::string(e.what()).substr(prefix.size());
+    throw motomu::InputError(e.file(), 0, e.key(), what);
+  }
+}
+
 struct PyEstimator {
   std::unique_ptr<motomu::Estimator> estimator;
   std::string display_name;
@@ -284,16 +302,19 @@ struct PyEstimator {
   std::unique_ptr<motomu::Estimator> fresh() const {
     motomu::BuildContext context;
     context.replace = replace;
-    return motomu::estimatorRegistry().build(motomu::ConfigMap(YAML::Clone(config), config_path),
-                                             context);
+    return withDictLines(config_path, [&] {
+      return motomu::estimatorRegistry().build(motomu::ConfigMap(YAML::Clone(config), config_path),
+                                               context);
+    });
   }
 
   /// Builds `config` (the name `file` in its errors); `replace` as `motomu estimate
   /// --bike/--front-tyre/--rear-tyre`.
   static PyEstimator fromNode(const YAML::Node& config, const std::string& file,
                               const motomu::ModelFiles& replace) {
-    motomu::harness::LoadedEstimator loaded =
-        motomu::harness::loadEstimatorConfig(YAML::Clone(config), file, replace);
+    motomu::harness::LoadedEstimator loaded = withDictLines(file, [&] {
+      return motomu::harness::loadEstimatorConfig(YAML::Clone(config), file, replace);
+    });
     PyEstimator e;
     e.replace = replace;
     e.config = YAML::Clone(config);
@@ -309,9 +330,6 @@ struct PyEstimator {
     return fromNode(motomu::loadYamlFile(path), path, replace);
   }
 };
-
-/// The file name of a config given as a Python mapping (Estimator.from_dict) in its errors.
-constexpr const char* kDictConfig = "<dict>";
 
 /// A Python value of an estimator config as a YAML node, as the YAML reader would have made it
 /// from a file: mappings (str keys), lists and tuples, str, bool, int, float (NaN and the

@@ -24,7 +24,9 @@ def test_notebook_runs_headless_and_draws_its_figure(tmp_path, monkeypatch):
         "commit the notebook without outputs"
     monkeypatch.setenv("MPLBACKEND", "Agg")
     monkeypatch.delenv("DISPLAY", raising=False)
-    client = nbclient.NotebookClient(nb, timeout=120, kernel_name="python3",
+    # Generous limits: on a loaded machine the kernel alone took over 40 s to start (measured
+    # beside two builds); the cells need a few seconds of CPU.
+    client = nbclient.NotebookClient(nb, timeout=300, startup_timeout=300, kernel_name="python3",
                                      resources={"metadata": {"path": str(tmp_path)}})
     client.execute()  # CellExecutionError (with the cell and its traceback) if a cell fails
     text = "".join(o.get("text", "") for c in nb.cells if c.cell_type == "code"
