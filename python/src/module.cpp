@@ -312,12 +312,15 @@ struct PyEstimator {
   /// --bike/--front-tyre/--rear-tyre`.
   static PyEstimator fromNode(const YAML::Node& config, const std::string& file,
                               const motomu::ModelFiles& replace) {
-    motomu::harness::LoadedEstimator loaded = withDictLines(file, [&] {
-      return motomu::harness::loadEstimatorConfig(YAML::Clone(config), file, replace);
-    });
+    // The copy for fresh() first (a build may add nodes); the first build reads the node as
+    // loaded, whose marks are the file's lines (YAML::Clone drops them: a config error there
+    // would name line 1). fresh() builds what built once, so its errors can only be another
+    // file's (a model file changed since), with that file's own lines.
     PyEstimator e;
-    e.replace = replace;
     e.config = YAML::Clone(config);
+    motomu::harness::LoadedEstimator loaded = withDictLines(
+        file, [&] { return motomu::harness::loadEstimatorConfig(config, file, replace); });
+    e.replace = replace;
     e.estimator = std::move(loaded.estimator);
     e.display_name = std::move(loaded.name);
     e.config_path = std::move(loaded.config_path);
