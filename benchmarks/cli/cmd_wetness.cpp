@@ -345,6 +345,11 @@ int runClassify(const Options& o) {
   std::size_t n, rows = 0, flagged = 0;
   double first_flag_t = -1;
   std::string first_flag;
+  // The summary: windows per class (each stands for one hop of time), the first window that
+  // is not dry.
+  std::size_t per_class[mw::kRoadClasses] = {0, 0, 0, 0};
+  double first_wet_t = -1;
+  mw::RoadClass first_wet = mw::RoadClass::kUnknown;
   while ((n = r.read(buf.data(), buf.size())) > 0) {
     const double t_mid = (static_cast<double>(r.position()) - 0.5 * n) / r.sampleRate();
     // NaN where the speed log does not cover the signal: those windows are bad_speed.
@@ -370,10 +375,14 @@ int runClassify(const Options& o) {
         std::fprintf(out, "%.6f,%.4f,", e.t, e.band_power_db);
       else
         std::fprintf(out, "%.6f,nan,", e.t);
-      if (mw::hasClass(e.status))
+      if (mw::hasClass(e.status)) {
+        const auto c = static_cast<std::size_t>(e.road_class);
+        if (c < mw::kRoadClasses) ++per_class[c];
+        if (e.road_class != mw::RoadClass::kDry && c < mw::kRoadClasses && first_wet_t < 0)
+          first_wet_t = e.t, first_wet = e.road_class;
         std::fprintf(out, "%s,%.4g,%.4f,%s,%.4f\n", mw::toString(e.road_class), e.water_mm,
                      e.confidence, mw::toString(e.status), e.water_probability);
-      else
+      } else
         std::fprintf(out, "unknown,nan,0,%s,0\n", mw::toString(e.status));
     }
   }
@@ -382,6 +391,19 @@ int runClassify(const Options& o) {
                              "expected at least one analysis window (" +
                                  std::to_string(clf->windowSeconds()) + " s) of signal");
   out_file.commit();
+  // Summary: time per class (windows x hop) and the first window that is not dry.
+  const double hop = m.analysis.hop_s;
+  std::printf("windows    %zu (one every %.3f s), %zu without a class (status not ok)\n", rows, hop,
+              flagged);
+  std::printf("classes   ");
+  for (std::size_t c = 0; c < mw::kRoadClasses; ++c)
+    std::printf(" %s %.2f s%s", mw::toString(static_cast<mw::RoadClass>(c)),
+                static_cast<double>(per_class[c]) * hop, c + 1 < mw::kRoadClasses ? "," : "\n");
+  if (first_wet_t >= 0)
+    std::printf("first wet  window ending at t = %.3f s (%s)\n", first_wet_t,
+                mw::toString(first_wet));
+  else
+    std::printf("first wet  none: every classified window is dry\n");
   if (flagged)
     std::fprintf(stderr,
                  "wetness classify: warning: %zu of %zu windows flagged (first at t = %.3f s: "

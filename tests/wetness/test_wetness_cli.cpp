@@ -71,6 +71,15 @@ TEST(WetnessCli, SimulatePsdClassifyRoundTrip) {
   ASSERT_EQ(r.exit_code, 0) << r.all();
   EXPECT_EQ(firstLine(dir() / "wet.csv"),
             "t,band_power_db,class,water_height_mm,confidence,status,water_probability");
+  // The summary: time per class and the first window that is not dry (the wet segment starts
+  // after 1.4 s of dry road).
+  EXPECT_NE(r.out.find("classes    dry "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(", ponding "), std::string::npos) << r.out;
+  const std::size_t at = r.out.find("first wet  window ending at t = ");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  const double first_wet = std::stod(r.out.substr(at + 32));
+  EXPECT_GT(first_wet, 1.3) << r.out;
+  EXPECT_LT(first_wet, 2.0) << r.out;
   // steady parts: dry, wet/ponding, dry (after the drying tail)
   std::ifstream in(dir() / "wet.csv");
   std::string line;
