@@ -12,15 +12,8 @@ foreach(f ride.csv ride.yaml ride_rpm.yaml bike.yaml)
   file(COPY ${EXAMPLE}/${f} DESTINATION ${WORK_DIR})
 endforeach()
 
-function(run what)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err
-                  WORKING_DIRECTORY ${WORK_DIR})
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "${what} failed (${rc}):\n${out}\n${err}")
-  endif()
-  message(STATUS "${what}:\n${out}")
-  set(run_output "${out}${err}" PARENT_SCOPE)
-endfunction()
+set(RUN_COMMAND_ECHO ON)
+include(${CMAKE_CURRENT_LIST_DIR}/run_command.cmake)
 
 function(expect text)
   string(FIND "${run_output}" "${text}" at)
